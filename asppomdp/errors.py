@@ -1,0 +1,28 @@
+"""The one error type users can cause, and its specialisations.
+
+The CLI prints the message of any :class:`AspPomdpError` to stderr and exits with status 2
+(no traceback). Messages name the file, key or fact at fault.
+"""
+
+from __future__ import annotations
+
+
+class AspPomdpError(Exception):
+    """Base class of every error a user can cause with bad input."""
+
+
+class ScenarioError(AspPomdpError):
+    """A scenario file is malformed, names unknown things or describes an impossible world."""
+
+    def __init__(self, source: str, key: str, message: str) -> None:
+        self.source = source
+        self.key = key
+        super().__init__(f"{source}: {key}: {message}")
+
+
+class KBError(AspPomdpError):
+    """A fact or rule file refused by the knowledge base (not an ASP constant, bad syntax...)."""
+
+
+class CalibrationError(AspPomdpError):
+    """A sensing-model JSON file is malformed."""

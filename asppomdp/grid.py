@@ -1,0 +1,98 @@
+"""Shortest paths on an occupancy grid, shared by navigation (robot) and planning (pomdp).
+
+Cells are ``(row, col)`` tuples; ``passable`` is a boolean array of the grid's shape. Moves are
+8-connected without cutting corners (a diagonal step needs both orthogonal neighbours free), with
+cost 1 for straight and sqrt(2) for diagonal steps, in cells.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Iterator
+
+import numpy as np
+import numpy.typing as npt
+
+Cell = tuple[int, int]
+
+_STEPS: tuple[tuple[int, int, float], ...] = (
+    (-1, 0, 1.0),
+    (1, 0, 1.0),
+    (0, -1, 1.0),
+    (0, 1, 1.0),
+    (-1, -1, math.sqrt(2.0)),
+    (-1, 1, math.sqrt(2.0)),
+    (1, -1, math.sqrt(2.0)),
+    (1, 1, math.sqrt(2.0)),
+)
+
+
+def neighbours(passable: npt.NDArray[np.bool_], cell: Cell) -> Iterator[tuple[Cell, float]]:
+    """Yield the passable neighbours of ``cell`` with the cost of the step to each."""
+    rows, cols = passable.shape
+    r, c = cell
+    for dr, dc, cost in _STEPS:
+        nr, nc = r + dr, c + dc
+        if not (0 <= nr < rows and 0 <= nc < cols) or not passable[nr, nc]:
+            continue
+        if dr and dc and not (passable[r + dr, c] and passable[r, c + dc]):
+            continue
+        yield (nr, nc), cost
+
+
+def distance_field(passable: npt.NDArray[np.bool_], start: Cell) -> npt.NDArray[np.float64]:
+    """Path length in cells from ``start`` to every cell (``inf`` where unreachable), Dijkstra."""
+    dist = np.full(passable.shape, np.inf)
+    if not passable[start]:
+        return dist
+    dist[start] = 0.0
+    heap: list[tuple[float, Cell]] = [(0.0, start)]
+    while heap:
+        d, cell = heapq.heappop(heap)
+        if d > dist[cell]:
+            continue
+        for nxt, cost in neighbours(passable, cell):
+            nd = d + cost
+            if nd < dist[nxt]:
+                dist[nxt] = nd
+                heapq.heappush(heap, (nd, nxt))
+    return dist
+
+
+def astar(passable: npt.NDArray[np.bool_], start: Cell, goal: Cell) -> list[Cell] | None:
+    """Shortest 8-connected path from ``start`` to ``goal`` inclusive, or ``None`` if none."""
+    if not (passable[start] and passable[goal]):
+        return None
+
+    def h(cell: Cell) -> float:
+        dr, dc = abs(cell[0] - goal[0]), abs(cell[1] - goal[1])
+        return max(dr, dc) + (math.sqrt(2.0) - 1.0) * min(dr, dc)
+
+    came: dict[Cell, Cell] = {}
+    g: dict[Cell, float] = {start: 0.0}
+    heap: list[tuple[float, float, Cell]] = [(h(start), 0.0, start)]
+    while heap:
+        _, d, cell = heapq.heappop(heap)
+        if cell == goal:
+            path = [cell]
+            while cell in came:
+                cell = came[cell]
+                path.append(cell)
+            return path[::-1]
+        if d > g[cell]:
+            continue
+        for nxt, cost in neighbours(passable, cell):
+            nd = d + cost
+            if nd < g.get(nxt, math.inf):
+                g[nxt] = nd
+                came[nxt] = cell
+                heapq.heappush(heap, (nd + h(nxt), nd, nxt))
+    return None
+
+
+def path_length(path: list[Cell]) -> float:
+    """Length of a cell path in cells (diagonal steps count sqrt(2))."""
+    return float(
+        sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path, path[1:]))
+    )

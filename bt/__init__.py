@@ -1,0 +1,1 @@
+"""Behaviour-tree executive (py_trees), tracing and the command line."""

@@ -1,0 +1,7 @@
+"""One module per ``asppomdp`` subcommand.
+
+Each module defines ``add_parser(subparsers)``, which adds its parser and sets
+``func=<callable taking the parsed args and returning an exit status>``.
+"""
+
+COMMANDS = ("run", "prior", "kb", "scenario", "tree", "replay", "experiment", "calibrate")

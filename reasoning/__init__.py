@@ -1,0 +1,1 @@
+"""ASP knowledge base (clingo), its SQLite journal, and prior beliefs from answer sets."""

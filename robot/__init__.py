@@ -1,0 +1,1 @@
+"""World model (scenarios, floor plan, generated worlds), simulation backends and vision."""
