@@ -1,0 +1,59 @@
+"""A concrete world drawn from a scenario: where every object is, what the KB knows, targets.
+
+Objects that share a cell stand in its quadrants: ``slot`` 0..3 is the quadrant
+(0 north-west, 1 north-east, 2 south-west, 3 south-east); at most four objects a cell.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from asppomdp.grid import Cell
+from reasoning.hierarchy import ClassHierarchy
+from robot.floorplan import FloorPlan
+
+
+@dataclass(frozen=True)
+class PlacedObject:
+    name: str
+    cls: str
+    cell: Cell
+    room: str
+    slot: int = 0
+
+    def offset_xy(self, cell_size_m: float) -> tuple[float, float]:
+        """Offset of this object's quadrant centre from its cell centre in the map frame, m."""
+        q = cell_size_m / 4.0
+        dx = -q if self.slot in (0, 2) else q
+        dy = q if self.slot in (0, 1) else -q
+        return (dx, dy)
+
+
+@dataclass(frozen=True)
+class Target:
+    """A search target: a placed object, or an absent one of class ``cls`` (``name`` is made up)."""
+
+    name: str
+    cls: str
+    present: bool
+
+
+@dataclass(frozen=True)
+class World:
+    floorplan: FloorPlan
+    hierarchy: ClassHierarchy
+    objects: tuple[PlacedObject, ...]
+    targets: tuple[Target, ...]
+    known: frozenset[str]  # names of objects whose room the KB knows at start
+    robot_start: Cell
+    seed: int
+
+    def object(self, name: str) -> PlacedObject:
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+    @property
+    def target(self) -> Target:
+        return self.targets[0]
