@@ -1,0 +1,457 @@
+"""Scenario files (DESIGN 3): TOML in, validated frozen objects out.
+
+Every error is a :class:`asppomdp.errors.ScenarioError` naming the file and the key
+(``objects[3].cell``, ``map.grid``, ...) and is raised before anything runs or is written.
+Names that become ASP constants (rooms, classes, objects) must match ``[a-z][A-Za-z0-9_]*``.
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from collections import Counter
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from asppomdp.errors import ScenarioError
+from asppomdp.grid import Cell, distance_field
+from reasoning.hierarchy import ClassHierarchy, HierarchyError
+from robot.floorplan import _STRUCTURAL, DOOR_CLOSED, DOOR_OPEN, FloorPlan
+
+ASP_NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
+MAX_OBJECTS_PER_CELL = 4
+BUNDLED_DIR = Path(__file__).resolve().parent.parent / "scenarios"
+
+
+# --------------------------------------------------------------------------- raw TOML schema
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+class _ScenarioSection(_Model):
+    name: str
+    seed: int = 0
+    time_limit: float | None = Field(default=None, gt=0)
+
+
+class _MapSection(_Model):
+    cell_size_m: float = Field(default=1.0, gt=0, le=10)
+    grid: str
+    rooms: dict[str, str]
+
+
+class _ObjectSpec(_Model):
+    name: str
+    class_: str = Field(alias="class")
+    cell: tuple[int, int] | None = None
+    room: str | None = None
+
+
+class _GenerateSection(_Model):
+    per_class: int = Field(default=5, ge=1, le=100)
+    p_home: float = Field(default=0.95, ge=0, le=1)
+    p_share_sibling_home: float = Field(default=0.5, ge=0, le=1)
+
+
+class _KnowledgeSection(_Model):
+    fraction: float = Field(default=0.5, ge=0, le=1)
+    known: list[str] | None = None
+    facts: list[str] = []
+    rules: list[str] = []
+
+
+class _RobotSection(_Model):
+    start: tuple[int, int]
+
+
+class _TargetSpec(_Model):
+    object: str | None = None
+    absent: bool = False
+    class_: str | None = Field(default=None, alias="class")
+
+
+class _Answers(_Model):
+    correct: float = Field(default=0.7, ge=0, le=1)
+    unknown: float = Field(default=0.2, ge=0, le=1)
+    wrong: float = Field(default=0.1, ge=0, le=1)
+
+
+class _HumanSection(_Model):
+    presence_prob: float = Field(default=0.5, ge=0, le=1)
+    answers: _Answers = _Answers()
+    entropy_threshold: float = Field(default=0.6, ge=0, le=1)
+
+
+class _SensingSection(_Model):
+    model: str = "default"
+
+
+class _SearchSection(_Model):
+    policy: Literal["info-gain", "lookahead", "heuristic", "random"] = "info-gain"
+    merge: Literal["bayesian", "none", "trust", "dirichlet"] = "bayesian"
+    existence: Literal["paper", "exact", "off"] = "paper"
+    found_threshold: float = Field(default=0.8, gt=0, lt=1)
+    absent_threshold: float = Field(default=0.9, gt=0, lt=1)
+    travel_cost: float = Field(default=0.1, ge=0)
+
+
+class _ScenarioFile(_Model):
+    scenario: _ScenarioSection
+    map: _MapSection
+    classes: dict[str, list[str]]
+    objects: list[_ObjectSpec] = []
+    generate: _GenerateSection | None = None
+    knowledge: _KnowledgeSection = _KnowledgeSection()
+    robot: _RobotSection
+    targets: list[_TargetSpec] = []
+    human: _HumanSection = _HumanSection()
+    sensing: _SensingSection = _SensingSection()
+    search: _SearchSection = _SearchSection()
+
+    @field_validator("classes")
+    @classmethod
+    def _classes_nonempty(cls, v: dict[str, list[str]]) -> dict[str, list[str]]:
+        if not v:
+            raise ValueError("at least one class is needed")
+        return v
+
+
+# --------------------------------------------------------------------------- validated result
+@dataclass(frozen=True)
+class ObjectSpec:
+    """An object as the scenario lists it: a fixed cell, or a room where a free cell is drawn."""
+
+    name: str
+    cls: str
+    cell: Cell | None
+    room: str | None
+
+
+@dataclass(frozen=True)
+class GenerateSpec:
+    per_class: int
+    p_home: float
+    p_share_sibling_home: float
+
+
+@dataclass(frozen=True)
+class KnowledgeSpec:
+    fraction: float
+    known: tuple[str, ...] | None  # explicit names win over ``fraction``
+    facts: tuple[str, ...]  # untrusted text, parsed by the KB as typed atoms
+    rules: tuple[Path, ...]  # resolved against the scenario's folder
+
+
+@dataclass(frozen=True)
+class TargetSpec:
+    object: str | None
+    absent_class: str | None
+
+
+@dataclass(frozen=True)
+class HumanSpec:
+    presence_prob: float
+    p_correct: float
+    p_unknown: float
+    p_wrong: float
+    entropy_threshold: float
+
+
+@dataclass(frozen=True)
+class SearchSpec:
+    policy: str
+    merge: str
+    existence: str
+    found_threshold: float
+    absent_threshold: float
+    travel_cost: float
+
+
+@dataclass(frozen=True)
+class Scenario:
+    source: str
+    name: str
+    seed: int
+    time_limit_units: float | None
+    floorplan: FloorPlan
+    hierarchy: ClassHierarchy
+    objects: tuple[ObjectSpec, ...]
+    generate: GenerateSpec | None
+    knowledge: KnowledgeSpec
+    robot_start: Cell
+    targets: tuple[TargetSpec, ...]
+    human: HumanSpec
+    sensing_model: str
+    search: SearchSpec
+
+    def object_names(self) -> list[str]:
+        """Names of every object the world will hold (listed, then generated)."""
+        names = [o.name for o in self.objects]
+        if self.generate is not None:
+            names += [
+                f"{c}{i}"
+                for c in self.hierarchy.primary
+                for i in range(1, self.generate.per_class + 1)
+            ]
+        return names
+
+
+# --------------------------------------------------------------------------- loading
+def resolve_scenario_path(name_or_path: str | Path) -> Path:
+    """A path as given, or the bundled scenario of that name (``office`` → scenarios/office.toml)."""
+    p = Path(name_or_path)
+    if p.exists():
+        return p
+    bundled = BUNDLED_DIR / f"{name_or_path}.toml"
+    if p.suffix == "" and bundled.exists():
+        return bundled
+    raise ScenarioError(str(name_or_path), "file", "no such scenario file or bundled scenario")
+
+
+def load_scenario(name_or_path: str | Path) -> Scenario:
+    """Read, validate and freeze a scenario file (or a bundled scenario by name)."""
+    path = resolve_scenario_path(name_or_path)
+    src = str(path)
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(src, "toml", f"not valid TOML: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(src, "file", f"cannot read: {exc}") from None
+    return parse_scenario(raw, src, base_dir=path.parent)
+
+
+def parse_scenario(raw: Mapping[str, Any], source: str, base_dir: Path | None = None) -> Scenario:
+    """Validate a scenario already parsed from TOML; ``source`` names it in errors."""
+    try:
+        f = _ScenarioFile.model_validate(raw)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        key = _loc_to_key(err["loc"])
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+        elif err["type"] == "missing":
+            msg = "required key is missing"
+        raise ScenarioError(source, key, msg) from None
+    return _check(f, source, base_dir or Path("."))
+
+
+def _loc_to_key(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "<root>"
+
+
+def _err(source: str, key: str, msg: str) -> ScenarioError:
+    return ScenarioError(source, key, msg)
+
+
+def _check_name(source: str, key: str, name: str, what: str) -> None:
+    if not ASP_NAME.match(name):
+        raise _err(source, key, f"{what} {name!r} is not a valid name ([a-z][A-Za-z0-9_]*)")
+
+
+def _check_floorplan(f: _ScenarioFile, source: str) -> FloorPlan:
+    rows = [r.strip() for r in f.map.grid.strip("\n").splitlines() if r.strip()]
+    if not rows:
+        raise _err(source, "map.grid", "the grid is empty")
+    width = len(rows[0])
+    for r, row in enumerate(rows):
+        if len(row) != width:
+            raise _err(source, "map.grid", f"row {r} has {len(row)} cells, row 0 has {width}")
+    legend: dict[str, str] = {}
+    for letter, name in f.map.rooms.items():
+        if len(letter) != 1 or not letter.isalpha() or letter in _STRUCTURAL:
+            raise _err(source, f"map.rooms.{letter}", "room keys are single letters")
+        _check_name(source, f"map.rooms.{letter}", name, "room name")
+        if name in legend.values():
+            raise _err(source, f"map.rooms.{letter}", f"room name {name!r} used twice")
+        legend[letter] = name
+    used = set()
+    for r, row in enumerate(rows):
+        for c, ch in enumerate(row):
+            if ch in _STRUCTURAL:
+                continue
+            if ch not in legend:
+                raise _err(
+                    source, "map.grid", f"cell ({r}, {c}) has {ch!r}, not in map.rooms or .#+="
+                )
+            used.add(ch)
+    for letter in legend:
+        if letter not in used:
+            raise _err(source, f"map.rooms.{letter}", "room letter has no cell in map.grid")
+    plan = FloorPlan(tuple(rows), f.map.cell_size_m, legend)
+    # each door borders exactly one room
+    for r, row in enumerate(rows):
+        for c, ch in enumerate(row):
+            if ch not in (DOOR_OPEN, DOOR_CLOSED):
+                continue
+            near = {
+                plan.room_index[r + dr, c + dc]
+                for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))
+                if 0 <= r + dr < len(rows) and 0 <= c + dc < width
+            } - {-1}
+            if len(near) != 1:
+                raise _err(
+                    source, "map.grid", f"door at ({r}, {c}) must border exactly one room"
+                )
+    return plan
+
+
+def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
+    plan = _check_floorplan(f, source)
+    rooms = plan.rooms
+    try:
+        hierarchy = ClassHierarchy.from_mapping(f.classes)
+    except HierarchyError as exc:
+        raise _err(source, f"classes.{exc.key}", str(exc)) from None
+    for c in hierarchy.classes:
+        _check_name(source, f"classes.{c}", c, "class name")
+    primary = set(hierarchy.primary)
+
+    # robot start and reachability of every room with all doors open
+    start = f.robot.start
+    if not (0 <= start[0] < plan.shape[0] and 0 <= start[1] < plan.shape[1]):
+        raise _err(source, "robot.start", f"{list(start)} is outside the {plan.shape} grid")
+    if not plan.passable[start]:
+        raise _err(source, "robot.start", f"{list(start)} is not a free cell")
+    all_open = plan.passable.copy()
+    for d in plan.doors:
+        all_open[d.cell] = True
+    reach = distance_field(all_open, start)
+    for room in rooms:
+        if not any(reach[c] < float("inf") for c in plan.cells_of(room)):
+            raise _err(source, f"map.rooms", f"room {room!r} cannot be reached from robot.start")
+
+    objects: list[ObjectSpec] = []
+    per_cell: Counter[Cell] = Counter()
+    names: set[str] = set()
+    for i, o in enumerate(f.objects):
+        key = f"objects[{i}]"
+        _check_name(source, f"{key}.name", o.name, "object name")
+        if o.name in names:
+            raise _err(source, f"{key}.name", f"object {o.name!r} listed twice")
+        names.add(o.name)
+        if o.class_ not in primary:
+            raise _err(source, f"{key}.class", f"{o.class_!r} is not a primary class")
+        if (o.cell is None) == (o.room is None):
+            raise _err(source, key, "give exactly one of cell or room")
+        if o.cell is not None:
+            cell = (int(o.cell[0]), int(o.cell[1]))
+            if not (0 <= cell[0] < plan.shape[0] and 0 <= cell[1] < plan.shape[1]):
+                raise _err(source, f"{key}.cell", f"{list(cell)} is outside the grid")
+            if plan.room_of(cell) is None:
+                raise _err(source, f"{key}.cell", f"{list(cell)} is not a room cell")
+            per_cell[cell] += 1
+            if per_cell[cell] > MAX_OBJECTS_PER_CELL:
+                raise _err(source, f"{key}.cell", f"more than {MAX_OBJECTS_PER_CELL} objects")
+            objects.append(ObjectSpec(o.name, o.class_, cell, None))
+        else:
+            if o.room not in rooms:
+                raise _err(source, f"{key}.room", f"unknown room {o.room!r}")
+            objects.append(ObjectSpec(o.name, o.class_, None, o.room))
+
+    gen = None
+    if f.generate is not None:
+        gen = GenerateSpec(f.generate.per_class, f.generate.p_home, f.generate.p_share_sibling_home)
+        for c in hierarchy.primary:
+            for i in range(1, gen.per_class + 1):
+                if f"{c}{i}" in names:
+                    raise _err(source, "generate", f"generated name {c}{i} clashes with objects")
+    capacity = sum(len(plan.cells_of(r)) for r in rooms) * MAX_OBJECTS_PER_CELL
+    n_objects = len(objects) + (gen.per_class * len(primary) if gen else 0)
+    if n_objects > capacity:
+        raise _err(source, "objects", f"{n_objects} objects do not fit in the rooms")
+    for room in rooms:
+        fixed = sum(1 for o in objects if o.room == room or (o.cell and plan.room_of(o.cell) == room))
+        if fixed > len(plan.cells_of(room)) * MAX_OBJECTS_PER_CELL:
+            raise _err(source, "objects", f"room {room!r} cannot hold {fixed} objects")
+
+    all_names = [o.name for o in objects]
+    if gen is not None:
+        all_names += [f"{c}{i}" for c in hierarchy.primary for i in range(1, gen.per_class + 1)]
+    name_set = set(all_names)
+
+    k = f.knowledge
+    known = None
+    if k.known is not None:
+        for i, n in enumerate(k.known):
+            if n not in name_set:
+                raise _err(source, f"knowledge.known[{i}]", f"unknown object {n!r}")
+        known = tuple(k.known)
+    rules = []
+    for i, r in enumerate(k.rules):
+        p = (base_dir / r).resolve()
+        if not p.is_file():
+            raise _err(source, f"knowledge.rules[{i}]", f"no such rule file {str(p)!r}")
+        rules.append(p)
+    for i, fact in enumerate(k.facts):
+        if not isinstance(fact, str) or not fact.strip():
+            raise _err(source, f"knowledge.facts[{i}]", "empty fact")
+
+    targets = []
+    for i, t in enumerate(f.targets):
+        key = f"targets[{i}]"
+        if t.absent:
+            if t.object is not None:
+                raise _err(source, f"{key}.object", "an absent target names a class, not an object")
+            if t.class_ is None:
+                raise _err(source, f"{key}.class", "an absent target needs a class")
+            if t.class_ not in primary:
+                raise _err(source, f"{key}.class", f"{t.class_!r} is not a primary class")
+            targets.append(TargetSpec(None, t.class_))
+        else:
+            if t.object is None:
+                raise _err(source, f"{key}.object", "name the target object (or absent = true)")
+            if t.object not in name_set:
+                raise _err(source, f"{key}.object", f"unknown object {t.object!r}")
+            if t.class_ is not None:
+                raise _err(source, f"{key}.class", "class is only for absent targets")
+            targets.append(TargetSpec(t.object, None))
+    if not name_set and not any(t.absent_class for t in targets):
+        raise _err(source, "objects", "the world has no objects and no absent target")
+
+    a = f.human.answers
+    total = a.correct + a.unknown + a.wrong
+    if abs(total - 1.0) > 1e-6:
+        raise _err(source, "human.answers", f"correct + unknown + wrong = {total:g}, not 1")
+    human = HumanSpec(f.human.presence_prob, a.correct, a.unknown, a.wrong, f.human.entropy_threshold)
+
+    sensing = f.sensing.model
+    if sensing != "default":
+        p = (base_dir / sensing).resolve()
+        if not p.is_file():
+            raise _err(source, "sensing.model", f"no such sensing model file {str(p)!r}")
+        sensing = str(p)
+
+    s = f.search
+    if s.found_threshold <= 0.5 / max(1, plan.passable.sum()):
+        raise _err(source, "search.found_threshold", "threshold too low to be meaningful")
+    search = SearchSpec(
+        s.policy, s.merge, s.existence, s.found_threshold, s.absent_threshold, s.travel_cost
+    )
+    return Scenario(
+        source=source,
+        name=f.scenario.name,
+        seed=f.scenario.seed,
+        time_limit_units=f.scenario.time_limit,
+        floorplan=plan,
+        hierarchy=hierarchy,
+        objects=tuple(objects),
+        generate=gen,
+        knowledge=KnowledgeSpec(k.fraction, known, tuple(k.facts), tuple(rules)),
+        robot_start=(int(start[0]), int(start[1])),
+        targets=tuple(targets),
+        human=human,
+        sensing_model=sensing,
+        search=search,
+    )
