@@ -1,0 +1,28 @@
+"""Suite-wide fixtures: a clean py_trees blackboard per test and the bundled scenarios."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+SCENARIOS = REPO / "scenarios"
+
+
+@pytest.fixture(autouse=True)
+def _clear_blackboard():
+    """py_trees keeps blackboard storage on the class; clear it so tests don't leak state."""
+    try:
+        import py_trees
+    except ImportError:  # pragma: no cover
+        yield
+        return
+    py_trees.blackboard.Blackboard.clear()
+    yield
+    py_trees.blackboard.Blackboard.clear()
+
+
+@pytest.fixture
+def office_path() -> Path:
+    return SCENARIOS / "office.toml"
