@@ -7,6 +7,7 @@ Names that become ASP constants (rooms, classes, objects) must match ``[a-z][A-Z
 
 from __future__ import annotations
 
+import importlib.resources
 import re
 import tomllib
 from collections import Counter
@@ -24,7 +25,7 @@ from robot.floorplan import _STRUCTURAL, DOOR_CLOSED, DOOR_OPEN, FloorPlan
 
 ASP_NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 MAX_OBJECTS_PER_CELL = 4
-BUNDLED_DIR = Path(__file__).resolve().parent.parent / "scenarios"
+BUNDLED_DIR = Path(str(importlib.resources.files("scenarios")))
 
 
 # --------------------------------------------------------------------------- raw TOML schema

@@ -1,0 +1,49 @@
+"""``asppomdp scenario validate FILE``: check a scenario without running anything."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from bt.commands._common import add_json_flag, print_json
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("scenario", help="work with scenario files")
+    verbs = p.add_subparsers(dest="verb", metavar="VERB")
+    verbs.required = True
+    v = verbs.add_parser("validate", help="validate a scenario file (exit 2 if malformed)")
+    v.add_argument("file", help="scenario TOML file, or the name of a bundled scenario")
+    add_json_flag(v)
+    v.set_defaults(func=run_validate)
+
+
+def run_validate(args: argparse.Namespace) -> int:
+    from robot.generator import build_world
+    from robot.scenario import load_scenario
+
+    scenario = load_scenario(args.file)
+    # drawing the world also checks what only a draw can show (a room too full for its objects)
+    world = build_world(scenario, np.random.default_rng(scenario.seed))
+    summary = {
+        "file": scenario.source,
+        "valid": True,
+        "name": scenario.name,
+        "grid": list(scenario.floorplan.shape),
+        "rooms": list(scenario.floorplan.rooms),
+        "closed_doors": [d.room for d in scenario.floorplan.doors if not d.is_open],
+        "objects": len(world.objects),
+        "primary_classes": list(scenario.hierarchy.primary),
+        "targets": [t.name for t in world.targets],
+        "known": len(world.known),
+    }
+    if args.json:
+        print_json(summary)
+    else:
+        print(
+            f"{scenario.source}: valid — {summary['grid'][0]}x{summary['grid'][1]} grid, "
+            f"{len(summary['rooms'])} rooms, {summary['objects']} objects, "
+            f"targets {', '.join(summary['targets'])}"
+        )
+    return 0

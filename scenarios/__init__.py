@@ -1,0 +1,1 @@
+"""Bundled scenario files (TOML) and example rule files; data only, no code."""
