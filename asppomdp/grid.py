@@ -8,6 +8,7 @@ cost 1 for straight and sqrt(2) for diagonal steps, in cells.
 from __future__ import annotations
 
 import heapq
+import itertools
 import math
 from collections.abc import Iterator
 
@@ -93,6 +94,4 @@ def astar(passable: npt.NDArray[np.bool_], start: Cell, goal: Cell) -> list[Cell
 
 def path_length(path: list[Cell]) -> float:
     """Length of a cell path in cells (diagonal steps count sqrt(2))."""
-    return float(
-        sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path, path[1:]))
-    )
+    return float(sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in itertools.pairwise(path)))

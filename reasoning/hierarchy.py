@@ -39,9 +39,7 @@ class ClassHierarchy:
                 if s == p:
                     raise HierarchyError(p, f"class {p!r} is its own subclass")
                 if s in parent:
-                    raise HierarchyError(
-                        s, f"class {s!r} has two parents: {parent[s]!r} and {p!r}"
-                    )
+                    raise HierarchyError(s, f"class {s!r} has two parents: {parent[s]!r} and {p!r}")
                 parent[s] = p
         for start in parent:
             node, steps = start, 0

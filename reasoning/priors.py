@@ -159,9 +159,7 @@ def compute_prior(
     absent_counts: Counter[tuple[str, str]] = Counter(
         (c, r) for c, r in set(absent) if c in hierarchy.primary
     )
-    beta = config.beta_smoothing + support(
-        target_class, hierarchy, rooms, absent_counts, config.xi
-    )
+    beta = config.beta_smoothing + support(target_class, hierarchy, rooms, absent_counts, config.xi)
     alpha_s = alpha + config.smoothing
     total = alpha_s.sum()
     dirichlet = alpha_s / total if total > 0 else np.full(len(rooms), 1.0 / max(1, len(rooms)))

@@ -122,7 +122,9 @@ class FloorPlan:
     def doors_of(self, room: str) -> tuple[Door, ...]:
         return tuple(d for d in self.doors if d.room == room)
 
-    def passable_with(self, closed_rooms: frozenset[str] | set[str] = frozenset()) -> npt.NDArray[np.bool_]:
+    def passable_with(
+        self, closed_rooms: frozenset[str] | set[str] = frozenset()
+    ) -> npt.NDArray[np.bool_]:
         """``passable`` with the doors of ``closed_rooms`` shut as well."""
         p = self.passable.copy()
         for d in self.doors:

@@ -26,9 +26,7 @@ from robot.scenario import MAX_OBJECTS_PER_CELL, Scenario
 from robot.world import PlacedObject, Target, World
 
 
-def _free_cell(
-    cells: list[Cell], load: Counter[Cell], rng: np.random.Generator
-) -> Cell | None:
+def _free_cell(cells: list[Cell], load: Counter[Cell], rng: np.random.Generator) -> Cell | None:
     free = [c for c in cells if load[c] < MAX_OBJECTS_PER_CELL]
     if not free:
         return None
@@ -134,7 +132,7 @@ def build_world(
         known = frozenset(n for n in scenario.knowledge.known if n not in target_names)
     else:
         frac = scenario.knowledge.fraction if knowledge_fraction is None else knowledge_fraction
-        k = int(round(frac * len(others)))
+        k = round(frac * len(others))
         picks = rng.choice(len(others), size=k, replace=False) if k else np.array([], int)
         known = frozenset(others[int(i)] for i in picks)
 

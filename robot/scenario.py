@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import importlib.resources
 import re
-import tomllib
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from asppomdp.errors import ScenarioError
@@ -203,7 +203,7 @@ class Scenario:
 
 # --------------------------------------------------------------------------- loading
 def resolve_scenario_path(name_or_path: str | Path) -> Path:
-    """A path as given, or the bundled scenario of that name (``office`` → scenarios/office.toml)."""
+    """A path as given, or the bundled scenario of that name (``office``: scenarios/office.toml)."""
     p = Path(name_or_path)
     if p.exists():
         return p
@@ -302,9 +302,7 @@ def _check_floorplan(f: _ScenarioFile, source: str) -> FloorPlan:
                 if 0 <= r + dr < len(rows) and 0 <= c + dc < width
             } - {-1}
             if len(near) != 1:
-                raise _err(
-                    source, "map.grid", f"door at ({r}, {c}) must border exactly one room"
-                )
+                raise _err(source, "map.grid", f"door at ({r}, {c}) must border exactly one room")
     return plan
 
 
@@ -331,7 +329,7 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     reach = distance_field(all_open, start)
     for room in rooms:
         if not any(reach[c] < float("inf") for c in plan.cells_of(room)):
-            raise _err(source, f"map.rooms", f"room {room!r} cannot be reached from robot.start")
+            raise _err(source, "map.rooms", f"room {room!r} cannot be reached from robot.start")
 
     objects: list[ObjectSpec] = []
     per_cell: Counter[Cell] = Counter()
@@ -373,7 +371,9 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     if n_objects > capacity:
         raise _err(source, "objects", f"{n_objects} objects do not fit in the rooms")
     for room in rooms:
-        fixed = sum(1 for o in objects if o.room == room or (o.cell and plan.room_of(o.cell) == room))
+        fixed = sum(
+            1 for o in objects if o.room == room or (o.cell and plan.room_of(o.cell) == room)
+        )
         if fixed > len(plan.cells_of(room)) * MAX_OBJECTS_PER_CELL:
             raise _err(source, "objects", f"room {room!r} cannot hold {fixed} objects")
 
@@ -425,7 +425,9 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     total = a.correct + a.unknown + a.wrong
     if abs(total - 1.0) > 1e-6:
         raise _err(source, "human.answers", f"correct + unknown + wrong = {total:g}, not 1")
-    human = HumanSpec(f.human.presence_prob, a.correct, a.unknown, a.wrong, f.human.entropy_threshold)
+    human = HumanSpec(
+        f.human.presence_prob, a.correct, a.unknown, a.wrong, f.human.entropy_threshold
+    )
 
     sensing = f.sensing.model
     if sensing != "default":

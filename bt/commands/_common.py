@@ -9,9 +9,7 @@ from typing import Any
 
 
 def add_json_flag(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--json", action="store_true", help="print one JSON document on stdout"
-    )
+    parser.add_argument("--json", action="store_true", help="print one JSON document on stdout")
 
 
 def print_json(doc: Any) -> None:

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import copy
-import tomllib
 from pathlib import Path
 
 import pytest
+import tomllib
 
 from asppomdp.errors import ScenarioError
 from robot.scenario import load_scenario, parse_scenario
@@ -55,32 +55,128 @@ MALFORMED = [
     ("missing map", lambda d: d.pop("map"), "map"),
     ("missing robot start", lambda d: _set(d, "robot.start", _DELETE), "robot.start"),
     ("negative cell size", lambda d: _set(d, "map.cell_size_m", -1.0), "map.cell_size_m"),
-    ("ragged grid", lambda d: _set(d, "map.grid", GRID.replace("...............\n", "..\n", 1)), "map.grid"),
-    ("unknown grid char", lambda d: _set(d, "map.grid", GRID.replace("aaaaa", "aaxaa", 1)), "map.grid"),
-    ("legend letter unused", lambda d: _set(d, "map.rooms", {**d["map"]["rooms"], "z": "attic"}), "map.rooms.z"),
-    ("room name not a constant", lambda d: _set(d, "map.rooms", {**d["map"]["rooms"], "a": "Lab 1"}), "map.rooms.a"),
-    ("duplicate room name", lambda d: _set(d, "map.rooms", {**d["map"]["rooms"], "b": "lab"}), "map.rooms.b"),
-    ("door between two rooms", lambda d: _set(d, "map.grid", GRID.replace(".#aaaaa#bbbbb#.", ".#aaaaa+bbbbb#.", 1)), "map.grid"),
-    ("room without a way in", lambda d: _set(d, "map.grid", GRID.replace(".####+###+####.", ".#############.", 1)), "map.rooms"),
-    ("class cycle", lambda d: _set(d, "classes", {**d["classes"], "printer": ["imaging"]}), "classes"),
-    ("class with two parents", lambda d: _set(d, "classes", {**d["classes"], "telecom": ["phone", "router", "printer"]}), "classes.printer"),
-    ("duplicate subclass", lambda d: _set(d, "classes", {**d["classes"], "telecom": ["phone", "phone"]}), "classes.telecom"),
-    ("object of unknown class", lambda d: d.update(objects=[{"name": "x1", "class": "toaster", "room": "lab"}]), "objects[0].class"),
-    ("object both cell and room", lambda d: d.update(objects=[{"name": "x1", "class": "printer", "room": "lab", "cell": [2, 2]}]), "objects[0]"),
-    ("object on a wall", lambda d: d.update(objects=[{"name": "x1", "class": "printer", "cell": [1, 1]}]), "objects[0].cell"),
-    ("object outside grid", lambda d: d.update(objects=[{"name": "x1", "class": "printer", "cell": [40, 1]}]), "objects[0].cell"),
-    ("object in unknown room", lambda d: d.update(objects=[{"name": "x1", "class": "printer", "room": "attic"}]), "objects[0].room"),
-    ("five objects in one cell", lambda d: d.update(objects=[{"name": f"x{i}", "class": "printer", "cell": [2, 2]} for i in range(5)]), "objects[4].cell"),
-    ("duplicate object name", lambda d: d.update(objects=[{"name": "x1", "class": "printer", "room": "lab"}] * 2), "objects[1].name"),
-    ("generated name clash", lambda d: d.update(objects=[{"name": "printer1", "class": "printer", "room": "lab"}]), "generate"),
+    (
+        "ragged grid",
+        lambda d: _set(d, "map.grid", GRID.replace("...............\n", "..\n", 1)),
+        "map.grid",
+    ),
+    (
+        "unknown grid char",
+        lambda d: _set(d, "map.grid", GRID.replace("aaaaa", "aaxaa", 1)),
+        "map.grid",
+    ),
+    (
+        "legend letter unused",
+        lambda d: _set(d, "map.rooms", {**d["map"]["rooms"], "z": "attic"}),
+        "map.rooms.z",
+    ),
+    (
+        "room name not a constant",
+        lambda d: _set(d, "map.rooms", {**d["map"]["rooms"], "a": "Lab 1"}),
+        "map.rooms.a",
+    ),
+    (
+        "duplicate room name",
+        lambda d: _set(d, "map.rooms", {**d["map"]["rooms"], "b": "lab"}),
+        "map.rooms.b",
+    ),
+    (
+        "door between two rooms",
+        lambda d: _set(d, "map.grid", GRID.replace(".#aaaaa#bbbbb#.", ".#aaaaa+bbbbb#.", 1)),
+        "map.grid",
+    ),
+    (
+        "room without a way in",
+        lambda d: _set(d, "map.grid", GRID.replace(".####+###+####.", ".#############.", 1)),
+        "map.rooms",
+    ),
+    (
+        "class cycle",
+        lambda d: _set(d, "classes", {**d["classes"], "printer": ["imaging"]}),
+        "classes",
+    ),
+    (
+        "class with two parents",
+        lambda d: _set(d, "classes", {**d["classes"], "telecom": ["phone", "router", "printer"]}),
+        "classes.printer",
+    ),
+    (
+        "duplicate subclass",
+        lambda d: _set(d, "classes", {**d["classes"], "telecom": ["phone", "phone"]}),
+        "classes.telecom",
+    ),
+    (
+        "object of unknown class",
+        lambda d: d.update(objects=[{"name": "x1", "class": "toaster", "room": "lab"}]),
+        "objects[0].class",
+    ),
+    (
+        "object both cell and room",
+        lambda d: d.update(
+            objects=[{"name": "x1", "class": "printer", "room": "lab", "cell": [2, 2]}]
+        ),
+        "objects[0]",
+    ),
+    (
+        "object on a wall",
+        lambda d: d.update(objects=[{"name": "x1", "class": "printer", "cell": [1, 1]}]),
+        "objects[0].cell",
+    ),
+    (
+        "object outside grid",
+        lambda d: d.update(objects=[{"name": "x1", "class": "printer", "cell": [40, 1]}]),
+        "objects[0].cell",
+    ),
+    (
+        "object in unknown room",
+        lambda d: d.update(objects=[{"name": "x1", "class": "printer", "room": "attic"}]),
+        "objects[0].room",
+    ),
+    (
+        "five objects in one cell",
+        lambda d: d.update(
+            objects=[{"name": f"x{i}", "class": "printer", "cell": [2, 2]} for i in range(5)]
+        ),
+        "objects[4].cell",
+    ),
+    (
+        "duplicate object name",
+        lambda d: d.update(objects=[{"name": "x1", "class": "printer", "room": "lab"}] * 2),
+        "objects[1].name",
+    ),
+    (
+        "generated name clash",
+        lambda d: d.update(objects=[{"name": "printer1", "class": "printer", "room": "lab"}]),
+        "generate",
+    ),
     ("robot on a wall", lambda d: _set(d, "robot.start", [1, 1]), "robot.start"),
     ("robot outside grid", lambda d: _set(d, "robot.start", [0, 99]), "robot.start"),
     ("unknown target", lambda d: _set(d, "targets", [{"object": "printer9"}]), "targets[0].object"),
-    ("absent target without class", lambda d: _set(d, "targets", [{"absent": True}]), "targets[0].class"),
-    ("human rates not summing to 1", lambda d: _set(d, "human.answers", {"correct": 0.7, "unknown": 0.2, "wrong": 0.2}), "human.answers"),
-    ("presence probability above 1", lambda d: _set(d, "human.presence_prob", 1.5), "human.presence_prob"),
-    ("knowledge fraction above 1", lambda d: _set(d, "knowledge.fraction", 2.0), "knowledge.fraction"),
-    ("unknown known object", lambda d: _set(d, "knowledge.known", ["nothing1"]), "knowledge.known[0]"),
+    (
+        "absent target without class",
+        lambda d: _set(d, "targets", [{"absent": True}]),
+        "targets[0].class",
+    ),
+    (
+        "human rates not summing to 1",
+        lambda d: _set(d, "human.answers", {"correct": 0.7, "unknown": 0.2, "wrong": 0.2}),
+        "human.answers",
+    ),
+    (
+        "presence probability above 1",
+        lambda d: _set(d, "human.presence_prob", 1.5),
+        "human.presence_prob",
+    ),
+    (
+        "knowledge fraction above 1",
+        lambda d: _set(d, "knowledge.fraction", 2.0),
+        "knowledge.fraction",
+    ),
+    (
+        "unknown known object",
+        lambda d: _set(d, "knowledge.known", ["nothing1"]),
+        "knowledge.known[0]",
+    ),
     ("missing rule file", lambda d: _set(d, "knowledge.rules", ["nope.lp"]), "knowledge.rules[0]"),
     ("missing sensing model", lambda d: _set(d, "sensing.model", "nope.json"), "sensing.model"),
     ("unknown policy", lambda d: _set(d, "search.policy", "oracle"), "search.policy"),
@@ -104,7 +200,7 @@ def test_toml_syntax_error_names_file(tmp_path: Path):
     """A file that is not TOML is refused naming the file."""
     bad = tmp_path / "broken.toml"
     bad.write_text("[scenario\nname = 1\n")
-    with pytest.raises(ScenarioError, match="broken.toml: toml"):
+    with pytest.raises(ScenarioError, match=r"broken\.toml: toml"):
         load_scenario(bad)
 
 
