@@ -1,0 +1,276 @@
+"""Viewpoints, viewed sets Λ(a) and the VS action set, precomputed once per grid.
+
+Action space (DESIGN 6): ``a_i`` drives to a viewpoint of state cell ``i`` and looks at it. A
+viewpoint is a passable cell outside inaccessible rooms, at ``view_distance_cells`` (default 1 to
+2.5 cells) from ``i`` with a clear line of sight; the camera heading points at ``i``. Every
+(target, viewpoint) pair is one entry of :class:`ActionSet`; policies choose among them (the
+travel cost makes the nearest viewpoint preferred), and :meth:`ActionSet.nearest_actions` gives the
+paper's one-action-per-cell view, the viewpoint nearest the robot.
+
+Λ(a): the cells whose centres lie within the horizontal field of view and range of the camera
+at the viewpoint's centre and whose ray from it crosses no opaque cell (walls, closed doors; the
+map's outside counts as opaque). Rays are sampled every 0.1 cell. Headings and bearings are in
+the ``map`` frame (REP 103): radians counter-clockwise from east (+col), north being -row;
+a positive bearing is to the camera's left.
+
+The action set stores, per action, the states in Λ(a) with their distance, bearing and
+detection probability :meth:`pomdp.sensing.VSSensing.p_detect`, as sparse rows, so that the
+observation model over all actions is two sparse matrices (see :mod:`pomdp.vs_pomdp`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy import sparse
+from scipy.sparse import csgraph
+
+from asppomdp.grid import Cell, neighbours
+from pomdp.grid_model import BoolArray, FloatArray, IntArray, SearchGrid
+from pomdp.sensing import CameraModel, VSSensing
+
+_RAY_STEP_CELLS = 0.1
+
+
+@dataclass(frozen=True)
+class VSAction:
+    """One VS action: drive to ``viewpoint_cell``, face ``heading_rad``, look at ``target_cell``."""
+
+    index: int
+    target_cell: Cell
+    viewpoint_cell: Cell
+    heading_rad: float
+    target_state: int
+
+
+def binary_entropy(p: npt.ArrayLike) -> FloatArray:
+    """h(p) = -p ln p - (1-p) ln(1-p) in nats, with 0 ln 0 = 0; range [0, ln 2]."""
+    q = np.clip(np.asarray(p, dtype=np.float64), 0.0, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = np.where(q > 0.0, -q * np.log(q), 0.0)
+        b = np.where(q < 1.0, -(1.0 - q) * np.log1p(-q), 0.0)
+    return np.asarray(a + b, dtype=np.float64)
+
+
+def _ray_offsets(range_cells: float) -> tuple[IntArray, IntArray, FloatArray, FloatArray]:
+    """Cell offsets within range, the cells each ray crosses, distances (cells) and angles."""
+    r = int(math.floor(range_cells))
+    dr, dc = np.mgrid[-r : r + 1, -r : r + 1]
+    dist = np.hypot(dr, dc)
+    keep = (dist > 0) & (dist <= range_cells + 1e-9)
+    offs = np.stack([dr[keep], dc[keep]], axis=1).astype(np.int64)
+    dist = dist[keep]
+    n_samples = max(2, int(math.ceil(range_cells / _RAY_STEP_CELLS)))
+    t = (np.arange(1, n_samples) / n_samples)[None, :, None]
+    pts = 0.5 + t * offs[:, None, :].astype(np.float64)  # from the viewpoint's centre
+    crossed = np.floor(pts).astype(np.int64)
+    # the endpoints are not obstacles to themselves: send them to (0, 0), the viewpoint
+    is_end = np.all(crossed == offs[:, None, :], axis=2)
+    crossed[is_end] = 0
+    angle = np.arctan2(-offs[:, 0], offs[:, 1]).astype(np.float64)
+    return offs, crossed, dist.astype(np.float64), angle
+
+
+def _wrap(angle: FloatArray) -> FloatArray:
+    return np.asarray((angle + np.pi) % (2.0 * np.pi) - np.pi, dtype=np.float64)
+
+
+class TravelGraph:
+    """Shortest driving distances in cells on ``passable``, as :func:`asppomdp.grid.distance_field`.
+
+    The graph is built with :func:`asppomdp.grid.neighbours` (8-connected, no corner cutting) and
+    searched with scipy's Dijkstra; fields are cached per start cell.
+    """
+
+    def __init__(self, passable: BoolArray, cache_size: int = 512) -> None:
+        self.shape = passable.shape
+        self.passable = passable
+        rows, cols, costs = [], [], []
+        w = passable.shape[1]
+        for r, c in np.argwhere(passable):
+            for (nr, nc), cost in neighbours(passable, (int(r), int(c))):
+                rows.append(r * w + c)
+                cols.append(nr * w + nc)
+                costs.append(cost)
+        n = passable.size
+        self._graph = sparse.csr_matrix((costs, (rows, cols)), shape=(n, n))
+        self._cache: OrderedDict[int, FloatArray] = OrderedDict()
+        self._cache_size = cache_size
+
+    def distances_from(self, cell: Cell) -> FloatArray:
+        """Flat (row-major) distances in cells from ``cell``; ``inf`` where unreachable."""
+        flat = cell[0] * self.shape[1] + cell[1]
+        hit = self._cache.get(flat)
+        if hit is not None:
+            self._cache.move_to_end(flat)
+            return hit
+        if not self.passable[cell]:
+            d = np.full(self.passable.size, np.inf)
+        else:
+            d = np.asarray(csgraph.dijkstra(self._graph, indices=flat), dtype=np.float64)
+        d.setflags(write=False)
+        self._cache[flat] = d
+        if len(self._cache) > self._cache_size:
+            self._cache.popitem(last=False)
+        return d
+
+
+class ActionSet:
+    """All VS actions of a grid with their viewed sets and detection probabilities."""
+
+    def __init__(
+        self,
+        grid: SearchGrid,
+        camera: CameraModel,
+        vs: VSSensing,
+        view_distance_cells: tuple[float, float] = (1.0, 2.5),
+    ) -> None:
+        self.grid = grid
+        self.epsilon = vs.false_positive
+        s = grid.cell_size_m
+        range_cells = camera.range_m / s
+        offs, crossed, odist, oang = _ray_offsets(range_cells)
+        h, w = grid.shape
+        pad = int(math.floor(range_cells)) + 1
+        opaque_pad = np.pad(grid.opaque, pad, constant_values=True)
+        state_pad = np.pad(grid.state_of_cell, pad, constant_values=-1)
+
+        inacc = np.array([not a for a in grid.accessible] + [False])[grid.room_index]
+        vp_cells = np.argwhere(grid.passable & ~inacc)
+        vr = vp_cells[:, 0:1] + pad
+        vc = vp_cells[:, 1:2] + pad
+        # visible[v, m]: the ray from viewpoint v to offset m crosses no opaque cell
+        blocked = opaque_pad[
+            vr[:, :, None] + crossed[None, :, :, 0], vc[:, :, None] + crossed[None, :, :, 1]
+        ]
+        target_state = state_pad[vr + offs[None, :, 0], vc + offs[None, :, 1]]
+        visible = ~blocked.any(axis=2) & ~opaque_pad[vr + offs[None, :, 0], vc + offs[None, :, 1]]
+        seen_state = visible & (target_state >= 0)
+
+        lo, hi = view_distance_cells
+        hi = min(hi, range_cells)
+        band = (odist >= lo - 1e-9) & (odist <= hi + 1e-9)
+        pv, pm = np.nonzero(seen_state & band[None, :])
+        heading = oang[pm]
+        bearing = _wrap(oang[None, :] - heading[:, None])
+        half_fov = math.radians(camera.horizontal_fov_deg) / 2.0 + 1e-9
+        self.half_fov_rad = half_fov
+        self.range_m = camera.range_m
+        inview = seen_state[pv] & (np.abs(bearing) <= half_fov)
+        rows_i, cols_m = np.nonzero(inview)
+
+        self.n_actions = int(pv.size)
+        self.target_states = target_state[pv, pm].astype(np.int64)
+        self.viewpoints = vp_cells[pv].astype(np.int64)  # (n_actions, 2)
+        self.viewpoint_flat = self.viewpoints[:, 0] * w + self.viewpoints[:, 1]
+        self.headings = heading
+        self.indptr = np.concatenate(
+            [[0], np.cumsum(np.bincount(rows_i, minlength=self.n_actions))]
+        )
+        self.cols = target_state[pv[rows_i], cols_m].astype(np.int64)
+        self.distance_m = odist[cols_m] * s
+        self.bearing_rad = bearing[rows_i, cols_m]
+        self.p = vs.p_detect(self.distance_m, self.bearing_rad)
+        n = grid.n_states
+        shape = (self.n_actions, n)
+        # p(D|s_j,a) - ε on Λ(a) (ε elsewhere), and h(p) - h(ε): see pomdp.vs_pomdp
+        self.delta_p = sparse.csr_matrix(
+            (self.p - self.epsilon, self.cols.copy(), self.indptr.copy()), shape=shape
+        )
+        self.delta_h = sparse.csr_matrix(
+            (
+                binary_entropy(self.p) - binary_entropy(self.epsilon),
+                self.cols.copy(),
+                self.indptr.copy(),
+            ),
+            shape=shape,
+        )
+        self.travel = TravelGraph(np.asarray(grid.passable))
+
+    def action(self, k: int) -> VSAction:
+        t = int(self.target_states[k])
+        vr, vc = self.viewpoints[k]
+        return VSAction(
+            k, self.grid.cell_of_state(t), (int(vr), int(vc)), float(self.headings[k]), t
+        )
+
+    def view_states(self, k: int) -> IntArray:
+        """State indices of Λ(a_k)."""
+        return self.cols[self.indptr[k] : self.indptr[k + 1]]
+
+    def p_detect_states(self, k: int) -> FloatArray:
+        """p(D|s_j, a_k) over all states: the model's value on Λ(a_k), zero elsewhere."""
+        out = np.zeros(self.grid.n_states)
+        out[self.view_states(k)] = self.p[self.indptr[k] : self.indptr[k + 1]]
+        return out
+
+    def p_detect_map(self, k: int) -> FloatArray:
+        """HxW map of p(D|s_j, a_k), zero outside Λ(a_k) (and off the states)."""
+        return self.grid.to_map(self.p_detect_states(k))
+
+    def view_mask(self, k: int) -> BoolArray:
+        """Boolean state vector of Λ(a_k)."""
+        m = np.zeros(self.grid.n_states, dtype=bool)
+        m[self.view_states(k)] = True
+        return m
+
+    def travel_cells(self, robot_cell: Cell) -> FloatArray:
+        """Driving distance in cells from the robot to each action's viewpoint (``inf`` if none)."""
+        return self.travel.distances_from(robot_cell)[self.viewpoint_flat]
+
+    def nearest_actions(self, travel_cells: FloatArray) -> IntArray:
+        """For each target state with a reachable viewpoint, the action whose viewpoint is nearest."""
+        ok = np.isfinite(travel_cells)
+        idx = np.flatnonzero(ok)
+        order = idx[np.lexsort((travel_cells[idx], self.target_states[idx]))]
+        first = np.ones(order.size, dtype=bool)
+        first[1:] = self.target_states[order[1:]] != self.target_states[order[:-1]]
+        return order[first]
+
+    def actions_for_target(self, state: int) -> IntArray:
+        return np.flatnonzero(self.target_states == state)
+
+    def region_of_states(self, k: int, regions: tuple[int, int]) -> IntArray:
+        """The image region (row-major, ``rows x cols``) of each state in Λ(a_k), else ``-1``.
+
+        Columns split the field of view by bearing (column 0 on the image's left, i.e. positive
+        bearing); rows split the range by distance (the bottom row nearest the camera).
+        """
+        rows, cols = regions
+        lo, hi = self.indptr[k], self.indptr[k + 1]
+        fov = 2.0 * self.half_fov_rad
+        col = np.clip(
+            ((fov / 2 - self.bearing_rad[lo:hi]) / fov * cols).astype(np.int64), 0, cols - 1
+        )
+        row = (
+            rows
+            - 1
+            - np.clip((self.distance_m[lo:hi] / self.range_m * rows).astype(np.int64), 0, rows - 1)
+        )
+        out = np.full(self.grid.n_states, -1, dtype=np.int64)
+        out[self.cols[lo:hi]] = row * cols + col
+        return out
+
+
+_CACHE: OrderedDict[tuple[object, ...], ActionSet] = OrderedDict()
+
+
+def action_set(
+    grid: SearchGrid,
+    camera: CameraModel,
+    vs: VSSensing,
+    view_distance_cells: tuple[float, float] = (1.0, 2.5),
+) -> ActionSet:
+    """The cached :class:`ActionSet` of a grid and sensing model (built on first use)."""
+    key = (grid.key, camera, vs, view_distance_cells)
+    hit = _CACHE.get(key)
+    if hit is None:
+        hit = ActionSet(grid, camera, vs, view_distance_cells)
+        _CACHE[key] = hit
+        if len(_CACHE) > 8:
+            _CACHE.popitem(last=False)
+    return hit

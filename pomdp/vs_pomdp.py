@@ -1,0 +1,147 @@
+"""The visual-search (VS) POMDP: belief update, entropy reward, information gain and time costs.
+
+Paper section 3.2, DESIGN 6. Spaces:
+
+- states ``s_i``: the (static) target is in state cell ``i`` (a cell of an accessible room);
+- actions ``a``: the (target, viewpoint) pairs of :class:`pomdp.visibility.ActionSet`;
+- observations ``Z = {D, ¬D}``: target detected or not, with ``p(D|s_j, a)`` from the sensing
+  model on Λ(a) and the false-positive rate ``ε`` elsewhere; transitions are the identity.
+
+The belief is a flat vector over the states conditioned on the target existing (see
+:mod:`pomdp.grid_model`). Reward (paper): the entropy reduction ``H(B_{t-1}) - H(B_t)``, in nats,
+unbounded above by ``ln N`` and possibly negative (a surprising observation raises entropy).
+Its expectation over the observation is the mutual information of the binary channel,
+
+    I(a) = h(Σ_j p(D|s_j,a) B(s_j)) − Σ_j h(p(D|s_j,a)) B(s_j)   ∈ [0, ln 2],
+
+with ``h`` the binary entropy; since ``p = ε`` off Λ(a), both sums reduce to sparse products
+over Λ(a), which is what makes a decision over every action a pair of sparse mat-vecs.
+
+Time (DESIGN 6): an action costs ``action_units`` (1) plus ``travel_cost`` (0.1) per cell driven;
+a question to a human costs ``question_units`` (2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from asppomdp.grid import Cell
+from pomdp.grid_model import BoolArray, FloatArray, SearchGrid
+from pomdp.sensing import SensingModel
+from pomdp.visibility import ActionSet, VSAction, action_set, binary_entropy
+
+_TINY = 1e-300
+
+
+@dataclass(frozen=True)
+class TimeModel:
+    """Costs in time units (DESIGN 6)."""
+
+    action_units: float = 1.0
+    travel_cost: float = 0.1  # time units per cell driven
+    question_units: float = 2.0
+
+    def action_time(self, travel_cells: npt.ArrayLike) -> FloatArray:
+        """Time of looking after driving ``travel_cells`` cells (vectorized; ``inf`` stays)."""
+        return self.action_units + self.travel_cost * np.asarray(travel_cells, dtype=np.float64)
+
+
+def entropy(belief: npt.ArrayLike) -> float:
+    """Shannon entropy H(B) in nats, 0 ln 0 = 0."""
+    b = np.asarray(belief, dtype=np.float64)
+    nz = b[b > 0.0]
+    return float(-np.sum(nz * np.log(nz)))
+
+
+def bayes_update(belief: FloatArray, likelihood: FloatArray) -> tuple[FloatArray, bool]:
+    """``B'(s) ∝ p(z|s) B(s)``. Returns ``(posterior, ok)``.
+
+    ``ok`` is ``False`` when the observation has probability zero under the belief (possible
+    with sensing probabilities of exactly 0 or 1); the belief is then returned unchanged, since a
+    belief conditioned on existence cannot absorb it (the existence tracker can).
+    """
+    post = likelihood * belief
+    z = float(post.sum())
+    if not z > _TINY or not np.isfinite(z):
+        return belief.copy(), False
+    post /= z
+    return post, True
+
+
+@dataclass(frozen=True)
+class VSObservation:
+    """The VS observation made from a scene: detected or not, with the SP level's confidence.
+
+    ``region_states`` (optional) is the boolean state mask of the cells projecting into the image
+    region the SP-POMDP declared; when given, a detection is explained only by those cells
+    (DESIGN 6's sharpening option).
+    """
+
+    detected: bool
+    confidence: float = 1.0
+    region_states: BoolArray | None = None
+
+
+class VSPomdp:
+    """The VS-POMDP of one grid and sensing model: the context every policy receives."""
+
+    def __init__(
+        self,
+        grid: SearchGrid,
+        sensing: SensingModel,
+        time_model: TimeModel | None = None,
+        view_distance_cells: tuple[float, float] = (1.0, 2.5),
+    ) -> None:
+        self.grid = grid
+        self.sensing = sensing
+        self.time = time_model or TimeModel()
+        self.actions: ActionSet = action_set(grid, sensing.camera, sensing.vs, view_distance_cells)
+        self.epsilon = sensing.vs.false_positive
+        self._h_eps = float(binary_entropy(self.epsilon))
+
+    @property
+    def n_states(self) -> int:
+        return self.grid.n_states
+
+    def likelihood(self, k: int, obs: VSObservation | bool) -> FloatArray:
+        """p(z | s_j, a_k) over all states for observation ``z``."""
+        o = obs if isinstance(obs, VSObservation) else VSObservation(bool(obs))
+        p_d = np.full(self.n_states, self.epsilon)
+        view = self.actions.view_states(k)
+        p_view = self.actions.p[self.actions.indptr[k] : self.actions.indptr[k + 1]]
+        if o.region_states is not None and o.detected:
+            p_view = np.where(o.region_states[view], p_view, self.epsilon)
+        p_d[view] = p_view
+        return p_d if o.detected else 1.0 - p_d
+
+    def update(
+        self, belief: FloatArray, k: int, obs: VSObservation | bool
+    ) -> tuple[FloatArray, bool]:
+        """Bayes update of the belief after action ``k`` and observation ``obs``."""
+        return bayes_update(belief, self.likelihood(k, obs))
+
+    def p_detection(self, belief: FloatArray) -> FloatArray:
+        """p(D | B, a) for every action (the belief sums to one)."""
+        return np.asarray(self.epsilon * belief.sum() + self.actions.delta_p @ belief)
+
+    def info_gain(self, belief: FloatArray) -> FloatArray:
+        """Expected entropy reduction I(a) of every action (module docstring), nats."""
+        total = float(belief.sum())
+        p_d = self.epsilon * total + self.actions.delta_p @ belief
+        cond = self._h_eps * total + self.actions.delta_h @ belief
+        return np.maximum(binary_entropy(p_d) - cond, 0.0)
+
+    def action_times(self, robot_cell: Cell) -> FloatArray:
+        """Time units of every action from ``robot_cell`` (``inf`` for unreachable viewpoints)."""
+        return self.time.action_time(self.actions.travel_cells(robot_cell))
+
+    def action(self, k: int) -> VSAction:
+        return self.actions.action(k)
+
+    @staticmethod
+    def reward(belief_before: FloatArray, belief_after: FloatArray) -> float:
+        """The paper's reward: entropy reduction (nats; may be negative)."""
+        return entropy(belief_before) - entropy(belief_after)
