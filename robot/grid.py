@@ -4,8 +4,9 @@ Motion follows A* paths one cell a step (time comes from path length). Sensing s
 calibrated models: whoever builds the backend passes a :class:`GridSensing` (the behaviour-tree
 layer builds it from ``pomdp``'s sensing model, since ``robot`` never imports ``pomdp``).
 
-- A scene's image regions (``rows x cols``, default 3x3) split the view by bearing (columns, left
-  to right) and distance (rows, far at the top, near at the bottom), as a camera's would.
+- A scene's image regions (``rows x cols``, default 3x3) come with the view: the sensing's
+  ``view`` function maps each cell in view to the region it projects into, as a camera would
+  (bearing splits the columns, distance the rows).
 - Operator ``o`` on region ``r`` reports the target with probability
   ``fpr_o + (tpr_o - fpr_o) * v`` when the target stands in a cell of ``r``, where
   ``v = min(1, p(D|cell) / p_max)`` is the cell's visibility under the VS sensing model, and
@@ -29,26 +30,27 @@ import numpy.typing as npt
 
 from asppomdp.grid import Cell, astar
 from robot.backend import NavStatus, OperatorResult, Pose2D, SeenObject
-from robot.floorplan import FloorPlan
 from robot.world import World
 
-ViewFn = Callable[[Cell, Cell], tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64]]]
+ViewFn = Callable[
+    [Cell, Cell],
+    tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64], npt.NDArray[np.int64]],
+]
 
 
 @dataclass(frozen=True)
 class GridSensing:
     """What the grid backend samples from.
 
-    ``view(viewpoint, look_at)`` returns ``(in_view, p_detect)``: HxW arrays of the viewed set
-    Λ and of p(D | target in cell) for a camera at ``viewpoint`` facing ``look_at``.
+    ``view(viewpoint, look_at)`` returns ``(in_view, p_detect, region)``: HxW arrays of the
+    viewed set Λ, of p(D | target in cell) and of the image region of each cell (-1 outside
+    Λ) for a camera at ``viewpoint`` facing ``look_at``.
     ``operators`` maps an operator name to ``(tpr, fpr)``.
     """
 
     view: ViewFn
     operators: Mapping[str, tuple[float, float]]
     p_max: float
-    horizontal_fov_deg: float
-    range_m: float
     regions_shape: tuple[int, int] = (3, 3)
 
 
@@ -101,32 +103,17 @@ class GridScene:
     def __init__(self, backend: GridBackend, viewpoint: Cell, look_at: Cell) -> None:
         s = backend.sensing
         self._b = backend
-        self._in_view, self._p = s.view(viewpoint, look_at)
-        self._regions = self._project(backend.floorplan, viewpoint, look_at, s)
+        self._in_view, self._p, self._regions = s.view(viewpoint, look_at)
         self._seen = self._recognise()
 
     @property
     def regions_shape(self) -> tuple[int, int]:
         return self._b.sensing.regions_shape
 
-    @staticmethod
-    def _project(plan: FloorPlan, vp: Cell, look_at: Cell, s: GridSensing) -> npt.NDArray[np.int64]:
-        rows, cols = plan.shape
-        rr, cc = np.mgrid[0:rows, 0:cols]
-        dy, dx = -(rr - vp[0]).astype(float), (cc - vp[1]).astype(float)
-        heading = math.atan2(-(look_at[0] - vp[0]), look_at[1] - vp[1])
-        bearing = np.angle(np.exp(1j * (np.arctan2(dy, dx) - heading)))
-        dist = np.hypot(dx, dy) * plan.cell_size_m
-        half = math.radians(s.horizontal_fov_deg) / 2
-        n_r, n_c = s.regions_shape
-        col = np.clip(((half - bearing) / (2 * half) * n_c).astype(int), 0, n_c - 1)
-        row = np.clip(((s.range_m - dist) / s.range_m * n_r).astype(int), 0, n_r - 1)
-        return (row * n_c + col).astype(np.int64)
-
     def region_of_cells(self, cells: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
         cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
         reg = self._regions[cells[:, 0], cells[:, 1]]
-        return np.where(self._in_view[cells[:, 0], cells[:, 1]], reg, -1)
+        return np.where(self._in_view[cells[:, 0], cells[:, 1]], reg, -1).astype(np.int64)
 
     def _target_region(self) -> tuple[int, float]:
         t = self._b.target_cell

@@ -1,0 +1,180 @@
+"""Tick traces: one JSON line per tick, and replay of the tree as it was at any tick.
+
+The first line describes the tree (``{"kind": "tree", "nodes": [...]}``) with stable ids (the
+pre-order index of each behaviour), so a trace replays without rebuilding the tree. Every
+further line is ``{"kind": "tick", "tick": n, "statuses": {id: status}, "changed": {key: v}}``:
+the statuses of the behaviours visited on that tick and the blackboard keys whose value
+changed, summarised (:func:`summarise`): arrays become shape, entropy and argmax, never their
+contents.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+import py_trees
+
+from asppomdp.errors import AspPomdpError
+
+_STATUS_MARK = {"SUCCESS": "✓", "FAILURE": "✕", "RUNNING": "*", "INVALID": "-"}
+
+
+def summarise(value: Any) -> Any:
+    """A small JSON-able summary of a blackboard value (arrays as shape, entropy, argmax)."""
+    if isinstance(value, np.ndarray):
+        out: dict[str, Any] = {"shape": list(value.shape)}
+        if value.size and np.issubdtype(value.dtype, np.floating):
+            flat = value.ravel()
+            total = float(flat.sum())
+            if total > 0 and np.all(flat >= 0):
+                p = flat / total
+                nz = p[p > 0]
+                out["entropy"] = round(float(-(nz * np.log(nz)).sum()), 6)
+            idx = int(np.argmax(flat))
+            out["argmax"] = list(np.unravel_index(idx, value.shape)) if value.ndim > 1 else idx
+            out["max"] = round(float(flat[idx]), 6)
+        return out
+    if isinstance(value, (np.floating, float)):
+        f = float(value)
+        return round(f, 6) if math.isfinite(f) else str(f)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (str, int, bool)) or value is None:
+        return value
+    if isinstance(value, dict):
+        return {str(k): summarise(v) for k, v in list(value.items())[:20]}
+    if isinstance(value, (list, tuple, set, frozenset)):
+        items = list(value)
+        if len(items) > 20:
+            return {"len": len(items), "head": [summarise(v) for v in items[:5]]}
+        return [summarise(v) for v in items]
+    if hasattr(value, "summary"):
+        return summarise(value.summary())
+    if hasattr(value, "__dataclass_fields__"):
+        return {
+            k: summarise(getattr(value, k))
+            for k in value.__dataclass_fields__
+            if not k.startswith("_")
+        }
+    return repr(value)[:200]
+
+
+def tree_nodes(root: py_trees.behaviour.Behaviour) -> list[dict[str, Any]]:
+    """Pre-order list of the tree's behaviours: id, name, type, parent id and depth."""
+    nodes: list[dict[str, Any]] = []
+
+    def visit(b: py_trees.behaviour.Behaviour, parent: int | None, depth: int) -> None:
+        me = len(nodes)
+        nodes.append(
+            {"id": me, "name": b.name, "type": type(b).__name__, "parent": parent, "depth": depth}
+        )
+        for child in b.children:
+            visit(child, me, depth + 1)
+
+    visit(root, None, 0)
+    return nodes
+
+
+class TraceWriter:
+    """Writes a trace as the tree ticks; attach with :meth:`after_tick` as a post-tick handler."""
+
+    def __init__(self, stream: IO[str], root: py_trees.behaviour.Behaviour) -> None:
+        self._stream = stream
+        order = list(_preorder(root))
+        self._ids = {b.id: i for i, b in enumerate(order)}
+        self._last: dict[str, Any] = {}
+        self._stream.write(json.dumps({"kind": "tree", "nodes": tree_nodes(root)}) + "\n")
+
+    def after_tick(self, tree: py_trees.trees.BehaviourTree, snapshot: dict[Any, Any]) -> None:
+        statuses = {
+            str(self._ids[uid]): status.name for uid, status in snapshot.items() if uid in self._ids
+        }
+        changed: dict[str, Any] = {}
+        for key, value in sorted(py_trees.blackboard.Blackboard.storage.items()):
+            summary = summarise(value)
+            if self._last.get(key, _MISSING) != summary:
+                changed[key] = summary
+                self._last[key] = summary
+        line = {"kind": "tick", "tick": tree.count, "statuses": statuses, "changed": changed}
+        self._stream.write(json.dumps(line) + "\n")
+        self._stream.flush()
+
+
+_MISSING = object()
+
+
+def _preorder(b: py_trees.behaviour.Behaviour) -> Iterator[py_trees.behaviour.Behaviour]:
+    yield b
+    for c in b.children:
+        yield from _preorder(c)
+
+
+@dataclass
+class TraceState:
+    """The tree and blackboard as they were after one tick."""
+
+    tick: int
+    nodes: list[dict[str, Any]]
+    statuses: dict[int, str]
+    blackboard: dict[str, Any]
+
+    def render(self) -> str:
+        lines = []
+        for n in self.nodes:
+            status = self.statuses.get(n["id"])
+            mark = f" [{_STATUS_MARK.get(status, '?')} {status}]" if status else ""
+            lines.append(f"{'    ' * n['depth']}{n['name']}{mark}")
+        return "\n".join(lines)
+
+
+def read_trace(path: str | Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """The tree's nodes and the tick lines of a trace file (errors name the file and line)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise AspPomdpError(f"{p}: cannot read trace: {exc.strerror}") from None
+    nodes: list[dict[str, Any]] | None = None
+    ticks: list[dict[str, Any]] = []
+    for i, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            doc = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise AspPomdpError(f"{p}: line {i}: not JSON: {exc.msg}") from None
+        if not isinstance(doc, dict) or "kind" not in doc:
+            raise AspPomdpError(f"{p}: line {i}: not a trace record")
+        if doc["kind"] == "tree":
+            nodes = doc["nodes"]
+        elif doc["kind"] == "tick":
+            ticks.append(doc)
+    if nodes is None:
+        raise AspPomdpError(f"{p}: no tree record: not an asppomdp trace")
+    return nodes, ticks
+
+
+def state_at(path: str | Path, tick: int | None = None) -> TraceState:
+    """Replay a trace up to ``tick`` (the last tick when ``None``)."""
+    nodes, ticks = read_trace(path)
+    if not ticks:
+        raise AspPomdpError(f"{path}: the trace holds no tick")
+    last = ticks[-1]["tick"]
+    target = last if tick is None else tick
+    if not any(t["tick"] == target for t in ticks):
+        first = ticks[0]["tick"]
+        raise AspPomdpError(f"{path}: --tick {target} is outside the trace ({first}..{last})")
+    board: dict[str, Any] = {}
+    statuses: dict[int, str] = {}
+    for t in ticks:
+        if t["tick"] > target:
+            break
+        board.update(t["changed"])
+        statuses = {int(k): v for k, v in t["statuses"].items()}
+    return TraceState(target, nodes, statuses, board)
