@@ -1,0 +1,221 @@
+"""The mission's behaviours: thin py_trees wrappers over :class:`bt.mission.Mission`.
+
+Lifecycle (STYLE, from py_trees): ``__init__`` takes a name only, so the tree renders offline;
+``setup(mission=...)`` receives the mission (KB, POMDPs, backend); ``initialise`` starts the
+work; ``update`` never blocks, sets ``feedback_message`` and returns a status; ``terminate``
+cleans up. The work itself is done by the mission's methods.
+
+Blackboard keys (declared per behaviour with their access): ``belief`` (HxW map), ``prior``,
+``p_absent``, ``question``, ``answer``, ``action``, ``nav``, ``scene``, ``observation``,
+``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import py_trees
+from py_trees.common import Access, Status
+
+if TYPE_CHECKING:
+    from bt.mission import Mission
+
+
+class MissionBehaviour(py_trees.behaviour.Behaviour):
+    """Base: holds the mission given to :meth:`setup` and a blackboard client."""
+
+    reads: tuple[str, ...] = ()
+    writes: tuple[str, ...] = ()
+
+    def __init__(self, name: str) -> None:
+        super().__init__(name)
+        self.mission: Mission | None = None
+        self.bb = self.attach_blackboard_client(name=name)
+        for key in self.reads:
+            self.bb.register_key(key, access=Access.READ)
+        for key in self.writes:
+            self.bb.register_key(key, access=Access.WRITE)
+
+    def setup(self, **kwargs: Any) -> None:
+        mission = kwargs.get("mission")
+        if mission is None:
+            raise KeyError(f"{self.name}: setup() needs mission=...")
+        self.mission = mission
+
+    @property
+    def m(self) -> Mission:
+        assert self.mission is not None, f"{self.name}: tree not set up"
+        return self.mission
+
+    def publish(self) -> None:
+        """Write the mission's summary keys this behaviour declared."""
+        for key in self.writes:
+            setattr(self.bb, key, self.m.blackboard_value(key))
+
+
+class QueryKB(MissionBehaviour):
+    """Solve the KB at the current step and read what the prior needs."""
+
+    writes = ("kb_step", "kb_revisions")
+
+    def update(self) -> Status:
+        facts = self.m.query_kb()
+        self.publish()
+        self.feedback_message = f"{len(facts.locations)} known locations at step {facts.step}"
+        return Status.SUCCESS
+
+
+class GeneratePrior(MissionBehaviour):
+    """Postulates 1-3: Dirichlet and Beta priors from the answer set."""
+
+    writes = ("prior",)
+
+    def update(self) -> Status:
+        prior = self.m.generate_prior()
+        self.publish()
+        best = prior.rooms[int(prior.dirichlet.argmax())]
+        self.feedback_message = f"most likely room {best}, p(not E)={prior.p_absent:.2f}"
+        return Status.SUCCESS
+
+
+class MergePrior(MissionBehaviour):
+    """Merge the ASP prior into the VS belief (dividing out what was merged before)."""
+
+    writes = ("belief", "p_absent")
+
+    def update(self) -> Status:
+        self.m.merge_prior()
+        self.publish()
+        self.feedback_message = f"merged ({self.m.config.merge})"
+        return Status.SUCCESS
+
+
+class KBUnchanged(MissionBehaviour):
+    """Condition: SUCCESS while the KB has not been revised since the prior was generated."""
+
+    def update(self) -> Status:
+        return Status.FAILURE if self.m.kb_dirty else Status.SUCCESS
+
+
+class NoNeedToAsk(MissionBehaviour):
+    """Condition: SUCCESS unless a human is near and the belief's normalized entropy is high."""
+
+    def update(self) -> Status:
+        need = self.m.need_human()
+        self.feedback_message = self.m.last_human_reason
+        return Status.FAILURE if need else Status.SUCCESS
+
+
+class AskHuman(MissionBehaviour):
+    """Ask "Where is the target?" or "Is room accessible?" and tell the KB the answer."""
+
+    writes = ("question", "answer", "time_units")
+
+    def update(self) -> Status:
+        q, a = self.m.ask_human()
+        self.publish()
+        self.feedback_message = f"{q} -> {a}"
+        return Status.SUCCESS
+
+
+class SelectVSAction(MissionBehaviour):
+    """Pick the next VS action with the mission's policy."""
+
+    writes = ("action",)
+
+    def update(self) -> Status:
+        action = self.m.select_action()
+        self.publish()
+        if action is None:
+            self.feedback_message = "no reachable viewpoint"
+            return Status.FAILURE
+        self.feedback_message = f"look at {action.target_cell} from {action.viewpoint_cell}"
+        return Status.SUCCESS
+
+
+class Navigate(MissionBehaviour):
+    """Drive to the chosen viewpoint; RUNNING while driving, FAILURE if blocked or stuck."""
+
+    writes = ("nav", "time_units")
+
+    def initialise(self) -> None:
+        self.m.start_navigation()
+
+    def update(self) -> Status:
+        status = self.m.step_navigation()
+        self.publish()
+        self.feedback_message = f"{status.state} at {status.cell}"
+        if status.state == "running":
+            return Status.RUNNING
+        return Status.SUCCESS if status.state == "arrived" else Status.FAILURE
+
+    def terminate(self, new_status: Status) -> None:
+        if self.mission is not None:
+            self.m.end_navigation(cancelled=new_status == Status.INVALID)
+
+
+class ProcessScene(MissionBehaviour):
+    """Run the SP-POMDP on the camera view: RUNNING per operator, then a terminal decision."""
+
+    writes = ("scene",)
+
+    def initialise(self) -> None:
+        self.m.start_scene()
+
+    def update(self) -> Status:
+        done = self.m.step_scene()
+        self.publish()
+        self.feedback_message = self.m.scene_feedback()
+        return Status.SUCCESS if done else Status.RUNNING
+
+
+class UpdateBeliefs(MissionBehaviour):
+    """Update the VS belief and existence with the scene's outcome; tell the KB what was seen."""
+
+    writes = ("belief", "p_absent", "observation", "time_units", "kb_revisions")
+
+    def update(self) -> Status:
+        obs = self.m.update_beliefs()
+        self.publish()
+        self.feedback_message = f"detected={obs.detected}"
+        return Status.SUCCESS
+
+
+class CheckTermination(MissionBehaviour):
+    """Decide found / absent / timeout; SUCCESS either way (the loop reads ``outcome``)."""
+
+    writes = ("outcome",)
+
+    def update(self) -> Status:
+        outcome = self.m.check_termination()
+        self.publish()
+        self.feedback_message = outcome or "continue"
+        return Status.SUCCESS
+
+
+class SearchUntilDecided(py_trees.decorators.Decorator):
+    """Repeat the search step until the mission has an outcome (found, absent or timeout).
+
+    A step that fails (blocked door, stuck robot, no viewpoint) does not end the mission: the
+    failure is recorded by the mission and the next step starts on the next tick.
+    """
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour) -> None:
+        super().__init__(name=name, child=child)
+        self.mission: Mission | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        self.mission = kwargs.get("mission")
+
+    def update(self) -> Status:
+        assert self.mission is not None
+        if self.decorated.status in (Status.SUCCESS, Status.FAILURE):
+            if self.decorated.status == Status.FAILURE:
+                self.mission.note_failed_step()
+            if self.mission.outcome is None:
+                self.mission.check_termination()
+            if self.mission.outcome is not None:
+                self.feedback_message = self.mission.outcome
+                return Status.SUCCESS
+            return Status.RUNNING
+        return Status.RUNNING

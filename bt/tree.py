@@ -1,0 +1,94 @@
+"""The mission's behaviour tree (DESIGN 8) and its offline renderings.
+
+::
+
+    Mission (sequence)
+      Query KB → Generate prior → Merge prior
+      Search until decided (repeat)
+        Search step (sequence)
+          Refresh prior if KB revised (selector): KB unchanged? | re-query, regenerate, re-merge
+          Ask human if needed (selector): No need to ask? | Ask human
+          Select VS action → Navigate → Process scene (SP-POMDP)
+          → Update beliefs, existence and KB → Check termination
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import py_trees
+
+from asppomdp.errors import AspPomdpError
+from bt import behaviours as b
+
+
+def build_tree() -> py_trees.behaviour.Behaviour:
+    """The mission tree; renders offline (no mission needed until ``setup``)."""
+    refresh = py_trees.composites.Selector(
+        "Refresh prior if KB revised",
+        memory=False,
+        children=[
+            b.KBUnchanged("KB unchanged?"),
+            py_trees.composites.Sequence(
+                "Re-query after revision",
+                memory=True,
+                children=[
+                    b.QueryKB("Query KB again"),
+                    b.GeneratePrior("Regenerate prior"),
+                    b.MergePrior("Re-merge prior"),
+                ],
+            ),
+        ],
+    )
+    ask = py_trees.composites.Selector(
+        "Ask human if needed",
+        memory=False,
+        children=[b.NoNeedToAsk("No need to ask?"), b.AskHuman("Ask human")],
+    )
+    step = py_trees.composites.Sequence(
+        "Search step",
+        memory=True,
+        children=[
+            refresh,
+            ask,
+            b.SelectVSAction("Select VS action"),
+            b.Navigate("Navigate"),
+            b.ProcessScene("Process scene (SP-POMDP)"),
+            b.UpdateBeliefs("Update beliefs, existence and KB"),
+            b.CheckTermination("Check termination"),
+        ],
+    )
+    return py_trees.composites.Sequence(
+        "Mission",
+        memory=True,
+        children=[
+            b.QueryKB("Query KB"),
+            b.GeneratePrior("Generate prior"),
+            b.MergePrior("Merge prior"),
+            b.SearchUntilDecided("Search until decided", child=step),
+        ],
+    )
+
+
+def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
+    """The tree as ``ascii``, ``unicode``, ``dot`` text, or ``svg`` (needs graphviz's dot)."""
+    if fmt == "ascii":
+        return py_trees.display.ascii_tree(root)
+    if fmt == "unicode":
+        return py_trees.display.unicode_tree(root)
+    dot = py_trees.display.dot_tree(root).to_string()
+    if fmt == "dot":
+        return dot
+    if fmt == "svg":
+        exe = shutil.which("dot")
+        if exe is None:
+            raise AspPomdpError(
+                "--format svg needs graphviz's `dot` on PATH (e.g. apt-get install graphviz); "
+                "use --format dot and render it elsewhere"
+            )
+        done = subprocess.run([exe, "-Tsvg"], input=dot.encode(), capture_output=True, check=False)
+        if done.returncode != 0:
+            raise AspPomdpError(f"dot failed: {done.stderr.decode(errors='replace').strip()}")
+        return done.stdout
+    raise AspPomdpError(f"--format: unknown format {fmt!r} (ascii, unicode, dot, svg)")

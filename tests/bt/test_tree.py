@@ -1,0 +1,58 @@
+"""The mission tree renders offline and matches its snapshot; the CLI renders every format."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from bt.cli import main
+from bt.tree import build_tree, render
+
+SNAPSHOT = Path(__file__).parent / "snapshots" / "tree_ascii.txt"
+
+
+def test_ascii_tree_matches_snapshot():
+    """The ascii rendering is the committed snapshot (regenerate it with `asppomdp tree`)."""
+    assert render(build_tree(), "ascii").rstrip("\n") == SNAPSHOT.read_text().rstrip("\n")
+
+
+def test_tree_names_follow_design():
+    """Every stage DESIGN 8 names appears in the tree, in mission order."""
+    text = render(build_tree(), "unicode")
+    stages = [
+        "Query KB",
+        "Generate prior",
+        "Merge prior",
+        "Ask human",
+        "Select VS action",
+        "Navigate",
+        "Process scene (SP-POMDP)",
+        "Update beliefs, existence and KB",
+        "Check termination",
+    ]
+    positions = [text.index(s) for s in stages]
+    assert positions == sorted(positions)
+
+
+def test_dot_format(capsys):
+    """The dot rendering is a digraph naming the behaviours."""
+    assert main(["tree", "--format", "dot"]) == 0
+    out = capsys.readouterr().out
+    assert out.lstrip().startswith("digraph") and "Navigate" in out
+
+
+@pytest.mark.skipif(shutil.which("dot") is not None, reason="graphviz is installed here")
+def test_svg_without_graphviz_is_a_clear_error(capsys):
+    """Without graphviz, --format svg exits 2 with a message saying what to install."""
+    assert main(["tree", "--format", "svg"]) == 2
+    assert "graphviz" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="graphviz is not installed")
+def test_svg_with_graphviz(tmp_path):
+    """With graphviz, --format svg writes an SVG document."""
+    out = tmp_path / "tree.svg"
+    assert main(["tree", "--format", "svg", "--out", str(out)]) == 0
+    assert b"<svg" in out.read_bytes()
