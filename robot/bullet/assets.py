@@ -1,0 +1,68 @@
+"""Where the robot URDF and the object models are found at run time.
+
+Search order for the ``urdf`` folder: ``$ASPPOMDP_URDF_DIR``; the repository's top-level
+``urdf/`` (source checkouts and editable installs); ``<sys.prefix>/share/asppomdp/urdf`` (an
+installed wheel that ships the folder as data files). Object models missing from that folder
+(for classes outside the ten office classes, say) are written on first use into a per-user
+cache, ``$XDG_CACHE_HOME/asppomdp/models`` (or ``~/.cache/...``), by :mod:`robot.bullet.models`.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import zlib
+from functools import cache
+from pathlib import Path
+
+from asppomdp.errors import AspPomdpError
+
+ROBOT_URDF = "robot.urdf"
+
+
+def repo_urdf_dir() -> Path:
+    """The ``urdf/`` folder next to the ``robot`` package (a source checkout)."""
+    return Path(__file__).resolve().parents[2] / "urdf"
+
+
+@cache
+def urdf_dir() -> Path:
+    """The first folder holding ``robot.urdf`` in the search order above."""
+    candidates = []
+    if env := os.environ.get("ASPPOMDP_URDF_DIR"):
+        candidates.append(Path(env))
+    candidates += [repo_urdf_dir(), Path(sys.prefix) / "share" / "asppomdp" / "urdf"]
+    for c in candidates:
+        if (c / ROBOT_URDF).is_file():
+            return c
+    raise AspPomdpError(
+        f"robot URDF not found: looked for {ROBOT_URDF} in " + ", ".join(map(str, candidates))
+    )
+
+
+def robot_urdf_path() -> Path:
+    return urdf_dir() / ROBOT_URDF
+
+
+def _cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "asppomdp" / "models"
+
+
+def variant_of(name: str) -> int:
+    """The model variant an object instance uses, a stable function of its name."""
+    from robot.bullet.models import VARIANTS
+
+    return zlib.crc32(name.encode()) % VARIANTS
+
+
+@cache
+def object_urdf_path(cls: str, variant: int) -> Path:
+    """The URDF of ``cls`` variant ``variant``, building it into the cache if it is missing."""
+    stem = f"{cls}_{variant}.urdf"
+    for d in (urdf_dir() / "objects", _cache_dir()):
+        if (d / stem).is_file():
+            return d / stem
+    from robot.bullet.models import make_model, write_model
+
+    return write_model(make_model(cls, variant), _cache_dir())

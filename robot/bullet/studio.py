@@ -1,0 +1,106 @@
+"""A photo studio: an empty walled hall, the robot standing still, objects put at known places.
+
+Used to fit the per-class appearance models (renders of each class's models at a reference
+distance, turned through several yaws) and by calibration (objects at known distances and
+bearings). Positions are given relative to the robot: ``distance_m`` from the camera's foot
+point on the floor and ``bearing_rad`` from the camera's heading, counter-clockwise.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import pybullet as p
+
+from robot.backend import Pose2D
+from robot.bullet.assets import object_urdf_path
+from robot.bullet.camera import CameraConfig, CameraImage, render
+from robot.bullet.models import VARIANTS
+from robot.bullet.robot import DiffDriveRobot
+from robot.bullet.world import BulletWorld
+from robot.floorplan import FloorPlan
+from robot.vision.appearance import AppearanceModel, View, fit_appearance
+
+STUDIO_ROWS = 14
+STUDIO_COLS = 13
+REFERENCE_DISTANCE_M = 1.5
+VIEW_YAWS_PER_VARIANT = 4
+
+
+class Studio:
+    def __init__(self, camera: CameraConfig | None = None) -> None:
+        self.camera = camera or CameraConfig()
+        plan = FloorPlan(tuple("." * STUDIO_COLS for _ in range(STUDIO_ROWS)), 1.0, {})
+        self.world = BulletWorld(plan)
+        x, y = plan.cell_center_xy((STUDIO_ROWS - 2, STUDIO_COLS // 2))
+        self.robot = DiffDriveRobot(self.world.client, Pose2D(x, y, math.pi / 2))
+        self.world.step(60)
+        self.world_from_camera = self.robot.world_from_camera()
+        pos = self.world_from_camera.position
+        fwd = self.world_from_camera.rotation[:, 0]
+        self.foot_xy = pos[:2]
+        self.heading = math.atan2(fwd[1], fwd[0])
+
+    def xy_at(self, distance_m: float, bearing_rad: float) -> tuple[float, float]:
+        a = self.heading + bearing_rad
+        return (
+            float(self.foot_xy[0] + distance_m * math.cos(a)),
+            float(self.foot_xy[1] + distance_m * math.sin(a)),
+        )
+
+    def place(
+        self, cls: str, variant: int, distance_m: float, bearing_rad: float, yaw_rad: float
+    ) -> int:
+        x, y = self.xy_at(distance_m, bearing_rad)
+        return int(
+            self.world.client.loadURDF(
+                str(object_urdf_path(cls, variant)),
+                basePosition=[x, y, 0.0],
+                baseOrientation=p.getQuaternionFromEuler([0, 0, yaw_rad]),
+                useFixedBase=True,
+            )
+        )
+
+    def remove(self, body: int) -> None:
+        self.world.client.removeBody(body)
+
+    def render(self) -> CameraImage:
+        return render(self.world.client, self.world_from_camera, self.camera)
+
+    def close(self) -> None:
+        self.world.close()
+
+
+def class_views(studio: Studio, cls: str) -> list[View]:
+    """Renders of every variant of ``cls`` at the reference distance, straight ahead."""
+    views = []
+    for v in range(VARIANTS):
+        for k in range(VIEW_YAWS_PER_VARIANT):
+            yaw = 2 * math.pi * (k + v / VARIANTS) / VIEW_YAWS_PER_VARIANT
+            body = studio.place(cls, v, REFERENCE_DISTANCE_M, 0.0, yaw)
+            img = studio.render()
+            studio.remove(body)
+            views.append(View(img.rgb, img.body == body, img.depth_m))
+    return views
+
+
+@cache
+def _studio(camera: CameraConfig) -> Studio:
+    return Studio(camera)
+
+
+@cache
+def appearance_model(cls: str, camera: CameraConfig | None = None) -> AppearanceModel:
+    """The appearance model of ``cls`` for ``camera`` (fitted once per process, then cached)."""
+    cam = camera or CameraConfig()
+    return fit_appearance(cls, class_views(_studio(cam), cls))
+
+
+def appearance_models(
+    classes: list[str], camera: CameraConfig | None = None
+) -> dict[str, AppearanceModel]:
+    return {c: appearance_model(c, camera) for c in classes}
+
+
+__all__ = ["Studio", "appearance_model", "appearance_models", "class_views"]

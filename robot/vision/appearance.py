@@ -1,0 +1,107 @@
+"""Per-class appearance models, fitted from labelled views of the class's object models.
+
+A view is an RGB render, the object's mask (from segmentation) and the metric depth. The model
+keeps what each operator matches against:
+
+- ``hist``: a hue-saturation histogram of the object's saturated pixels (colour operator,
+  back-projected), blurred by one bin and scaled to a peak of 255;
+- ``shape_features``: one row per view of silhouette features (log Hu moments 1-3, log aspect
+  ratio, extent) of the object's foreground pixels (shape operator, nearest neighbour);
+- ``templates``: the object's BGR crop, its mask and its median depth per view (features
+  operator, rescaled to the observed depth and matched by normalised cross-correlation).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+HIST_BINS = (36, 16)  # hue (OpenCV 0..180), saturation (0..256)
+HIST_RANGES = [0, 180, 0, 256]
+
+
+@dataclass(frozen=True)
+class ForegroundConfig:
+    """What counts as object-like: saturated colour or dark trim (walls and floor are neither)."""
+
+    sat_min: int = 90
+    val_min: int = 35
+    dark_val_max: int = 75
+
+
+@dataclass(frozen=True)
+class View:
+    rgb: npt.NDArray[np.uint8]
+    mask: npt.NDArray[np.bool_]
+    depth_m: npt.NDArray[np.float32]
+
+
+@dataclass(frozen=True)
+class Template:
+    bgr: npt.NDArray[np.uint8]
+    mask: npt.NDArray[np.uint8]
+    depth_m: float
+
+
+@dataclass(frozen=True)
+class AppearanceModel:
+    cls: str
+    hist: npt.NDArray[np.float32]
+    shape_features: npt.NDArray[np.float64]
+    templates: tuple[Template, ...]
+
+
+def to_hsv(rgb: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]:
+    return cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV)
+
+
+def saturated_mask(hsv: npt.NDArray[np.uint8], cfg: ForegroundConfig) -> npt.NDArray[np.bool_]:
+    return (hsv[..., 1] >= cfg.sat_min) & (hsv[..., 2] >= cfg.val_min)
+
+
+def foreground_mask(hsv: npt.NDArray[np.uint8], cfg: ForegroundConfig) -> npt.NDArray[np.bool_]:
+    """Object-like pixels: saturated colour, or dark (trim, screens, lenses)."""
+    return saturated_mask(hsv, cfg) | (hsv[..., 2] <= cfg.dark_val_max)
+
+
+def silhouette_features(mask: npt.NDArray[np.uint8]) -> npt.NDArray[np.float64]:
+    """Log Hu moments 1-3, log aspect ratio (height / width) and extent of a binary blob."""
+    m = cv2.moments(mask, binaryImage=True)
+    hu = cv2.HuMoments(m).ravel()[:3]
+    log_hu = -np.sign(hu) * np.log10(np.abs(hu) + 1e-12)
+    ys, xs = np.nonzero(mask)
+    h = float(ys.max() - ys.min() + 1)
+    w = float(xs.max() - xs.min() + 1)
+    extent = float(mask.astype(bool).sum()) / (h * w)
+    return np.concatenate([log_hu, [np.log(h / w), extent]])
+
+
+def fit_appearance(
+    cls: str, views: Sequence[View], fg: ForegroundConfig | None = None
+) -> AppearanceModel:
+    """Fit the colour, shape and template models of ``cls`` from its labelled views."""
+    fg = fg or ForegroundConfig()
+    hist = np.zeros(HIST_BINS, dtype=np.float32)
+    feats, templates = [], []
+    for view in views:
+        hsv = to_hsv(view.rgb)
+        sat = (view.mask & saturated_mask(hsv, fg)).astype(np.uint8)
+        hist += cv2.calcHist([hsv], [0, 1], sat, list(HIST_BINS), HIST_RANGES)
+        sil = (view.mask & foreground_mask(hsv, fg)).astype(np.uint8)
+        if sil.sum() < 20:
+            continue
+        feats.append(silhouette_features(sil))
+        ys, xs = np.nonzero(sil)
+        r0, r1, c0, c1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
+        bgr = cv2.cvtColor(np.ascontiguousarray(view.rgb[r0:r1, c0:c1]), cv2.COLOR_RGB2BGR)
+        depth = float(np.median(view.depth_m[sil.astype(bool)]))
+        templates.append(Template(bgr, sil[r0:r1, c0:c1] * 255, depth))
+    if not templates:
+        raise ValueError(f"no usable view of class {cls!r}")
+    hist = cv2.GaussianBlur(hist, (3, 3), 0)
+    hist *= 255.0 / max(float(hist.max()), 1e-9)
+    return AppearanceModel(cls, hist, np.array(feats), tuple(templates))

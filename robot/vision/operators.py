@@ -1,0 +1,169 @@
+"""The SP-POMDP's visual operators: each looks at one image region for one class.
+
+All work on whole arrays (OpenCV and numpy), never pixel by pixel. Each returns an
+:class:`~robot.backend.OperatorResult`: ``detected`` and a ``score`` in [0, 1] (``detected`` is
+``score >= 0.5`` for every operator, so the score reads the same way across them).
+
+- ``colour``: back-project the class's hue-saturation histogram; the score grows with the area
+  of the largest connected blob of matching pixels (``score = area / (2 * min_blob_px)``).
+- ``shape``: the silhouettes of foreground blobs (saturated or dark pixels) against the
+  class's silhouette features (Hu moments, aspect ratio, extent), nearest neighbour;
+  ``score = exp(-distance / shape_scale)``.
+- ``features``: the class's view templates, rescaled by the ratio of their depth to the blob's
+  depth, matched around each blob by masked normalised squared difference (colour and layout);
+  with similarity ``1 - sqdiff``, ``score = (sim - floor) / (2 * (threshold - floor))`` clipped.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from robot.backend import OperatorResult
+from robot.vision.appearance import (
+    HIST_RANGES,
+    AppearanceModel,
+    ForegroundConfig,
+    foreground_mask,
+    saturated_mask,
+    silhouette_features,
+    to_hsv,
+)
+
+OPERATORS = ("colour", "shape", "features")
+NOTHING = OperatorResult(False, 0.0)
+_KERNEL = np.ones((3, 3), np.uint8)
+
+
+@dataclass(frozen=True)
+class OperatorConfig:
+    """Thresholds shared by the operators (pixel counts are for a 320x240 image)."""
+
+    foreground: ForegroundConfig = ForegroundConfig()
+    backprojection_min: int = 40
+    min_blob_px: int = 30
+    shape_scale: float = 0.35
+    shape_feature_weights: tuple[float, ...] = (1.0, 0.5, 0.25, 1.5, 2.0)
+    similarity_floor: float = 0.6
+    similarity_threshold: float = 0.8
+    max_blobs: int = 3
+
+
+@dataclass(frozen=True)
+class RegionView:
+    """The pixels an operator sees: a region's RGB and depth, and its HSV (computed once)."""
+
+    rgb: npt.NDArray[np.uint8]
+    depth_m: npt.NDArray[np.float32]
+    hsv: npt.NDArray[np.uint8]
+
+    @classmethod
+    def of(cls, rgb: npt.NDArray[np.uint8], depth_m: npt.NDArray[np.float32]) -> RegionView:
+        return cls(rgb, depth_m, to_hsv(rgb))
+
+
+def _components(
+    mask: npt.NDArray[np.uint8], min_px: int, limit: int
+) -> tuple[npt.NDArray[np.int32], list[tuple[int, int, int, int, int, int]]]:
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if n <= 1:
+        return labels, []
+    areas = stats[1:, cv2.CC_STAT_AREA]
+    order = np.argsort(-areas)[:limit]
+    out = [(*(int(v) for v in stats[1 + i, :5]), 1 + int(i)) for i in order if areas[i] >= min_px]
+    return labels, out  # type: ignore[return-value]
+
+
+def _foreground(view: RegionView, cfg: OperatorConfig) -> npt.NDArray[np.uint8]:
+    fg = foreground_mask(view.hsv, cfg.foreground).astype(np.uint8)
+    return cv2.morphologyEx(fg, cv2.MORPH_OPEN, _KERNEL)
+
+
+def detect_colour(view: RegionView, model: AppearanceModel, cfg: OperatorConfig) -> OperatorResult:
+    """Colour: histogram back-projection, largest matching blob."""
+    prob = cv2.calcBackProject([view.hsv], [0, 1], model.hist, HIST_RANGES, 1)
+    hit = (prob >= cfg.backprojection_min) & saturated_mask(view.hsv, cfg.foreground)
+    hit_u8 = cv2.morphologyEx(hit.astype(np.uint8), cv2.MORPH_OPEN, _KERNEL)
+    _, blobs = _components(hit_u8, 1, 1)
+    if not blobs:
+        return NOTHING
+    score = min(1.0, blobs[0][4] / (2.0 * cfg.min_blob_px))
+    return OperatorResult(score >= 0.5, score)
+
+
+def detect_shape(view: RegionView, model: AppearanceModel, cfg: OperatorConfig) -> OperatorResult:
+    """Shape: silhouette features of the foreground blobs, nearest class view."""
+    labels, blobs = _components(_foreground(view, cfg), cfg.min_blob_px, cfg.max_blobs)
+    if not blobs:
+        return NOTHING
+    w = np.asarray(cfg.shape_feature_weights)
+    best = math.inf
+    for x, y, bw, bh, _, label in blobs:
+        sil = (labels[y : y + bh, x : x + bw] == label).astype(np.uint8)
+        f = silhouette_features(sil)
+        d = np.abs(model.shape_features - f) @ w
+        best = min(best, float(d.min()))
+    score = math.exp(-best / cfg.shape_scale) if math.isfinite(best) else 0.0
+    return OperatorResult(score >= 0.5, score)
+
+
+def detect_features(
+    view: RegionView, model: AppearanceModel, cfg: OperatorConfig
+) -> OperatorResult:
+    """Features: depth-scaled template matching (masked, normalised) around each blob."""
+    labels, blobs = _components(_foreground(view, cfg), cfg.min_blob_px, cfg.max_blobs)
+    if not blobs:
+        return NOTHING
+    bgr = cv2.cvtColor(np.ascontiguousarray(view.rgb), cv2.COLOR_RGB2BGR)
+    h_img, w_img = labels.shape
+    best = -1.0
+    for x, y, bw, bh, _, label in blobs:
+        depth = float(
+            np.median(view.depth_m[y : y + bh, x : x + bw][labels[y : y + bh, x : x + bw] == label])
+        )
+        for t in model.templates:
+            k = t.depth_m / max(depth, 0.05)
+            th, tw = round(t.bgr.shape[0] * k), round(t.bgr.shape[1] * k)
+            if th < 6 or tw < 6 or th > h_img or tw > w_img:
+                continue
+            # Search a window around the blob, wide enough to slide the template over it.
+            mr, mc = max(4, th // 3), max(4, tw // 3)
+            r0, c0 = max(0, y - mr), max(0, x - mc)
+            r1, c1 = min(h_img, max(y + bh + mr, r0 + th)), min(w_img, max(x + bw + mc, c0 + tw))
+            win = bgr[r0:r1, c0:c1]
+            if win.shape[0] < th or win.shape[1] < tw:
+                continue
+            tmpl = cv2.resize(t.bgr, (tw, th), interpolation=cv2.INTER_AREA)
+            tmask = cv2.resize(t.mask, (tw, th), interpolation=cv2.INTER_NEAREST)
+            res = cv2.matchTemplate(win, tmpl, cv2.TM_SQDIFF_NORMED, mask=tmask)
+            res = np.nan_to_num(res, nan=1.0, posinf=1.0, neginf=1.0)
+            best = max(best, 1.0 - float(res.min()))
+    span = 2.0 * (cfg.similarity_threshold - cfg.similarity_floor)
+    score = float(np.clip((best - cfg.similarity_floor) / span, 0.0, 1.0))
+    return OperatorResult(score >= 0.5, score)
+
+
+DETECTORS: dict[str, Callable[[RegionView, AppearanceModel, OperatorConfig], OperatorResult]] = {
+    "colour": detect_colour,
+    "shape": detect_shape,
+    "features": detect_features,
+}
+
+
+def apply_operator(
+    operator: str,
+    view: RegionView,
+    model: AppearanceModel,
+    cfg: OperatorConfig | None = None,
+) -> OperatorResult:
+    """Run ``operator`` (one of :data:`OPERATORS`) for ``model``'s class on ``view``."""
+    try:
+        detect = DETECTORS[operator]
+    except KeyError:
+        raise ValueError(f"unknown operator {operator!r}; expected one of {OPERATORS}") from None
+    return detect(view, model, cfg or OperatorConfig())

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- camera variant 0: written by robot.bullet.models; do not edit. -->
+<robot name="camera_0">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.1300"/>
+      <mass value="3.685"/>
+      <inertia ixx="0.026778" ixy="0" ixz="0" iyy="0.028137" iyz="0" izz="0.013397"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="camera_0_body.obj"/></geometry>
+      <material name="camera_0_body"><color rgba="0.2880 0.1350 0.9000 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="camera_0_trim.obj"/></geometry>
+      <material name="camera_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.1300"/>
+      <geometry><box size="0.1550 0.1400 0.2600"/></geometry>
+    </collision>
+  </link>
+</robot>

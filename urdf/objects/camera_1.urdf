@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- camera variant 1: written by robot.bullet.models; do not edit. -->
+<robot name="camera_1">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.1251"/>
+      <mass value="3.556"/>
+      <inertia ixx="0.024344" ixy="0" ixz="0" iyy="0.025656" iyz="0" izz="0.012928"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="camera_1_body.obj"/></geometry>
+      <material name="camera_1_body"><color rgba="0.2572 0.1350 0.9000 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="camera_1_trim.obj"/></geometry>
+      <material name="camera_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.1251"/>
+      <geometry><box size="0.1550 0.1400 0.2501"/></geometry>
+    </collision>
+  </link>
+</robot>

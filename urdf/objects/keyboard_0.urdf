@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- keyboard variant 0: written by robot.bullet.models; do not edit. -->
+<robot name="keyboard_0">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.0175"/>
+      <mass value="0.716"/>
+      <inertia ixx="0.002961" ixy="0" ixz="0" iyy="0.000556" iyz="0" izz="0.003371"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="keyboard_0_body.obj"/></geometry>
+      <material name="keyboard_0_body"><color rgba="0.2880 0.9000 0.1350 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="keyboard_0_trim.obj"/></geometry>
+      <material name="keyboard_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.0175"/>
+      <geometry><box size="0.0900 0.2200 0.0350"/></geometry>
+    </collision>
+  </link>
+</robot>

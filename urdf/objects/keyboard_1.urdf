@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- keyboard variant 1: written by robot.bullet.models; do not edit. -->
+<robot name="keyboard_1">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.0162"/>
+      <mass value="0.671"/>
+      <inertia ixx="0.002765" ixy="0" ixz="0" iyy="0.000477" iyz="0" izz="0.003124"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="keyboard_1_body.obj"/></geometry>
+      <material name="keyboard_1_body"><color rgba="0.3187 0.9000 0.1350 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="keyboard_1_trim.obj"/></geometry>
+      <material name="keyboard_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.0162"/>
+      <geometry><box size="0.0865 0.2200 0.0325"/></geometry>
+    </collision>
+  </link>
+</robot>

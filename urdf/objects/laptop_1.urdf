@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- laptop variant 1: written by robot.bullet.models; do not edit. -->
+<robot name="laptop_1">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.0788"/>
+      <mass value="4.13"/>
+      <inertia ixx="0.023439" ixy="0" ixz="0" iyy="0.021600" iyz="0" izz="0.027946"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="laptop_1_body.obj"/></geometry>
+      <material name="laptop_1_body"><color rgba="0.9000 0.1810 0.1350 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="laptop_1_trim.obj"/></geometry>
+      <material name="laptop_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.0788"/>
+      <geometry><box size="0.1948 0.2080 0.1576"/></geometry>
+    </collision>
+  </link>
+</robot>

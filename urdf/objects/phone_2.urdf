@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- phone variant 2: written by robot.bullet.models; do not edit. -->
+<robot name="phone_2">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.0478"/>
+      <mass value="2.048"/>
+      <inertia ixx="0.007564" ixy="0" ixz="0" iyy="0.006067" iyz="0" izz="0.010518"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="phone_2_body.obj"/></geometry>
+      <material name="phone_2_body"><color rgba="0.7841 0.1350 0.9000 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="phone_2_trim.obj"/></geometry>
+      <material name="phone_2_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.0478"/>
+      <geometry><box size="0.1626 0.1876 0.0955"/></geometry>
+    </collision>
+  </link>
+</robot>

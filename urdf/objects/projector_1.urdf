@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- projector variant 1: written by robot.bullet.models; do not edit. -->
+<robot name="projector_1">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.0482"/>
+      <mass value="2.184"/>
+      <inertia ixx="0.006727" ixy="0" ixz="0" iyy="0.008674" iyz="0" izz="0.012019"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="projector_1_body.obj"/></geometry>
+      <material name="projector_1_body"><color rgba="0.1350 0.4211 0.9000 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="projector_1_trim.obj"/></geometry>
+      <material name="projector_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.0482"/>
+      <geometry><box size="0.1959 0.1664 0.0964"/></geometry>
+    </collision>
+  </link>
+</robot>

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- scanner variant 2: written by robot.bullet.models; do not edit. -->
+<robot name="scanner_2">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0.0000 0.0000 0.0426"/>
+      <mass value="2.161"/>
+      <inertia ixx="0.010022" ixy="0" ixz="0" iyy="0.006245" iyz="0" izz="0.013656"/>
+    </inertial>
+    <visual>
+      <geometry><mesh filename="scanner_2_body.obj"/></geometry>
+      <material name="scanner_2_body"><color rgba="0.1350 0.8571 0.9000 1.0000"/></material>
+    </visual>
+    <visual>
+      <geometry><mesh filename="scanner_2_trim.obj"/></geometry>
+      <material name="scanner_2_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
+    </visual>
+    <collision>
+      <origin xyz="0.0000 0.0000 0.0426"/>
+      <geometry><box size="0.1656 0.2200 0.0851"/></geometry>
+    </collision>
+  </link>
+</robot>
