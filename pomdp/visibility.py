@@ -58,13 +58,13 @@ def binary_entropy(p: npt.ArrayLike) -> FloatArray:
 
 def _ray_offsets(range_cells: float) -> tuple[IntArray, IntArray, FloatArray, FloatArray]:
     """Cell offsets within range, the cells each ray crosses, distances (cells) and angles."""
-    r = int(math.floor(range_cells))
+    r = math.floor(range_cells)
     dr, dc = np.mgrid[-r : r + 1, -r : r + 1]
     dist = np.hypot(dr, dc)
     keep = (dist > 0) & (dist <= range_cells + 1e-9)
     offs = np.stack([dr[keep], dc[keep]], axis=1).astype(np.int64)
     dist = dist[keep]
-    n_samples = max(2, int(math.ceil(range_cells / _RAY_STEP_CELLS)))
+    n_samples = max(2, math.ceil(range_cells / _RAY_STEP_CELLS))
     t = (np.arange(1, n_samples) / n_samples)[None, :, None]
     pts = 0.5 + t * offs[:, None, :].astype(np.float64)  # from the viewpoint's centre
     crossed = np.floor(pts).astype(np.int64)
@@ -134,8 +134,8 @@ class ActionSet:
         s = grid.cell_size_m
         range_cells = camera.range_m / s
         offs, crossed, odist, oang = _ray_offsets(range_cells)
-        h, w = grid.shape
-        pad = int(math.floor(range_cells)) + 1
+        w = grid.shape[1]
+        pad = math.floor(range_cells) + 1
         opaque_pad = np.pad(grid.opaque, pad, constant_values=True)
         state_pad = np.pad(grid.state_of_cell, pad, constant_values=-1)
 
@@ -223,7 +223,7 @@ class ActionSet:
         return self.travel.distances_from(robot_cell)[self.viewpoint_flat]
 
     def nearest_actions(self, travel_cells: FloatArray) -> IntArray:
-        """For each target state with a reachable viewpoint, the action whose viewpoint is nearest."""
+        """Per target state with a reachable viewpoint, the action whose viewpoint is nearest."""
         ok = np.isfinite(travel_cells)
         idx = np.flatnonzero(ok)
         order = idx[np.lexsort((travel_cells[idx], self.target_states[idx]))]
