@@ -44,9 +44,14 @@ def robot_urdf_path() -> Path:
     return urdf_dir() / ROBOT_URDF
 
 
-def _cache_dir() -> Path:
+def cache_dir() -> Path:
+    """The per-user cache of built models and fitted appearance models."""
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "asppomdp" / "models"
+    return Path(base) / "asppomdp"
+
+
+def _cache_dir() -> Path:
+    return cache_dir() / "models"
 
 
 def variant_of(name: str) -> int:

@@ -234,11 +234,12 @@ def _urdf_text(model: ObjectModel, stem: str) -> str:
     cx, cy, cz = model.box_center_m
     m = model.mass_kg
     ixx, iyy, izz = (m / 12 * (ey**2 + ez**2), m / 12 * (ex**2 + ez**2), m / 12 * (ex**2 + ey**2))
+    rgba = {role: " ".join(f"{c:.4f}" for c in model.rgba[role]) for role in model.meshes}
     visuals = "".join(
         f"""
     <visual>
       <geometry><mesh filename="{stem}_{role}.obj"/></geometry>
-      <material name="{stem}_{role}"><color rgba="{" ".join(f"{c:.4f}" for c in model.rgba[role])}"/></material>
+      <material name="{stem}_{role}"><color rgba="{rgba[role]}"/></material>
     </visual>"""
         for role in model.meshes
     )

@@ -19,6 +19,7 @@ Discoveries on the way:
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -64,7 +65,7 @@ def wrap_angle(a: float) -> float:
 def split_diagonals(path: list[Cell], passable: npt.NDArray[np.bool_]) -> list[Cell]:
     """Replace each diagonal step by two straight ones through a free orthogonal neighbour."""
     out = path[:1]
-    for a, b in zip(path, path[1:]):
+    for a, b in itertools.pairwise(path):
         if a[0] != b[0] and a[1] != b[1]:
             via = (a[0], b[1]) if passable[a[0], b[1]] else (b[0], a[1])
             out.append(via)
@@ -234,13 +235,21 @@ class BulletNavigation:
     # -- control -------------------------------------------------------------------------
     def _control(self, pose: Pose2D, dt: float) -> None:
         cfg = self.config
-        if self.world.sim_time_s < self.backoff_until_s:
-            self.v_cmd = -cfg.backoff_speed_m_s
-            self.robot.command(self.v_cmd, 0.0)
-            if self.world.sim_time_s + dt >= self.backoff_until_s:
-                self._replan()
-                self._progress = self._progress_mark()
-            return
+        if self.backoff_until_s > 0:
+            # Reverse for backoff_s, and on until out of a blocked cell (for at most 3x that).
+            t = self.world.sim_time_s
+            in_blocked = self.plan.xy_to_cell(pose.x, pose.y) in self.blocked_cells
+            limit = self.backoff_until_s + 2 * cfg.backoff_s
+            if t < self.backoff_until_s or (in_blocked and t < limit):
+                self.v_cmd = -cfg.backoff_speed_m_s
+                self.robot.command(self.v_cmd, 0.0)
+                return
+            self.backoff_until_s = -1.0
+            self.v_cmd = 0.0
+            self._replan()
+            self._progress = self._progress_mark()
+            if self.status is not None:
+                return
         wp = self.path[self.index]
         cx, cy = self.plan.cell_center_xy(wp)
         dist = math.hypot(cx - pose.x, cy - pose.y)
@@ -275,7 +284,7 @@ class BulletNavigation:
         n = max(1, round(self.config.step_s / dt))
         for i in range(n):
             pose = self.robot.pose()
-            if i % 6 == 0 and self.world.sim_time_s >= self.backoff_until_s:
+            if i % 6 == 0 and self.backoff_until_s < 0:
                 room = self._closed_door_ahead()
                 if room is not None:
                     self._finish("blocked", f"closed door of {room}", room)

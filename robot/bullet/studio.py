@@ -8,24 +8,30 @@ point on the floor and ``bearing_rad`` from the camera's heading, counter-clockw
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
+import pickle
 from functools import cache
+from pathlib import Path
 
 import pybullet as p
 
 from robot.backend import Pose2D
-from robot.bullet.assets import object_urdf_path
+from robot.bullet.assets import cache_dir, object_urdf_path
 from robot.bullet.camera import CameraConfig, CameraImage, render
 from robot.bullet.models import VARIANTS
 from robot.bullet.robot import DiffDriveRobot
 from robot.bullet.world import BulletWorld
 from robot.floorplan import FloorPlan
+from robot.vision import appearance as appearance_module
 from robot.vision.appearance import AppearanceModel, View, fit_appearance
 
 STUDIO_ROWS = 14
 STUDIO_COLS = 13
 REFERENCE_DISTANCE_M = 1.5
-VIEW_YAWS_PER_VARIANT = 4
+VIEW_YAWS_PER_VARIANT = 8
+MODEL_FORMAT = 1  # bump when the appearance features change, to refit cached models
 
 
 class Studio:
@@ -90,11 +96,37 @@ def _studio(camera: CameraConfig) -> Studio:
     return Studio(camera)
 
 
+def _model_cache_path(cls: str, camera: CameraConfig) -> Path:
+    """Cache file for ``cls``: keyed by its model files, the camera and the feature code."""
+    h = hashlib.sha256(f"{MODEL_FORMAT}|{camera}|{VIEW_YAWS_PER_VARIANT}".encode())
+    for v in range(VARIANTS):
+        urdf = object_urdf_path(cls, v)
+        for f in sorted(urdf.parent.glob(f"{urdf.stem}*")):
+            h.update(f.read_bytes())
+    for mod in (appearance_module,):
+        h.update(Path(mod.__file__ or "").read_bytes())
+    return cache_dir() / "appearance" / f"{cls}-{h.hexdigest()[:16]}.pkl"
+
+
 @cache
 def appearance_model(cls: str, camera: CameraConfig | None = None) -> AppearanceModel:
-    """The appearance model of ``cls`` for ``camera`` (fitted once per process, then cached)."""
+    """The appearance model of ``cls`` for ``camera``: fitted from studio renders once, then
+    kept in memory and in the user cache (a pure function of the models, camera and code)."""
     cam = camera or CameraConfig()
-    return fit_appearance(cls, class_views(_studio(cam), cls))
+    path = _model_cache_path(cls, cam)
+    if path.is_file():
+        try:
+            model = pickle.loads(path.read_bytes())
+            if isinstance(model, AppearanceModel) and model.cls == cls:
+                return model
+        except (pickle.UnpicklingError, EOFError, AttributeError):
+            pass
+    model = fit_appearance(cls, class_views(_studio(cam), cls))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".{os.getpid()}.tmp")
+    tmp.write_bytes(pickle.dumps(model))
+    tmp.replace(path)
+    return model
 
 
 def appearance_models(

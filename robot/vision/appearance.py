@@ -5,8 +5,8 @@ keeps what each operator matches against:
 
 - ``hist``: a hue-saturation histogram of the object's saturated pixels (colour operator,
   back-projected), blurred by one bin and scaled to a peak of 255;
-- ``shape_features``: one row per view of silhouette features (log Hu moments 1-3, log aspect
-  ratio, extent) of the object's foreground pixels (shape operator, nearest neighbour);
+- ``shape_features``: one row per view of silhouette features (log Hu moment 1, log aspect
+  ratio, extent, solidity) of the object's foreground pixels (shape operator, nearest neighbour);
 - ``templates``: the object's BGR crop, its mask and its median depth per view (features
   operator, rescaled to the observed depth and matched by normalised cross-correlation).
 """
@@ -69,15 +69,17 @@ def foreground_mask(hsv: npt.NDArray[np.uint8], cfg: ForegroundConfig) -> npt.ND
 
 
 def silhouette_features(mask: npt.NDArray[np.uint8]) -> npt.NDArray[np.float64]:
-    """Log Hu moments 1-3, log aspect ratio (height / width) and extent of a binary blob."""
+    """Log Hu moment 1, log aspect ratio (height / width), extent and solidity of a blob.
+
+    The higher Hu moments are left out: their logs swing wildly on near-symmetric blobs.
+    """
     m = cv2.moments(mask, binaryImage=True)
-    hu = cv2.HuMoments(m).ravel()[:3]
-    log_hu = -np.sign(hu) * np.log10(np.abs(hu) + 1e-12)
-    ys, xs = np.nonzero(mask)
-    h = float(ys.max() - ys.min() + 1)
-    w = float(xs.max() - xs.min() + 1)
-    extent = float(mask.astype(bool).sum()) / (h * w)
-    return np.concatenate([log_hu, [np.log(h / w), extent]])
+    hu1 = float(cv2.HuMoments(m).ravel()[0])
+    pts = cv2.findNonZero(mask)
+    _, _, w, h = cv2.boundingRect(pts)
+    area = float(m["m00"])
+    hull = float(cv2.contourArea(cv2.convexHull(pts))) + 1.0
+    return np.array([-np.log10(abs(hu1) + 1e-12), np.log(h / w), area / (h * w), area / hull])
 
 
 def fit_appearance(

@@ -7,7 +7,7 @@ All work on whole arrays (OpenCV and numpy), never pixel by pixel. Each returns 
 - ``colour``: back-project the class's hue-saturation histogram; the score grows with the area
   of the largest connected blob of matching pixels (``score = area / (2 * min_blob_px)``).
 - ``shape``: the silhouettes of foreground blobs (saturated or dark pixels) against the
-  class's silhouette features (Hu moments, aspect ratio, extent), nearest neighbour;
+  class's silhouette features (Hu moment, aspect ratio, extent, solidity), nearest neighbour;
   ``score = exp(-distance / shape_scale)``.
 - ``features``: the class's view templates, rescaled by the ratio of their depth to the blob's
   depth, matched around each blob by masked normalised squared difference (colour and layout);
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -44,11 +44,11 @@ _KERNEL = np.ones((3, 3), np.uint8)
 class OperatorConfig:
     """Thresholds shared by the operators (pixel counts are for a 320x240 image)."""
 
-    foreground: ForegroundConfig = ForegroundConfig()
+    foreground: ForegroundConfig = field(default_factory=ForegroundConfig)
     backprojection_min: int = 40
     min_blob_px: int = 30
     shape_scale: float = 0.35
-    shape_feature_weights: tuple[float, ...] = (1.0, 0.5, 0.25, 1.5, 2.0)
+    shape_feature_weights: tuple[float, ...] = (2.0, 1.5, 2.0, 2.0)
     similarity_floor: float = 0.6
     similarity_threshold: float = 0.8
     max_blobs: int = 3
