@@ -30,6 +30,7 @@ import numpy as np
 
 from asppomdp.grid import Cell
 from pomdp.grid_model import BoolArray, FloatArray, SearchGrid
+from pomdp.vs_pomdp import VSObservation, VSPomdp
 
 Mode = Literal["paper", "exact"]
 Outcome = Literal["found", "absent"]
@@ -61,42 +62,49 @@ class ExistenceTracker:
 
     def update(
         self,
-        belief_before: FloatArray,
-        belief_after: FloatArray,
+        belief: FloatArray,
         p_detect: FloatArray,
         in_view: BoolArray,
         detected: bool,
     ) -> float:
         """Update with one VS observation; returns the new ``p(¬E)``.
 
-        ``p_detect`` holds ``p(D|s_i, a)`` on Λ(a) (``in_view``); ``belief_after`` is the VS
-        belief after its own Bayes update with the same observation.
+        ``belief`` is the VS belief *before* the observation, ``p_detect`` holds ``p(D|s_i, a)``
+        for every state (``ε`` off Λ(a)) and ``in_view`` marks Λ(a). The updated belief ``B'`` of
+        eq. ``eqn:notDetected`` is the Bayes update with the same model; when the observation is
+        impossible if the target exists (``B'`` undefined), no belief is left in view.
         """
         pa = self._p_absent
         pe = 1.0 - pa
         eps = self.epsilon
-        b = belief_before
+        b = belief
         out_mass = float(b[~in_view].sum())
-        d_in = float(np.dot(p_detect[in_view], b[in_view]))
+        p_d_e = float(np.dot(p_detect, b))  # Σ_Λ p(D|s_i,a)B(s_i) + ε Σ_∉Λ B(s_i)
         if self.mode == "paper":
             if detected:
-                p_d_e = d_in + eps * out_mass
                 p_d_ne = eps * out_mass
                 z = p_d_e * pe + p_d_ne * pa
                 new = pa if z <= 0.0 else p_d_ne * pa / z
             else:
-                drop = float(b[in_view].sum()) - float(belief_after[in_view].sum())
-                new = pa + pe * drop
+                post = (1.0 - p_detect) * b
+                total = float(post.sum())
+                after_in = float(post[in_view].sum()) / total if total > 0.0 else 0.0
+                new = pa + pe * (float(b[in_view].sum()) - after_in)
         else:
-            p_d_e = d_in + eps * out_mass
-            if detected:
-                lik_e, lik_ne = p_d_e, eps
-            else:
-                lik_e, lik_ne = 1.0 - p_d_e, 1.0 - eps
+            lik_e, lik_ne = (p_d_e, eps) if detected else (1.0 - p_d_e, 1.0 - eps)
             z = lik_e * pe + lik_ne * pa
             new = pa if z <= 0.0 else lik_ne * pa / z
         self._p_absent = _clip01(new)
         return self._p_absent
+
+    def observe(self, ctx: VSPomdp, belief: FloatArray, k: int, obs: VSObservation | bool) -> float:
+        """:meth:`update` for VS action ``k`` of ``ctx``; a sharpened detection views its region."""
+        o = obs if isinstance(obs, VSObservation) else VSObservation(bool(obs))
+        in_view = ctx.actions.view_mask(k)
+        if o.detected and o.region_states is not None:
+            in_view &= o.region_states
+        p_detect = ctx.likelihood(k, VSObservation(True, o.confidence, o.region_states))
+        return self.update(belief, p_detect, in_view, o.detected)
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ regions; :func:`sp_to_vs_observation` turns the terminal decision into the VS ob
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Literal
 
@@ -117,9 +117,14 @@ def _seed_beliefs(n_r: int, rng: np.random.Generator) -> FloatArray:
     return np.vstack([np.array(rows), rand])
 
 
-@lru_cache(maxsize=16)
 def solve_sp(cfg: SPConfig) -> AlphaPolicy:
-    """The SP policy of ``cfg``, solved once per model and cached."""
+    """The SP policy of ``cfg``, solved once per model and cached (the step cap is no part
+    of the model: it only acts when the policy runs)."""
+    return _solve_cached(replace(cfg, max_operator_steps=0))
+
+
+@lru_cache(maxsize=16)
+def _solve_cached(cfg: SPConfig) -> AlphaPolicy:
     T, Z, R = sp_tensors(cfg)
     rng = np.random.default_rng(cfg.n_points_seed)
     # Terminal actions lead to 'done' (value 0), so their rewards are exact alpha vectors: a

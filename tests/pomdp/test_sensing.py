@@ -1,0 +1,91 @@
+"""Tests of the sensing-model loader: the packaged default, the formula, and validation errors."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from asppomdp.errors import CalibrationError
+from pomdp.sensing import load_sensing_model
+
+DEFAULT = Path(__file__).resolve().parents[2] / "pomdp" / "data" / "sensing_default.json"
+
+
+def test_default_loads_with_schema_values():
+    """The packaged default has the documented parameters and three operators."""
+    m = load_sensing_model("default")
+    assert m.camera.horizontal_fov_deg == 60.0 and m.camera.range_m == 4.0
+    assert m.vs.p_max == 0.9 and m.vs.false_positive == 0.05
+    assert m.sp.regions == (3, 3)
+    assert [o.name for o in m.sp.operators] == ["colour", "shape", "features"]
+
+
+def test_p_detect_formula():
+    """p = p_max exp(-½((d-μ)/σ)²) exp(-½(θ/σθ)²), floored at ε."""
+    vs = load_sensing_model().vs
+    d, th = 2.5, math.radians(10.0)
+    expect = 0.9 * math.exp(-0.5 * (1.0 / 1.5) ** 2) * math.exp(-0.5 * (10.0 / 25.0) ** 2)
+    assert vs.p_detect(d, th) == pytest.approx(expect)
+    assert vs.p_detect(40.0, 0.0) == pytest.approx(vs.false_positive)
+
+
+def test_extra_keys_are_ignored(tmp_path):
+    """Calibration output may carry samples and fit details."""
+    doc = json.loads(DEFAULT.read_text())
+    doc["samples"] = [{"d": 1.0, "hit": True}]
+    doc["fit"] = {"rmse": 0.1}
+    p = tmp_path / "cal.json"
+    p.write_text(json.dumps(doc))
+    assert load_sensing_model(str(p)).vs == load_sensing_model().vs
+
+
+def _set(doc, path, value):
+    *head, last = path.split(".")
+    for k in head:
+        doc = doc[k]
+    if value is KeyError:
+        del doc[last]
+    else:
+        doc[last] = value
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("version", 2),
+        ("camera.range_m", -1.0),
+        ("camera.horizontal_fov_deg", "wide"),
+        ("vs.p_max", 1.5),
+        ("vs.false_positive", KeyError),
+        ("vs.sigma_m", 0.0),
+        ("sp.regions", [3]),
+        ("sp.operators.colour.tpr", True),
+        ("sp.operators", {}),
+        ("camera.width_px", 0),
+    ],
+)
+def test_bad_values_name_file_and_key(tmp_path, key, value):
+    """Each malformed entry raises CalibrationError naming the file and the key."""
+    doc = json.loads(DEFAULT.read_text())
+    _set(doc, key, value)
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps(doc))
+    with pytest.raises(CalibrationError) as exc:
+        load_sensing_model(str(p))
+    assert str(p) in str(exc.value)
+    assert key.split(".")[0] in str(exc.value)
+
+
+def test_unreadable_and_invalid_json(tmp_path):
+    """A missing file and broken JSON are CalibrationErrors too."""
+    with pytest.raises(CalibrationError, match=r"nope\.json"):
+        load_sensing_model(str(tmp_path / "nope.json"))
+    p = tmp_path / "broken.json"
+    p.write_text("{")
+    with pytest.raises(CalibrationError, match=r"broken\.json"):
+        load_sensing_model(str(p))
+    assert np.isfinite(load_sensing_model().vs.mu_m)
