@@ -15,9 +15,11 @@ sees the fall-off); its *region* is the region it projects to.
 - SP operator rates: ``tpr`` = rate of firing on the object's region for its class; ``fpr`` =
   rate over negatives, pooled: the object's region asked about another class, and a region
   holding no object pixel asked about the object's class.
-- ``cost_units``: a fixed per-operator cost, in VS time units (a look costs 1), from the
-  operators' relative run times measured by ``benchmarks/bullet.py`` (colour ≈ 1, shape ≈ 2,
-  features ≈ 4 times the colour operator's), so the output depends on the seed alone.
+- ``cost_units``: a fixed per-operator cost model in VS time units (a look costs 1): colour
+  histogram 0.05 < contour shape 0.10 < feature matching 0.20, the ordering of their cost on a
+  real robot's full-resolution images. In the simulation all three take 0.2-0.3 ms a region
+  (``benchmarks/bullet.py`` reports ``ops_ms``), far below any budget and too close and
+  machine-dependent to set costs, so measured times are reported, not written here.
 
 The same seed gives the same JSON file: renders are deterministic and no timing is written.
 """
