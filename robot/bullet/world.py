@@ -11,9 +11,11 @@ their name (so footprints stay inside the quadrant).
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 import zlib
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +45,22 @@ class PhysicsConfig:
     outer_wall_thickness_m: float = 0.1
 
 
+@contextlib.contextmanager
+def _stdout_silenced() -> Iterator[None]:
+    """Point file descriptor 1 at /dev/null: PyBullet's C code prints on connect, and stdout
+    must stay clean for ``--json`` output."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
 def display_available() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
@@ -66,7 +84,8 @@ class BulletWorld:
         self.floorplan = floorplan
         self.config = config or PhysicsConfig()
         mode = p.GUI if gui and display_available() else p.DIRECT
-        self.client = BulletClient(connection_mode=mode)
+        with _stdout_silenced():
+            self.client = BulletClient(connection_mode=mode)
         c = self.client
         c.setRealTimeSimulation(0)
         c.setGravity(0, 0, -self.config.gravity_m_s2)
