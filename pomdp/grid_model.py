@@ -186,3 +186,8 @@ class SearchGrid:
 
     def room_of_state(self, state: int) -> str:
         return self.room_names[int(self.state_room[state])]
+
+
+def room_probs(belief: npt.ArrayLike, grid: SearchGrid) -> FloatArray:
+    """p(E_k) per room from a flat belief: :meth:`SearchGrid.room_probs` as a function."""
+    return grid.room_probs(belief)

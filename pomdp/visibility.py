@@ -274,3 +274,9 @@ def action_set(
         if len(_CACHE) > 8:
             _CACHE.popitem(last=False)
     return hit
+
+
+def p_detect_map(actions: ActionSet, action: VSAction | int) -> FloatArray:
+    """HxW map of ``p(D|s_j, a)`` for one action, zero outside Λ(a) (and off the states)."""
+    k = action if isinstance(action, int) else action.index
+    return actions.p_detect_map(k)
