@@ -278,7 +278,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     out["ours_all_viewpoints"] = summary(ours_all)
     out["config"] = {"seeds": args.seeds, "budget_s": args.budget, "bonus": args.bonus,
-                     "time_limit_units": TIME_LIMIT, "world": "office 15x15"}  # fmt: skip
+                     "time_limit_units": TIME_LIMIT, "world": "office 15x15",
+                     "sensing": vs.sensing.source}  # fmt: skip
     if args.json:
         print(json.dumps(out, indent=2))
     else:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
-from pomdp.sensing import CameraModel, SensingModel, SPSensing, VSSensing, load_sensing_model
+from pomdp.sensing import CameraModel, SensingModel, SPSensing, VSSensing
+from tests.pomdp.worlds import PARAMETRIC
 
 # probabilities with the edge values 0 and 1 drawn often
 edge_probs = st.one_of(st.sampled_from([0.0, 1.0]), st.floats(0.0, 1.0))
@@ -25,7 +26,7 @@ def beliefs(draw, n: int):
 @st.composite
 def sensing_models(draw):
     """The default sensing model with its VS detection parameters drawn (edges 0 and 1 included)."""
-    base = load_sensing_model()
+    base = PARAMETRIC
     vs = VSSensing(
         p_max=draw(edge_probs),
         mu_m=draw(st.floats(0.0, 4.0)),

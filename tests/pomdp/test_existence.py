@@ -8,9 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pomdp.existence import ExistenceTracker, termination
-from pomdp.sensing import CameraModel, SensingModel, VSSensing, load_sensing_model
+from pomdp.sensing import CameraModel, SensingModel, VSSensing
 from pomdp.vs_pomdp import VSPomdp
-from tests.pomdp.worlds import one_room
+from tests.pomdp.worlds import PARAMETRIC, one_room
 
 B = np.array([0.4, 0.3, 0.2, 0.1])
 VIEW = np.array([True, True, False, False])
@@ -74,7 +74,7 @@ SMALL = one_room(3)
 )
 def test_repeated_negatives_drive_absence_to_one(p0, p_max, eps, mode):
     """With the target absent, sweeps of negative observations raise p(¬E) monotonically to ~1."""
-    base = load_sensing_model()
+    base = PARAMETRIC
     model = SensingModel(
         CameraModel(90.0, 4.0, 320, 240), VSSensing(p_max, 1.5, 1.5, 25.0, eps), base.sp
     )

@@ -8,12 +8,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pomdp.policies import POLICY_NAMES, make_policy
-from pomdp.sensing import load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
 from tests.pomdp.strategies import beliefs
-from tests.pomdp.worlds import office, one_room
+from tests.pomdp.worlds import PARAMETRIC, office, one_room
 
-SENSING = load_sensing_model()
+SENSING = PARAMETRIC
 PARTIAL = office(inaccessible=("lab", "conference"))
 VS_PARTIAL = VSPomdp(PARTIAL, SENSING)
 HALLWAY = [(0, c) for c in range(15)] + [(14, c) for c in range(15)] + [(r, 0) for r in range(15)]
@@ -100,3 +99,14 @@ def test_same_seed_same_choices_and_unknown_name():
     assert picks() == picks()
     with pytest.raises(ValueError):
         make_policy("oracle", np.random.default_rng(0))
+
+
+def test_deeper_lookahead_chooses_a_reachable_action():
+    """Depth-3 lookahead with a narrow branch still returns a reachable, accessible action."""
+    pol = make_policy("lookahead", np.random.default_rng(0), depth=3, branch=3)
+    b = np.random.default_rng(1).dirichlet(np.ones(PARTIAL.n_states))
+    a = pol.choose(b, (0, 0), VS_PARTIAL)
+    assert np.isfinite(VS_PARTIAL.action_times((0, 0))[a.index])
+    assert PARTIAL.room_index[a.target_cell] in (1, 2)
+    with pytest.raises(ValueError):
+        make_policy("lookahead", np.random.default_rng(0), depth=0)

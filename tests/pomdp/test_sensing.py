@@ -4,20 +4,23 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from asppomdp.errors import CalibrationError
 from pomdp.sensing import load_sensing_model
+from tests.pomdp.worlds import PARAMETRIC, PARAMETRIC_DOC
 
-DEFAULT = Path(__file__).resolve().parents[2] / "pomdp" / "data" / "sensing_default.json"
 
-
-def test_default_loads_with_schema_values():
-    """The packaged default has the documented parameters and three operators."""
+def test_default_loads_and_schema_values_parse(tmp_path):
+    """The packaged default (parametric or calibrated) is valid; the schema's values parse."""
     m = load_sensing_model("default")
+    assert 0.0 <= m.vs.false_positive <= 1.0 and m.sp.operators
+    assert m.path.endswith("sensing_default.json")
+    p = tmp_path / "parametric.json"
+    p.write_text(json.dumps(PARAMETRIC_DOC))
+    m = load_sensing_model(str(p))
     assert m.camera.horizontal_fov_deg == 60.0 and m.camera.range_m == 4.0
     assert m.vs.p_max == 0.9 and m.vs.false_positive == 0.05
     assert m.sp.regions == (3, 3)
@@ -26,7 +29,7 @@ def test_default_loads_with_schema_values():
 
 def test_p_detect_formula():
     """p = p_max exp(-½((d-μ)/σ)²) exp(-½(θ/σθ)²), floored at ε."""
-    vs = load_sensing_model().vs
+    vs = PARAMETRIC.vs
     d, th = 2.5, math.radians(10.0)
     expect = 0.9 * math.exp(-0.5 * (1.0 / 1.5) ** 2) * math.exp(-0.5 * (10.0 / 25.0) ** 2)
     assert vs.p_detect(d, th) == pytest.approx(expect)
@@ -35,12 +38,12 @@ def test_p_detect_formula():
 
 def test_extra_keys_are_ignored(tmp_path):
     """Calibration output may carry samples and fit details."""
-    doc = json.loads(DEFAULT.read_text())
+    doc = json.loads(json.dumps(PARAMETRIC_DOC))
     doc["samples"] = [{"d": 1.0, "hit": True}]
     doc["fit"] = {"rmse": 0.1}
     p = tmp_path / "cal.json"
     p.write_text(json.dumps(doc))
-    assert load_sensing_model(str(p)).vs == load_sensing_model().vs
+    assert load_sensing_model(str(p)).vs == PARAMETRIC.vs
 
 
 def _set(doc, path, value):
@@ -70,7 +73,7 @@ def _set(doc, path, value):
 )
 def test_bad_values_name_file_and_key(tmp_path, key, value):
     """Each malformed entry raises CalibrationError naming the file and the key."""
-    doc = json.loads(DEFAULT.read_text())
+    doc = json.loads(json.dumps(PARAMETRIC_DOC))
     _set(doc, key, value)
     p = tmp_path / "bad.json"
     p.write_text(json.dumps(doc))

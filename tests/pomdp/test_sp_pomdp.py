@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pomdp.sensing import load_sensing_model
 from pomdp.sp_pomdp import (
     SceneProcessor,
     SPConfig,
@@ -15,9 +14,9 @@ from pomdp.sp_pomdp import (
     vs_to_sp_belief,
 )
 from pomdp.vs_pomdp import VSPomdp
-from tests.pomdp.worlds import office
+from tests.pomdp.worlds import PARAMETRIC, office
 
-SENSING = load_sensing_model()
+SENSING = PARAMETRIC
 CFG = SPConfig.from_sensing(SENSING.sp)
 
 

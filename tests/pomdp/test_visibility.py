@@ -8,11 +8,10 @@ import numpy as np
 import pytest
 
 from asppomdp.grid import distance_field
-from pomdp.sensing import load_sensing_model
 from pomdp.visibility import ActionSet
-from tests.pomdp.worlds import grid_from_map, office
+from tests.pomdp.worlds import PARAMETRIC, grid_from_map, office
 
-SENSING = load_sensing_model()
+SENSING = PARAMETRIC
 
 
 def _actions(grid, fov=60.0):

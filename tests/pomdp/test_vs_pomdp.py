@@ -6,10 +6,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pomdp.sensing import load_sensing_model
 from pomdp.vs_pomdp import TimeModel, VSPomdp, bayes_update, entropy
 from tests.pomdp.strategies import beliefs, edge_probs, sensing_models
-from tests.pomdp.worlds import office, one_room
+from tests.pomdp.worlds import PARAMETRIC, office, one_room
 
 SMALL = one_room(4)
 
@@ -48,7 +47,7 @@ def test_vs_update_properties(model, data):
 def test_info_gain_is_expected_entropy_reduction():
     """The sparse closed form equals p(D)ΔH(D) + p(¬D)ΔH(¬D) computed by brute force."""
     g = office()
-    vs = VSPomdp(g, load_sensing_model())
+    vs = VSPomdp(g, PARAMETRIC)
     b = np.random.default_rng(3).dirichlet(np.ones(g.n_states) * 0.5)
     gain = vs.info_gain(b)
     for k in (0, 17, 400, vs.actions.n_actions - 1):
@@ -63,7 +62,7 @@ def test_info_gain_is_expected_entropy_reduction():
 def test_sharpened_detection_only_explained_by_region():
     """With a region mask, a detection raises only the region's cells relative to the rest of Λ."""
     g = office()
-    vs = VSPomdp(g, load_sensing_model())
+    vs = VSPomdp(g, PARAMETRIC)
     k = 50
     view = vs.actions.view_states(k)
     region = np.zeros(g.n_states, dtype=bool)
@@ -83,7 +82,7 @@ def test_time_model_and_entropy():
     assert tm.question_units == 2.0
     g = office()
     assert np.isclose(entropy(g.uniform_belief()), np.log(g.n_states))
-    vs = VSPomdp(g, load_sensing_model())
+    vs = VSPomdp(g, PARAMETRIC)
     times = vs.action_times((0, 0))
     assert times.min() >= 1.0 and np.all(np.isfinite(times))
     assert VSPomdp.reward(g.uniform_belief(), vs.update(g.uniform_belief(), 0, True)[0]) > 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from pomdp.grid_model import SearchGrid
+from pomdp.sensing import parse_sensing_model
 
 OFFICE_MAP = (
     "...............",
@@ -63,3 +64,24 @@ def one_room(n: int = 8) -> SearchGrid:
         else:
             rows.append(".#" + "a" * n + "#.")
     return grid_from_map(tuple(rows), {"a": "room"})
+
+
+# The parametric sensing model of the schema (the packaged default may be replaced by
+# calibration output at any time, so tests that depend on values use this one).
+PARAMETRIC_DOC = {
+    "version": 1,
+    "source": "parametric-default",
+    "camera": {"horizontal_fov_deg": 60.0, "range_m": 4.0, "width_px": 320, "height_px": 240},
+    "vs": {"p_max": 0.9, "mu_m": 1.5, "sigma_m": 1.5, "sigma_bearing_deg": 25.0,
+           "false_positive": 0.05},
+    "sp": {
+        "regions": [3, 3],
+        "operators": {
+            "colour": {"tpr": 0.85, "fpr": 0.10, "cost_units": 0.05},
+            "shape": {"tpr": 0.75, "fpr": 0.08, "cost_units": 0.10},
+            "features": {"tpr": 0.90, "fpr": 0.05, "cost_units": 0.20},
+        },
+    },
+    "samples": [],
+}  # fmt: skip
+PARAMETRIC = parse_sensing_model(PARAMETRIC_DOC, "<tests: parametric>")
