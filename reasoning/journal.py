@@ -1,0 +1,184 @@
+"""The KB's SQLite journal (DESIGN 5, Persistence): every told fact with its provenance.
+
+One row a told fact: the atom in clingo's syntax, its step, who said it (``source``), how sure
+(``confidence``), when it was added, and when and why it was retracted (a conflict lost, or an
+explicit retraction). Conflicts get a row of their own naming the facts kept and retracted.
+Each KB change is one transaction (``with journal.transaction():``), committed before the KB
+moves on; the database runs in WAL mode with ``synchronous=FULL``, so a process killed at any
+moment (SIGKILL included) leaves every committed fact in the file and a file that passes
+``PRAGMA integrity_check``. :meth:`active` gives the facts a reopened KB tells again.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+
+from asppomdp.errors import KBError
+
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (
+    key TEXT PRIMARY KEY,
+    value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS facts (
+    id INTEGER PRIMARY KEY,
+    atom TEXT NOT NULL,
+    step INTEGER NOT NULL,
+    source TEXT NOT NULL,
+    confidence REAL NOT NULL CHECK (confidence >= 0.0 AND confidence <= 1.0),
+    added_at TEXT NOT NULL,
+    retracted_at TEXT,
+    retract_reason TEXT
+);
+CREATE INDEX IF NOT EXISTS facts_active ON facts (retracted_at, id);
+CREATE TABLE IF NOT EXISTS conflicts (
+    id INTEGER PRIMARY KEY,
+    step INTEGER NOT NULL,
+    kept TEXT NOT NULL,
+    retracted_id INTEGER NOT NULL REFERENCES facts (id),
+    reason TEXT NOT NULL,
+    recorded_at TEXT NOT NULL
+);
+"""
+
+
+def utc_now() -> str:
+    """The current time as an ISO 8601 UTC string (microseconds), as stored in the journal."""
+    return datetime.now(timezone.utc).isoformat(timespec="microseconds")
+
+
+@dataclass(frozen=True)
+class JournalRow:
+    id: int
+    atom: str
+    step: int
+    source: str
+    confidence: float
+    added_at: str
+    retracted_at: str | None
+    retract_reason: str | None
+
+
+@dataclass(frozen=True)
+class ConflictRow:
+    id: int
+    step: int
+    kept: tuple[int, ...]  # journal ids of the facts kept
+    retracted_id: int
+    reason: str
+    recorded_at: str
+
+
+class Journal:
+    """An open journal file. Writes happen only inside :meth:`transaction`."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        try:
+            self._conn = sqlite3.connect(str(self.path), isolation_level=None)
+            self._conn.execute("PRAGMA journal_mode=WAL")
+            self._conn.execute("PRAGMA synchronous=FULL")
+            self._conn.execute("PRAGMA foreign_keys=ON")
+            # executescript() would commit on its own; run the statements inside one transaction
+            with self.transaction():
+                self._create_schema()
+        except sqlite3.DatabaseError as exc:
+            raise KBError(f"KB journal {self.path}: not a usable SQLite database ({exc})") from exc
+        version = self._conn.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()
+        if version is None or int(version[0]) != SCHEMA_VERSION:
+            raise KBError(f"KB journal {self.path}: unknown schema version {version!r}")
+        self._in_transaction = False
+
+    def _create_schema(self) -> None:
+        for statement in _SCHEMA.split(";"):
+            if statement.strip():
+                self._conn.execute(statement)
+        self._conn.execute(
+            "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema', ?)", (str(SCHEMA_VERSION),)
+        )
+
+    @contextmanager
+    def transaction(self) -> Iterator[None]:
+        """One atomic, durable change: committed on exit, rolled back on an exception."""
+        self._conn.execute("BEGIN IMMEDIATE")
+        try:
+            yield
+        except BaseException:
+            self._conn.execute("ROLLBACK")
+            raise
+        self._conn.execute("COMMIT")
+
+    def add(self, atom: str, step: int, source: str, confidence: float, added_at: str) -> int:
+        """Insert a told fact; returns its journal id."""
+        cur = self._conn.execute(
+            "INSERT INTO facts (atom, step, source, confidence, added_at) VALUES (?, ?, ?, ?, ?)",
+            (atom, step, source, confidence, added_at),
+        )
+        assert cur.lastrowid is not None
+        return cur.lastrowid
+
+    def retract(self, fact_id: int, reason: str, at: str) -> None:
+        self._conn.execute(
+            "UPDATE facts SET retracted_at = ?, retract_reason = ? "
+            "WHERE id = ? AND retracted_at IS NULL",
+            (at, reason, fact_id),
+        )
+
+    def add_conflict(
+        self, step: int, kept: tuple[int, ...], retracted_id: int, reason: str, at: str
+    ) -> int:
+        cur = self._conn.execute(
+            "INSERT INTO conflicts (step, kept, retracted_id, reason, recorded_at) "
+            "VALUES (?, ?, ?, ?, ?)",
+            (step, json.dumps(list(kept)), retracted_id, reason, at),
+        )
+        assert cur.lastrowid is not None
+        return cur.lastrowid
+
+    def rows(self) -> list[JournalRow]:
+        """Every fact ever told, oldest first."""
+        cur = self._conn.execute(
+            "SELECT id, atom, step, source, confidence, added_at, retracted_at, retract_reason "
+            "FROM facts ORDER BY id"
+        )
+        return [JournalRow(*r) for r in cur.fetchall()]
+
+    def active(self) -> list[JournalRow]:
+        """The facts not retracted, oldest first: what a reopened KB tells again."""
+        return [r for r in self.rows() if r.retracted_at is None]
+
+    def conflicts(self) -> list[ConflictRow]:
+        cur = self._conn.execute(
+            "SELECT id, step, kept, retracted_id, reason, recorded_at FROM conflicts ORDER BY id"
+        )
+        return [ConflictRow(i, s, tuple(json.loads(k)), r, why, at) for i, s, k, r, why, at in cur]
+
+    def integrity_check(self) -> str:
+        """SQLite's ``PRAGMA integrity_check``: ``"ok"`` for a sound file."""
+        return "; ".join(str(r[0]) for r in self._conn.execute("PRAGMA integrity_check"))
+
+    def close(self) -> None:
+        self._conn.close()
+
+    def __enter__(self) -> Journal:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def integrity_check(path: str | Path) -> str:
+    """``PRAGMA integrity_check`` of the journal file at ``path`` (opened read-only)."""
+    conn = sqlite3.connect(f"file:{Path(path)}?mode=ro", uri=True)
+    try:
+        return "; ".join(str(r[0]) for r in conn.execute("PRAGMA integrity_check"))
+    finally:
+        conn.close()

@@ -1,0 +1,508 @@
+"""The ASP knowledge base (paper section 3.1, DESIGN 5): clingo, revision, conflicts, a journal.
+
+The encoding is ``reasoning/asp/kb.lp``: sorts ``room/1``, ``object/1``, ``class/1``,
+``step/1``; statics ``is/2``, ``subclass/2``; fluents ``in/2``, ``exists/2``, ``accessible/1`` in
+``holds/2``; the paper's rules (1)-(4) and inertia. This module drives it multi-shot:
+
+* statics and steps are grounded as parameterised ``#program`` parts (typed symbols, no text);
+* a told fact is an external atom, made free and assumed true at every solve; telling a fact at a
+  new step grounds that step only, telling one at a ground step or retracting one grounds nothing;
+* objects and classes become *tellable* (get told-fact externals) when a fact first names them,
+  which keeps the ground program small. Naming one first at a step that is already ground is the
+  one case that rebuilds the program (with the same facts): a fact can't gain an external in a
+  step that is ground.
+
+Revision. A newer observation overrides inertia by rule (4). Told facts that contradict each
+other (no answer set) are a *conflict*: the unsatisfiable core of the told facts' assumptions is
+shrunk to a minimal one, its fact of lowest confidence (then the oldest) is retracted, and a
+:class:`Conflict` records what was kept, what was retracted and why. Solving goes on until an
+answer set exists, so a mission never stops on a contradiction.
+
+Inertia choices (DESIGN 5 leaves them open). ``in/2`` persists both ways (an object seen
+elsewhere, or a "not here", stays so); ``accessible/1`` both ways; ``-holds(exists(C,R),I)``
+persists until an instance of C is placed in R, because objects are static during a mission and
+the priors' Beta β counts these facts at the current step, not only at the step they were told;
+a positive ``exists`` persists only when it was told itself (one derived from ``in/2`` follows
+the object). The contrapositives of rules (1) and (2) let a negative ``exists`` also override
+the inertia of ``in/2`` for objects of that class (the robot looked and the printer wasn't
+there). Answer sets are read as cautious consequences (atoms true in every answer set), which is
+the unique answer set unless a user rule file adds choices.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import clingo
+
+from asppomdp.errors import KBError
+from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
+from reasoning.hierarchy import ClassHierarchy
+from reasoning.journal import Journal, utc_now
+from reasoning.kbprogram import INTERNAL_PREDICATES, KBProgram, Statics
+
+#: Where ``told_*`` externals of a fluent live: (fluent, negated) -> external's name.
+_EXTERNAL = {
+    ("in", False): "told_in",
+    ("in", True): "told_not_in",
+    ("exists", False): "told_exists",
+    ("exists", True): "told_not_exists",
+    ("accessible", False): "told_accessible",
+    ("accessible", True): "told_not_accessible",
+}
+
+
+@dataclass(frozen=True)
+class ToldFact:
+    """One told fact and its provenance. ``seq`` orders facts by when they were told."""
+
+    atom: clingo.Symbol
+    source: str
+    confidence: float
+    seq: int
+    added_at: str
+    journal_id: int | None = None
+
+    @property
+    def text(self) -> str:
+        return str(self.atom)
+
+    @property
+    def step(self) -> int:
+        return self.atom.arguments[1].number
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "atom": self.text,
+            "step": self.step,
+            "source": self.source,
+            "confidence": self.confidence,
+            "added_at": self.added_at,
+        }
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """Told facts with no answer set together: ``retracted`` lost to ``kept``, for ``reason``."""
+
+    step: int
+    kept: tuple[ToldFact, ...]
+    retracted: ToldFact
+    reason: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "step": self.step,
+            "kept": [f.to_json() for f in self.kept],
+            "retracted": self.retracted.to_json(),
+            "reason": self.reason,
+        }
+
+
+def _describe(f: ToldFact) -> str:
+    return f"{f.text} ({f.source}, confidence {f.confidence:g})"
+
+
+def _conflict_reason(kept: Sequence[ToldFact], loser: ToldFact) -> str:
+    if not kept:
+        return f"{_describe(loser)} has no answer set with the rules; retracted it"
+    if all(k.confidence > loser.confidence for k in kept):
+        why = "lower confidence"
+    elif all(k.confidence == loser.confidence for k in kept):
+        why = "equal confidence, older"
+    else:
+        why = "lowest confidence, then oldest"
+    others = ", ".join(_describe(k) for k in kept)
+    return f"{_describe(loser)} contradicts {others}; retracted it ({why})"
+
+
+class KnowledgeBase:
+    """The robot's KB: statics from the world, facts told at run time, answer sets per step.
+
+    ``rooms``, ``objects`` (name -> primary class) and ``hierarchy`` give the statics;
+    ``rule_files`` are extra ``.lp`` files (defaults, exceptions); ``journal_path`` an SQLite
+    journal, whose not-retracted facts are told again on opening; ``steps`` the first horizon;
+    ``tellable`` objects or classes to give told-fact externals from step 1 (say, the targets).
+    """
+
+    def __init__(
+        self,
+        rooms: Iterable[str],
+        objects: Mapping[str, str],
+        hierarchy: ClassHierarchy,
+        *,
+        rule_files: Iterable[str | Path] = (),
+        journal_path: str | Path | None = None,
+        steps: int = 1,
+        tellable: Iterable[str] = (),
+    ) -> None:
+        self._statics = Statics.build(rooms, objects, hierarchy)
+        self._program = KBProgram(self._statics, tuple(Path(p) for p in rule_files))
+        self._active: dict[clingo.Symbol, ToldFact] = {}
+        self._seq = 0
+        self._conflicts: list[Conflict] = []
+        self._revisions = 0
+        self._model: list[clingo.Symbol] | None = None
+        self._journal = Journal(journal_path) if journal_path is not None else None
+        tellable = set(tellable)
+        replay: list[tuple[clingo.Symbol, str, float, str, int]] = []
+        if self._journal is not None:
+            for row in self._journal.active():
+                try:
+                    atom = parse_atom(row.atom)
+                except KBError as exc:
+                    raise KBError(f"KB journal {self._journal.path}: row {row.id}: {exc}") from exc
+                replay.append((atom, row.source, row.confidence, row.added_at, row.id))
+        fluents = [self._check(atom) for atom, *_ in replay]
+        for fl in fluents:
+            tellable.update(self._tellable_names(fl))
+        horizon = max([steps, *(fl.step for fl in fluents)])
+        self._program.build(horizon, self._split_tellable(tellable))
+        for atom, source, confidence, added_at, row_id in replay:
+            self._add_active(atom, source, confidence, added_at, row_id)
+        conflicts = self._resolve()
+        self._journal_write([], conflicts)
+        self._revisions = 0
+
+    # -- construction helpers -------------------------------------------------------------------
+
+    @classmethod
+    def open(
+        cls,
+        journal_path: str | Path,
+        rooms: Iterable[str],
+        objects: Mapping[str, str],
+        hierarchy: ClassHierarchy,
+        **kwargs: Any,
+    ) -> KnowledgeBase:
+        """Reopen the KB journaled at ``journal_path``: every fact not retracted is told again."""
+        return cls(rooms, objects, hierarchy, journal_path=journal_path, **kwargs)
+
+    @classmethod
+    def from_facts(
+        cls,
+        rooms: Iterable[str],
+        objects: Mapping[str, str],
+        hierarchy: ClassHierarchy,
+        known_locations: Mapping[str, str] = {},
+        extra_facts: Iterable[clingo.Symbol | str] = (),
+        rule_files: Iterable[str | Path] = (),
+        journal_path: str | Path | None = None,
+        *,
+        step: int = 1,
+        tellable: Iterable[str] = (),
+    ) -> KnowledgeBase:
+        """A KB that knows ``known_locations`` (object -> room, source ``initial``) at ``step``
+        plus ``extra_facts`` (source ``scenario``; text is parsed with :func:`parse_atom`).
+
+        With a journal, what it holds is told first; facts already there are not told twice.
+        ``revisions`` starts at 0 after these initial facts.
+        """
+        initial = [holds_in(o, r, step) for o, r in known_locations.items()]
+        extra = [parse_atom(f) if isinstance(f, str) else f for f in extra_facts]
+        names = set(tellable) | set(known_locations)
+        kb = cls(
+            rooms,
+            objects,
+            hierarchy,
+            rule_files=rule_files,
+            journal_path=journal_path,
+            steps=step,
+            tellable=names,
+        )
+        kb.tell_many(initial, source="initial")
+        kb.tell_many(extra, source="scenario")
+        kb._revisions = 0
+        return kb
+
+    # -- telling and retracting -----------------------------------------------------------------
+
+    def tell(
+        self, atom: clingo.Symbol | str, *, source: str = "sensor", confidence: float = 1.0
+    ) -> list[Conflict]:
+        """Tell one fact, e.g. ``holds_in("printer1", "office", 2)``; returns the conflicts it
+        caused (already resolved). Telling a fact that is already told changes nothing."""
+        return self.tell_many([atom], source=source, confidence=confidence)
+
+    def tell_many(
+        self,
+        atoms: Iterable[clingo.Symbol | str],
+        *,
+        source: str = "sensor",
+        confidence: float = 1.0,
+    ) -> list[Conflict]:
+        """Tell several facts in one transaction (one grounding, one solve)."""
+        if not isinstance(source, str) or not source:
+            raise KBError(f"fact source {source!r} is not a non-empty string")
+        if isinstance(confidence, bool) or not 0.0 <= float(confidence) <= 1.0:
+            raise KBError(f"fact confidence {confidence!r} is not in [0, 1]")
+        symbols = [parse_atom(a) if isinstance(a, str) else a for a in atoms]
+        fluents = [self._check(s) for s in symbols]
+        new: list[tuple[clingo.Symbol, Fluent]] = []
+        for sym, fl in zip(symbols, fluents):
+            if sym not in self._active and all(sym != n for n, _ in new):
+                new.append((sym, fl))
+        if not new:
+            return []
+        self._make_tellable([fl for _, fl in new])
+        now = utc_now()
+        added = [self._add_active(sym, source, float(confidence), now, None) for sym, _ in new]
+        conflicts = self._resolve()
+        self._journal_write(added, conflicts)
+        self._revisions += 1
+        return conflicts
+
+    def retract(self, atom: clingo.Symbol | str, *, reason: str = "retracted") -> bool:
+        """Withdraw a told fact (its external becomes false; nothing is re-ground).
+
+        Returns False when the fact was not told (or was already retracted).
+        """
+        sym = parse_atom(atom) if isinstance(atom, str) else atom
+        self._check(sym)
+        fact = self._active.pop(sym, None)
+        if fact is None:
+            return False
+        self._program.set_told(self._external(sym), False)
+        self._model = None
+        if self._journal is not None and fact.journal_id is not None:
+            with self._journal.transaction():
+                self._journal.retract(fact.journal_id, reason, utc_now())
+        self._revisions += 1
+        return True
+
+    # -- reading --------------------------------------------------------------------------------
+
+    @property
+    def current_step(self) -> int:
+        """The last ground step (the horizon of :meth:`answer_set` by default)."""
+        return self._program.horizon
+
+    @property
+    def facts(self) -> tuple[ToldFact, ...]:
+        """The told facts in force, oldest first."""
+        return tuple(sorted(self._active.values(), key=lambda f: f.seq))
+
+    @property
+    def conflicts(self) -> tuple[Conflict, ...]:
+        """The conflicts resolved since this KB was built or opened."""
+        return tuple(self._conflicts)
+
+    @property
+    def revisions(self) -> int:
+        """Tell and retract calls that changed the KB since it was built (initial facts and the
+        journal's replay not counted)."""
+        return self._revisions
+
+    @property
+    def journal(self) -> Journal | None:
+        return self._journal
+
+    def advance(self, step: int) -> None:
+        """Ground steps up to ``step`` (inertia carries every fluent forward)."""
+        self._program.ground_to(step)
+        self._model = None
+
+    def symbols(self, step: int | None = None) -> list[clingo.Symbol]:
+        """The answer set up to ``step`` (default :attr:`current_step`) as clingo symbols, sorted;
+        internal atoms left out, atoms of user rule files included."""
+        if step is not None:
+            if step > self.current_step:
+                self.advance(step)
+        if self._model is None:
+            model = self._program.consequences(self._assumptions())
+            if model is None:  # _resolve keeps the told facts satisfiable
+                raise KBError("the KB has no answer set")
+            self._model = sorted(s for s in model if s.name not in INTERNAL_PREDICATES)
+        if step is None or step >= self.current_step:
+            return list(self._model)
+        return [s for s in self._model if _step_of(s, default=step) <= step]
+
+    def answer_set(self, step: int | None = None) -> frozenset[str]:
+        """:meth:`symbols` as strings in clingo's syntax."""
+        return frozenset(str(s) for s in self.symbols(step))
+
+    def holds(self, atom: clingo.Symbol | str) -> bool | None:
+        """True if ``atom`` is in the answer set, False if its complement is, None if unknown."""
+        sym = parse_atom(atom) if isinstance(atom, str) else atom
+        fl = check_atom(sym)
+        atoms = set(self.symbols(max(fl.step, self.current_step)))
+        if sym in atoms:
+            return True
+        if clingo.Function(sym.name, sym.arguments, not sym.positive) in atoms:
+            return False
+        return None
+
+    def _fluents_at(self, step: int | None, name: str, positive: bool) -> list[tuple[str, ...]]:
+        at = self.current_step if step is None else step
+        out = []
+        for s in self.symbols(at):
+            if s.name == "holds" and s.positive == positive and len(s.arguments) == 2:
+                fluent, i = s.arguments
+                if i.type == clingo.SymbolType.Number and i.number == at and fluent.name == name:
+                    out.append(tuple(a.name for a in fluent.arguments))
+        return out
+
+    def known_locations(self, step: int | None = None) -> dict[str, str]:
+        """Object -> room for every ``holds(in(O,R),step)`` (the priors' known objects)."""
+        return {o: r for o, r in self._fluents_at(step, "in", True)}
+
+    def known_absent(self, step: int | None = None) -> set[tuple[str, str]]:
+        """``(class, room)`` for every ``-holds(exists(C,R),step)`` (the priors' Beta β)."""
+        return {(c, r) for c, r in self._fluents_at(step, "exists", False)}
+
+    def known_present(self, step: int | None = None) -> set[tuple[str, str]]:
+        """``(class, room)`` for every ``holds(exists(C,R),step)``."""
+        return {(c, r) for c, r in self._fluents_at(step, "exists", True)}
+
+    def accessible_rooms(self, step: int | None = None) -> set[str]:
+        return {r for (r,) in self._fluents_at(step, "accessible", True)}
+
+    def inaccessible_rooms(self, step: int | None = None) -> set[str]:
+        return {r for (r,) in self._fluents_at(step, "accessible", False)}
+
+    def close(self) -> None:
+        if self._journal is not None:
+            self._journal.close()
+
+    # -- internals ------------------------------------------------------------------------------
+
+    def _check(self, atom: clingo.Symbol) -> Fluent:
+        fl = check_atom(atom)
+        kinds = {"in": ("object", "room"), "exists": ("class", "room"), "accessible": ("room",)}
+        for kind, name in zip(kinds[fl.name], fl.args):
+            if name not in getattr(self._statics, kind + "_names"):
+                raise KBError(f"told fact {atom}: unknown {kind} {name!r}")
+        return fl
+
+    @staticmethod
+    def _tellable_names(fl: Fluent) -> set[str]:
+        return {fl.args[0]} if fl.name in ("in", "exists") else set()
+
+    def _split_tellable(self, names: Iterable[str]) -> tuple[set[str], set[str]]:
+        objects, classes = set(), set()
+        for n in names:
+            if n in self._statics.object_names:
+                objects.add(n)
+            elif n in self._statics.class_names:
+                classes.add(n)
+            else:
+                raise KBError(f"tellable name {n!r} is neither an object nor a class of the KB")
+        return objects, classes
+
+    def _external(self, atom: clingo.Symbol) -> clingo.Symbol:
+        fl = check_atom(atom)
+        args = [clingo.Function(a) for a in fl.args]
+        return clingo.Function(_EXTERNAL[(fl.name, fl.negated)], [*args, clingo.Number(fl.step)])
+
+    def _make_tellable(self, fluents: Sequence[Fluent]) -> None:
+        """Ground what telling ``fluents`` needs: new steps, new tellable objects or classes."""
+        objects, classes = self._split_tellable(
+            n for fl in fluents for n in self._tellable_names(fl)
+        )
+        horizon = max(fl.step for fl in fluents)
+        late = [
+            fl
+            for fl in fluents
+            if fl.step <= self._program.horizon
+            and not self._program.has_external(self._external(fl.symbol))
+        ]
+        if late:  # a new name at a ground step: rebuild with the same facts
+            self._program.build(
+                max(horizon, self._program.horizon),
+                (
+                    self._program.tellable_objects | objects,
+                    self._program.tellable_classes | classes,
+                ),
+            )
+            for sym in self._active:
+                self._program.set_told(self._external(sym), None)
+        else:
+            self._program.ground_to(horizon, objects, classes)
+        self._model = None
+
+    def _add_active(
+        self, sym: clingo.Symbol, source: str, confidence: float, added_at: str, row: int | None
+    ) -> ToldFact:
+        self._seq += 1
+        fact = ToldFact(sym, source, confidence, self._seq, added_at, row)
+        self._active[sym] = fact
+        self._program.set_told(self._external(sym), None)
+        self._model = None
+        return fact
+
+    def _literal(self, fact: ToldFact) -> int:
+        return self._program.literal(self._external(fact.atom))
+
+    def _assumptions(self, only: Iterable[ToldFact] | None = None) -> list[int]:
+        """Literals assuming the told facts (``only`` of them, the other told ones false)."""
+        keep = set(self._active) if only is None else {f.atom for f in only}
+        lits = []
+        for sym in self._active:
+            lit = self._program.literal(self._external(sym))
+            lits.append(lit if sym in keep else -lit)
+        return lits
+
+    def _resolve(self) -> list[Conflict]:
+        """Retract told facts until the KB has an answer set; one :class:`Conflict` each."""
+        conflicts: list[Conflict] = []
+        while True:
+            core = self._program.core(self._assumptions())
+            if core is None:
+                break
+            in_core = [
+                f for f in self.facts if self._program.literal(self._external(f.atom)) in core
+            ]
+            if not in_core:
+                raise KBError(
+                    "the KB has no answer set even without told facts: check the rule files "
+                    + ", ".join(str(p) for p in self._program.rule_files)
+                )
+            minimal = list(in_core)
+            for f in in_core:  # deletion-based minimisation of the core
+                rest = [g for g in minimal if g is not f]
+                if rest and self._program.core(self._assumptions(rest)) is not None:
+                    minimal = rest
+            loser = min(minimal, key=lambda f: (f.confidence, f.seq))
+            kept = tuple(f for f in minimal if f is not loser)
+            step = max(f.step for f in minimal)
+            conflicts.append(Conflict(step, kept, loser, _conflict_reason(kept, loser)))
+            del self._active[loser.atom]
+            self._program.set_told(self._external(loser.atom), False)
+        self._conflicts.extend(conflicts)
+        if conflicts:
+            self._model = None
+        return conflicts
+
+    def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:
+        """One transaction: the new facts, the conflicts' retractions and records."""
+        if self._journal is None or (not added and not conflicts):
+            return
+        now = utc_now()
+        with self._journal.transaction():
+            ids: dict[int, int] = {}
+            for f in added:
+                ids[f.seq] = self._journal.add(f.text, f.step, f.source, f.confidence, f.added_at)
+                fact = ToldFact(f.atom, f.source, f.confidence, f.seq, f.added_at, ids[f.seq])
+                if f.atom in self._active and self._active[f.atom].seq == f.seq:
+                    self._active[f.atom] = fact
+            for c in conflicts:
+                lost = ids.get(c.retracted.seq, c.retracted.journal_id)
+                assert lost is not None
+                self._journal.retract(lost, c.reason, now)
+                kept = tuple(i for k in c.kept if (i := ids.get(k.seq, k.journal_id)) is not None)
+                self._journal.add_conflict(c.step, kept, lost, c.reason, now)
+
+
+def _step_of(s: clingo.Symbol, default: int) -> int:
+    """The step of a KB atom (``holds``/``-holds``/``step``); ``default`` for statics and user
+    atoms."""
+    if s.name == "holds" and len(s.arguments) == 2:
+        i = s.arguments[1]
+    elif s.name == "step" and len(s.arguments) == 1:
+        i = s.arguments[0]
+    else:
+        return default
+    return i.number if i.type == clingo.SymbolType.Number else default

@@ -1,0 +1,2 @@
+x :- .
+this is not asp
