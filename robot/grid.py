@@ -167,6 +167,10 @@ class GridBackend:
     def is_door_open(self, cell: Cell) -> bool:
         return self._open.get(cell, True)
 
+    def is_room_open(self, room: str) -> bool:
+        """Whether every door of ``room`` is open in the true world."""
+        return all(self._open[c] for c, d in self._doors.items() if d.room == room)
+
     def set_door(self, room: str, is_open: bool) -> None:
         """Open or close the doors of ``room`` in the true world (fault injection in tests)."""
         for cell, d in self._doors.items():

@@ -1,0 +1,433 @@
+"""A mission: the state the behaviour tree works on, and the steps it takes.
+
+:class:`Mission` binds the KB (:mod:`bt.knowledge`), the POMDPs (:mod:`pomdp`) and a robot
+backend (:mod:`robot.backend`). Each method is one stage of DESIGN 8 and is called by exactly one
+kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and ``reasoning``.
+
+Time (DESIGN 6): a VS action costs 1 unit plus ``travel_cost`` per cell driven; a question costs
+2 units. A KB step is one VS action (or question): facts learned then are told at that step.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from asppomdp.grid import Cell
+from bt.knowledge import KBFacts, MissionKB
+from pomdp.existence import ExistenceTracker, termination
+from pomdp.grid_model import FloatArray, SearchGrid
+from pomdp.human import HumanRates, Question, SimulatedHuman, choose_question, normalized_entropy
+from pomdp.merging import BeliefMerger, Merger, make_merger
+from pomdp.policies import NoActionError, Policy, make_policy
+from pomdp.sensing import SensingModel
+from pomdp.sp_pomdp import SceneProcessor, SPAction, SPConfig, sp_to_vs_observation, vs_to_sp_belief
+from pomdp.visibility import VSAction
+from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
+from reasoning.priors import Prior, compute_prior
+from robot.backend import Backend, Navigation, NavStatus, Scene
+from robot.world import World
+
+
+@dataclass(frozen=True)
+class MissionConfig:
+    """Knobs of one mission; defaults are DESIGN 6's."""
+
+    policy: str = "info-gain"
+    merge: str = "bayesian"
+    existence: str = "paper"  # "paper" | "exact" | "off"
+    found_threshold: float = 0.8
+    absent_threshold: float = 0.9
+    travel_cost: float = 0.1
+    time_limit_units: float | None = 100.0
+    entropy_threshold: float = 0.6
+    human_presence_prob: float = 0.5
+    human_rates: HumanRates = field(default_factory=HumanRates)
+    human_confidence: float = 0.7  # confidence of a human's answer told to the KB
+    sharpen: bool = False  # let the SP region sharpen the VS observation (DESIGN 6 option)
+    max_steps: int = 400  # a safety net when there is no time limit
+
+
+class Mission:
+    """One search for ``world.target`` by ``backend``, with the KB in ``kb``."""
+
+    def __init__(
+        self,
+        world: World,
+        backend: Backend,
+        kb: MissionKB,
+        sensing: SensingModel,
+        config: MissionConfig,
+        rng: np.random.Generator,
+    ) -> None:
+        self.world = world
+        self.backend = backend
+        self.kb = kb
+        self.sensing = sensing
+        self.config = config
+        self.rng = rng
+        self.target = world.target
+        self.plan = world.floorplan
+        self.time_model = TimeModel(travel_cost=config.travel_cost)
+        self.policy: Policy = make_policy(config.policy, rng)
+        self.sp_config = SPConfig.from_sensing(sensing.sp)
+        self.human = SimulatedHuman(config.human_rates, rng, self.plan.rooms)
+        self.inaccessible: frozenset[str] = frozenset()
+        self.grid = self._grid()
+        self.vs = VSPomdp(self.grid, sensing, self.time_model)
+        self.merger: Merger = make_merger(config.merge, self.grid)
+        self.belief: FloatArray = self.grid.uniform_belief()
+        self.existence = ExistenceTracker(0.0, sensing.vs.false_positive, _mode(config.existence))
+        self.facts: KBFacts | None = None
+        self.prior: Prior | None = None
+        self._merged_once = False
+        self._absent_prior: float | None = None
+        self.kb_dirty = False
+        # bookkeeping for the outcome
+        self.time_units = 0.0
+        self.path_length_m = 0.0
+        self.robot_path: list[Cell] = [backend.robot_cell()]
+        self.human_queries = 0
+        self.decisions = 0
+        self.planning_s = 0.0
+        self.failed_steps = 0
+        self.steps = 0
+        self.outcome: str | None = None
+        self.claimed_cell: Cell | None = None
+        self.events: list[dict[str, Any]] = []
+        self.last_human_reason = ""
+        self.question: Question | None = None
+        self.answer: Any = None
+        self.action: VSAction | None = None
+        self.nav: Navigation | None = None
+        self.nav_status: NavStatus | None = None
+        self._nav_start_m = 0.0
+        self.scene: Scene | None = None
+        self.sp: SceneProcessor | None = None
+        self._region_of_state: np.ndarray | None = None
+        self._last_sp: tuple[SPAction, bool] | None = None
+        self.observation: VSObservation | None = None
+        self._failed_viewpoints: set[Cell] = set()
+
+    # ------------------------------------------------------------------ grid and accessibility
+    def _grid(self) -> SearchGrid:
+        opaque = self.plan.walls  # the robot believes doors open until it finds them closed
+        return SearchGrid.from_arrays(
+            self.plan.room_index,
+            opaque,
+            self.plan.passable_with(set()) | _door_mask(self.plan),
+            self.plan.cell_size_m,
+            self.plan.rooms,
+            inaccessible=sorted(self.inaccessible),
+        )
+
+    def _set_inaccessible(self, rooms: frozenset[str]) -> None:
+        """Rebuild the search space when the set of inaccessible rooms changes."""
+        if rooms == self.inaccessible:
+            return
+        old_grid, old_belief = self.grid, self.belief
+        self.inaccessible = rooms
+        self.grid = self._grid()
+        self.vs = VSPomdp(self.grid, self.sensing, self.time_model)
+        belief = self.grid.from_map(old_grid.to_map(old_belief))
+        total = float(belief.sum())
+        self.belief = belief / total if total > 0 else self.grid.uniform_belief()
+        old_merger = self.merger
+        self.merger = make_merger(self.config.merge, self.grid)
+        if isinstance(old_merger, BeliefMerger) and isinstance(self.merger, BeliefMerger):
+            self.merger.factor = old_merger.factor
+        self.events.append({"step": self.kb.step, "event": "rooms", "inaccessible": sorted(rooms)})
+
+    # ------------------------------------------------------------------ KB, prior, merge
+    def query_kb(self) -> KBFacts:
+        self.facts = self.kb.snapshot()
+        self._set_inaccessible(self.facts.inaccessible)
+        return self.facts
+
+    def generate_prior(self) -> Prior:
+        assert self.facts is not None
+        f = self.facts
+        self.prior = compute_prior(
+            self.target.name,
+            self.target.cls,
+            self.world.hierarchy,
+            self.plan.rooms,
+            f.locations,
+            self.kb.classes,
+            absent=f.absent,
+            human_rooms=f.target_rooms,
+        )
+        self.kb_dirty = False
+        return self.prior
+
+    def _room_prior(self) -> FloatArray:
+        assert self.prior is not None
+        p = self.prior.dirichlet.copy()
+        acc = np.array(self.grid.accessible, dtype=bool)
+        p[~acc] = 0.0
+        return p / p.sum() if p.sum() > 0 else np.where(acc, 1.0 / max(1, acc.sum()), 0.0)
+
+    def merge_prior(self) -> None:
+        assert self.prior is not None
+        room_prior = self._room_prior()
+        if not self._merged_once:
+            self.belief = self.merger.merge(self.belief, room_prior, self.prior.alpha0)
+            self._merged_once = True
+        else:
+            self.belief = self.merger.remerge(self.belief, room_prior, self.prior.alpha0)
+        self._reprior_absent(self.prior.p_absent)
+
+    def _reprior_absent(self, new_prior: float) -> None:
+        """Swap the prior part of p(¬E), keeping the evidence gathered since (as an odds ratio)."""
+        if self.config.existence == "off":
+            return
+        if self._absent_prior is None:
+            self.existence.reset(new_prior)
+        else:
+            evidence = _odds(self.existence.p_absent) / max(_odds(self._absent_prior), 1e-300)
+            o = _odds(new_prior) * evidence
+            self.existence.reset(o / (1.0 + o) if math.isfinite(o) else 1.0)
+        self._absent_prior = new_prior
+
+    # ------------------------------------------------------------------ human feedback
+    def need_human(self) -> bool:
+        present = bool(self.rng.random() < self.config.human_presence_prob)
+        h = normalized_entropy(self.belief)
+        need = present and h > self.config.entropy_threshold
+        self.last_human_reason = (
+            f"human {'near' if present else 'away'}, H/lnN={h:.2f} "
+            f"(threshold {self.config.entropy_threshold:.2f})"
+        )
+        return need
+
+    def ask_human(self) -> tuple[Question, Any]:
+        doubtful = self.kb.closed_rooms_seen
+        room_prior = self.prior.dirichlet if self.prior is not None else None
+        q = choose_question(self.belief, self.grid, doubtful, room_prior)
+        if q.kind == "where":
+            truth: str | bool | None = (
+                self.world.object(self.target.name).room if self.target.present else None
+            )
+        else:
+            assert q.room is not None
+            truth = self._door_open(q.room)
+        a = self.human.answer(q, truth)
+        self.time_units += self.time_model.question_units
+        self.human_queries += 1
+        self.kb.advance()
+        conf = self.config.human_confidence
+        if not a.unknown:
+            if q.kind == "where" and a.room is not None:
+                self.kb.tell_location(self.target.name, a.room, "human", conf)
+            elif q.kind == "accessible" and q.room is not None and a.accessible is not None:
+                self.kb.tell_accessible(q.room, a.accessible, "human", conf)
+            self.kb_dirty = True
+        self.question, self.answer = q, a
+        self.events.append(
+            {"step": self.kb.step, "event": "question", "kind": q.kind, "room": q.room,
+             "unknown": a.unknown, "answer_room": a.room, "accessible": a.accessible,
+             "correct": a.correct}
+        )  # fmt: skip
+        return q, a
+
+    def _door_open(self, room: str) -> bool:
+        """The truth a simulated human knows: are the doors of ``room`` open in the world?"""
+        is_open = getattr(self.backend, "is_room_open", None)
+        if callable(is_open):
+            return bool(is_open(room))
+        return all(d.is_open for d in self.plan.doors_of(room))
+
+    # ------------------------------------------------------------------ acting
+    def select_action(self) -> VSAction | None:
+        t0 = time.perf_counter()
+        try:
+            action = self.policy.choose(self.belief, self.backend.robot_cell(), self.vs)
+        except NoActionError:
+            action = None
+        self.planning_s += time.perf_counter() - t0
+        self.decisions += 1
+        self.action = action
+        if action is None:
+            self.events.append({"step": self.kb.step, "event": "no-action"})
+            self._decide_without_action()
+        return action
+
+    def _decide_without_action(self) -> None:
+        """No reachable viewpoint is left: judge the target absent (what is left can't be seen)."""
+        self.outcome = "absent"
+
+    def start_navigation(self) -> None:
+        assert self.action is not None
+        self._nav_start_m = self.path_length_m
+        self.nav = self.backend.navigate(self.action.viewpoint_cell, self.inaccessible)
+        self.nav_status = None
+
+    def step_navigation(self) -> NavStatus:
+        assert self.nav is not None
+        status = self.nav.step()
+        self.nav_status = status
+        self.path_length_m = self._nav_start_m + status.path_length_m
+        if self.robot_path[-1] != status.cell:
+            self.robot_path.append(status.cell)
+        if status.state == "blocked" and status.blocked_room is not None:
+            self.kb.advance()
+            self.kb.tell_accessible(status.blocked_room, False, "sensor", 1.0)
+            self.kb_dirty = True
+            self.events.append(
+                {"step": self.kb.step, "event": "door-closed", "room": status.blocked_room}
+            )
+        elif status.state in ("stuck", "unreachable"):
+            self.events.append({"step": self.kb.step, "event": status.state, "at": status.cell})
+        return status
+
+    def end_navigation(self, cancelled: bool = False) -> None:
+        if self.nav is None:
+            return
+        if cancelled:
+            self.nav.cancel()
+        driven_cells = (self.path_length_m - self._nav_start_m) / self.plan.cell_size_m
+        self.time_units += self.config.travel_cost * driven_cells
+        self.nav = None
+
+    def start_scene(self) -> None:
+        assert self.action is not None
+        self.scene = self.backend.observe(self.action.target_cell)
+        region = self.scene.region_of_cells(self.grid.state_cells)
+        self._region_of_state = region
+        b0 = vs_to_sp_belief(self.belief, region, self.sp_config.n_regions)
+        self.sp = SceneProcessor(self.sp_config, b0)
+        self._last_sp = None
+
+    def step_scene(self) -> bool:
+        """One SP step: apply the next operator, or reach the terminal decision (True)."""
+        assert self.sp is not None and self.scene is not None
+        act = self.sp.next_action()
+        if act.terminal:
+            return True
+        assert act.operator is not None and act.region is not None
+        res = self.scene.apply(act.operator, act.region, self.target.cls)
+        self.sp.update(act, res.detected)
+        self._last_sp = (act, res.detected)
+        return False
+
+    def scene_feedback(self) -> str:
+        if self.sp is None:
+            return ""
+        if self.sp.done:
+            region, conf = self.sp.result()
+            return f"declared {'not here' if region is None else f'region {region}'} ({conf:.2f})"
+        if self._last_sp is not None:
+            act, det = self._last_sp
+            return f"{act.operator} on region {act.region}: {'+' if det else '-'}"
+        return "started"
+
+    def update_beliefs(self) -> VSObservation:
+        assert self.sp is not None and self.action is not None and self.scene is not None
+        region, conf = self.sp.result()
+        obs = sp_to_vs_observation(region, conf, self._region_of_state, self.config.sharpen)
+        k = self.action.index
+        if self.config.existence != "off":
+            self.existence.observe(self.vs, self.belief, k, obs)
+        self.belief, _ = self.vs.update(self.belief, k, obs)
+        self.observation = obs
+        self.time_units += self.time_model.action_units
+        self.steps += 1
+        self.kb.advance()
+        for seen in self.scene.seen_objects():
+            if self.rng.random() < seen.confidence:
+                room = self.plan.room_of(seen.cell)
+                if room is not None and self.kb.tell_location(
+                    seen.name, room, "sensor", seen.confidence
+                ):
+                    self.kb_dirty = True
+        self.scene = None
+        return obs
+
+    def note_failed_step(self) -> None:
+        self.failed_steps += 1
+        self.time_units += 0.0
+
+    # ------------------------------------------------------------------ termination
+    @property
+    def p_absent(self) -> float:
+        return 0.0 if self.config.existence == "off" else self.existence.p_absent
+
+    def check_termination(self) -> str | None:
+        if self.outcome is not None:
+            return self.outcome
+        t = termination(
+            self.belief,
+            self.p_absent,
+            self.config.found_threshold,
+            self.config.absent_threshold,
+            self.grid,
+        )
+        if t is not None:
+            self.outcome = t.outcome
+            self.claimed_cell = t.cell
+        elif (
+            self.config.time_limit_units is not None
+            and self.time_units >= self.config.time_limit_units
+        ) or self.steps + self.failed_steps >= self.config.max_steps:
+            self.outcome = "timeout"
+        if self.outcome in ("timeout",) and self.belief.size:
+            self.claimed_cell = self.grid.cell_of_state(int(np.argmax(self.belief)))
+        return self.outcome
+
+    # ------------------------------------------------------------------ views for the tree
+    def belief_map(self) -> FloatArray:
+        return self.grid.to_map(self.belief)
+
+    def blackboard_value(self, key: str) -> Any:
+        if key == "belief":
+            return self.belief_map()
+        if key == "prior":
+            return None if self.prior is None else self.prior.as_json()
+        if key == "p_absent":
+            return self.p_absent
+        if key == "question":
+            return None if self.question is None else f"{self.question.kind}:{self.question.room}"
+        if key == "answer":
+            a = self.answer
+            if a is None:
+                return None
+            return "unknown" if a.unknown else (a.room or a.accessible)
+        if key == "action":
+            a = self.action
+            return None if a is None else {"look_at": a.target_cell, "from": a.viewpoint_cell}
+        if key == "nav":
+            s = self.nav_status
+            return None if s is None else {"state": s.state, "cell": s.cell}
+        if key == "scene":
+            return self.scene_feedback()
+        if key == "observation":
+            o = self.observation
+            return None if o is None else {"detected": o.detected, "confidence": o.confidence}
+        if key == "time_units":
+            return round(self.time_units, 6)
+        if key == "kb_step":
+            return self.kb.step
+        if key == "kb_revisions":
+            return self.kb.revisions
+        if key == "outcome":
+            return self.outcome
+        raise KeyError(key)
+
+
+def _mode(existence: str) -> Any:
+    return "exact" if existence == "exact" else "paper"
+
+
+def _odds(p: float) -> float:
+    return math.inf if p >= 1.0 else p / (1.0 - p)
+
+
+def _door_mask(plan: Any) -> np.ndarray:
+    mask = np.zeros(plan.shape, dtype=bool)
+    for d in plan.doors:
+        mask[d.cell] = True
+    return mask

@@ -1,0 +1,283 @@
+"""Build a mission from a scenario and run its behaviour tree to the end.
+
+One ``numpy.random.Generator`` seeded with the run's seed draws the world first and then every
+random choice of the mission (policy ties, the human, the grid backend's sensing), so the same
+seed gives the same run.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+import py_trees
+
+from asppomdp.errors import AspPomdpError
+from asppomdp.grid import Cell
+from bt.knowledge import open_mission_kb
+from bt.mission import Mission, MissionConfig
+from bt.trace import TraceWriter
+from bt.tree import build_tree
+from pomdp.human import HumanRates
+from pomdp.sensing import SensingModel, load_sensing_model
+from pomdp.vs_pomdp import VSPomdp
+from robot.generator import build_world
+from robot.grid import GridBackend, GridSensing
+from robot.scenario import Scenario
+from robot.world import World
+
+SIMS = ("bullet", "grid")
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    sim: str = "bullet"
+    seed: int | None = None
+    target: str | None = None
+    policy: str | None = None
+    merge: str | None = None
+    existence: str | None = None
+    knowledge_fraction: float | None = None
+    kb_path: str | None = None
+    gui: bool = False
+    entropy_threshold: float | None = None
+    time_limit_units: float | None = None
+    max_ticks: int = 200_000
+
+
+def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
+    s, h = scenario.search, scenario.human
+    cfg = MissionConfig(
+        policy=s.policy,
+        merge=s.merge,
+        existence=s.existence,
+        found_threshold=s.found_threshold,
+        absent_threshold=s.absent_threshold,
+        travel_cost=s.travel_cost,
+        time_limit_units=scenario.time_limit_units,
+        entropy_threshold=h.entropy_threshold,
+        human_presence_prob=h.presence_prob,
+        human_rates=HumanRates(h.p_correct, h.p_unknown, h.p_wrong),
+    )
+    overrides: dict[str, Any] = {}
+    for key in ("policy", "merge", "existence", "entropy_threshold", "time_limit_units"):
+        value = getattr(opts, key)
+        if value is not None:
+            overrides[key] = value
+    return replace(cfg, **overrides)
+
+
+def grid_sensing(world: World, sensing: SensingModel, time_model: Any = None) -> GridSensing:
+    """The grid backend's sensing, from the VS-POMDP of the *true* floor plan (closed doors
+    occlude), so the backend samples exactly the model the planner uses."""
+    from pomdp.grid_model import SearchGrid
+
+    plan = world.floorplan
+    truth = SearchGrid.from_arrays(
+        plan.room_index, plan.opaque, plan.passable | _doors(plan), plan.cell_size_m, plan.rooms
+    )
+    vs = VSPomdp(truth, sensing)
+    acts = vs.actions
+    regions = sensing.sp.regions
+    shape = plan.shape
+    by_vp: dict[tuple[Cell, int], int] = {}
+    for k in range(acts.n_actions):
+        vr, vc = acts.viewpoints[k]
+        by_vp.setdefault(((int(vr), int(vc)), int(acts.target_states[k])), k)
+
+    def view(viewpoint: Cell, look_at: Cell) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        state = int(truth.state_of_cell[look_at]) if truth.state_mask[look_at] else -1
+        k = by_vp.get((viewpoint, state))
+        if k is None:  # the line of sight is blocked in the true world (a closed door)
+            return (
+                np.zeros(shape, bool),
+                np.zeros(shape),
+                np.full(shape, -1, dtype=np.int64),
+            )
+        in_view = truth.to_map(acts.view_mask(k).astype(float)) > 0
+        p = acts.p_detect_map(k)
+        region = np.full(shape, -1, dtype=np.int64)
+        reg_states = acts.region_of_states(k, regions)
+        cells = truth.state_cells
+        region[cells[:, 0], cells[:, 1]] = reg_states
+        return in_view, p, region
+
+    ops = {o.name: (o.tpr, o.fpr) for o in sensing.sp.operators}
+    return GridSensing(view=view, operators=ops, p_max=sensing.vs.p_max, regions_shape=regions)
+
+
+def _doors(plan: Any) -> np.ndarray:
+    mask = np.zeros(plan.shape, dtype=bool)
+    for d in plan.doors:
+        mask[d.cell] = True
+    return mask
+
+
+def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.Generator,
+                 gui: bool = False) -> Any:  # fmt: skip
+    if sim == "grid":
+        return GridBackend(world, grid_sensing(world, sensing), rng)
+    if sim == "bullet":
+        from robot.bullet.backend import BulletBackend
+
+        return BulletBackend(world, gui=gui)
+    raise AspPomdpError(f"--sim: unknown simulator {sim!r} (bullet, grid)")
+
+
+@dataclass
+class MissionRun:
+    """A mission ready to tick: the tree, the mission and what it was built from."""
+
+    scenario: Scenario
+    world: World
+    mission: Mission
+    tree: py_trees.trees.BehaviourTree
+    options: RunOptions
+    seed: int
+
+
+def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
+    seed = scenario.seed if opts.seed is None else opts.seed
+    rng = np.random.default_rng(seed)
+    targets = [opts.target] if opts.target else None
+    world = build_world(scenario, rng, targets=targets, knowledge_fraction=opts.knowledge_fraction)
+    sensing = load_sensing_model(scenario.sensing_model)
+    backend = make_backend(opts.sim, world, sensing, rng, opts.gui)
+    kb = open_mission_kb(scenario, world, opts.kb_path)
+    mission = Mission(world, backend, kb, sensing, mission_config(scenario, opts), rng)
+    tree = py_trees.trees.BehaviourTree(build_tree())
+    tree.setup(mission=mission)
+    return MissionRun(scenario, world, mission, tree, opts, seed)
+
+
+def run_mission(
+    run: MissionRun,
+    trace: IO[str] | None = None,
+    progress: Callable[[Mission, int], None] | None = None,
+) -> dict[str, Any]:
+    """Tick the tree until the mission is decided; the outcome document (DESIGN 9 keys)."""
+    t0 = time.perf_counter()
+    writer = None
+    if trace is not None:
+        writer = TraceWriter(trace, run.tree.root)
+    snapshot = py_trees.visitors.SnapshotVisitor()
+    run.tree.visitors.append(snapshot)
+    ticks = 0
+    try:
+        while (
+            run.tree.root.status
+            not in (
+                py_trees.common.Status.SUCCESS,
+                py_trees.common.Status.FAILURE,
+            )
+            or ticks == 0
+        ):
+            run.tree.tick()
+            ticks += 1
+            if writer is not None:
+                writer.after_tick(run.tree, snapshot.visited)
+            if progress is not None:
+                progress(run.mission, ticks)
+            if ticks >= run.options.max_ticks:
+                run.mission.outcome = run.mission.outcome or "timeout"
+                break
+    finally:
+        run.mission.backend.close()
+        run.mission.kb.close()
+    return outcome_document(run, ticks, time.perf_counter() - t0)
+
+
+def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, Any]:
+    m = run.mission
+    target = run.world.target
+    true_cell = list(run.world.object(target.name).cell) if target.present else None
+    claimed = list(m.claimed_cell) if m.claimed_cell is not None else None
+    error = None
+    if true_cell is not None and claimed is not None:
+        error = max(abs(true_cell[0] - claimed[0]), abs(true_cell[1] - claimed[1]))
+    if target.present:
+        success = m.outcome == "found" and error is not None and error <= 1
+    else:
+        success = m.outcome == "absent"
+    shortest = _shortest_view_path_m(run, true_cell)
+    spl = 0.0
+    if success:
+        spl = 1.0 if shortest == 0 else shortest / max(m.path_length_m, shortest)
+    return {
+        "scenario": run.scenario.name,
+        "sim": run.options.sim,
+        "seed": run.seed,
+        "target": target.name,
+        "target_class": target.cls,
+        "target_present": target.present,
+        "outcome": m.outcome,
+        "claimed_cell": claimed,
+        "true_cell": true_cell,
+        "error_cells": error,
+        "success": bool(success),
+        "spl": round(spl, 6),
+        "time_units": round(m.time_units, 6),
+        "path_length_m": round(m.path_length_m, 6),
+        "shortest_path_m": round(shortest, 6),
+        "human_queries": m.human_queries,
+        "kb_revisions": m.kb.revisions,
+        "kb_conflicts": len(m.kb.conflicts),
+        "ticks": ticks,
+        "decisions": m.decisions,
+        "planning_s_per_decision": round(m.planning_s / max(1, m.decisions), 9),
+        "p_absent": round(m.p_absent, 6),
+        "belief_max": round(float(m.belief.max()) if m.belief.size else 0.0, 6),
+        "policy": m.config.policy,
+        "merge": m.config.merge,
+        "existence": m.config.existence,
+        "events": m.events,
+        "wall_s": round(wall_s, 3),
+    }
+
+
+def _shortest_view_path_m(run: MissionRun, true_cell: list[int] | None) -> float:
+    """Length of the shortest drive from the start to a viewpoint of the target's cell."""
+    if true_cell is None:
+        return 0.0
+    m = run.mission
+    grid = m.grid
+    cell = (true_cell[0], true_cell[1])
+    if not grid.state_mask[cell]:
+        return 0.0
+    acts = m.vs.actions
+    ks = acts.actions_for_target(grid.state_index(cell))
+    if ks.size == 0:
+        return 0.0
+    d = acts.travel.distances_from(run.world.robot_start)[acts.viewpoint_flat[ks]]
+    d = d[np.isfinite(d)]
+    return float(d.min() * grid.cell_size_m) if d.size else 0.0
+
+
+def write_artifacts(run: MissionRun, doc: dict[str, Any], out_dir: Path) -> dict[str, str]:
+    """outcome.json and the mission PNG (belief heat map, path, target, claim)."""
+    import json
+
+    from bt.plots import plot_mission
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "outcome.json").write_text(json.dumps(doc, indent=2) + "\n")
+    true_cell = tuple(doc["true_cell"]) if doc["true_cell"] else None
+    claimed = tuple(doc["claimed_cell"]) if doc["claimed_cell"] else None
+    png = plot_mission(
+        out_dir / "mission.png",
+        run.world.floorplan,
+        run.mission.belief_map(),
+        run.mission.robot_path,
+        true_cell,  # type: ignore[arg-type]
+        claimed,  # type: ignore[arg-type]
+        f"{doc['scenario']} / {doc['sim']} seed {doc['seed']}: {doc['target']} {doc['outcome']}"
+        f" in {doc['time_units']:.1f} units",
+    )
+    return {"outcome": str(out_dir / "outcome.json"), "plot": str(png)}
+
+
+__all__ = ["SIMS", "MissionRun", "RunOptions", "build_run", "run_mission"]

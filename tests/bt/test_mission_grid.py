@@ -1,0 +1,77 @@
+"""Full missions on the grid backend: localization, absence, doors, humans, determinism."""
+
+from __future__ import annotations
+
+import io
+import json
+
+import pytest
+
+from bt.runner import RunOptions, build_run, run_mission
+from robot.scenario import load_scenario
+
+BUNDLED = ["office", "apartment", "wing"]
+
+
+def _run(name: str, trace: io.StringIO | None = None, **opts) -> tuple[dict, object]:
+    scenario = load_scenario(name)
+    run = build_run(scenario, RunOptions(sim="grid", **opts))
+    return run_mission(run, trace=trace), run
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_grid_mission_localizes_target(name):
+    """A grid mission on each bundled scenario finds its target within one cell."""
+    doc, _ = _run(name)
+    assert doc["outcome"] == "found", doc
+    assert doc["error_cells"] <= 1
+    assert doc["time_units"] > 0 and doc["path_length_m"] > 0
+
+
+def test_absent_target_ends_absent_early():
+    """An absent target ends `absent` well before the time limit."""
+    doc, _ = _run("office", target="absent:printer", time_limit_units=400)
+    assert doc["outcome"] == "absent", doc
+    assert doc["true_cell"] is None
+    assert doc["time_units"] < 200
+
+
+def test_outcome_has_design_keys():
+    """The outcome document carries every key DESIGN 9 names."""
+    doc, _ = _run("apartment")
+    for key in (
+        "target", "outcome", "claimed_cell", "true_cell", "error_cells", "time_units",
+        "path_length_m", "human_queries", "kb_revisions", "ticks", "wall_s",
+    ):  # fmt: skip
+        assert key in doc
+    json.dumps(doc)
+
+
+@pytest.mark.parametrize("name", ["office", "apartment"])
+def test_same_seed_same_outcome(name):
+    """The same seed twice gives the same outcome document (wall time aside)."""
+    a, _ = _run(name, seed=5)
+    b, _ = _run(name, seed=5)
+    a.pop("wall_s"), b.pop("wall_s")
+    a.pop("planning_s_per_decision"), b.pop("planning_s_per_decision")
+    assert a == b
+
+
+def test_trace_replays_tick_by_tick(tmp_path):
+    """The trace holds one line per tick and replays to the outcome at its last tick."""
+    from bt.trace import state_at
+
+    buf = io.StringIO()
+    doc, _ = _run("apartment", trace=buf)
+    path = tmp_path / "trace.jsonl"
+    path.write_text(buf.getvalue())
+    lines = buf.getvalue().splitlines()
+    assert json.loads(lines[0])["kind"] == "tree"
+    assert len(lines) - 1 == doc["ticks"]
+    last = state_at(path)
+    assert last.blackboard["outcome"] == doc["outcome"]
+    first = state_at(path, 1)
+    assert first.statuses[0] in ("RUNNING", "SUCCESS")
+    assert "Mission" in first.render()
+    # the belief is summarised, never dumped whole
+    assert set(last.blackboard["belief"]) >= {"shape", "entropy", "argmax"}
