@@ -64,7 +64,6 @@ class ToldFact:
     confidence: float
     seq: int
     added_at: str
-    journal_id: int | None = None
 
     @property
     def text(self) -> str:
@@ -141,7 +140,10 @@ class KnowledgeBase:
     ) -> None:
         self._statics = Statics.build(rooms, objects, hierarchy)
         self._program = KBProgram(self._statics, tuple(Path(p) for p in rule_files))
-        self._active: dict[clingo.Symbol, ToldFact] = {}
+        # atom -> its reports in force, oldest first (one external per atom)
+        self._active: dict[clingo.Symbol, list[ToldFact]] = {}
+        self._journal_ids: dict[int, int] = {}  # ToldFact.seq -> journal row id
+        self._lost: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
         self._seq = 0
         self._conflicts: list[Conflict] = []
         self._revisions = 0
@@ -162,7 +164,8 @@ class KnowledgeBase:
         horizon = max([steps, *(fl.step for fl in fluents)])
         self._program.build(horizon, self._split_tellable(tellable))
         for atom, source, confidence, added_at, row_id in replay:
-            self._add_active(atom, source, confidence, added_at, row_id)
+            fact = self._add_active(atom, source, confidence, added_at)
+            self._journal_ids[fact.seq] = row_id
         conflicts = self._resolve()
         self._journal_write([], conflicts)
         self._revisions = 0
@@ -224,7 +227,8 @@ class KnowledgeBase:
         self, atom: clingo.Symbol | str, *, source: str = "sensor", confidence: float = 1.0
     ) -> list[Conflict]:
         """Tell one fact, e.g. ``holds_in("printer1", "office", 2)``; returns the conflicts it
-        caused (already resolved). Telling a fact that is already told changes nothing."""
+        caused (already resolved). Telling a fact already in force adds a report of it (its
+        provenance, and its strength in later conflicts) but changes no answer set."""
         return self.tell_many([atom], source=source, confidence=confidence)
 
     def tell_many(
@@ -241,18 +245,15 @@ class KnowledgeBase:
             raise KBError(f"fact confidence {confidence!r} is not in [0, 1]")
         symbols = [parse_atom(a) if isinstance(a, str) else a for a in atoms]
         fluents = [self._check(s) for s in symbols]
-        new: list[tuple[clingo.Symbol, Fluent]] = []
-        for sym, fl in zip(symbols, fluents):
-            if sym not in self._active and all(sym != n for n, _ in new):
-                new.append((sym, fl))
-        if not new:
-            return []
-        self._make_tellable([fl for _, fl in new])
+        new = [fl for sym, fl in zip(symbols, fluents) if sym not in self._active]
+        if new:
+            self._make_tellable(new)
         now = utc_now()
-        added = [self._add_active(sym, source, float(confidence), now, None) for sym, _ in new]
-        conflicts = self._resolve()
+        added = [self._add_active(sym, source, float(confidence), now) for sym in symbols]
+        conflicts = self._resolve() if new else []
         self._journal_write(added, conflicts)
-        self._revisions += 1
+        if new:
+            self._revisions += 1
         return conflicts
 
     def retract(self, atom: clingo.Symbol | str, *, reason: str = "retracted") -> bool:
@@ -262,14 +263,16 @@ class KnowledgeBase:
         """
         sym = parse_atom(atom) if isinstance(atom, str) else atom
         self._check(sym)
-        fact = self._active.pop(sym, None)
-        if fact is None:
+        reports = self._active.pop(sym, None)
+        if reports is None:
             return False
         self._program.set_told(self._external(sym), False)
         self._model = None
-        if self._journal is not None and fact.journal_id is not None:
+        if self._journal is not None:
+            now = utc_now()
             with self._journal.transaction():
-                self._journal.retract(fact.journal_id, reason, utc_now())
+                for f in reports:
+                    self._journal.retract(self._journal_ids[f.seq], reason, now)
         self._revisions += 1
         return True
 
@@ -282,8 +285,8 @@ class KnowledgeBase:
 
     @property
     def facts(self) -> tuple[ToldFact, ...]:
-        """The told facts in force, oldest first."""
-        return tuple(sorted(self._active.values(), key=lambda f: f.seq))
+        """The told facts (reports) in force, oldest first."""
+        return tuple(sorted((f for fs in self._active.values() for f in fs), key=lambda f: f.seq))
 
     @property
     def conflicts(self) -> tuple[Conflict, ...]:
@@ -424,21 +427,24 @@ class KnowledgeBase:
         self._model = None
 
     def _add_active(
-        self, sym: clingo.Symbol, source: str, confidence: float, added_at: str, row: int | None
+        self, sym: clingo.Symbol, source: str, confidence: float, added_at: str
     ) -> ToldFact:
         self._seq += 1
-        fact = ToldFact(sym, source, confidence, self._seq, added_at, row)
-        self._active[sym] = fact
-        self._program.set_told(self._external(sym), None)
-        self._model = None
+        fact = ToldFact(sym, source, confidence, self._seq, added_at)
+        if sym not in self._active:
+            self._active[sym] = []
+            self._program.set_told(self._external(sym), None)
+            self._model = None
+        self._active[sym].append(fact)
         return fact
 
-    def _literal(self, fact: ToldFact) -> int:
-        return self._program.literal(self._external(fact.atom))
+    def _strongest(self, sym: clingo.Symbol) -> ToldFact:
+        """The report that speaks for an atom in a conflict: most confident, then newest."""
+        return max(self._active[sym], key=lambda f: (f.confidence, f.seq))
 
-    def _assumptions(self, only: Iterable[ToldFact] | None = None) -> list[int]:
-        """Literals assuming the told facts (``only`` of them, the other told ones false)."""
-        keep = set(self._active) if only is None else {f.atom for f in only}
+    def _assumptions(self, only: Iterable[clingo.Symbol] | None = None) -> list[int]:
+        """Literals assuming the told atoms (``only`` those, the other told ones false)."""
+        keep = set(self._active) if only is None else set(only)
         lits = []
         for sym in self._active:
             lit = self._program.literal(self._external(sym))
@@ -453,7 +459,7 @@ class KnowledgeBase:
             if core is None:
                 break
             in_core = [
-                f for f in self.facts if self._program.literal(self._external(f.atom)) in core
+                sym for sym in self._active if self._program.literal(self._external(sym)) in core
             ]
             if not in_core:
                 raise KBError(
@@ -462,14 +468,16 @@ class KnowledgeBase:
                 )
             minimal = list(in_core)
             for f in in_core:  # deletion-based minimisation of the core
-                rest = [g for g in minimal if g is not f]
+                rest = [g for g in minimal if g != f]
                 if rest and self._program.core(self._assumptions(rest)) is not None:
                     minimal = rest
-            loser = min(minimal, key=lambda f: (f.confidence, f.seq))
-            kept = tuple(f for f in minimal if f is not loser)
-            step = max(f.step for f in minimal)
-            conflicts.append(Conflict(step, kept, loser, _conflict_reason(kept, loser)))
-            del self._active[loser.atom]
+            strongest = sorted((self._strongest(a) for a in minimal), key=lambda f: f.seq)
+            loser = min(strongest, key=lambda f: (f.confidence, f.seq))
+            kept = tuple(f for f in strongest if f is not loser)
+            step = max(f.step for f in strongest)
+            reason = _conflict_reason(kept, loser)
+            conflicts.append(Conflict(step, kept, loser, reason))
+            self._lost.append((self._active.pop(loser.atom), reason))
             self._program.set_told(self._external(loser.atom), False)
         self._conflicts.extend(conflicts)
         if conflicts:
@@ -477,23 +485,21 @@ class KnowledgeBase:
         return conflicts
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:
-        """One transaction: the new facts, the conflicts' retractions and records."""
+        """One transaction: the new reports, the conflicts' retractions and records."""
+        lost, self._lost = self._lost, []
         if self._journal is None or (not added and not conflicts):
             return
         now = utc_now()
+        ids = self._journal_ids
         with self._journal.transaction():
-            ids: dict[int, int] = {}
             for f in added:
                 ids[f.seq] = self._journal.add(f.text, f.step, f.source, f.confidence, f.added_at)
-                fact = ToldFact(f.atom, f.source, f.confidence, f.seq, f.added_at, ids[f.seq])
-                if f.atom in self._active and self._active[f.atom].seq == f.seq:
-                    self._active[f.atom] = fact
+            for reports, reason in lost:
+                for f in reports:
+                    self._journal.retract(ids[f.seq], reason, now)
             for c in conflicts:
-                lost = ids.get(c.retracted.seq, c.retracted.journal_id)
-                assert lost is not None
-                self._journal.retract(lost, c.reason, now)
-                kept = tuple(i for k in c.kept if (i := ids.get(k.seq, k.journal_id)) is not None)
-                self._journal.add_conflict(c.step, kept, lost, c.reason, now)
+                kept = tuple(ids[k.seq] for k in c.kept)
+                self._journal.add_conflict(c.step, kept, ids[c.retracted.seq], c.reason, now)
 
 
 def _step_of(s: clingo.Symbol, default: int) -> int:

@@ -98,13 +98,6 @@ holds(exists(C,R), t) :- class(C), room(R), observed(exists(C,R), t).
 -holds(exists(C,R), t) :-
     class(C), room(R), -holds(exists(C,R), t-1), not holds(exists(C,R), t).
 
-% What the KB shows. reasoning/kb.py reads every atom (user rule files' included) and leaves out
-% only the internal ones listed above; these lines are for running the encoding with clingo.
-#show holds/2.
-#show -holds/2.
-#show room/1.
-#show object/1.
-#show class/1.
-#show step/1.
-#show is/2.
-#show subclass/2.
+% No #show lines, on purpose: a #show would hide the atoms of user rule files, and clasp computes
+% the cautious consequences the KB reads (atoms true in every answer set) over shown atoms only.
+% reasoning/kb.py shows every atom but the internal ones listed in the opening comment.

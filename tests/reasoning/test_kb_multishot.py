@@ -1,0 +1,102 @@
+"""Multi-shot solving: a new step grounds only itself; retracting and re-telling ground nothing."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import clingo
+import pytest
+
+from reasoning.facts import holds_accessible, holds_in
+from reasoning.hierarchy import ClassHierarchy
+from reasoning.kb import KnowledgeBase
+
+HIERARCHY = ClassHierarchy.from_mapping({"electronics": ["printer", "scanner"]})
+OBJECTS = {"o": "printer", "p": "printer", "s": "scanner"}
+
+
+class GroundSpy:
+    """Records the parts of every ground call of a KB's clingo control."""
+
+    def __init__(self, kb: KnowledgeBase, monkeypatch: pytest.MonkeyPatch) -> None:
+        self.calls: list[list[tuple[str, str]]] = []
+        self.controls: list[clingo.Control] = []
+        program = kb._program
+        real = program._ground
+
+        def spy(parts: Sequence[tuple[str, Sequence[clingo.Symbol]]]) -> Any:
+            self.calls.append([(n, ",".join(map(str, a))) for n, a in parts])
+            self.controls.append(program._ctl)
+            return real(list(parts))
+
+        monkeypatch.setattr(program, "_ground", spy)
+
+    def parts(self) -> list[tuple[str, str]]:
+        return [p for call in self.calls for p in call]
+
+
+def test_new_step_grounds_only_that_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Telling a fact at step 6 after step 5 grounds step(6) and nothing else."""
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, tellable=["o"])
+    kb.tell(holds_in("o", "lab", 5))
+    spy = GroundSpy(kb, monkeypatch)
+    kb.tell(holds_in("o", "office", 6))
+    assert spy.parts() == [("step", "6")]
+    assert kb.known_locations(6) == {"o": "office"}
+
+
+def test_retraction_and_telling_at_ground_steps_ground_nothing(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Retracting a fact, or telling one at a ground step for a tellable name, grounds nothing."""
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=4, tellable=["o"])
+    kb.tell(holds_in("o", "lab", 1))
+    control = kb._program._ctl
+    spy = GroundSpy(kb, monkeypatch)
+    kb.tell(holds_in("o", "office", 3))
+    kb.tell(holds_accessible("lab", 2, negated=True))
+    kb.retract(holds_in("o", "office", 3))
+    assert spy.calls == []
+    assert kb._program._ctl is control
+    assert kb.known_locations(4) == {"o": "lab"}
+    assert kb.inaccessible_rooms(4) == {"lab"}
+
+
+def test_new_name_at_a_new_step_is_added_with_the_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A first fact about an object at a new step makes it tellable in the same ground call."""
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=2)
+    spy = GroundSpy(kb, monkeypatch)
+    kb.tell(holds_in("p", "lab", 3))
+    assert spy.parts() == [("tellable_object", "p"), ("step", "3")]
+
+
+def test_new_name_at_a_ground_step_rebuilds_with_the_same_facts() -> None:
+    """A first fact about an object at an already ground step rebuilds and keeps every fact."""
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=1)
+    kb.tell(holds_in("o", "lab", 4))
+    kb.tell(holds_accessible("office", 2, negated=True))
+    before = kb._program._ctl
+    kb.tell(holds_in("p", "office", 2))
+    assert kb._program._ctl is not before
+    assert kb.known_locations(4) == {"o": "lab", "p": "office"}
+    assert kb.inaccessible_rooms(4) == {"office"}
+    assert len(kb.facts) == 3
+
+
+def test_answer_sets_match_a_from_scratch_kb() -> None:
+    """Facts told step by step give the answer set of one KB told them all at once."""
+    facts = [
+        holds_in("o", "lab", 1),
+        holds_in("p", "office", 2),
+        holds_accessible("lab", 3, negated=True),
+        holds_in("o", "office", 4),
+        holds_in("s", "lab", 5),
+    ]
+    stepwise = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY)
+    for f in facts:
+        stepwise.tell(f)
+    stepwise.retract(holds_in("p", "office", 2))
+    at_once = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=5)
+    at_once.tell_many([f for f in facts if f != holds_in("p", "office", 2)])
+    assert sorted(stepwise.answer_set()) == sorted(at_once.answer_set())
