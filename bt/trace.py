@@ -40,6 +40,8 @@ def summarise(value: Any) -> Any:
             out["argmax"] = list(np.unravel_index(idx, value.shape)) if value.ndim > 1 else idx
             out["max"] = round(float(flat[idx]), 6)
         return out
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
     if isinstance(value, (np.floating, float)):
         f = float(value)
         return round(f, 6) if math.isfinite(f) else str(f)
@@ -102,11 +104,19 @@ class TraceWriter:
                 changed[key] = summary
                 self._last[key] = summary
         line = {"kind": "tick", "tick": tree.count, "statuses": statuses, "changed": changed}
-        self._stream.write(json.dumps(line) + "\n")
+        self._stream.write(json.dumps(line, default=_json_default) + "\n")
         self._stream.flush()
 
 
 _MISSING = object()
+
+
+def _json_default(obj: Any) -> Any:
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return summarise(obj)
+    return repr(obj)[:200]
 
 
 def _preorder(b: py_trees.behaviour.Behaviour) -> Iterator[py_trees.behaviour.Behaviour]:

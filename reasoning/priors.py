@@ -62,13 +62,13 @@ class Prior:
         return float(self.alpha_smoothed.sum())
 
     def as_json(self) -> dict[str, object]:
-        """The ``asppomdp prior --json`` document (DESIGN 9)."""
+        """The ``asppomdp prior --json`` document (DESIGN 9): arrays aligned with ``rooms``."""
         return {
             "target_class": self.target_class,
             "rooms": list(self.rooms),
-            "alpha": dict(zip(self.rooms, self.alpha.tolist())),
-            "dirichlet": dict(zip(self.rooms, self.dirichlet.tolist())),
-            "p_exists_room": dict(zip(self.rooms, self.p_exists_room.tolist())),
+            "alpha": self.alpha.tolist(),
+            "dirichlet": self.dirichlet.tolist(),
+            "p_exists_room": self.p_exists_room.tolist(),
             "p_absent": self.p_absent,
         }
 
