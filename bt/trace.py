@@ -98,7 +98,8 @@ class TraceWriter:
             str(self._ids[uid]): status.name for uid, status in snapshot.items() if uid in self._ids
         }
         changed: dict[str, Any] = {}
-        for key, value in sorted(py_trees.blackboard.Blackboard.storage.items()):
+        for full_key, value in sorted(py_trees.blackboard.Blackboard.storage.items()):
+            key = full_key.lstrip("/")
             summary = summarise(value)
             if self._last.get(key, _MISSING) != summary:
                 changed[key] = summary

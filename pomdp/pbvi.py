@@ -39,6 +39,23 @@ class AlphaPolicy:
     def action(self, belief: npt.ArrayLike) -> int:
         return int(self.actions[int(np.argmax(self.alphas @ np.asarray(belief, dtype=np.float64)))])
 
+    def lookahead_values(
+        self, T: FloatArray, Z: FloatArray, R: FloatArray, discount: float, belief: npt.ArrayLike
+    ) -> FloatArray:
+        """One-step lookahead on the alpha vectors: ``Q(b, a) = b·R_a + γ Σ_z p(z|b,a) V(b_az)``.
+
+        Acting greedily on ``Q`` rather than on the alpha vectors' own actions keeps the policy
+        sound at beliefs the point set did not cover: an action that cannot change the belief is
+        worth ``-cost + γ V(b)``, never more than stopping.
+        """
+        b = np.asarray(belief, dtype=np.float64)
+        pred = np.einsum("s,ast->at", b, T)  # (A, S')
+        joint = pred[:, :, None] * Z  # (A, S', Z): p(s', z | b, a)
+        # Σ_z p(z) V(b_az) = Σ_z max_k Σ_s' joint[a, s', z] α_k(s')   (normalisation cancels)
+        unnorm = np.einsum("atz,kt->azk", joint, self.alphas)
+        future = unnorm.max(axis=2).sum(axis=1)
+        return np.asarray(R @ b + discount * future)
+
     def action_values(self, belief: npt.ArrayLike, n_actions: int) -> FloatArray:
         """Best alpha value per action (``-inf`` for actions with no alpha vector)."""
         v = self.alphas @ np.asarray(belief, dtype=np.float64)

@@ -145,7 +145,7 @@ class SceneProcessor:
             raise ValueError(f"initial belief must be {cfg.n_regions + 1} non-negative values")
         self.cfg = cfg
         self.policy = solve_sp(cfg)
-        self.T, self.Z, _ = sp_tensors(cfg)
+        self.T, self.Z, self.R = sp_tensors(cfg)
         self.belief = np.append(b0 / b0.sum(), 0.0)  # the done state
         self.steps = 0
         self.cost_units = 0.0
@@ -166,11 +166,9 @@ class SceneProcessor:
 
     def next_action(self) -> SPAction:
         """The policy's action at the current belief (a terminal one once the step cap is hit)."""
-        values = self.policy.action_values(self.belief, self.T.shape[0])
+        values = self.policy.lookahead_values(self.T, self.Z, self.R, self.cfg.discount, self.belief)
         if self.steps >= self.cfg.max_operator_steps:
             values[: self.cfg.n_apply] = -np.inf
-        if not np.isfinite(values).any():  # no alpha vector chose a terminal action: best guess
-            return self.describe(self.cfg.n_apply + int(np.argmax(self.belief[:-1])))
         action = self.describe(int(np.argmax(values)))
         if action.terminal:
             self._decide(action)

@@ -1,0 +1,67 @@
+"""The SP controller acts on a one-step lookahead over its alpha vectors, so beliefs the point
+set never covered (a scene mostly 'not here') still get sound actions."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pomdp.sensing import load_sensing_model
+from pomdp.sp_pomdp import SceneProcessor, SPConfig, sp_tensors
+
+CALIBRATED = SPConfig.from_sensing(load_sensing_model("default").sp)
+
+
+def _scene_prior(n_regions: int, in_scene: float, spread_over: int) -> np.ndarray:
+    b = np.zeros(n_regions + 1)
+    b[:spread_over] = in_scene / spread_over
+    b[n_regions] = 1.0 - in_scene
+    return b
+
+
+def test_no_operator_is_repeated_on_an_emptied_region():
+    """After a region's belief is driven to ~0 the controller never spends on it again."""
+    cfg = CALIBRATED
+    prior = _scene_prior(cfg.n_regions, 0.15, 8)
+    sp = SceneProcessor(cfg, prior)
+    seen: list[tuple[str | None, int | None]] = []
+    while not sp.done:
+        a = sp.next_action()
+        if a.terminal:
+            break
+        assert a.region is not None
+        if seen:
+            # a region already examined and found empty holds almost no belief any more
+            assert sp.belief[a.region] > 1e-4, (a, sp.belief)
+        seen.append((a.operator, a.region))
+        sp.update(a, detected=False)  # the target is not in the scene
+    region, _ = sp.result()
+    assert region is None
+    assert len(seen) <= cfg.max_operator_steps
+
+
+def test_lookahead_values_of_terminal_actions_are_their_rewards():
+    """A terminal action's lookahead value is its expected reward (it leads to 'done', worth 0)."""
+    cfg = CALIBRATED
+    T, Z, R = sp_tensors(cfg)
+    sp = SceneProcessor(cfg, _scene_prior(cfg.n_regions, 0.5, 3))
+    q = sp.policy.lookahead_values(T, Z, R, cfg.discount, sp.belief)
+    terminal = np.arange(cfg.n_apply, T.shape[0])
+    np.testing.assert_allclose(q[terminal], R[terminal] @ sp.belief, atol=1e-9)
+
+
+def test_target_in_scene_is_declared():
+    """With the target in region 2 and truthful operators, the controller declares region 2."""
+    cfg = CALIBRATED
+    rng = np.random.default_rng(0)
+    hits = 0
+    for _ in range(40):
+        sp = SceneProcessor(cfg, _scene_prior(cfg.n_regions, 0.3, 9))
+        while True:
+            a = sp.next_action()
+            if a.terminal:
+                break
+            op = cfg.operators[a.index // cfg.n_regions]
+            p = op.tpr if a.region == 2 else op.fpr
+            sp.update(a, bool(rng.random() < p))
+        hits += sp.result()[0] == 2
+    assert hits >= 28
