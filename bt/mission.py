@@ -111,7 +111,7 @@ class Mission:
         self._region_of_state: np.ndarray | None = None
         self._last_sp: tuple[SPAction, bool] | None = None
         self.observation: VSObservation | None = None
-        self._failed_viewpoints: set[Cell] = set()
+        self._answered_access: set[str] = set()
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
@@ -205,7 +205,8 @@ class Mission:
         return need
 
     def ask_human(self) -> tuple[Question, Any]:
-        doubtful = self.kb.closed_rooms_seen
+        # a room found closed is doubtful until a human has answered for it once
+        doubtful = sorted(self.kb.closed_rooms_seen - self._answered_access)
         room_prior = self.prior.dirichlet if self.prior is not None else None
         q = choose_question(self.belief, self.grid, doubtful, room_prior)
         if q.kind == "where":
@@ -225,6 +226,7 @@ class Mission:
                 self.kb.tell_location(self.target.name, a.room, "human", conf)
             elif q.kind == "accessible" and q.room is not None and a.accessible is not None:
                 self.kb.tell_accessible(q.room, a.accessible, "human", conf)
+                self._answered_access.add(q.room)
             self.kb_dirty = True
         self.question, self.answer = q, a
         self.events.append(
@@ -348,8 +350,9 @@ class Mission:
         return obs
 
     def note_failed_step(self) -> None:
+        """A step that ended early (blocked, stuck, no viewpoint) still spent an action's time."""
         self.failed_steps += 1
-        self.time_units += 0.0
+        self.time_units += self.time_model.action_units
 
     # ------------------------------------------------------------------ termination
     @property
