@@ -42,7 +42,7 @@ from asppomdp.errors import KBError
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, utc_now
-from reasoning.kbprogram import INTERNAL_PREDICATES, KBProgram, Statics
+from reasoning.kbprogram import INTERNAL_PREDICATES, KBProgram, Statics, StepAtom
 
 #: Where ``told_*`` externals of a fluent live: (fluent, negated) -> external's name.
 _EXTERNAL = {
@@ -124,7 +124,10 @@ class KnowledgeBase:
     ``rooms``, ``objects`` (name -> primary class) and ``hierarchy`` give the statics;
     ``rule_files`` are extra ``.lp`` files (defaults, exceptions); ``journal_path`` an SQLite
     journal, whose not-retracted facts are told again on opening; ``steps`` the first horizon;
-    ``tellable`` objects or classes to give told-fact externals from step 1 (say, the targets).
+    ``tellable`` objects or classes facts will be told about from step 1 on (say, the targets;
+    an object brings its class and the class's ancestors, for facts like
+    ``-holds(exists(printer,lab),I)``). Other names become tellable when first told (see the
+    module docstring).
     """
 
     def __init__(
@@ -148,8 +151,13 @@ class KnowledgeBase:
         self._conflicts: list[Conflict] = []
         self._revisions = 0
         self._model: list[clingo.Symbol] | None = None
+        self._step_truth: dict[int, set[StepAtom]] = {}
         self._journal = Journal(journal_path) if journal_path is not None else None
-        tellable = set(tellable)
+        names = set()
+        for n in tellable:
+            names.add(n)
+            if n in objects:
+                names.update(hierarchy.ancestors(objects[n]))
         replay: list[tuple[clingo.Symbol, str, float, str, int]] = []
         if self._journal is not None:
             for row in self._journal.active():
@@ -159,10 +167,9 @@ class KnowledgeBase:
                     raise KBError(f"KB journal {self._journal.path}: row {row.id}: {exc}") from exc
                 replay.append((atom, row.source, row.confidence, row.added_at, row.id))
         fluents = [self._check(atom) for atom, *_ in replay]
-        for fl in fluents:
-            tellable.update(self._tellable_names(fl))
         horizon = max([steps, *(fl.step for fl in fluents)])
-        self._program.build(horizon, self._split_tellable(tellable))
+        externals = [self._external(atom) for atom, *_ in replay]
+        self._program.build(horizon, self._split_tellable(names), externals)
         for atom, source, confidence, added_at, row_id in replay:
             fact = self._add_active(atom, source, confidence, added_at)
             self._journal_ids[fact.seq] = row_id
@@ -201,23 +208,23 @@ class KnowledgeBase:
         """A KB that knows ``known_locations`` (object -> room, source ``initial``) at ``step``
         plus ``extra_facts`` (source ``scenario``; text is parsed with :func:`parse_atom`).
 
-        With a journal, what it holds is told first; facts already there are not told twice.
-        ``revisions`` starts at 0 after these initial facts.
+        With a journal, what it holds is told first; facts already in force there are not told
+        again. ``revisions`` starts at 0 after these initial facts.
         """
         initial = [holds_in(o, r, step) for o, r in known_locations.items()]
         extra = [parse_atom(f) if isinstance(f, str) else f for f in extra_facts]
-        names = set(tellable) | set(known_locations)
         kb = cls(
             rooms,
             objects,
             hierarchy,
             rule_files=rule_files,
             journal_path=journal_path,
-            steps=step,
-            tellable=names,
+            steps=0,  # so the initial facts come with their steps (no told-fact externals)
+            tellable=tellable,
         )
-        kb.tell_many(initial, source="initial")
-        kb.tell_many(extra, source="scenario")
+        items = [(a, "initial", 1.0) for a in initial] + [(a, "scenario", 1.0) for a in extra]
+        kb._tell([(a, src, c) for a, src, c in items if a not in kb._active])
+        kb.advance(step)
         kb._revisions = 0
         return kb
 
@@ -239,17 +246,24 @@ class KnowledgeBase:
         confidence: float = 1.0,
     ) -> list[Conflict]:
         """Tell several facts in one transaction (one grounding, one solve)."""
-        if not isinstance(source, str) or not source:
-            raise KBError(f"fact source {source!r} is not a non-empty string")
-        if isinstance(confidence, bool) or not 0.0 <= float(confidence) <= 1.0:
-            raise KBError(f"fact confidence {confidence!r} is not in [0, 1]")
-        symbols = [parse_atom(a) if isinstance(a, str) else a for a in atoms]
+        return self._tell([(a, source, confidence) for a in atoms])
+
+    def _tell(self, items: Sequence[tuple[clingo.Symbol | str, str, float]]) -> list[Conflict]:
+        for _, source, confidence in items:
+            if not isinstance(source, str) or not source:
+                raise KBError(f"fact source {source!r} is not a non-empty string")
+            if isinstance(confidence, bool) or not 0.0 <= float(confidence) <= 1.0:
+                raise KBError(f"fact confidence {confidence!r} is not in [0, 1]")
+        symbols = [parse_atom(a) if isinstance(a, str) else a for a, _, _ in items]
         fluents = [self._check(s) for s in symbols]
         new = [fl for sym, fl in zip(symbols, fluents) if sym not in self._active]
         if new:
-            self._make_tellable(new)
+            self._ground_for(new)
         now = utc_now()
-        added = [self._add_active(sym, source, float(confidence), now) for sym in symbols]
+        added = [
+            self._add_active(sym, source, float(confidence), now)
+            for sym, (_, source, confidence) in zip(symbols, items)
+        ]
         conflicts = self._resolve() if new else []
         self._journal_write(added, conflicts)
         if new:
@@ -267,7 +281,7 @@ class KnowledgeBase:
         if reports is None:
             return False
         self._program.set_told(self._external(sym), False)
-        self._model = None
+        self._changed()
         if self._journal is not None:
             now = utc_now()
             with self._journal.transaction():
@@ -306,7 +320,7 @@ class KnowledgeBase:
     def advance(self, step: int) -> None:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
         self._program.ground_to(step)
-        self._model = None
+        self._changed()
 
     def symbols(self, step: int | None = None) -> list[clingo.Symbol]:
         """The answer set up to ``step`` (default :attr:`current_step`) as clingo symbols, sorted;
@@ -315,7 +329,7 @@ class KnowledgeBase:
             if step > self.current_step:
                 self.advance(step)
         if self._model is None:
-            model = self._program.consequences(self._assumptions())
+            model = self._program.consequences(self._assumptions(), self._cautious)
             if model is None:  # _resolve keeps the told facts satisfiable
                 raise KBError("the KB has no answer set")
             self._model = sorted(s for s in model if s.name not in INTERNAL_PREDICATES)
@@ -338,15 +352,23 @@ class KnowledgeBase:
             return False
         return None
 
+    @property
+    def _cautious(self) -> bool:
+        # The KB's own program has one answer set whenever it has one (inertia looks one step
+        # back and rules (1)-(3) are stratified within a step); user rules may add choices.
+        return bool(self._program.rule_files)
+
     def _fluents_at(self, step: int | None, name: str, positive: bool) -> list[tuple[str, ...]]:
         at = self.current_step if step is None else step
-        out = []
-        for s in self.symbols(at):
-            if s.name == "holds" and s.positive == positive and len(s.arguments) == 2:
-                fluent, i = s.arguments
-                if i.type == clingo.SymbolType.Number and i.number == at and fluent.name == name:
-                    out.append(tuple(a.name for a in fluent.arguments))
-        return out
+        if at > self.current_step:
+            self.advance(at)
+        truth = self._step_truth.get(at)
+        if truth is None:
+            found = self._program.true_step_atoms(at, self._assumptions(), self._cautious)
+            if found is None:  # _resolve keeps the told facts satisfiable
+                raise KBError("the KB has no answer set")
+            truth = self._step_truth[at] = found
+        return sorted(args for n, args, pos in truth if n == name and pos == positive)
 
     def known_locations(self, step: int | None = None) -> dict[str, str]:
         """Object -> room for every ``holds(in(O,R),step)`` (the priors' known objects)."""
@@ -400,31 +422,32 @@ class KnowledgeBase:
         args = [clingo.Function(a) for a in fl.args]
         return clingo.Function(_EXTERNAL[(fl.name, fl.negated)], [*args, clingo.Number(fl.step)])
 
-    def _make_tellable(self, fluents: Sequence[Fluent]) -> None:
-        """Ground what telling ``fluents`` needs: new steps, new tellable objects or classes."""
-        objects, classes = self._split_tellable(
-            n for fl in fluents for n in self._tellable_names(fl)
-        )
-        horizon = max(fl.step for fl in fluents)
+    def _ground_for(self, fluents: Sequence[Fluent]) -> None:
+        """Ground what telling ``fluents`` needs. Facts at new steps come with their steps (their
+        externals alone); a fact at a ground step needs its external there already (a tellable
+        name), else the program is rebuilt with every fact, and its name made tellable."""
+        program = self._program
+        externals = [self._external(fl.symbol) for fl in fluents]
         late = [
             fl
-            for fl in fluents
-            if fl.step <= self._program.horizon
-            and not self._program.has_external(self._external(fl.symbol))
+            for fl, ext in zip(fluents, externals)
+            if fl.step <= program.horizon and not program.has_external(ext)
         ]
-        if late:  # a new name at a ground step: rebuild with the same facts
-            self._program.build(
-                max(horizon, self._program.horizon),
-                (
-                    self._program.tellable_objects | objects,
-                    self._program.tellable_classes | classes,
-                ),
+        horizon = max(fl.step for fl in fluents)
+        if late:
+            objects, classes = self._split_tellable(
+                n for fl in late for n in self._tellable_names(fl)
+            )
+            program.build(
+                max(horizon, program.horizon),
+                (program.tellable_objects | objects, program.tellable_classes | classes),
+                [*map(self._external, self._active), *externals],
             )
             for sym in self._active:
-                self._program.set_told(self._external(sym), None)
+                program.set_told(self._external(sym), None)
         else:
-            self._program.ground_to(horizon, objects, classes)
-        self._model = None
+            program.ground_to(horizon, facts=externals)
+        self._changed()
 
     def _add_active(
         self, sym: clingo.Symbol, source: str, confidence: float, added_at: str
@@ -434,9 +457,13 @@ class KnowledgeBase:
         if sym not in self._active:
             self._active[sym] = []
             self._program.set_told(self._external(sym), None)
-            self._model = None
+            self._changed()
         self._active[sym].append(fact)
         return fact
+
+    def _changed(self) -> None:
+        self._model = None
+        self._step_truth = {}
 
     def _strongest(self, sym: clingo.Symbol) -> ToldFact:
         """The report that speaks for an atom in a conflict: most confident, then newest."""
@@ -481,7 +508,7 @@ class KnowledgeBase:
             self._program.set_told(self._external(loser.atom), False)
         self._conflicts.extend(conflicts)
         if conflicts:
-            self._model = None
+            self._changed()
         return conflicts
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:

@@ -39,6 +39,8 @@ INTERNAL_PREDICATES = frozenset(
 _CLINGO_ARGS = ["--warn=none", "--eq=0"]
 
 Part = tuple[str, Sequence[clingo.Symbol]]
+#: One fluent literal at a step: (fluent name, its arguments, positive?) for ``[-]holds(F, I)``.
+StepAtom = tuple[str, tuple[str, ...], bool]
 
 
 @dataclass(frozen=True)
@@ -98,6 +100,11 @@ class Statics:
         return out
 
 
+def _fact_part(external: clingo.Symbol) -> Part:
+    """The part declaring one told external: ``told_in(o,r,t)`` -> ``fact_in(o, r, t)``."""
+    return ("fact" + external.name[len("told") :], external.arguments)
+
+
 def _check_rule_file(path: Path) -> None:
     try:
         text = path.read_text(encoding="utf-8")
@@ -118,10 +125,16 @@ class KBProgram:
         for path in self.rule_files:
             _check_rule_file(path)
         self.horizon = 0
+        self._built = False
+        # names of objects and classes with told-fact externals (tellable, or told)
+        self._named_objects: set[str] = set()
+        self._named_classes: set[str] = set()
         self.tellable_objects: frozenset[str] = frozenset()
         self.tellable_classes: frozenset[str] = frozenset()
         self._messages: list[str] = []
         self._literals: dict[clingo.Symbol, int] = {}
+        self._step_atoms: dict[int, list[tuple[StepAtom, int]]] = {}
+        self._fluents: list[tuple[StepAtom, clingo.Symbol]] | None = None
         self._ctl = self._new_control()
 
     def _new_control(self) -> clingo.Control:
@@ -150,26 +163,41 @@ class KBProgram:
             files = ", ".join(str(p) for p in self.rule_files) or str(ENCODING)
             raise KBError(f"grounding failed ({files}): {self._error_text(exc)}") from exc
 
-    def build(self, horizon: int, tellable: tuple[Iterable[str], Iterable[str]]) -> None:
-        """(Re)ground everything from scratch: statics, tellable names, steps 1..``horizon``.
-        Told externals start false: set the active ones with :meth:`set_told` afterwards."""
-        if self.horizon:
+    def build(
+        self,
+        horizon: int,
+        tellable: tuple[Iterable[str], Iterable[str]],
+        facts: Iterable[clingo.Symbol] = (),
+    ) -> None:
+        """(Re)ground everything from scratch: statics, tellable names, steps 1..``horizon``,
+        and the externals of the told ``facts`` (``told_*`` symbols). Told externals start
+        false: set the active ones with :meth:`set_told` afterwards."""
+        if self._built:
             self._ctl = self._new_control()
+        self._built = True
         self._literals = {}
+        self._step_atoms = {}
+        self._fluents = None
+        self._named_objects, self._named_classes = set(), set()
         objects, classes = (frozenset(t) for t in tellable)
         self.tellable_objects, self.tellable_classes = frozenset(), frozenset()
         self.horizon = 0
-        parts: list[Part] = [("base", []), *self.statics.parts()]
-        self._ground_parts(parts, max(horizon, 1), objects, classes)
+        parts: list[Part] = [("base", []), *self.statics.parts(), *map(_fact_part, facts)]
+        self._ground_parts(parts, horizon, objects, classes)
 
     def ground_to(
-        self, horizon: int, objects: Iterable[str] = (), classes: Iterable[str] = ()
+        self,
+        horizon: int,
+        objects: Iterable[str] = (),
+        classes: Iterable[str] = (),
+        facts: Iterable[clingo.Symbol] = (),
     ) -> None:
-        """Make ``objects``/``classes`` tellable from the next new step, and ground steps up to
-        ``horizon``. Names are only added when a new step is ground (see the module doc)."""
+        """Ground steps up to ``horizon`` with the externals of ``facts`` (at those new steps),
+        making ``objects``/``classes`` tellable from the first of them on."""
         if horizon <= self.horizon:
             return
-        self._ground_parts([], horizon, frozenset(objects), frozenset(classes))
+        parts = [_fact_part(f) for f in facts if f.arguments[-1].number > self.horizon]
+        self._ground_parts(parts, horizon, frozenset(objects), frozenset(classes))
 
     def _ground_parts(
         self, parts: list[Part], horizon: int, objects: frozenset[str], classes: frozenset[str]
@@ -180,6 +208,17 @@ class KBProgram:
         parts += [("tellable_class", [F(c)]) for c in sorted(classes - self.tellable_classes)]
         parts += [("step", [clingo.Number(t)]) for t in range(self.horizon + 1, horizon + 1)]
         self._ground(parts)
+        named_objects, named_classes = set(objects), set(classes)
+        for name, args in parts:
+            if name in ("fact_in", "fact_not_in"):
+                named_objects.add(args[0].name)
+            elif name in ("fact_exists", "fact_not_exists"):
+                named_classes.add(args[0].name)
+        if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
+            self._fluents = None  # more fluents can hold now: read them too
+            self._step_atoms = {}
+            self._named_objects |= named_objects
+            self._named_classes |= named_classes
         self.tellable_objects |= objects
         self.tellable_classes |= classes
         self.horizon = horizon
@@ -201,6 +240,65 @@ class KBProgram:
         """Free (``None``: assumed true at solves), or fix a told external's truth value."""
         self._ctl.assign_external(sym, value)  # None is free (TruthValue.Free would read as True)
 
+    def _fluent_symbols(self) -> list[tuple[StepAtom, clingo.Symbol]]:
+        """Every fluent that can hold at some step, built once per program: ``in/2`` of the
+        objects that can have in-atoms (named by a told external, or of a class below one),
+        ``exists/2`` of every class, ``accessible/1`` of every room."""
+        if self._fluents is None:
+            st, F = self.statics, clingo.Function
+            below = {c for c in st.classes if self._has_tellable_ancestor(c)}
+            names: list[tuple[str, tuple[str, ...]]] = [
+                ("in", (o, r))
+                for o, c in st.objects
+                if o in self._named_objects or c in below
+                for r in st.rooms
+            ]
+            names += [("exists", (c, r)) for c in st.classes for r in st.rooms]
+            names += [("accessible", (r,)) for r in st.rooms]
+            self._fluents = [
+                ((n, args, pos), F(n, [F(a) for a in args]))
+                for n, args in names
+                for pos in (True, False)
+            ]
+        return self._fluents
+
+    def _has_tellable_ancestor(self, cls: str) -> bool:
+        parent = dict(self.statics.subclasses)
+        node: str | None = cls
+        while node is not None:
+            if node in self._named_classes:
+                return True
+            node = parent.get(node)
+        return False
+
+    def step_atoms(self, step: int) -> list[tuple[StepAtom, int]]:
+        """The ``holds``/``-holds`` atoms of ``step`` in the ground program, with literals;
+        built once per step, so reading a step costs a few hundred literal tests."""
+        cached = self._step_atoms.get(step)
+        if cached is None:
+            F, atoms, number = clingo.Function, self._ctl.symbolic_atoms, clingo.Number(step)
+            cached = []
+            for key, fluent in self._fluent_symbols():
+                atom = atoms[F("holds", [fluent, number], key[2])]
+                if atom is not None:
+                    cached.append((key, atom.literal))
+            self._step_atoms[step] = cached
+        return cached
+
+    def true_step_atoms(
+        self, step: int, assumptions: Sequence[int], cautious: bool
+    ) -> set[StepAtom] | None:
+        """The ``holds``/``-holds`` atoms of the answer set at ``step`` (None if there is none)."""
+        candidates = self.step_atoms(step)
+        self._configure(cautious)
+        found: list[set[StepAtom]] = []
+
+        def on_model(model: clingo.Model) -> None:
+            found[:] = [{key for key, lit in candidates if model.is_true(lit)}]
+
+        result = self._ctl.solve(assumptions=list(assumptions), on_model=on_model)
+        return found[0] if result.satisfiable and found else None
+
     def _configure(self, cautious: bool) -> None:
         conf = self._ctl.configuration.solve
         conf.enum_mode = "cautious" if cautious else "auto"  # type: ignore[union-attr]
@@ -215,9 +313,12 @@ class KBProgram:
             return None
         return set(cores[0]) if cores else set()
 
-    def consequences(self, assumptions: Sequence[int]) -> list[clingo.Symbol] | None:
-        """Atoms true in every answer set under ``assumptions`` (None if there is none)."""
-        self._configure(cautious=True)
+    def consequences(
+        self, assumptions: Sequence[int], cautious: bool
+    ) -> list[clingo.Symbol] | None:
+        """The answer set's atoms under ``assumptions`` (None if there is none); ``cautious``:
+        the atoms true in every answer set."""
+        self._configure(cautious)
         last: list[clingo.Symbol] = []
 
         def on_model(model: clingo.Model) -> None:

@@ -8,8 +8,11 @@
 %
 % Parts, each grounded with typed symbols as parameters (never with program text):
 %   room(r), class(c), object(o,c), subclass(c1,c2)   one static fact each;
+%   fact_in(o,r,t), fact_not_in, fact_exists, ...     the external of one told fact, grounded
+%                                                     with its step;
 %   tellable_object(o), tellable_class(c)             from the next grounded step on, facts
-%                                                     about o (in/2) or c (exists/2) can be told;
+%                                                     about o (in/2) or c (exists/2) can be told
+%                                                     at a step already ground;
 %   step(t)                                            the told-fact externals and rules of step t.
 % User rule files are loaded into the same program: their base part is grounded with the
 % statics, and a `#program step(t).` part in them is grounded with every new step.
@@ -47,6 +50,26 @@ is(o, c).
 #program subclass(c1, c2).
 subclass(c1, c2).
 
+% One told fact, when it is known before its step is ground (initial knowledge, a fact at a new
+% step): its external alone, grounded with the step.
+#program fact_in(o, r, t).
+#external told_in(o, r, t).
+
+#program fact_not_in(o, r, t).
+#external told_not_in(o, r, t).
+
+#program fact_exists(c, r, t).
+#external told_exists(c, r, t).
+
+#program fact_not_exists(c, r, t).
+#external told_not_exists(c, r, t).
+
+#program fact_accessible(r, t).
+#external told_accessible(r, t).
+
+#program fact_not_accessible(r, t).
+#external told_not_accessible(r, t).
+
 #program tellable_object(o).
 tellable_object(o).
 
@@ -63,10 +86,10 @@ step(t).
 #external told_accessible(R,t) : room(R).
 #external told_not_accessible(R,t) : room(R).
 
-holds(in(O,R), t) :- tellable_object(O), room(R), told_in(O,R,t).
--holds(in(O,R), t) :- tellable_object(O), room(R), told_not_in(O,R,t).
-holds(exists(C,R), t) :- tellable_class(C), room(R), told_exists(C,R,t).
--holds(exists(C,R), t) :- tellable_class(C), room(R), told_not_exists(C,R,t).
+holds(in(O,R), t) :- told_in(O,R,t).
+-holds(in(O,R), t) :- told_not_in(O,R,t).
+holds(exists(C,R), t) :- told_exists(C,R,t).
+-holds(exists(C,R), t) :- told_not_exists(C,R,t).
 holds(accessible(R), t) :- room(R), told_accessible(R,t).
 -holds(accessible(R), t) :- room(R), told_not_accessible(R,t).
 
@@ -91,7 +114,7 @@ holds(accessible(R), t) :- room(R), holds(accessible(R), t-1), not -holds(access
 -holds(accessible(R), t) :- room(R), -holds(accessible(R), t-1), not holds(accessible(R), t).
 
 % Inertia of exists/2: told positives, and all negatives.
-observed(exists(C,R), t) :- tellable_class(C), room(R), told_exists(C,R,t).
+observed(exists(C,R), t) :- told_exists(C,R,t).
 observed(exists(C,R), t) :-
     class(C), room(R), observed(exists(C,R), t-1), not -holds(exists(C,R), t).
 holds(exists(C,R), t) :- class(C), room(R), observed(exists(C,R), t).

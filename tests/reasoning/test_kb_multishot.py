@@ -37,12 +37,12 @@ class GroundSpy:
 
 
 def test_new_step_grounds_only_that_step(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Telling a fact at step 6 after step 5 grounds step(6) and nothing else."""
-    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, tellable=["o"])
+    """Telling a fact at step 6 after step 5 grounds step(6) with that fact's external only."""
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY)
     kb.tell(holds_in("o", "lab", 5))
     spy = GroundSpy(kb, monkeypatch)
     kb.tell(holds_in("o", "office", 6))
-    assert spy.parts() == [("step", "6")]
+    assert spy.parts() == [("fact_in", "o,office,6"), ("step", "6")]
     assert kb.known_locations(6) == {"o": "office"}
 
 
@@ -63,22 +63,27 @@ def test_retraction_and_telling_at_ground_steps_ground_nothing(
     assert kb.inaccessible_rooms(4) == {"lab"}
 
 
-def test_new_name_at_a_new_step_is_added_with_the_step(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A first fact about an object at a new step makes it tellable in the same ground call."""
+def test_facts_at_new_steps_need_no_tellable_name(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A first fact about an object at a new step is grounded with its step, no rebuild."""
     kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=2)
+    control = kb._program._ctl
     spy = GroundSpy(kb, monkeypatch)
     kb.tell(holds_in("p", "lab", 3))
-    assert spy.parts() == [("tellable_object", "p"), ("step", "3")]
+    assert spy.parts() == [("fact_in", "p,lab,3"), ("step", "3")]
+    assert kb._program._ctl is control
+    assert kb.known_locations(3) == {"p": "lab"}
 
 
 def test_new_name_at_a_ground_step_rebuilds_with_the_same_facts() -> None:
-    """A first fact about an object at an already ground step rebuilds and keeps every fact."""
+    """A fact about an untellable object at an already ground step rebuilds, keeping every fact,
+    and makes the object tellable."""
     kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=1)
     kb.tell(holds_in("o", "lab", 4))
     kb.tell(holds_accessible("office", 2, negated=True))
     before = kb._program._ctl
     kb.tell(holds_in("p", "office", 2))
     assert kb._program._ctl is not before
+    assert "p" in kb._program.tellable_objects
     assert kb.known_locations(4) == {"o": "lab", "p": "office"}
     assert kb.inaccessible_rooms(4) == {"office"}
     assert len(kb.facts) == 3

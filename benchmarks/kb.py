@@ -1,0 +1,105 @@
+"""KB benchmark (DESIGN 5): ground-and-solve and incremental-tell times, as JSON.
+
+The KB: 50 objects in the 10 primary classes of DESIGN 3's hierarchy (five each), 5 rooms,
+30 steps; half of the objects' rooms known at step 1 (the scenario's default knowledge), one
+target object, and over the steps what a mission tells: a door found closed (step 10), the
+target's class seen absent from a room (step 20), a human placing the target (step 25). Two
+times, in ms, medians over ``--runs`` runs (default 25):
+
+* ``ground_solve_ms``: build the KB (statics, steps 1..30, every fact) and solve it, reading
+  the known locations at step 30;
+* ``incremental_ms``: tell one fact at a new step (31) and solve again (the tell's conflict
+  check), then read the locations at step 31.
+
+Targets (DESIGN 5 / the foundation issue): ground_solve_ms <= 50, incremental_ms <= 10.
+Usage: ``python benchmarks/kb.py --json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from reasoning.facts import holds_accessible, holds_exists, holds_in
+from reasoning.hierarchy import ClassHierarchy
+from reasoning.kb import KnowledgeBase
+
+ROOMS = ("lab", "office", "kitchen", "conference", "library")
+CLASSES = {
+    "electronics": ["computing", "imaging", "telecom"],
+    "computing": ["laptop", "desktop", "monitor", "keyboard"],
+    "imaging": ["printer", "scanner", "projector", "camera"],
+    "telecom": ["phone", "router"],
+}
+STEPS = 30
+
+
+def synthetic_kb(seed: int = 0) -> tuple[KnowledgeBase, dict[str, str]]:
+    """The benchmark's KB, built and solved once; also returns object -> room of everything."""
+    rng = np.random.default_rng(seed)
+    hierarchy = ClassHierarchy.from_mapping(CLASSES)
+    objects = {f"{c}{i}": c for c in hierarchy.primary for i in range(1, 6)}
+    rooms = {o: ROOMS[int(rng.integers(len(ROOMS)))] for o in objects}
+    known = sorted(objects)[::2]
+    target = "printer2"
+    kb = KnowledgeBase.from_facts(
+        ROOMS, objects, hierarchy, {o: rooms[o] for o in known}, tellable=[target]
+    )
+    kb.advance(STEPS)
+    kb.tell(holds_accessible("kitchen", 10, negated=True))
+    kb.tell(holds_exists("printer", "library", 20, negated=True))
+    kb.tell(holds_in(target, "office", 25), source="human", confidence=0.7)
+    kb.known_locations(STEPS)
+    return kb, rooms
+
+
+def time_ground_solve() -> float:
+    start = time.perf_counter()
+    synthetic_kb()
+    return (time.perf_counter() - start) * 1e3
+
+
+def time_incremental() -> float:
+    kb, rooms = synthetic_kb()
+    moved = sorted(kb.known_locations(STEPS))[0]
+    other = next(r for r in ROOMS if r != rooms[moved])
+    start = time.perf_counter()
+    kb.tell(holds_in(moved, other, STEPS + 1), source="sensor")
+    located = kb.known_locations(STEPS + 1)
+    elapsed = (time.perf_counter() - start) * 1e3
+    assert located[moved] == other
+    return elapsed
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="print one JSON document")
+    parser.add_argument("--runs", type=int, default=25, help="runs per median (>= 20)")
+    args = parser.parse_args(argv)
+    time_ground_solve()  # warm up imports and clingo
+    ground = statistics.median(time_ground_solve() for _ in range(args.runs))
+    incremental = statistics.median(time_incremental() for _ in range(args.runs))
+    doc = {
+        "ground_solve_ms": round(ground, 2),
+        "incremental_ms": round(incremental, 2),
+        "runs": args.runs,
+        "objects": 50,
+        "rooms": len(ROOMS),
+        "steps": STEPS,
+    }
+    if args.json:
+        json.dump(doc, sys.stdout)
+        sys.stdout.write("\n")
+    else:
+        for key, value in doc.items():
+            print(f"{key}: {value}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
