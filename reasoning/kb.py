@@ -5,12 +5,16 @@ The encoding is ``reasoning/asp/kb.lp``: sorts ``room/1``, ``object/1``, ``class
 ``holds/2``; the paper's rules (1)-(4) and inertia. This module drives it multi-shot:
 
 * statics and steps are grounded as parameterised ``#program`` parts (typed symbols, no text);
-* a told fact is an external atom, made free and assumed true at every solve; telling a fact at a
-  new step grounds that step only, telling one at a ground step or retracting one grounds nothing;
-* objects and classes become *tellable* (get told-fact externals) when a fact first names them,
-  which keeps the ground program small. Naming one first at a step that is already ground is the
-  one case that rebuilds the program (with the same facts): a fact can't gain an external in a
-  step that is ground.
+* a told fact is an external atom, made free and assumed true at every solve; retracting it
+  makes it false. Telling a fact at a new step grounds that step with the fact's external
+  (part ``fact_in(o,r,t)`` ...); telling one at a ground step, or retracting one, grounds
+  nothing, provided the step has the external: every step has them for the rooms'
+  ``accessible/1`` and for the *tellable* objects and classes (``tellable=``, say the targets;
+  an object brings its own class). A fact about another name at a ground step rebuilds the
+  program once (same facts) and makes the name tellable from then on. Keeping per-step
+  externals to these names keeps the ground program, and so every later ground and solve call,
+  small: a tellable ``-holds(exists(C,R),I)`` makes every object of C and of its subclasses
+  possibly absent from R at every step, so a tellable class near the root costs much.
 
 Revision. A newer observation overrides inertia by rule (4). Told facts that contradict each
 other (no answer set) are a *conflict*: the unsatisfiable core of the told facts' assumptions is
@@ -125,9 +129,8 @@ class KnowledgeBase:
     ``rule_files`` are extra ``.lp`` files (defaults, exceptions); ``journal_path`` an SQLite
     journal, whose not-retracted facts are told again on opening; ``steps`` the first horizon;
     ``tellable`` objects or classes facts will be told about from step 1 on (say, the targets;
-    an object brings its class and the class's ancestors, for facts like
-    ``-holds(exists(printer,lab),I)``). Other names become tellable when first told (see the
-    module docstring).
+    an object brings its class, for facts like ``-holds(exists(printer,lab),I)``). Other names
+    become tellable when first told at a ground step (see the module docstring).
     """
 
     def __init__(
@@ -157,7 +160,7 @@ class KnowledgeBase:
         for n in tellable:
             names.add(n)
             if n in objects:
-                names.update(hierarchy.ancestors(objects[n]))
+                names.add(objects[n])
         replay: list[tuple[clingo.Symbol, str, float, str, int]] = []
         if self._journal is not None:
             for row in self._journal.active():
