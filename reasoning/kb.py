@@ -22,15 +22,17 @@ shrunk to a minimal one, its fact of lowest confidence (then the oldest) is retr
 :class:`Conflict` records what was kept, what was retracted and why. Solving goes on until an
 answer set exists, so a mission never stops on a contradiction.
 
-Inertia choices (DESIGN 5 leaves them open). ``in/2`` persists both ways (an object seen
-elsewhere, or a "not here", stays so); ``accessible/1`` both ways; ``-holds(exists(C,R),I)``
-persists until an instance of C is placed in R, because objects are static during a mission and
-the priors' Beta β counts these facts at the current step, not only at the step they were told;
-a positive ``exists`` persists only when it was told itself (one derived from ``in/2`` follows
-the object). The contrapositives of rules (1) and (2) let a negative ``exists`` also override
-the inertia of ``in/2`` for objects of that class (the robot looked and the printer wasn't
-there). Answer sets are read as cautious consequences (atoms true in every answer set), which is
-the unique answer set unless a user rule file adds choices.
+Inertia choices (DESIGN 5 leaves them open). ``in/2`` persists; a told ``-holds(in(O,R),I)``
+("not here") persists until O is seen in R, a derived one follows its reason.
+``accessible/1`` persists both ways. ``-holds(exists(C,R),I)`` persists until an instance of C
+is placed in R, because objects are static during a mission and the priors' Beta β counts
+these facts at the current step, not only at the step they were told; a positive ``exists``
+persists only when it was told itself (one derived from ``in/2`` follows the object). The
+contrapositives of rules (1) and (2) let a negative ``exists`` also override the inertia of
+``in/2`` for objects of that class (the robot looked and the printer wasn't there). Without
+user rule files the program has one answer set (inertia looks one step back, rules (1)-(3)
+are stratified within a step); with them the KB reads the cautious consequences (atoms true
+in every answer set).
 """
 
 from __future__ import annotations

@@ -30,6 +30,7 @@ INTERNAL_PREDICATES = frozenset(
         "told_accessible",
         "told_not_accessible",
         "observed",
+        "observed_not",
         "tellable_object",
         "tellable_class",
     }

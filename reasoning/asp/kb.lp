@@ -24,18 +24,18 @@
 % step nor a retraction re-grounds what is already ground.
 %
 % Inertia (the choices DESIGN 5 leaves open; reasoning/kb.py's docstring says why):
-%   in         both ways. Rule (4) is read as "unless known to be elsewhere" (not -holds): the
-%              paper's "not holds(in(O,R2),I+1), R1 != R2" holds for *some* other room as soon as
+%   in         both ways (a derived negative follows its reason, a told one persists). Rule
+%              (4) is read as "unless known to be elsewhere" (not -holds): the paper's
+%              "not holds(in(O,R2),I+1), R1 != R2" holds for *some* other room as soon as
 %              there are three rooms, and would keep the old room next to the new one.
 %   accessible both ways.
 %   exists     negatives persist ("looked and saw none" stays true until an instance is placed
 %              there); a positive persists only when it was told (`observed`), not when derived
 %              from in/2, so moving the last known printer out of the lab at step I also removes
 %              holds(exists(printer,lab),I), as in the paper's example.
-% Internal atoms (told_*/2,3, observed/2, tellable_*/1) are left out of the KB's answer sets.
+% Internal atoms (told_*/2,3, observed/2, observed_not/2, tellable_*/1) are left out of the
+% KB's answer sets.
 %
-% Every step rule binds its variables through the small static sorts first, so its holds/2
-% literals are fully bound lookups.
 
 #program room(r).
 room(r).
@@ -87,7 +87,6 @@ step(t).
 #external told_not_accessible(R,t) : room(R).
 
 holds(in(O,R), t) :- told_in(O,R,t).
--holds(in(O,R), t) :- told_not_in(O,R,t).
 holds(exists(C,R), t) :- told_exists(C,R,t).
 -holds(exists(C,R), t) :- told_not_exists(C,R,t).
 holds(accessible(R), t) :- room(R), told_accessible(R,t).
@@ -105,9 +104,15 @@ holds(exists(C1,R), t) :- subclass(C2,C1), room(R), holds(exists(C2,R), t).
 -holds(exists(C2,R), t) :- subclass(C2,C1), room(R), -holds(exists(C1,R), t).
 -holds(in(O,R), t) :- is(O,C), room(R), -holds(exists(C,R), t).
 
-% (4) inertia of in/2, both ways.
+% (4) inertia of in/2, both ways. A derived -holds(in(O,R),I) follows its reason (rule (3)
+% from where O is, or a negative exists/2, which persist themselves); a told one persists
+% through observed_not/2 until O is placed in R. Carrying every -holds(in) forward instead
+% would double the ground program of every step.
 holds(in(O,R), t) :- object(O), room(R), holds(in(O,R), t-1), not -holds(in(O,R), t).
--holds(in(O,R), t) :- object(O), room(R), -holds(in(O,R), t-1), not holds(in(O,R), t).
+observed_not(in(O,R), t) :- told_not_in(O,R,t).
+observed_not(in(O,R), t) :-
+    object(O), room(R), observed_not(in(O,R), t-1), not holds(in(O,R), t).
+-holds(in(O,R), t) :- object(O), room(R), observed_not(in(O,R), t).
 
 % Inertia of accessible/1, both ways.
 holds(accessible(R), t) :- room(R), holds(accessible(R), t-1), not -holds(accessible(R), t).
