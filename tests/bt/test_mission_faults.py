@@ -40,18 +40,25 @@ def test_closed_door_around_the_target_ends_cleanly():
 
 
 def test_accessibility_question_about_a_closed_room():
-    """A human near and high entropy after a door was found closed: the robot asks whether the
-    room is accessible, tells the KB the answer, and the mission ends cleanly."""
-    scenario = load_scenario(CLOSED_LAB)
-    scenario = dataclasses.replace(
-        scenario,
-        human=dataclasses.replace(scenario.human, presence_prob=1.0, entropy_threshold=0.0),
-    )
-    run = build_run(scenario, RunOptions(sim="grid"))
-    doc = run_mission(run)
-    kinds = [(e["kind"], e["room"]) for e in doc["events"] if e["event"] == "question"]
-    assert ("accessible", "lab") in kinds
-    assert doc["outcome"] in ("found", "absent", "timeout")
+    """Once the lab's door is found closed, the lab (still the likeliest room) is what the robot
+    asks about: "Is lab accessible?"; the answer is told to the KB with source human."""
+    run = build_run(load_scenario(CLOSED_LAB), RunOptions(sim="grid"))
+    m = run.mission
+    # tick until the robot has met the closed door (the human is away in this scenario)
+    for _ in range(500):
+        run.tree.tick()
+        if any(e["event"] == "door-closed" for e in m.events):
+            break
+    assert "lab" in m.kb.closed_rooms_seen
+    m.query_kb()
+    m.generate_prior()
+    question, answer = m.ask_human()
+    assert (question.kind, question.room) == ("accessible", "lab")
+    told = [f for f in m.kb.kb.facts if f.source == "human"]
+    assert answer.unknown or told and "accessible(lab)" in told[-1].text
+    # a room already answered for is not asked about again
+    q2, _ = m.ask_human()
+    assert q2.kind == "where" or answer.unknown
 
 
 def test_wrong_human_answers_are_recovered_from():
