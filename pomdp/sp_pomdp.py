@@ -166,7 +166,9 @@ class SceneProcessor:
 
     def next_action(self) -> SPAction:
         """The policy's action at the current belief (a terminal one once the step cap is hit)."""
-        values = self.policy.lookahead_values(self.T, self.Z, self.R, self.cfg.discount, self.belief)
+        values = self.policy.lookahead_values(
+            self.T, self.Z, self.R, self.cfg.discount, self.belief
+        )
         if self.steps >= self.cfg.max_operator_steps:
             values[: self.cfg.n_apply] = -np.inf
         action = self.describe(int(np.argmax(values)))

@@ -55,7 +55,7 @@ def test_accessibility_question_about_a_closed_room():
     question, answer = m.ask_human()
     assert (question.kind, question.room) == ("accessible", "lab")
     told = [f for f in m.kb.kb.facts if f.source == "human"]
-    assert answer.unknown or told and "accessible(lab)" in told[-1].text
+    assert answer.unknown or (told and "accessible(lab)" in told[-1].text)
     # a room already answered for is not asked about again
     q2, _ = m.ask_human()
     assert q2.kind == "where" or answer.unknown
