@@ -134,6 +134,10 @@ class Mission:
         self.grid = self._grid()
         self.vs = VSPomdp(self.grid, self.sensing, self.time_model)
         belief = self.grid.from_map(old_grid.to_map(old_belief))
+        # cells of a room that became accessible again start from an even share, so merging
+        # (which only rescales rooms) can give them mass
+        reopened = self.grid.from_map(~old_grid.state_mask & self.grid.state_mask) > 0
+        belief[reopened] = 1.0 / self.grid.n_states
         total = float(belief.sum())
         self.belief = belief / total if total > 0 else self.grid.uniform_belief()
         old_merger = self.merger
@@ -372,6 +376,8 @@ class Mission:
         if t is not None:
             self.outcome = t.outcome
             self.claimed_cell = t.cell
+            if t.outcome == "found" and t.cell is not None:
+                self._tell_found(t.cell, t.probability)
         elif (
             self.config.time_limit_units is not None
             and self.time_units >= self.config.time_limit_units
@@ -380,6 +386,12 @@ class Mission:
         if self.outcome in ("timeout",) and self.belief.size:
             self.claimed_cell = self.grid.cell_of_state(int(np.argmax(self.belief)))
         return self.outcome
+
+    def _tell_found(self, cell: Cell, probability: float) -> None:
+        """The KB learns where the target was found (a later mission starts from it)."""
+        room = self.plan.room_of(cell)
+        if room is not None:
+            self.kb.tell_location(self.target.name, room, "sensor", float(min(1.0, probability)))
 
     # ------------------------------------------------------------------ views for the tree
     def belief_map(self) -> FloatArray:
