@@ -75,3 +75,11 @@ def test_trace_replays_tick_by_tick(tmp_path):
     assert "Mission" in first.render()
     # the belief is summarised, never dumped whole
     assert set(last.blackboard["belief"]) >= {"shape", "entropy", "argmax"}
+    # tick by tick: every tick replays, the mission's clock never runs backwards
+    clock = 0.0
+    for tick in range(1, doc["ticks"] + 1):
+        state = state_at(path, tick)
+        assert state.tick == tick and state.statuses
+        assert state.blackboard.get("time_units", 0.0) >= clock
+        clock = state.blackboard.get("time_units", 0.0)
+    assert clock == pytest.approx(doc["time_units"])

@@ -1,0 +1,90 @@
+"""The grid backend: A* motion, doors met as in the PyBullet world, sampled sensing."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from bt.runner import grid_sensing
+from pomdp.sensing import load_sensing_model
+from robot.generator import build_world
+from robot.grid import GridBackend
+from robot.scenario import load_scenario
+
+
+@pytest.fixture
+def office_backend():
+    scenario = load_scenario("office")
+    world = build_world(scenario, np.random.default_rng(7))
+    sensing = load_sensing_model("default")
+    return GridBackend(world, grid_sensing(world, sensing), np.random.default_rng(0)), sensing
+
+
+def _drive(nav, limit=200):
+    for _ in range(limit):
+        status = nav.step()
+        if status.state != "running":
+            return status
+    raise AssertionError("navigation did not end")
+
+
+def test_drives_along_a_path_one_cell_a_step(office_backend):
+    """Navigating from the corner into the lab arrives, one neighbouring cell per step."""
+    backend, _ = office_backend
+    nav = backend.navigate((4, 4))
+    cells = [backend.robot_cell()]
+    while (s := nav.step()).state == "running":
+        cells.append(s.cell)
+    assert s.state == "arrived" and backend.robot_cell() == (4, 4)
+    steps = [max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in itertools.pairwise(cells)]
+    assert set(steps) <= {1}
+    assert s.path_length_m >= 8.0
+
+
+def test_closed_door_blocks_and_names_the_room(office_backend):
+    """A door closed in the true world ends the drive blocked, naming its room; avoiding the
+    room the planner reports it unreachable instead of hanging."""
+    backend, _ = office_backend
+    backend.set_door("lab", False)
+    assert not backend.is_room_open("lab")
+    status = _drive(backend.navigate((4, 4)))
+    assert status.state == "blocked" and status.blocked_room == "lab"
+    assert backend.floorplan.room_of(backend.robot_cell()) is None
+    again = _drive(backend.navigate((4, 4), avoid_rooms=frozenset({"lab"})))
+    assert again.state == "unreachable"
+
+
+def test_operator_rates_are_sampled_from_the_calibrated_model(office_backend):
+    """On the target's region the colour operator fires at about fpr + (tpr - fpr)·v; elsewhere
+    at about fpr."""
+    backend, sensing = office_backend
+    target = backend.target_cell
+    assert target is not None
+    _drive(backend.navigate((2, 9)))
+    scene = backend.observe(target)
+    region = int(scene.region_of_cells(np.array([target]))[0])
+    assert region >= 0
+    hits = sum(scene.apply("colour", region, "printer").detected for _ in range(2000))
+    colour = next(o for o in sensing.sp.operators if o.name == "colour")
+    v = scene._target_region()[1]
+    expected = colour.fpr + (colour.tpr - colour.fpr) * v
+    assert abs(hits / 2000 - expected) < 0.04
+    other = (region + 1) % 9
+    false_hits = sum(scene.apply("colour", other, "printer").detected for _ in range(2000))
+    assert false_hits / 2000 < colour.fpr + 0.01
+
+
+def test_seen_objects_are_in_view_and_not_the_target(office_backend):
+    """Objects reported seen stand in the viewed set, carry their model confidence, and never
+    include the target."""
+    backend, _ = office_backend
+    _drive(backend.navigate((2, 9)))
+    seen = []
+    for _ in range(20):
+        seen += backend.observe((4, 10)).seen_objects()
+    assert seen
+    assert all(s.name != backend.world.target.name for s in seen)
+    assert all(0.0 < s.confidence <= 1.0 for s in seen)
+    assert all(backend.floorplan.room_of(s.cell) == "office" for s in seen)
