@@ -143,7 +143,16 @@ class Mission:
         old_merger = self.merger
         self.merger = make_merger(self.config.merge, self.grid)
         if isinstance(old_merger, BeliefMerger) and isinstance(self.merger, BeliefMerger):
-            self.merger.factor = old_merger.factor
+            factor = old_merger.factor
+            if factor is not None:
+                # a reopened room was never merged with a (non-zero) ASP factor: give it the
+                # mean factor, so dividing out before the next merge keeps its fresh share
+                factor = factor.copy()
+                acc = np.array(self.grid.accessible, dtype=bool)
+                fresh = acc & (factor <= 0)
+                if fresh.any() and (factor > 0).any():
+                    factor[fresh] = float(factor[factor > 0].mean())
+            self.merger.factor = factor
         self.events.append({"step": self.kb.step, "event": "rooms", "inaccessible": sorted(rooms)})
 
     # ------------------------------------------------------------------ KB, prior, merge

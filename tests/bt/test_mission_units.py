@@ -27,9 +27,12 @@ def test_inaccessible_room_leaves_the_search_and_can_come_back(mission):
     m._set_inaccessible(frozenset({"lab"}))
     assert m.grid.n_states == n - 25
     assert m.belief.sum() == pytest.approx(1.0)
+    m.merge_prior()  # the prior merged while the lab was closed gave it nothing
     m._set_inaccessible(frozenset())
     lab = m.grid.room_names.index("lab")
     assert m.grid.room_probs(m.belief)[lab] > 0
+    m.merge_prior()  # dividing out the old factor must not wipe the reopened room
+    assert m.grid.room_probs(m.belief)[lab] > 0.01
     assert m.belief.sum() == pytest.approx(1.0)
 
 
