@@ -39,8 +39,9 @@ class MissionKB:
         self.closed_rooms_seen: set[str] = set()
 
     def advance(self) -> int:
+        """Move to the next step. It is ground lazily, by the first fact told or query made at
+        it: telling a fact about a new name at a step not yet ground needs no rebuild."""
         self.step += 1
-        self.kb.advance(self.step)
         return self.step
 
     def snapshot(self) -> KBFacts:
