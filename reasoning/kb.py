@@ -31,7 +31,9 @@ persists only when it was told itself (one derived from ``in/2`` follows the obj
 contrapositives of rules (1) and (2) let a negative ``exists`` also override the inertia of
 ``in/2`` for objects of that class (the robot looked and the printer wasn't there). Without
 user rule files the program has one answer set (inertia looks one step back, rules (1)-(3)
-are stratified within a step); with them the KB reads the cautious consequences (atoms true
+are stratified within a step), so the model the conflict check of a tell finds is the answer
+set, and the fluents of the horizon are read from it (no second solve for the usual query
+after a tell); with rule files the KB solves again for the cautious consequences (atoms true
 in every answer set).
 """
 
@@ -157,6 +159,9 @@ class KnowledgeBase:
         self._revisions = 0
         self._model: list[clingo.Symbol] | None = None
         self._step_truth: dict[int, set[StepAtom]] = {}
+        # told atom -> its ``told_*`` external: building one validates the atom again
+        # (check_atom), which made every solve's assumptions cost ~1 ms at 30 told facts.
+        self._externals: dict[clingo.Symbol, clingo.Symbol] = {}
         self._journal = Journal(journal_path) if journal_path is not None else None
         names = set()
         for n in tellable:
@@ -423,9 +428,13 @@ class KnowledgeBase:
         return objects, classes
 
     def _external(self, atom: clingo.Symbol) -> clingo.Symbol:
-        fl = check_atom(atom)
-        args = [clingo.Function(a) for a in fl.args]
-        return clingo.Function(_EXTERNAL[(fl.name, fl.negated)], [*args, clingo.Number(fl.step)])
+        ext = self._externals.get(atom)
+        if ext is None:
+            fl = check_atom(atom)
+            args = [clingo.Function(a) for a in fl.args]
+            name = _EXTERNAL[(fl.name, fl.negated)]
+            ext = self._externals[atom] = clingo.Function(name, [*args, clingo.Number(fl.step)])
+        return ext
 
     def _ground_for(self, fluents: Sequence[Fluent]) -> None:
         """Ground what telling ``fluents`` needs. Facts at new steps come with their steps (their
@@ -486,8 +495,11 @@ class KnowledgeBase:
     def _resolve(self) -> list[Conflict]:
         """Retract told facts until the KB has an answer set; one :class:`Conflict` each."""
         conflicts: list[Conflict] = []
+        # Without rule files the model of the satisfiable check is the answer set: read the
+        # horizon's fluents from it (the step queries usually ask about) instead of solving again.
+        read = None if self._cautious else self.current_step
         while True:
-            core = self._program.core(self._assumptions())
+            core, truth = self._program.check(self._assumptions(), read)
             if core is None:
                 break
             in_core = [
@@ -514,6 +526,8 @@ class KnowledgeBase:
         self._conflicts.extend(conflicts)
         if conflicts:
             self._changed()
+        if read is not None and truth is not None:
+            self._step_truth[read] = truth
         return conflicts
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:

@@ -7,7 +7,7 @@ nothing of provenance or conflicts policy (that is :mod:`reasoning.kb`).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -36,7 +36,13 @@ INTERNAL_PREDICATES = frozenset(
     }
 )
 
-# --eq=0: equivalence preprocessing only costs time on these stratified programs.
+# --eq=0: equivalence preprocessing only costs time on these stratified programs. Also measured
+# (benchmarks/kb.py, 30 steps), none a gain beyond noise, so left at clasp's defaults:
+# --heuristic=None, --sat-prepro=0, --trans-ext=no, --no-init-moms, --lookahead=no, --backprop,
+# --configuration=trendy/jumpy/tweety/handy, and Control.enable_cleanup=False. The search makes
+# no choice and meets no conflict; a solve's cost is propagating the whole history, and a ground
+# step's is clasp's and gringo's per-step work over the whole program, so what pays is fewer
+# solves per tell (KBProgram.check) and less Python per read (KBProgram._reader).
 _CLINGO_ARGS = ["--warn=none", "--eq=0"]
 
 Part = tuple[str, Sequence[clingo.Symbol]]
@@ -134,13 +140,25 @@ class KBProgram:
         self.tellable_classes: frozenset[str] = frozenset()
         self._messages: list[str] = []
         self._literals: dict[clingo.Symbol, int] = {}
-        self._step_atoms: dict[int, list[tuple[StepAtom, int]]] = {}
+        self._step_symbols: dict[int, list[tuple[StepAtom, clingo.Symbol]]] = {}
+        self._cautious_mode: bool | None = None  # the solve configuration set last
         self._fluents: list[tuple[StepAtom, clingo.Symbol]] | None = None
         self._ctl = self._new_control()
 
     def _new_control(self) -> clingo.Control:
-        self._messages = []
-        ctl = clingo.Control(_CLINGO_ARGS, logger=self._log, message_limit=20)
+        self._messages.clear()
+        self._cautious_mode = None
+        messages = self._messages
+
+        def log(code: clingo.MessageCode, message: str) -> None:
+            messages.append(message.strip())
+
+        # The logger must not hold ``self``: a bound method would make a cycle program ->
+        # control -> logger -> program, so a dropped KB's control (megabytes of clasp and gringo
+        # state) would wait for Python's cyclic GC and be freed, ~3 ms at 30 steps, inside
+        # whatever runs when the GC happens to trigger (the benchmark's timed tell, a mission
+        # step) instead of when the KB is dropped or rebuilt.
+        ctl = clingo.Control(_CLINGO_ARGS, logger=log, message_limit=20)
         ctl.load(str(ENCODING))
         for path in self.rule_files:
             try:
@@ -149,12 +167,9 @@ class KBProgram:
                 raise KBError(f"rule file {path}: {self._error_text(exc)}") from exc
         return ctl
 
-    def _log(self, code: clingo.MessageCode, message: str) -> None:
-        self._messages.append(message.strip())
-
     def _error_text(self, exc: Exception) -> str:
         text = "; ".join(m for m in self._messages if m) or str(exc)
-        self._messages = []
+        self._messages.clear()
         return text
 
     def _ground(self, parts: list[Part]) -> None:
@@ -177,7 +192,7 @@ class KBProgram:
             self._ctl = self._new_control()
         self._built = True
         self._literals = {}
-        self._step_atoms = {}
+        self._step_symbols = {}
         self._fluents = None
         self._named_objects, self._named_classes = set(), set()
         objects, classes = (frozenset(t) for t in tellable)
@@ -217,7 +232,7 @@ class KBProgram:
                 named_classes.add(args[0].name)
         if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
             self._fluents = None  # more fluents can hold now: read them too
-            self._step_atoms = {}
+            self._step_symbols = {}
             self._named_objects |= named_objects
             self._named_classes |= named_classes
         self.tellable_objects |= objects
@@ -272,47 +287,77 @@ class KBProgram:
             node = parent.get(node)
         return False
 
-    def step_atoms(self, step: int) -> list[tuple[StepAtom, int]]:
-        """The ``holds``/``-holds`` atoms of ``step`` in the ground program, with literals;
-        built once per step, so reading a step costs a few hundred literal tests."""
-        cached = self._step_atoms.get(step)
+    def step_symbols(self, step: int) -> list[tuple[StepAtom, clingo.Symbol]]:
+        """The ``holds``/``-holds`` atoms that can be true at ``step``, as symbols; built once
+        per step (they depend on the fluents only, not on what is ground)."""
+        cached = self._step_symbols.get(step)
         if cached is None:
-            F, atoms, number = clingo.Function, self._ctl.symbolic_atoms, clingo.Number(step)
-            cached = []
-            for key, fluent in self._fluent_symbols():
-                atom = atoms[F("holds", [fluent, number], key[2])]
-                if atom is not None:
-                    cached.append((key, atom.literal))
-            self._step_atoms[step] = cached
+            F, number = clingo.Function, clingo.Number(step)
+            cached = [(key, F("holds", [fl, number], key[2])) for key, fl in self._fluent_symbols()]
+            self._step_symbols[step] = cached
         return cached
+
+    def _reader(self, step: int, found: list[set[StepAtom]]) -> Callable[[clingo.Model], None]:
+        """An ``on_model`` that keeps in ``found`` what of ``step`` holds in the last model.
+
+        ``Model.contains`` per candidate symbol (one C call each, absent atoms simply false)
+        instead of looking up each atom's literal in ``symbolic_atoms`` first (three C calls
+        and a wrapper object each): reading a new step costs ~0.35 ms, not ~1.6 ms, at
+        420 candidates. Only the needed step is read: ``model.symbols(atoms=True)`` would turn
+        every atom of every step into a Python object."""
+        candidates = self.step_symbols(step)
+
+        def on_model(model: clingo.Model) -> None:
+            contains = model.contains
+            found[:] = [{key for key, sym in candidates if contains(sym)}]
+
+        return on_model
 
     def true_step_atoms(
         self, step: int, assumptions: Sequence[int], cautious: bool
     ) -> set[StepAtom] | None:
-        """The ``holds``/``-holds`` atoms of the answer set at ``step`` (None if there is none)."""
-        candidates = self.step_atoms(step)
-        self._configure(cautious)
+        """The ``holds``/``-holds`` atoms of the answer set at ``step`` (None if there is none);
+        ``cautious``: of the atoms true in every answer set."""
         found: list[set[StepAtom]] = []
-
-        def on_model(model: clingo.Model) -> None:
-            found[:] = [{key for key, lit in candidates if model.is_true(lit)}]
-
+        on_model = self._reader(step, found)
+        self._configure(cautious)
         result = self._ctl.solve(assumptions=list(assumptions), on_model=on_model)
         return found[0] if result.satisfiable and found else None
 
     def _configure(self, cautious: bool) -> None:
+        if self._cautious_mode is cautious:
+            return  # setting the same values again costs four C calls per solve
         conf = self._ctl.configuration.solve
         conf.enum_mode = "cautious" if cautious else "auto"  # type: ignore[union-attr]
         conf.models = "0" if cautious else "1"  # type: ignore[union-attr]
+        self._cautious_mode = cautious
 
     def core(self, assumptions: Sequence[int]) -> set[int] | None:
         """None if the program has an answer set under ``assumptions``, else an unsat core."""
+        return self.check(assumptions)[0]
+
+    def check(
+        self, assumptions: Sequence[int], read: int | None = None
+    ) -> tuple[set[int] | None, set[StepAtom] | None]:
+        """Solve for one model: (None, what holds at step ``read`` in it) if there is an answer
+        set under ``assumptions`` (None for the second item without ``read``), else (an unsat
+        core, None).
+
+        For a program with one answer set that model is the answer set, so the KB's conflict
+        check after a tell also answers the next query about ``read``, and saves a solve: at
+        30 steps one costs ~2 ms, about as much as grounding a step, because clasp propagates
+        the whole history every time. Do not ``read`` a program with choices (one model is
+        not its cautious consequences)."""
         self._configure(cautious=False)
         cores: list[Sequence[int]] = []
-        result = self._ctl.solve(assumptions=list(assumptions), on_core=cores.append)
+        found: list[set[StepAtom]] = []
+        on_model = self._reader(read, found) if read is not None else None
+        result = self._ctl.solve(
+            assumptions=list(assumptions), on_core=cores.append, on_model=on_model
+        )
         if result.satisfiable:
-            return None
-        return set(cores[0]) if cores else set()
+            return None, (found[0] if found else None)
+        return (set(cores[0]) if cores else set()), None
 
     def consequences(
         self, assumptions: Sequence[int], cautious: bool
