@@ -119,7 +119,7 @@ class Mission:
         return SearchGrid.from_arrays(
             self.plan.room_index,
             opaque,
-            self.plan.passable_with(set()) | _door_mask(self.plan),
+            self.plan.passable | self.plan.door_mask,
             self.plan.cell_size_m,
             self.plan.rooms,
             inaccessible=sorted(self.inaccessible),
@@ -448,10 +448,3 @@ def _mode(existence: str) -> Any:
 
 def _odds(p: float) -> float:
     return math.inf if p >= 1.0 else p / (1.0 - p)
-
-
-def _door_mask(plan: Any) -> np.ndarray:
-    mask = np.zeros(plan.shape, dtype=bool)
-    for d in plan.doors:
-        mask[d.cell] = True
-    return mask

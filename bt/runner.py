@@ -78,7 +78,7 @@ def grid_sensing(world: World, sensing: SensingModel, time_model: Any = None) ->
 
     plan = world.floorplan
     truth = SearchGrid.from_arrays(
-        plan.room_index, plan.opaque, plan.passable | _doors(plan), plan.cell_size_m, plan.rooms
+        plan.room_index, plan.opaque, plan.passable | plan.door_mask, plan.cell_size_m, plan.rooms
     )
     vs = VSPomdp(truth, sensing)
     acts = vs.actions
@@ -108,13 +108,6 @@ def grid_sensing(world: World, sensing: SensingModel, time_model: Any = None) ->
 
     ops = {o.name: (o.tpr, o.fpr) for o in sensing.sp.operators}
     return GridSensing(view=view, operators=ops, p_max=sensing.vs.p_max, regions_shape=regions)
-
-
-def _doors(plan: Any) -> np.ndarray:
-    mask = np.zeros(plan.shape, dtype=bool)
-    for d in plan.doors:
-        mask[d.cell] = True
-    return mask
 
 
 def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.Generator,

@@ -109,6 +109,13 @@ class FloorPlan:
                 out.append(Door((int(r), int(c)), room, bool(self.chars[r, c] == DOOR_OPEN)))
         return tuple(out)
 
+    @cached_property
+    def door_mask(self) -> npt.NDArray[np.bool_]:
+        """Door cells, open or closed."""
+        m = (self.chars == DOOR_OPEN) | (self.chars == DOOR_CLOSED)
+        m.setflags(write=False)
+        return m
+
     def room_of(self, cell: Cell) -> str | None:
         """The room name of ``cell``, or ``None`` for hallway, wall and door cells."""
         k = int(self.room_index[cell])
