@@ -1,15 +1,20 @@
 """The mission's view of the KB: what the prior needs, and telling what the robot learns.
 
-A thin adapter over :class:`reasoning.kb.KnowledgeBase`. The mission's KB step is one VS action
-(or one question); the KB is advanced before facts learned by that action are told, so a newer
-observation overrides inertia (rule 4). With a journal (``--kb FILE``) the KB starts from every
-fact a previous mission committed and the mission's steps continue after them.
+A thin adapter over :class:`reasoning.kb.KnowledgeBase`. What one action (or one question)
+teaches the robot is collected and told in one transaction at a new KB step, so a newer
+observation overrides inertia (rule 4) and the KB is solved once per batch, not once per fact.
+Actions that teach nothing add no step: the KB's steps count revisions, which keeps the ground
+program (and every solve) as small as the mission's history allows. With a journal
+(``--kb FILE``) the KB starts from every fact a previous mission committed and the mission's
+steps continue after them.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+
+import clingo
 
 from reasoning.facts import holds_accessible, holds_in
 from reasoning.kb import Conflict, KnowledgeBase
@@ -28,6 +33,20 @@ class KBFacts:
     target_rooms: tuple[str, ...]  # rooms the KB places the target in (a human, a past mission)
 
 
+@dataclass(frozen=True)
+class _Pending:
+    kind: str  # "in" or "accessible"
+    args: tuple[str, ...]
+    negated: bool
+    source: str
+    confidence: float
+
+    def symbol(self, step: int) -> clingo.Symbol:
+        if self.kind == "in":
+            return holds_in(self.args[0], self.args[1], step, negated=self.negated)
+        return holds_accessible(self.args[0], step, negated=self.negated)
+
+
 class MissionKB:
     """The KB of one mission, for target ``target``."""
 
@@ -37,15 +56,27 @@ class MissionKB:
         self.classes = classes
         self.step = max(1, kb.current_step)
         self.closed_rooms_seen: set[str] = set()
+        self._pending: list[_Pending] = []
+        self._believed: dict[str, str] = kb.known_locations(self.step)
 
     def advance(self) -> int:
-        """Move to the next step. It is ground lazily, by the first fact told or query made at
-        it: telling a fact about a new name at a step not yet ground needs no rebuild."""
-        self.step += 1
+        """Start a new batch: facts told from now on go to the next step (if there are any)."""
+        self.flush()
         return self.step
 
+    def flush(self) -> list[Conflict]:
+        """Tell the pending facts at a new step, in one transaction."""
+        if not self._pending:
+            return []
+        self.step += 1
+        items = [(p.symbol(self.step), p.source, p.confidence) for p in self._pending]
+        self._pending = []
+        return self.kb.tell_each(items)
+
     def snapshot(self) -> KBFacts:
+        self.flush()
         locations = self.kb.known_locations(self.step)
+        self._believed = dict(locations)
         target_room = locations.get(self.target)
         return KBFacts(
             step=self.step,
@@ -55,29 +86,34 @@ class MissionKB:
             target_rooms=(target_room,) if target_room else (),
         )
 
+    def believed_location(self, obj: str) -> str | None:
+        """Where the KB (with what is pending) places ``obj``, without solving."""
+        return self._believed.get(obj)
+
     def tell_location(self, obj: str, room: str, source: str, confidence: float) -> bool:
-        """Tell ``holds(in(obj, room), step)`` unless the KB already says so; True if told."""
-        if self.kb.known_locations(self.step).get(obj) == room:
+        """Queue ``holds(in(obj, room), I)`` unless the KB already says so; True if queued."""
+        if self._believed.get(obj) == room:
             return False
-        self.kb.tell(holds_in(obj, room, self.step), source=source, confidence=confidence)
+        self._believed[obj] = room
+        self._pending.append(_Pending("in", (obj, room), False, source, confidence))
         return True
 
     def tell_accessible(self, room: str, accessible: bool, source: str, confidence: float) -> None:
-        """Tell ``holds(accessible(room), step)`` or its negation."""
+        """Queue ``holds(accessible(room), I)`` or its negation."""
         if not accessible and source == "sensor":
             self.closed_rooms_seen.add(room)
-        atom = holds_accessible(room, self.step, negated=not accessible)
-        self.kb.tell(atom, source=source, confidence=confidence)
+        self._pending.append(_Pending("accessible", (room,), not accessible, source, confidence))
 
     @property
     def revisions(self) -> int:
-        return self.kb.revisions
+        return self.kb.revisions + (1 if self._pending else 0)
 
     @property
     def conflicts(self) -> tuple[Conflict, ...]:
         return self.kb.conflicts
 
     def close(self) -> None:
+        self.flush()
         self.kb.close()
 
 

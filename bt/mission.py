@@ -5,7 +5,8 @@ backend (:mod:`robot.backend`). Each method is one stage of DESIGN 8 and is call
 kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and ``reasoning``.
 
 Time (DESIGN 6): a VS action costs 1 unit plus ``travel_cost`` per cell driven; a question costs
-2 units. A KB step is one VS action (or question): facts learned then are told at that step.
+2 units. What one action or question teaches (objects seen, a closed door, an answer) is told
+to the KB as one batch at a new KB step (:class:`bt.knowledge.MissionKB`).
 """
 
 from __future__ import annotations
@@ -50,6 +51,10 @@ class MissionConfig:
     human_confidence: float = 0.7  # confidence of a human's answer told to the KB
     sharpen: bool = False  # let the SP region sharpen the VS observation (DESIGN 6 option)
     max_steps: int = 400  # a safety net when there is no time limit
+    # every ``knowledge_additions_every`` actions the KB is told the rooms of
+    # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4)
+    knowledge_additions_every: int = 0
+    knowledge_additions_count: int = 2
 
 
 class Mission:
@@ -359,8 +364,28 @@ class Mission:
                     seen.name, room, "sensor", seen.confidence
                 ):
                     self.kb_dirty = True
+        every = self.config.knowledge_additions_every
+        if every > 0 and self.steps % every == 0:
+            self._add_knowledge(self.config.knowledge_additions_count)
         self.scene = None
         return obs
+
+    def _add_knowledge(self, count: int) -> None:
+        """Tell the KB the true rooms of ``count`` objects it does not know yet (source
+        ``external``), drawn uniformly with the mission's generator."""
+        unknown = [
+            o
+            for o in self.world.objects
+            if self.kb.believed_location(o.name) is None and o.name != self.target.name
+        ]
+        if not unknown or count <= 0:
+            return
+        picks = self.rng.choice(len(unknown), size=min(count, len(unknown)), replace=False)
+        for i in sorted(int(i) for i in picks):
+            o = unknown[i]
+            if self.kb.tell_location(o.name, o.room, "external", 1.0):
+                self.kb_dirty = True
+        self.events.append({"step": self.kb.step, "event": "knowledge-added", "count": len(picks)})
 
     def note_failed_step(self) -> None:
         """A step that ended early (blocked, stuck, no viewpoint) still spent an action's time."""

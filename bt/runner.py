@@ -46,6 +46,8 @@ class RunOptions:
     gui: bool = False
     entropy_threshold: float | None = None
     time_limit_units: float | None = None
+    human_presence_prob: float | None = None
+    knowledge_additions_every: int | None = None
     max_ticks: int = 200_000
 
 
@@ -64,7 +66,16 @@ def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
         human_rates=HumanRates(h.p_correct, h.p_unknown, h.p_wrong),
     )
     overrides: dict[str, Any] = {}
-    for key in ("policy", "merge", "existence", "entropy_threshold", "time_limit_units"):
+    keys = (
+        "policy",
+        "merge",
+        "existence",
+        "entropy_threshold",
+        "time_limit_units",
+        "human_presence_prob",
+        "knowledge_additions_every",
+    )
+    for key in keys:
         value = getattr(opts, key)
         if value is not None:
             overrides[key] = value

@@ -258,6 +258,11 @@ class KnowledgeBase:
         """Tell several facts in one transaction (one grounding, one solve)."""
         return self._tell([(a, source, confidence) for a in atoms])
 
+    def tell_each(self, items: Iterable[tuple[clingo.Symbol | str, str, float]]) -> list[Conflict]:
+        """Tell several ``(atom, source, confidence)`` facts in one transaction (one grounding,
+        one solve), each with its own provenance: what a robot learns from one action."""
+        return self._tell(list(items))
+
     def _tell(self, items: Sequence[tuple[clingo.Symbol | str, str, float]]) -> list[Conflict]:
         for _, source, confidence in items:
             if not isinstance(source, str) or not source:

@@ -64,7 +64,9 @@ def build_world(
 ) -> World:
     """Draw the world of ``scenario``.
 
-    ``targets`` (object names, or ``"absent:<class>"``) overrides the scenario's targets;
+    ``targets`` (object names, ``"absent:<class>"``, ``"*"`` for an object drawn uniformly,
+    ``"absent:*"`` for an absent target of a class drawn uniformly; ``[]`` draws one object)
+    overrides the scenario's targets;
     ``knowledge_fraction`` overrides ``[knowledge].fraction`` (ignored when names are listed).
     """
     plan = scenario.floorplan
@@ -113,8 +115,14 @@ def build_world(
             raise ScenarioError(scenario.source, "targets", "no object to draw a target from")
         wanted = [placed[int(rng.integers(len(placed)))].name]
     for w in wanted:
+        if w == "*":  # one present object drawn uniformly
+            if not placed:
+                raise ScenarioError(scenario.source, "targets", "no object to draw a target from")
+            w = placed[int(rng.integers(len(placed)))].name
         if w.startswith("absent:"):
             cls = w.split(":", 1)[1]
+            if cls == "*":  # an absent target of a primary class drawn uniformly
+                cls = scenario.hierarchy.primary[int(rng.integers(len(scenario.hierarchy.primary)))]
             if cls not in scenario.hierarchy.primary:
                 raise ScenarioError(scenario.source, "targets", f"{cls!r} is not a primary class")
             n = 1 + sum(1 for p in placed if p.cls == cls)

@@ -54,6 +54,7 @@ def test_accessibility_question_about_a_closed_room():
     m.generate_prior()
     question, answer = m.ask_human()
     assert (question.kind, question.room) == ("accessible", "lab")
+    m.kb.flush()  # what one question teaches is told as one batch
     told = [f for f in m.kb.kb.facts if f.source == "human"]
     assert answer.unknown or (told and "accessible(lab)" in told[-1].text)
     # a room already answered for is not asked about again

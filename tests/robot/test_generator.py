@@ -72,3 +72,14 @@ def test_listed_objects_by_room_get_free_cells():
     assert w.object("tv1").cell == (6, 3)
     assert w.object("tablet1").room == "bedroom"
     assert w.known == frozenset({"tv1", "speaker1"})
+
+
+def test_drawn_targets_come_from_the_same_generator(office):
+    """`*` draws a present object and `absent:*` an absent one of a drawn class; same seed,
+    same draw; different seeds spread over many objects."""
+    names = {build_world(office, np.random.default_rng(s), targets=["*"]).target.name
+             for s in range(30)}  # fmt: skip
+    assert len(names) > 10
+    a = build_world(office, np.random.default_rng(4), targets=["absent:*"]).target
+    b = build_world(office, np.random.default_rng(4), targets=["absent:*"]).target
+    assert a == b and not a.present and a.cls in office.hierarchy.primary

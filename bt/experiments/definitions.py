@@ -1,0 +1,151 @@
+"""The six experiments of DESIGN 10: their points, trial settings and paper figures.
+
+- ``h1-asp``: ASP-only room accuracy (top-1, top-2) against knowledge 0-100% (Fig. 4a).
+- ``h1-combined``: ASP+POMDP localization accuracy against knowledge, limit 100 (Fig. 4b).
+- ``merging``: localization-error CDF of the four mergers at 20% knowledge plus periodic
+  additions (Fig. 5a).
+- ``h2-human``: accuracy and time against the entropy threshold for asking (Fig. 5b).
+- ``h3-absent``: target present or absent 50/50, with and without existence tracking (Fig. 6).
+- ``robot-baselines``: PyBullet, time of POMDP-only and heuristic relative to ours (§4.1).
+
+Humans are away in H1, merging and H3 (the paper evaluates them in H2 only); existence
+tracking is off except in H3, as the paper says for H1 and H2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from bt.experiments.trials import TrialSpec
+
+KNOWLEDGE_LEVELS = tuple(round(0.1 * i, 1) for i in range(11))
+ENTROPY_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(11))
+MERGERS = ("bayesian", "none", "trust", "dirichlet")
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    what: str
+    paper: str
+    x_label: str
+    points: Callable[[TrialSpec], list[tuple[str, TrialSpec]]]
+    default_trials: int = 5000
+    scenario: str = "office"
+    sim: str = "grid"
+    targets: tuple[str, ...] = field(default_factory=tuple)
+
+    def specs(
+        self,
+        trials: int,
+        seed0: int,
+        scenario: str | None = None,
+        targets: tuple[str, ...] | None = None,
+    ) -> list[TrialSpec]:
+        """Every trial of every point; trial ``i`` of each point uses seed ``seed0 + i``.
+
+        ``targets`` replaces the experiment's fixed targets (those name objects of the bundled
+        office, so another scenario without ``targets`` draws one per trial).
+        """
+        base = TrialSpec(self.name, "", scenario or self.scenario, seed0, sim=self.sim)
+        fixed = targets if targets is not None else self.targets
+        if scenario not in (None, self.scenario) and targets is None:
+            fixed = ()
+        out = []
+        for label, point in self.points(base):
+            points_targets = fixed or (point.target,)
+            for target in points_targets:
+                for i in range(trials):
+                    out.append(replace(point, point=label, seed=seed0 + i, target=target))
+        return out
+
+
+def _h1_asp(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    return [(f"{k:.1f}", replace(base, mode="asp", knowledge_fraction=k)) for k in KNOWLEDGE_LEVELS]
+
+
+def _h1_combined(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    common = replace(base, human_presence_prob=0.0, existence="off", time_limit_units=100.0)
+    return [(f"{k:.1f}", replace(common, knowledge_fraction=k)) for k in KNOWLEDGE_LEVELS]
+
+
+def _merging(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    common = replace(
+        base,
+        human_presence_prob=0.0,
+        existence="off",
+        knowledge_fraction=0.2,
+        knowledge_additions_every=4,
+        time_limit_units=100.0,
+    )
+    return [(m, replace(common, merge=m)) for m in MERGERS]
+
+
+def _h2_human(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    common = replace(
+        base, human_presence_prob=0.5, existence="off", knowledge_fraction=0.2,
+        time_limit_units=100.0,
+    )  # fmt: skip
+    return [(f"{h:.1f}", replace(common, entropy_threshold=h)) for h in ENTROPY_THRESHOLDS]
+
+
+def _h3_absent(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    common = replace(base, human_presence_prob=0.0, knowledge_fraction=0.5, time_limit_units=100.0)
+    points = []
+    for existence in ("paper", "exact", "off"):
+        for present in (True, False):
+            label = f"{existence}/{'present' if present else 'absent'}"
+            target = "*" if present else "absent:*"
+            points.append((label, replace(common, existence=existence, target=target)))
+    return points
+
+
+def _robot_baselines(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    # the paper's robot trials had no time limit; max_steps still bounds a mission
+    common = replace(base, human_presence_prob=0.0, existence="off", time_limit_units=1e9)
+    return [
+        ("ours", replace(common, policy="info-gain", merge="bayesian")),
+        ("pomdp-only", replace(common, policy="info-gain", merge="none")),
+        ("heuristic", replace(common, policy="heuristic", merge="bayesian")),
+    ]
+
+
+EXPERIMENTS: dict[str, Experiment] = {
+    e.name: e
+    for e in (
+        Experiment(
+            "h1-asp", "ASP-only room accuracy vs knowledge", "100%: ~1.0; 50%: 0.7 top-1, "
+            "0.95 top-2", "knowledge in the KB", _h1_asp,
+        ),
+        Experiment(
+            "h1-combined", "ASP+POMDP localization accuracy vs knowledge (limit 100)",
+            "100%: 0.96", "knowledge in the KB", _h1_combined,
+        ),
+        Experiment(
+            "merging", "localization error CDF by merging strategy (20% knowledge + additions)",
+            "Bayesian: >80% of trials <= 5 cells", "localization error (cells)", _merging,
+        ),
+        Experiment(
+            "h2-human", "accuracy and time vs entropy threshold for asking a human",
+            "flat optimum over a wide range", "normalized entropy threshold", _h2_human,
+        ),
+        Experiment(
+            "h3-absent", "target present or absent 50/50, with and without existence tracking",
+            "90% of trials within 75 units", "time units", _h3_absent,
+        ),
+        Experiment(
+            "robot-baselines", "PyBullet: time of POMDP-only and heuristic relative to ours",
+            "~1.6x and ~2.4x", "strategy", _robot_baselines, default_trials=30, sim="bullet",
+            targets=("printer3", "laptop2", "router4", "camera1", "monitor5"),
+        ),
+    )
+}  # fmt: skip
+
+
+def describe() -> list[dict[str, Any]]:
+    return [
+        {"name": e.name, "what": e.what, "paper": e.paper, "default_trials": e.default_trials}
+        for e in EXPERIMENTS.values()
+    ]

@@ -1,0 +1,187 @@
+"""Summaries, CSV and PNG plots of an experiment's rows.
+
+Per point: trials, success rate with a 95% Wilson interval, outcome counts, mean and median time
+units, SPL, human queries and planning seconds per decision. Accuracy is DESIGN 10's: a present
+target found within one cell (Chebyshev) of the truth, an absent one judged ``absent``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections import Counter
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bt.experiments.definitions import Experiment
+
+
+def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """95% Wilson score interval of a success rate (``(0, 1)`` with no trials)."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    d = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / d
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def _mean(values: Sequence[float | None]) -> float | None:
+    v = [float(x) for x in values if x is not None]
+    return round(float(np.mean(v)), 6) if v else None
+
+
+def _median(values: Sequence[float | None]) -> float | None:
+    v = [float(x) for x in values if x is not None]
+    return round(float(np.median(v)), 6) if v else None
+
+
+def summarise_point(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    n = len(rows)
+    wins = sum(1 for r in rows if r["success"])
+    lo, hi = wilson(wins, n)
+    out: dict[str, Any] = {
+        "trials": n,
+        "success": round(wins / n, 6) if n else None,
+        "success_ci95": [round(lo, 6), round(hi, 6)],
+        "outcomes": dict(Counter(str(r.get("outcome")) for r in rows)),
+    }
+    if rows and rows[0].get("mode") == "asp":
+        ranks = [r["asp_rank"] for r in rows if r["asp_rank"] is not None]
+        out["top1"] = round(sum(1 for k in ranks if k == 1) / max(1, len(ranks)), 6)
+        out["top2"] = round(sum(1 for k in ranks if k <= 2) / max(1, len(ranks)), 6)
+        return out
+    out.update(
+        {
+            "time_units_mean": _mean([r["time_units"] for r in rows]),
+            "time_units_median": _median([r["time_units"] for r in rows]),
+            "spl_mean": _mean([r["spl"] for r in rows]),
+            "error_cells_mean": _mean([r["error_cells"] for r in rows]),
+            "human_queries_mean": _mean([r["human_queries"] for r in rows]),
+            "planning_s_per_decision": _mean([r["planning_s_per_decision"] for r in rows]),
+            "path_length_m_mean": _mean([r["path_length_m"] for r in rows]),
+        }
+    )
+    return out
+
+
+def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    by_point: dict[str, list[dict[str, Any]]] = {}
+    for r in rows:
+        by_point.setdefault(r["point"], []).append(r)
+    points = {label: summarise_point(rs) for label, rs in by_point.items()}
+    doc: dict[str, Any] = {
+        "experiment": exp.name,
+        "what": exp.what,
+        "paper": exp.paper,
+        "points": points,
+    }
+    if exp.name == "robot-baselines":
+        doc["time_ratio_vs_ours"] = _time_ratios(rows)
+    if exp.name == "merging":
+        doc["share_error_le_5"] = {
+            label: round(float(np.mean([_error(r) <= 5 for r in rs])), 6)
+            for label, rs in by_point.items()
+        }
+    if exp.name == "h3-absent":
+        doc["share_done_within_75"] = {
+            label: round(float(np.mean([r["time_units"] <= 75 for r in rs])), 6)
+            for label, rs in by_point.items()
+        }
+    return doc
+
+
+def _error(row: dict[str, Any]) -> float:
+    e = row.get("error_cells")
+    return math.inf if e is None else float(e)
+
+
+def _time_ratios(rows: Sequence[dict[str, Any]]) -> dict[str, float | None]:
+    """Per target, mean time of a strategy over mean time of ours; averaged over targets."""
+    times: dict[tuple[str, str], list[float]] = {}
+    for r in rows:
+        times.setdefault((r["point"], r["target"]), []).append(float(r["time_units"]))
+    targets = sorted({t for _, t in times})
+    out: dict[str, float | None] = {}
+    for strategy in sorted({p for p, _ in times}):
+        ratios = [
+            np.mean(times[(strategy, t)]) / np.mean(times[("ours", t)])
+            for t in targets
+            if (strategy, t) in times and ("ours", t) in times and np.mean(times[("ours", t)]) > 0
+        ]
+        out[strategy] = round(float(np.mean(ratios)), 6) if ratios else None
+    return out
+
+
+def write_csv(path: Path, rows: Sequence[dict[str, Any]]) -> None:
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+
+
+def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any], path: Path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    points = summary["points"]
+    labels = list(points)
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), dpi=110)
+    if exp.name == "h1-asp":
+        x = [float(k) for k in labels]
+        ax.plot(x, [points[k]["top1"] for k in labels], "o-", label="top-1 room")
+        ax.plot(x, [points[k]["top2"] for k in labels], "s--", label="top-2 rooms")
+        ax.set_ylabel("room accuracy")
+        ax.set_ylim(0, 1.02)
+    elif exp.name in ("h1-combined", "h2-human"):
+        x = [float(k) for k in labels]
+        acc = [points[k]["success"] for k in labels]
+        lo = [points[k]["success_ci95"][0] for k in labels]
+        hi = [points[k]["success_ci95"][1] for k in labels]
+        ax.plot(x, acc, "o-", color="tab:blue", label="accuracy")
+        ax.fill_between(x, lo, hi, color="tab:blue", alpha=0.2)
+        ax.set_ylabel("localization accuracy")
+        ax.set_ylim(0, 1.02)
+        ax2 = ax.twinx()
+        ax2.plot(x, [points[k]["time_units_mean"] for k in labels], "s--", color="tab:red",
+                 label="time")  # fmt: skip
+        ax2.set_ylabel("mean time units", color="tab:red")
+    elif exp.name == "merging":
+        grid = np.arange(0, 16)
+        for label in labels:
+            errs = np.array([_error(r) for r in rows if r["point"] == label])
+            ax.plot(grid, [(errs <= g).mean() for g in grid], "-", label=label)
+        ax.set_ylabel("share of trials with error <= x")
+        ax.set_ylim(0, 1.02)
+    elif exp.name == "h3-absent":
+        for label in labels:
+            t = np.sort([r["time_units"] for r in rows if r["point"] == label])
+            ax.step(t, np.arange(1, t.size + 1) / max(1, t.size), where="post", label=label)
+        ax.axvline(75, color="grey", lw=0.8, ls=":")
+        ax.set_ylabel("share of trials done")
+        ax.set_ylim(0, 1.02)
+    else:  # robot-baselines
+        ratios = summary.get("time_ratio_vs_ours", {})
+        names = list(ratios)
+        ax.bar(names, [ratios[n] or 0 for n in names], color="tab:blue")
+        ax.axhline(1.0, color="grey", lw=0.8)
+        ax.set_ylabel("time relative to ours")
+    ax.set_xlabel(exp.x_label)
+    ax.set_title(f"{exp.name}: {exp.what}", fontsize=8)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path

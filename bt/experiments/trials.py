@@ -1,0 +1,176 @@
+"""One trial of an experiment, and the executors that run many of them.
+
+A :class:`TrialSpec` is plain, picklable data; :func:`run_trial` builds the world from the
+trial's seed (one ``numpy.random.Generator`` draws the world, the target and every choice of
+the mission) and returns a flat row for the CSV.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from asppomdp.errors import AspPomdpError
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """Everything one trial needs. ``target``: an object name, ``"*"`` (one drawn uniformly),
+    ``"absent:*"`` (an absent target of a drawn class)."""
+
+    experiment: str
+    point: str
+    scenario: str
+    seed: int
+    target: str = "*"
+    sim: str = "grid"
+    knowledge_fraction: float | None = None
+    policy: str | None = None
+    merge: str | None = None
+    existence: str | None = None
+    human_presence_prob: float | None = None
+    entropy_threshold: float | None = None
+    time_limit_units: float | None = None
+    knowledge_additions_every: int | None = None
+    mode: str = "mission"  # "mission", or "asp" for the ASP-only prior (no robot)
+
+
+ROW_KEYS = (
+    "outcome", "success", "error_cells", "time_units", "path_length_m", "spl",
+    "human_queries", "kb_revisions", "decisions", "planning_s_per_decision", "target",
+    "target_present", "true_room", "asp_rank", "wall_s",
+)  # fmt: skip
+
+
+def run_trial(spec: TrialSpec) -> dict[str, Any]:
+    """Run one trial; the row holds the spec's fields and the outcome's."""
+    row: dict[str, Any] = {k: v for k, v in asdict(spec).items()}
+    if spec.mode == "asp":
+        row.update(_asp_only(spec))
+        return row
+    from bt.runner import RunOptions, build_run, run_mission
+    from robot.scenario import load_scenario
+
+    scenario = load_scenario(spec.scenario)
+    opts = RunOptions(
+        sim=spec.sim,
+        seed=spec.seed,
+        target=spec.target,
+        policy=spec.policy,
+        merge=spec.merge,
+        existence=spec.existence,
+        knowledge_fraction=spec.knowledge_fraction,
+        entropy_threshold=spec.entropy_threshold,
+        time_limit_units=spec.time_limit_units,
+        human_presence_prob=spec.human_presence_prob,
+        knowledge_additions_every=spec.knowledge_additions_every,
+    )
+    run = build_run(scenario, opts)
+    doc = run_mission(run)
+    true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
+    row.update({k: doc.get(k) for k in ROW_KEYS if k in doc})
+    row["true_room"] = true_room
+    row["asp_rank"] = None
+    return row
+
+
+def _asp_only(spec: TrialSpec) -> dict[str, Any]:
+    """Rank of the target's true room in the ASP prior built from the KB's answer set."""
+    import numpy as np
+
+    from bt.knowledge import open_mission_kb
+    from reasoning.priors import compute_prior
+    from robot.generator import build_world
+    from robot.scenario import load_scenario
+
+    scenario = load_scenario(spec.scenario)
+    rng = np.random.default_rng(spec.seed)
+    world = build_world(
+        scenario, rng, targets=[spec.target], knowledge_fraction=spec.knowledge_fraction
+    )
+    t = world.target
+    kb = open_mission_kb(scenario, world, None)
+    try:
+        facts = kb.snapshot()
+    finally:
+        kb.close()
+    prior = compute_prior(
+        t.name, t.cls, world.hierarchy, world.floorplan.rooms, facts.locations, kb.classes,
+        absent=facts.absent, human_rooms=facts.target_rooms,
+    )  # fmt: skip
+    room = world.object(t.name).room if t.present else None
+    order = [world.floorplan.rooms[int(k)] for k in np.argsort(-prior.dirichlet, kind="stable")]
+    rank = order.index(room) + 1 if room is not None else None
+    return {
+        "target": t.name,
+        "target_present": t.present,
+        "true_room": room,
+        "asp_rank": rank,
+        "success": rank == 1,
+        "outcome": None,
+    }
+
+
+def execute(
+    specs: Sequence[TrialSpec],
+    jobs: int,
+    executor: str,
+    on_row: Callable[[dict[str, Any]], None],
+) -> list[dict[str, Any]]:
+    """Run ``specs`` and return their rows in spec order; ``on_row`` sees each as it ends."""
+    if executor == "local":
+        rows = _local(specs, jobs, on_row)
+    elif executor == "ray":
+        rows = _ray(specs, jobs, on_row)
+    else:
+        raise AspPomdpError(f"--executor: unknown executor {executor!r} (local, ray)")
+    return rows
+
+
+def _local(
+    specs: Sequence[TrialSpec], jobs: int, on_row: Callable[[dict[str, Any]], None]
+) -> list[dict[str, Any]]:
+    jobs = max(1, min(jobs, len(specs) or 1))
+    if jobs == 1:
+        out = []
+        for spec in specs:
+            row = run_trial(spec)
+            on_row(row)
+            out.append(row)
+        return out
+    chunk = max(1, min(16, len(specs) // (jobs * 8) or 1))
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        out = []
+        for row in pool.map(run_trial, specs, chunksize=chunk):
+            on_row(row)
+            out.append(row)
+        return out
+
+
+def _ray(
+    specs: Sequence[TrialSpec], jobs: int, on_row: Callable[[dict[str, Any]], None]
+) -> list[dict[str, Any]]:
+    try:
+        import ray
+    except ImportError:
+        raise AspPomdpError(
+            "--executor ray needs Ray: pip install 'asppomdp[ray]' (or use --executor local)"
+        ) from None
+    if not ray.is_initialized():
+        address = os.environ.get("RAY_ADDRESS")
+        ray.init(address=address, num_cpus=None if address else jobs, log_to_driver=False)
+    remote = ray.remote(run_trial)
+    refs = [remote.remote(s) for s in specs]
+    index = {ref: i for i, ref in enumerate(refs)}
+    out: list[dict[str, Any] | None] = [None] * len(refs)
+    pending = list(refs)
+    while pending:
+        done, pending = ray.wait(pending, num_returns=1)
+        for ref in done:
+            row = ray.get(ref)
+            on_row(row)
+            out[index[ref]] = row
+    return [r for r in out if r is not None]

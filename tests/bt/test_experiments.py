@@ -1,0 +1,114 @@
+"""Experiments: specs share seeds across points, and every experiment writes CSV, JSON, PNG."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from bt.cli import main
+from bt.experiments import EXPERIMENTS
+from bt.experiments.report import wilson
+from bt.experiments.trials import TrialSpec, execute, run_trial
+from tests.conftest import REPO
+
+TWO_ROOMS = str(REPO / "tests" / "scenarios" / "two_rooms.toml")
+
+
+def test_points_share_seeds():
+    """Trial i of every point uses seed seed0 + i (common random numbers)."""
+    specs = EXPERIMENTS["merging"].specs(3, 10)
+    by_point: dict[str, list[int]] = {}
+    for s in specs:
+        by_point.setdefault(s.point, []).append(s.seed)
+    assert set(by_point) == {"bayesian", "none", "trust", "dirichlet"}
+    assert all(seeds == [10, 11, 12] for seeds in by_point.values())
+
+
+def test_trial_is_deterministic():
+    """One spec run twice gives the same row (wall time aside)."""
+    spec = TrialSpec("t", "p", "apartment", seed=4, human_presence_prob=0.0)
+    a, b = run_trial(spec), run_trial(spec)
+    for row in (a, b):
+        row.pop("wall_s"), row.pop("planning_s_per_decision")
+    assert a == b
+
+
+def test_local_executor_keeps_spec_order():
+    """Two worker processes return rows in the order of their specs."""
+    specs = [TrialSpec("t", str(i), "apartment", seed=i, human_presence_prob=0.0) for i in range(4)]
+    seen = []
+    rows = execute(specs, 2, "local", seen.append)
+    assert [r["point"] for r in rows] == ["0", "1", "2", "3"]
+    assert len(seen) == 4
+
+
+def test_ray_executor_without_ray_is_a_clear_error(monkeypatch, capsys):
+    """--executor ray without Ray installed exits 2 naming the extra to install."""
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_ray(name, *args, **kwargs):
+        if name == "ray":
+            raise ImportError("no ray here")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_ray)
+    code = main(["experiment", "h1-asp", "--trials", "1", "--executor", "ray", "--json"])
+    assert code == 2
+    assert "asppomdp[ray]" in capsys.readouterr().err
+
+
+def test_wilson_interval():
+    """The Wilson interval brackets the rate and narrows with more trials."""
+    lo, hi = wilson(80, 100)
+    assert lo < 0.8 < hi
+    lo2, hi2 = wilson(800, 1000)
+    assert hi2 - lo2 < hi - lo
+
+
+@pytest.mark.parametrize("name", ["h1-asp", "h1-combined", "merging", "h2-human", "h3-absent"])
+def test_experiment_writes_csv_json_and_png(name, tmp_path, capsys):
+    """A small run of each grid experiment writes one CSV row per trial, a summary with every
+    point, and a PNG plot."""
+    out = tmp_path / name
+    code = main(
+        ["experiment", name, "--trials", "2", "--jobs", "1", "--scenario", "apartment",
+         "--out", str(out), "--json"]
+    )  # fmt: skip
+    assert code == 0
+    summary = json.loads(capsys.readouterr().out)
+    exp = EXPERIMENTS[name]
+    with (out / "trials.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    n_points = len(summary["points"])
+    assert len(rows) == 2 * n_points
+    assert json.loads((out / "summary.json").read_text())["experiment"] == exp.name
+    assert (out / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
+    for point in summary["points"].values():
+        assert point["trials"] == 2
+
+
+@pytest.mark.slow
+def test_robot_baselines_on_pybullet(tmp_path, capsys):
+    """robot-baselines drives PyBullet missions for each strategy and reports time ratios."""
+    out = tmp_path / "rb"
+    code = main(
+        ["experiment", "robot-baselines", "--trials", "1", "--jobs", "2", "--scenario",
+         TWO_ROOMS, "--targets", "monitor1", "--out", str(out), "--json"]
+    )  # fmt: skip
+    assert code == 0
+    summary = json.loads(capsys.readouterr().out)
+    ratios = summary["time_ratio_vs_ours"]
+    assert ratios["ours"] == pytest.approx(1.0)
+    assert set(ratios) == {"ours", "pomdp-only", "heuristic"}
+
+
+def test_bad_experiment_input_exits_2(capsys, tmp_path):
+    """Zero trials or a bad scenario are refused with exit 2 before anything runs."""
+    assert main(["experiment", "h1-asp", "--trials", "0", "--out", str(tmp_path / "x")]) == 2
+    assert "--trials" in capsys.readouterr().err
+    assert main(["experiment", "h1-asp", "--scenario", "nope", "--out", str(tmp_path / "y")]) == 2
+    assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists()
