@@ -156,6 +156,8 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
         ax2.plot(x, [points[k]["time_units_mean"] for k in labels], "s--", color="tab:red",
                  label="time")  # fmt: skip
         ax2.set_ylabel("mean time units", color="tab:red")
+        lines = ax.get_lines() + ax2.get_lines()
+        ax.legend(lines, [line.get_label() for line in lines], fontsize=7, loc="lower right")
     elif exp.name == "merging":
         grid = np.arange(0, 16)
         for label in labels:
@@ -179,7 +181,7 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
     ax.set_xlabel(exp.x_label)
     ax.set_title(f"{exp.name}: {exp.what}", fontsize=8)
     ax.grid(alpha=0.3)
-    if ax.get_legend_handles_labels()[0]:
+    if ax.get_legend() is None and ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
     fig.savefig(path)

@@ -112,3 +112,18 @@ def test_bad_experiment_input_exits_2(capsys, tmp_path):
     assert "--trials" in capsys.readouterr().err
     assert main(["experiment", "h1-asp", "--scenario", "nope", "--out", str(tmp_path / "y")]) == 2
     assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists()
+
+
+@pytest.mark.slow
+def test_ray_executor_matches_local(tmp_path, capsys):
+    """With Ray installed, --executor ray gives the same summary as local worker processes."""
+    ray = pytest.importorskip("ray")
+    docs = {}
+    for executor in ("local", "ray"):
+        out = tmp_path / executor
+        argv = ["experiment", "h1-asp", "--trials", "3", "--jobs", "2", "--executor", executor,
+                "--scenario", "apartment", "--out", str(out), "--json"]  # fmt: skip
+        assert main(argv) == 0
+        docs[executor] = json.loads(capsys.readouterr().out)["points"]
+    ray.shutdown()
+    assert docs["local"] == docs["ray"]
