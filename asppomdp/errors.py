@@ -17,7 +17,12 @@ class ScenarioError(AspPomdpError):
     def __init__(self, source: str, key: str, message: str) -> None:
         self.source = source
         self.key = key
+        self.detail = message
         super().__init__(f"{source}: {key}: {message}")
+
+    def __reduce__(self) -> tuple[type, tuple[str, str, str]]:
+        # rebuilt from its three parts when it crosses a process boundary (worker pools)
+        return (type(self), (self.source, self.key, self.detail))
 
 
 class KBError(AspPomdpError):

@@ -120,7 +120,11 @@ def execute(
     executor: str,
     on_row: Callable[[dict[str, Any]], None],
 ) -> list[dict[str, Any]]:
-    """Run ``specs`` and return their rows in spec order; ``on_row`` sees each as it ends."""
+    """Run ``specs`` and return their rows in spec order; ``on_row`` sees each as it ends.
+
+    Every scenario and named target is checked first, in this process, so bad input is
+    refused before any trial runs."""
+    preflight(specs)
     if executor == "local":
         rows = _local(specs, jobs, on_row)
     elif executor == "ray":
@@ -128,6 +132,23 @@ def execute(
     else:
         raise AspPomdpError(f"--executor: unknown executor {executor!r} (local, ray)")
     return rows
+
+
+def preflight(specs: Sequence[TrialSpec]) -> None:
+    """Load each scenario and draw one world per named target (raises a ScenarioError)."""
+    import numpy as np
+
+    from robot.generator import build_world
+    from robot.scenario import load_scenario
+
+    checked: set[tuple[str, str]] = set()
+    for spec in specs:
+        key = (spec.scenario, spec.target)
+        if key in checked:
+            continue
+        checked.add(key)
+        scenario = load_scenario(spec.scenario)
+        build_world(scenario, np.random.default_rng(spec.seed), targets=[spec.target])
 
 
 def _local(

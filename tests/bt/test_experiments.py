@@ -127,3 +127,22 @@ def test_ray_executor_matches_local(tmp_path, capsys):
         docs[executor] = json.loads(capsys.readouterr().out)["points"]
     ray.shutdown()
     assert docs["local"] == docs["ray"]
+
+
+def test_unknown_target_is_refused_before_any_trial(tmp_path, capsys):
+    """A target the scenario lacks is a user error (exit 2) found before workers start."""
+    argv = ["experiment", "robot-baselines", "--trials", "1", "--targets", "ghost1",
+            "--out", str(tmp_path / "rb")]  # fmt: skip
+    assert main(argv) == 2
+    assert "ghost1" in capsys.readouterr().err
+    assert not (tmp_path / "rb").exists()
+
+
+def test_scenario_error_survives_a_process_boundary():
+    """A ScenarioError raised in a worker process pickles back whole."""
+    import pickle
+
+    from asppomdp.errors import ScenarioError
+
+    err = pickle.loads(pickle.dumps(ScenarioError("f.toml", "targets", "unknown object")))
+    assert str(err) == "f.toml: targets: unknown object" and err.key == "targets"
