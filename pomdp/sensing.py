@@ -6,7 +6,11 @@ Schema (version 1; extra keys such as ``samples`` or ``fit`` are allowed and ign
      "camera": {"horizontal_fov_deg", "range_m", "width_px", "height_px"},
      "vs": {"p_max", "mu_m", "sigma_m", "sigma_bearing_deg", "false_positive"},
      "sp": {"regions": [rows, cols],
-            "operators": {name: {"tpr", "fpr", "cost_units"}, ...}}}
+            "operators": {name: {"tpr", "fpr", "cost_units", "level"?}, ...}}}
+
+An operator's optional ``level`` says what it tells apart: ``"class"`` (the default: it fires on
+any object of the target's class, so its ``fpr`` should count same-class distractors) or
+``"instance"`` (it fires on the target object only).
 
 VS observation function (paper section 3.2: Gaussian in distance, here with bearing as well), for
 a cell ``j`` at distance ``d_j`` metres and bearing ``θ_j`` from the camera axis, inside the viewed
@@ -33,6 +37,7 @@ import numpy.typing as npt
 from asppomdp.errors import CalibrationError
 
 DEFAULT_NAME = "default"
+OPERATOR_LEVELS = ("class", "instance")
 _PACKAGED = "sensing_default.json"
 
 
@@ -77,6 +82,7 @@ class OperatorModel:
     tpr: float
     fpr: float
     cost_units: float
+    level: str = "class"  # "class" or "instance": see the module docstring
 
 
 @dataclass(frozen=True)
@@ -165,7 +171,10 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
         tpr = v.num(od, "tpr", where, lo=0.0, hi=1.0)
         fpr = v.num(od, "fpr", where, lo=0.0, hi=1.0)
         cost = v.num(od, "cost_units", where, lo=0.0)
-        ops.append(OperatorModel(str(name), tpr, fpr, cost))
+        level = od.get("level", "class")
+        if level not in OPERATOR_LEVELS:
+            v.fail(f"{where}.level", f"expected one of {list(OPERATOR_LEVELS)}, got {level!r}")
+        ops.append(OperatorModel(str(name), tpr, fpr, cost, level))
     sp = SPSensing((int(regions[0]), int(regions[1])), tuple(ops))
     return SensingModel(camera, vs, sp, source, label)
 

@@ -46,6 +46,18 @@ def test_extra_keys_are_ignored(tmp_path):
     assert load_sensing_model(str(p)).vs == PARAMETRIC.vs
 
 
+def test_operator_level_defaults_to_class_and_is_read(tmp_path):
+    """An operator without ``level`` is class-level; ``"instance"`` is read as given."""
+    doc = json.loads(json.dumps(PARAMETRIC_DOC))
+    for od in doc["sp"]["operators"].values():
+        od.pop("level", None)
+    doc["sp"]["operators"]["features"]["level"] = "instance"
+    p = tmp_path / "levels.json"
+    p.write_text(json.dumps(doc))
+    levels = {o.name: o.level for o in load_sensing_model(str(p)).sp.operators}
+    assert levels == {"colour": "class", "shape": "class", "features": "instance"}
+
+
 def _set(doc, path, value):
     *head, last = path.split(".")
     for k in head:
@@ -69,6 +81,8 @@ def _set(doc, path, value):
         ("sp.operators.colour.tpr", True),
         ("sp.operators", {}),
         ("camera.width_px", 0),
+        ("sp.operators.features.level", "object"),
+        ("sp.operators.colour.level", 1),
     ],
 )
 def test_bad_values_name_file_and_key(tmp_path, key, value):
