@@ -329,7 +329,7 @@ class Mission:
         if act.terminal:
             return True
         assert act.operator is not None and act.region is not None
-        res = self.scene.apply(act.operator, act.region, self.target.cls)
+        res = self.scene.apply(act.operator, act.region, self.target.cls, self.target.name)
         self.sp.update(act, res.detected)
         self._last_sp = (act, res.detected)
         return False

@@ -83,7 +83,13 @@ class Scene(Protocol):
         """Region index (row-major) of each ``(row, col)`` cell in the image, or -1 if unseen."""
         ...
 
-    def apply(self, operator: str, region: int, target_class: str) -> OperatorResult: ...
+    def apply(
+        self, operator: str, region: int, target_class: str, target_name: str | None = None
+    ) -> OperatorResult:
+        """Run ``operator`` on ``region`` looking for ``target_class``. ``target_name`` names
+        the target instance, for backends whose instance-level operators can tell instances
+        apart; ``None`` (and every backend so far) looks for the class."""
+        ...
 
     def seen_objects(self) -> list[SeenObject]: ...
 

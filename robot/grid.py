@@ -122,7 +122,9 @@ class GridScene:
         v = min(1.0, float(self._p[t]) / max(self._b.sensing.p_max, 1e-9))
         return int(self._regions[t]), v
 
-    def apply(self, operator: str, region: int, target_class: str) -> OperatorResult:
+    def apply(
+        self, operator: str, region: int, target_class: str, target_name: str | None = None
+    ) -> OperatorResult:
         tpr, fpr = self._b.sensing.operators[operator]
         t_region, v = self._target_region()
         p = fpr + (tpr - fpr) * v if region == t_region else fpr

@@ -95,8 +95,11 @@ class BulletScene:
             )
         return self._views[region]
 
-    def apply(self, operator: str, region: int, target_class: str) -> OperatorResult:
-        """Run ``operator`` for ``target_class`` on image region ``region``."""
+    def apply(
+        self, operator: str, region: int, target_class: str, target_name: str | None = None
+    ) -> OperatorResult:
+        """Run ``operator`` for ``target_class`` on image region ``region`` (the operators are
+        class-level here, so ``target_name`` is accepted and not yet used)."""
         n = self._boxes.shape[0]
         if not 0 <= region < n:
             raise ValueError(f"region {region} outside 0..{n - 1}")
