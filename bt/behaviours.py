@@ -211,8 +211,8 @@ class SearchUntilDecided(py_trees.decorators.Decorator):
         assert self.mission is not None
         if self.decorated.status in (Status.SUCCESS, Status.FAILURE):
             if self.decorated.status == Status.FAILURE:
+                # the step ended before its own "Check termination": decide here instead
                 self.mission.note_failed_step()
-            if self.mission.outcome is None:
                 self.mission.check_termination()
             if self.mission.outcome is not None:
                 self.feedback_message = self.mission.outcome

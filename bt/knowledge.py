@@ -17,7 +17,9 @@ from pathlib import Path
 import clingo
 
 from reasoning.facts import holds_accessible, holds_in
+from reasoning.hierarchy import ClassHierarchy
 from reasoning.kb import Conflict, KnowledgeBase
+from reasoning.priors import Prior, compute_prior
 from robot.scenario import Scenario
 from robot.world import World
 
@@ -104,6 +106,21 @@ class MissionKB:
             self.closed_rooms_seen.add(room)
         self._pending.append(_Pending("accessible", (room,), not accessible, source, confidence))
 
+    def prior(
+        self, facts: KBFacts, target_class: str, hierarchy: ClassHierarchy, rooms: tuple[str, ...]
+    ) -> Prior:
+        """Postulates 1-3 over what ``facts`` say, for this mission's target."""
+        return compute_prior(
+            self.target,
+            target_class,
+            hierarchy,
+            rooms,
+            facts.locations,
+            self.classes,
+            absent=facts.absent,
+            human_rooms=facts.target_rooms,
+        )
+
     @property
     def revisions(self) -> int:
         return self.kb.revisions + (1 if self._pending else 0)
@@ -144,3 +161,16 @@ def build_kb(scenario: Scenario, world: World, journal: str | Path | None) -> Kn
 def open_mission_kb(scenario: Scenario, world: World, journal: str | Path | None) -> MissionKB:
     kb = build_kb(scenario, world, journal)
     return MissionKB(kb, world.target.name, world_objects(world))
+
+
+def world_prior(
+    scenario: Scenario, world: World, journal: str | Path | None
+) -> tuple[KBFacts, Prior]:
+    """The KB's facts at its current step and the prior they give ``world.target``."""
+    mkb = open_mission_kb(scenario, world, journal)
+    try:
+        facts = mkb.snapshot()
+        t = world.target
+        return facts, mkb.prior(facts, t.cls, world.hierarchy, world.floorplan.rooms)
+    finally:
+        mkb.close()

@@ -13,10 +13,12 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from asppomdp.grid import Cell
 from bt.knowledge import KBFacts, MissionKB
@@ -29,8 +31,9 @@ from pomdp.sensing import SensingModel
 from pomdp.sp_pomdp import SceneProcessor, SPAction, SPConfig, sp_to_vs_observation, vs_to_sp_belief
 from pomdp.visibility import VSAction
 from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
-from reasoning.priors import Prior, compute_prior
+from reasoning.priors import Prior
 from robot.backend import Backend, Navigation, NavStatus, Scene
+from robot.floorplan import FloorPlan
 from robot.world import World
 
 
@@ -120,15 +123,8 @@ class Mission:
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
-        opaque = self.plan.walls  # the robot believes doors open until it finds them closed
-        return SearchGrid.from_arrays(
-            self.plan.room_index,
-            opaque,
-            self.plan.passable | self.plan.door_mask,
-            self.plan.cell_size_m,
-            self.plan.rooms,
-            inaccessible=sorted(self.inaccessible),
-        )
+        # the robot believes doors open (walls alone occlude) until it finds them closed
+        return search_grid(self.plan, self.plan.walls, self.inaccessible)
 
     def _set_inaccessible(self, rooms: frozenset[str]) -> None:
         """Rebuild the search space when the set of inaccessible rooms changes."""
@@ -168,16 +164,8 @@ class Mission:
 
     def generate_prior(self) -> Prior:
         assert self.facts is not None
-        f = self.facts
-        self.prior = compute_prior(
-            self.target.name,
-            self.target.cls,
-            self.world.hierarchy,
-            self.plan.rooms,
-            f.locations,
-            self.kb.classes,
-            absent=f.absent,
-            human_rooms=f.target_rooms,
+        self.prior = self.kb.prior(
+            self.facts, self.target.cls, self.world.hierarchy, self.plan.rooms
         )
         self.kb_dirty = False
         return self.prior
@@ -465,6 +453,21 @@ class Mission:
         if key == "outcome":
             return self.outcome
         raise KeyError(key)
+
+
+def search_grid(
+    plan: FloorPlan, opaque: npt.NDArray[np.bool_], inaccessible: Iterable[str] = ()
+) -> SearchGrid:
+    """The VS-POMDP's search space of ``plan``: door cells count as passable, ``opaque`` says
+    what blocks the camera, and the rooms named ``inaccessible`` hold no states."""
+    return SearchGrid.from_arrays(
+        plan.room_index,
+        opaque,
+        plan.passable | plan.door_mask,
+        plan.cell_size_m,
+        plan.rooms,
+        inaccessible=sorted(inaccessible),
+    )
 
 
 def _mode(existence: str) -> Any:

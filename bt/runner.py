@@ -19,7 +19,7 @@ import py_trees
 from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
 from bt.knowledge import open_mission_kb
-from bt.mission import Mission, MissionConfig
+from bt.mission import Mission, MissionConfig, search_grid
 from bt.trace import TraceWriter
 from bt.tree import build_tree
 from pomdp.human import HumanRates
@@ -82,15 +82,11 @@ def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
     return replace(cfg, **overrides)
 
 
-def grid_sensing(world: World, sensing: SensingModel, time_model: Any = None) -> GridSensing:
+def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
     """The grid backend's sensing, from the VS-POMDP of the *true* floor plan (closed doors
     occlude), so the backend samples exactly the model the planner uses."""
-    from pomdp.grid_model import SearchGrid
-
     plan = world.floorplan
-    truth = SearchGrid.from_arrays(
-        plan.room_index, plan.opaque, plan.passable | plan.door_mask, plan.cell_size_m, plan.rooms
-    )
+    truth = search_grid(plan, plan.opaque)
     vs = VSPomdp(truth, sensing)
     acts = vs.actions
     regions = sensing.sp.regions

@@ -20,8 +20,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bt.knowledge import open_mission_kb
-    from reasoning.priors import compute_prior
+    from bt.knowledge import world_prior
     from robot.generator import build_world
     from robot.scenario import load_scenario
 
@@ -29,22 +28,8 @@ def run(args: argparse.Namespace) -> int:
     seed = scenario.seed if args.seed is None else args.seed
     targets = [args.target] if args.target else None
     world = build_world(scenario, np.random.default_rng(seed), targets=targets)
-    mkb = open_mission_kb(scenario, world, args.kb)
-    try:
-        facts = mkb.snapshot()
-        t = world.target
-        prior = compute_prior(
-            t.name,
-            t.cls,
-            world.hierarchy,
-            world.floorplan.rooms,
-            facts.locations,
-            mkb.classes,
-            absent=facts.absent,
-            human_rooms=facts.target_rooms,
-        )
-    finally:
-        mkb.close()
+    facts, prior = world_prior(scenario, world, args.kb)
+    t = world.target
     doc = {"target": t.name, "step": facts.step, **prior.as_json()}
     if args.json:
         print_json(doc)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from asppomdp.errors import AspPomdpError
@@ -55,19 +55,9 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     from robot.scenario import load_scenario
 
     scenario = load_scenario(spec.scenario)
-    opts = RunOptions(
-        sim=spec.sim,
-        seed=spec.seed,
-        target=spec.target,
-        policy=spec.policy,
-        merge=spec.merge,
-        existence=spec.existence,
-        knowledge_fraction=spec.knowledge_fraction,
-        entropy_threshold=spec.entropy_threshold,
-        time_limit_units=spec.time_limit_units,
-        human_presence_prob=spec.human_presence_prob,
-        knowledge_additions_every=spec.knowledge_additions_every,
-    )
+    # a trial's settings are the run options of the same names
+    shared = {f.name for f in fields(RunOptions)} & {f.name for f in fields(TrialSpec)}
+    opts = RunOptions(**{name: getattr(spec, name) for name in shared})
     run = build_run(scenario, opts)
     doc = run_mission(run)
     true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
@@ -81,8 +71,7 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
     """Rank of the target's true room in the ASP prior built from the KB's answer set."""
     import numpy as np
 
-    from bt.knowledge import open_mission_kb
-    from reasoning.priors import compute_prior
+    from bt.knowledge import world_prior
     from robot.generator import build_world
     from robot.scenario import load_scenario
 
@@ -92,15 +81,7 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
         scenario, rng, targets=[spec.target], knowledge_fraction=spec.knowledge_fraction
     )
     t = world.target
-    kb = open_mission_kb(scenario, world, None)
-    try:
-        facts = kb.snapshot()
-    finally:
-        kb.close()
-    prior = compute_prior(
-        t.name, t.cls, world.hierarchy, world.floorplan.rooms, facts.locations, kb.classes,
-        absent=facts.absent, human_rooms=facts.target_rooms,
-    )  # fmt: skip
+    _, prior = world_prior(scenario, world, None)
     room = world.object(t.name).room if t.present else None
     order = [world.floorplan.rooms[int(k)] for k in np.argsort(-prior.dirichlet, kind="stable")]
     rank = order.index(room) + 1 if room is not None else None

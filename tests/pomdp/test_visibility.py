@@ -39,7 +39,9 @@ def test_field_of_view_and_range():
     half = math.radians(30.0) + 1e-6
     assert np.all(np.abs(acts.bearing_rad) <= half)
     assert np.all(acts.distance_m <= SENSING.camera.range_m + 1e-9)
-    for k in range(0, acts.n_actions, 97):
+    sample = range(0, acts.n_actions, 97)
+    assert len(sample) >= 10, "the sample of actions checked below is not empty"
+    for k in sample:
         a = acts.action(k)
         view = acts.view_mask(k)
         assert view[a.target_state], "the target cell is always in its own view"

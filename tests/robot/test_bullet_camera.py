@@ -39,7 +39,8 @@ def test_camera_sees_placed_object_where_it_should():
         )
         u, v = uv[0].round().astype(int)
         assert img.body[v, u] == body
-        assert 1.0 < depth[0] < 2.5
+        assert depth.shape == (1,)
+        assert 1.0 < float(depth[0]) < 2.5
         assert abs(np.median(img.depth_m[mask]) - depth[0]) < 0.25
         region = scene.region_of_cells(np.array([PRINTER.cell]))[0]
         assert region >= 0
