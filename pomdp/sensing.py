@@ -1,16 +1,40 @@
 """Sensing models of both POMDP levels, read from a calibration JSON (DESIGN 6 and 7).
 
-Schema (version 1; extra keys such as ``samples`` or ``fit`` are allowed and ignored)::
+Schema (versions 1 and 2; extra keys such as ``samples`` or ``fit`` are allowed and ignored)::
 
-    {"version": 1, "source": "...",
-     "camera": {"horizontal_fov_deg", "range_m", "width_px", "height_px"},
+    {"version": 2, "source": "...",
+     "camera": {"horizontal_fov_deg", "range_m", "width_px", "height_px",
+                "height_m"?, "pitch_deg"?, "object_height_m"?},
      "vs": {"p_max", "mu_m", "sigma_m", "sigma_bearing_deg", "false_positive"},
      "sp": {"regions": [rows, cols],
-            "operators": {name: {"tpr", "fpr", "cost_units", "level"?}, ...}}}
+            "distance_edges_m"?: [e0, e1, ..., en],
+            "operators": {name: {"tpr", "fpr", "cost_units", "level"?,
+                                 "rates"?: {"target": [n], "distractor": [n],
+                                            "other": [n], "empty": [n]}}, ...}},
+     "recogniser"?: {"distance_edges_m": [...], "correct": [n], "confused": [n],
+                     "precision": [n]}}
 
 An operator's optional ``level`` says what it tells apart: ``"class"`` (the default: it fires on
 any object of the target's class, so its ``fpr`` should count same-class distractors) or
 ``"instance"`` (it fires on the target object only).
+
+**Context-dependent rates** (version 2, DESIGN 6): an operator's probability of a positive
+output on one image region depends on what the region holds, its *region state*: the target
+(``target``), only an object of the target's class that is not the target (``distractor``),
+only objects of other classes (``other``) or nothing (``empty``), and on the distance of that
+object (bins ``distance_edges_m``; the last bin extends to infinity, the first down to zero).
+``tpr`` and ``fpr`` stay as summaries (the target rate, and the rate pooled over the other
+states as calibration met them); a version-1 operator without ``rates`` reads as ``tpr`` on the
+target, ``tpr`` on a distractor for a class-level operator (``fpr`` for an instance-level one),
+and ``fpr`` on the other states, at every distance.
+
+The **recogniser** names the non-target objects in view (for KB revision): ``correct[b]`` is the
+rate at which an object at a distance in bin ``b`` is named right, ``confused[b]`` the rate at
+which it is given the name of a same-class sibling, and ``precision[b]`` the share of names
+given at that distance that were right (the confidence of a recognised object).
+
+The camera's ``height_m`` and ``pitch_deg`` (downwards) place the pinhole that maps cells to
+image regions on the grid backend (defaults: the robot's URDF, 0.485 m and 15°).
 
 VS observation function (paper section 3.2: Gaussian in distance, here with bearing as well), for
 a cell ``j`` at distance ``d_j`` metres and bearing ``θ_j`` from the camera axis, inside the viewed
@@ -38,6 +62,7 @@ from asppomdp.errors import CalibrationError
 
 DEFAULT_NAME = "default"
 OPERATOR_LEVELS = ("class", "instance")
+REGION_STATES = ("target", "distractor", "other", "empty")
 _PACKAGED = "sensing_default.json"
 
 
@@ -47,6 +72,39 @@ class CameraModel:
     range_m: float
     width_px: int
     height_px: int
+    height_m: float = 0.485
+    pitch_deg: float = 15.0
+    object_height_m: float = 0.1
+
+    @property
+    def focal_px(self) -> float:
+        return (self.width_px / 2) / math.tan(math.radians(self.horizontal_fov_deg) / 2)
+
+    def pixel_of(
+        self, forward_m: npt.ArrayLike, left_m: npt.ArrayLike
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Pixel ``(u, v)`` of points ``object_height_m`` above the floor, ``forward_m`` ahead
+        of the camera's foot point and ``left_m`` to its left (a pinhole pitched down by
+        ``pitch_deg``); points behind the image plane get ``nan``."""
+        x = np.asarray(forward_m, dtype=np.float64)
+        y = np.asarray(left_m, dtype=np.float64)
+        z = self.object_height_m - self.height_m
+        pitch = math.radians(self.pitch_deg)
+        depth = x * math.cos(pitch) - z * math.sin(pitch)  # along the optical axis
+        up = x * math.sin(pitch) + z * math.cos(pitch)
+        safe = np.where(depth > 1e-6, depth, np.nan)
+        f = self.focal_px
+        return self.width_px / 2 - f * y / safe, self.height_px / 2 - f * up / safe
+
+    def region_of(
+        self, forward_m: npt.ArrayLike, left_m: npt.ArrayLike, regions: tuple[int, int]
+    ) -> npt.NDArray[np.int64]:
+        """Row-major image region of each point (see :meth:`pixel_of`), ``-1`` off the image."""
+        u, v = self.pixel_of(forward_m, left_m)
+        inside = (u >= 0) & (u < self.width_px) & (v >= 0) & (v < self.height_px)
+        col = np.clip(np.nan_to_num(u * regions[1] / self.width_px), 0, regions[1] - 1)
+        row = np.clip(np.nan_to_num(v * regions[0] / self.height_px), 0, regions[0] - 1)
+        return np.where(inside, row.astype(np.int64) * regions[1] + col.astype(np.int64), -1)
 
 
 @dataclass(frozen=True)
@@ -74,15 +132,63 @@ class VSSensing:
         return np.maximum(self.false_positive, np.clip(p, 0.0, 1.0))
 
 
+def _bin(edges: tuple[float, ...], distance_m: npt.ArrayLike) -> npt.NDArray[np.int64]:
+    """Bin index of each distance for bin ``edges`` (outermost bins extend to 0 and infinity)."""
+    d = np.nan_to_num(np.asarray(distance_m, dtype=np.float64), nan=edges[0])
+    n = len(edges) - 1
+    return np.clip(np.searchsorted(np.asarray(edges), d, side="right") - 1, 0, n - 1)
+
+
+@dataclass(frozen=True)
+class RateTable:
+    """An operator's positive rate by region state (:data:`REGION_STATES`) and distance bin."""
+
+    edges_m: tuple[float, ...]
+    rates: tuple[tuple[float, ...], ...]  # rates[state index][bin]
+
+    def rate(self, state: str, distance_m: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        row = np.asarray(self.rates[REGION_STATES.index(state)])
+        return row[_bin(self.edges_m, distance_m)]
+
+
 @dataclass(frozen=True)
 class OperatorModel:
-    """A scene-processing operator: rates of positive output given target present / absent."""
+    """A scene-processing operator: its rates of positive output and its cost.
+
+    ``tpr`` and ``fpr`` summarise the rates (target present in the region / not); ``rates``
+    (calibrated, optional) gives them by region state and distance (module docstring).
+    """
 
     name: str
     tpr: float
     fpr: float
     cost_units: float
     level: str = "class"  # "class" or "instance": see the module docstring
+    rates: RateTable | None = None
+
+    def p_positive(self, state: str, distance_m: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """p(positive | region state, distance of what it holds), vectorized over distances."""
+        d = np.asarray(distance_m, dtype=np.float64)
+        if self.rates is not None:
+            return self.rates.rate(state, d)
+        if state == "target" or (state == "distractor" and self.level == "class"):
+            return np.full(d.shape, self.tpr)
+        return np.full(d.shape, self.fpr)
+
+
+@dataclass(frozen=True)
+class RecogniserModel:
+    """Calibrated rates of the recogniser that names non-target objects (module docstring)."""
+
+    edges_m: tuple[float, ...]
+    correct: tuple[float, ...]
+    confused: tuple[float, ...]
+    precision: tuple[float, ...]
+
+    def rates(self, distance_m: float) -> tuple[float, float, float]:
+        """``(correct, confused, precision)`` at ``distance_m``."""
+        b = int(_bin(self.edges_m, distance_m))
+        return self.correct[b], self.confused[b], self.precision[b]
 
 
 @dataclass(frozen=True)
@@ -102,6 +208,7 @@ class SensingModel:
     sp: SPSensing
     source: str = "parametric-default"
     path: str = ""
+    recogniser: RecogniserModel | None = None
 
 
 def load_sensing_model(path_or_name: str = DEFAULT_NAME) -> SensingModel:
@@ -131,8 +238,8 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
     v = _Validator(label)
     root = v.obj(doc, "")
     version = root.get("version")
-    if version != 1 or isinstance(version, bool):
-        v.fail("version", f"expected 1, got {version!r}")
+    if version not in (1, 2) or isinstance(version, bool):
+        v.fail("version", f"expected 1 or 2, got {version!r}")
     source = root.get("source", "unknown")
     if not isinstance(source, str):
         v.fail("source", "must be a string")
@@ -144,6 +251,9 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
         range_m=v.num(cam, "range_m", "camera", lo=0.0, open_lo=True),
         width_px=v.int_(cam, "width_px", "camera"),
         height_px=v.int_(cam, "height_px", "camera"),
+        height_m=v.opt_num(cam, "height_m", "camera", 0.485, lo=0.0, open_lo=True),
+        pitch_deg=v.opt_num(cam, "pitch_deg", "camera", 15.0, lo=-89.0, hi=89.0),
+        object_height_m=v.opt_num(cam, "object_height_m", "camera", 0.1, lo=0.0),
     )
     vsd = v.obj(v.key(root, "vs", ""), "vs")
     vs = VSSensing(
@@ -161,6 +271,9 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
         or not all(isinstance(x, int) and not isinstance(x, bool) and x > 0 for x in regions)
     ):
         v.fail("sp.regions", f"expected [rows, cols] of positive integers, got {regions!r}")
+    edges: tuple[float, ...] | None = None
+    if "distance_edges_m" in spd:
+        edges = v.edges(spd["distance_edges_m"], "sp.distance_edges_m")
     ops_doc = v.obj(v.key(spd, "operators", "sp"), "sp.operators")
     if not ops_doc:
         v.fail("sp.operators", "at least one operator is needed")
@@ -174,9 +287,34 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
         level = od.get("level", "class")
         if level not in OPERATOR_LEVELS:
             v.fail(f"{where}.level", f"expected one of {list(OPERATOR_LEVELS)}, got {level!r}")
-        ops.append(OperatorModel(str(name), tpr, fpr, cost, level))
+        table = None
+        if "rates" in od:
+            if edges is None:
+                v.fail(f"{where}.rates", "needs sp.distance_edges_m")
+            assert edges is not None
+            rd = v.obj(od["rates"], f"{where}.rates")
+            table = RateTable(
+                edges,
+                tuple(
+                    v.probs(v.key(rd, st, f"{where}.rates"), f"{where}.rates.{st}", len(edges) - 1)
+                    for st in REGION_STATES
+                ),
+            )
+        ops.append(OperatorModel(str(name), tpr, fpr, cost, level, table))
     sp = SPSensing((int(regions[0]), int(regions[1])), tuple(ops))
-    return SensingModel(camera, vs, sp, source, label)
+    recogniser = None
+    if "recogniser" in root:
+        rd = v.obj(root["recogniser"], "recogniser")
+        r_edges = v.edges(v.key(rd, "distance_edges_m", "recogniser"), "recogniser.distance_edges_m")
+        n = len(r_edges) - 1
+        recogniser = RecogniserModel(
+            r_edges,
+            *(
+                v.probs(v.key(rd, k, "recogniser"), f"recogniser.{k}", n)
+                for k in ("correct", "confused", "precision")
+            ),
+        )
+    return SensingModel(camera, vs, sp, source, label, recogniser)
 
 
 class _Validator:
@@ -214,6 +352,41 @@ class _Validator:
         if hi is not None and x > hi:
             self.fail(full, f"must be <= {hi}, got {x}")
         return float(x)
+
+    def opt_num(
+        self,
+        d: dict[str, Any],
+        key: str,
+        where: str,
+        default: float,
+        lo: float | None = None,
+        hi: float | None = None,
+        open_lo: bool = False,
+    ) -> float:
+        return self.num(d, key, where, lo, hi, open_lo) if key in d else default
+
+    def edges(self, value: Any, where: str) -> tuple[float, ...]:
+        ok = (
+            isinstance(value, list)
+            and len(value) >= 2
+            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
+            and all(math.isfinite(x) and x >= 0 for x in value)
+            and all(a < b for a, b in zip(value, value[1:]))
+        )
+        if not ok:
+            self.fail(where, f"expected at least two increasing distances >= 0, got {value!r}")
+        return tuple(float(x) for x in value)
+
+    def probs(self, value: Any, where: str, n: int) -> tuple[float, ...]:
+        ok = (
+            isinstance(value, list)
+            and len(value) == n
+            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
+            and all(math.isfinite(x) and 0.0 <= x <= 1.0 for x in value)
+        )
+        if not ok:
+            self.fail(where, f"expected {n} probabilities in [0, 1], got {value!r}")
+        return tuple(float(x) for x in value)
 
     def int_(self, d: dict[str, Any], key: str, where: str) -> int:
         x = self.key(d, key, where)

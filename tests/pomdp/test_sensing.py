@@ -71,7 +71,7 @@ def _set(doc, path, value):
 @pytest.mark.parametrize(
     ("key", "value"),
     [
-        ("version", 2),
+        ("version", 3),
         ("camera.range_m", -1.0),
         ("camera.horizontal_fov_deg", "wide"),
         ("vs.p_max", 1.5),
@@ -106,3 +106,71 @@ def test_unreadable_and_invalid_json(tmp_path):
     with pytest.raises(CalibrationError, match=r"broken\.json"):
         load_sensing_model(str(p))
     assert np.isfinite(load_sensing_model().vs.mu_m)
+
+
+def _v2_doc():
+    doc = json.loads(json.dumps(PARAMETRIC_DOC))
+    doc["version"] = 2
+    doc["sp"]["distance_edges_m"] = [0.0, 1.5, 3.0]
+    doc["sp"]["operators"]["features"]["level"] = "instance"
+    doc["sp"]["operators"]["features"]["rates"] = {
+        "target": [0.9, 0.3],
+        "distractor": [0.05, 0.02],
+        "other": [0.01, 0.01],
+        "empty": [0.0, 0.0],
+    }
+    doc["recogniser"] = {
+        "distance_edges_m": [0.0, 2.0, 4.0],
+        "correct": [0.8, 0.3],
+        "confused": [0.05, 0.1],
+        "precision": [0.95, 0.7],
+    }
+    return doc
+
+
+def test_version_2_rates_by_region_state_and_distance(tmp_path):
+    """A v2 operator's rate depends on the region state and the distance bin (outer bins open);
+    an operator without rates reads its summary tpr/fpr by level."""
+    p = tmp_path / "v2.json"
+    p.write_text(json.dumps(_v2_doc()))
+    m = load_sensing_model(str(p))
+    ops = {o.name: o for o in m.sp.operators}
+    f = ops["features"]
+    assert f.p_positive("target", [0.2, 1.0, 2.0, 9.0]).tolist() == [0.9, 0.9, 0.3, 0.3]
+    assert f.p_positive("distractor", 1.0) == pytest.approx(0.05)
+    assert f.p_positive("empty", 5.0) == pytest.approx(0.0)
+    c = ops["colour"]  # no rates: class-level, fires on distractors at its tpr
+    assert c.p_positive("distractor", 1.0) == pytest.approx(c.tpr)
+    assert c.p_positive("other", 1.0) == pytest.approx(c.fpr)
+    assert m.recogniser is not None and m.recogniser.rates(3.0) == (0.3, 0.1, 0.7)
+
+
+@pytest.mark.parametrize(
+    ("path", "value"),
+    [
+        ("sp.operators.features.rates.target", [0.9]),
+        ("sp.operators.features.rates.empty", [0.0, 1.5]),
+        ("sp.operators.features.rates.other", KeyError),
+        ("sp.distance_edges_m", [2.0, 1.0]),
+        ("recogniser.precision", "high"),
+        ("camera.pitch_deg", 120.0),
+    ],
+)
+def test_version_2_bad_values_name_the_key(tmp_path, path, value):
+    doc = _v2_doc()
+    _set(doc, path, value)
+    p = tmp_path / "bad2.json"
+    p.write_text(json.dumps(doc))
+    with pytest.raises(CalibrationError) as exc:
+        load_sensing_model(str(p))
+    assert str(p) in str(exc.value) and path.rsplit(".", 1)[0] in str(exc.value)
+
+
+def test_camera_regions_follow_the_pitched_pinhole():
+    """Near cells fall in the bottom row, far ones higher; left of the axis is the left column."""
+    cam = PARAMETRIC.camera
+    reg = cam.region_of(np.array([0.7, 2.0, 3.9, 2.0, -1.0]), np.array([0.0, 0.0, 0.0, 0.8, 0.0]),
+                        (3, 3))  # fmt: skip
+    assert reg[0] == 7 and reg[1] == 4 and reg[2] == 1
+    assert reg[3] == 3  # 0.8 m left at 2 m: left column, middle row
+    assert reg[4] == -1  # behind the camera
