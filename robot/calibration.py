@@ -1,309 +1,395 @@
-"""Calibration (DESIGN 7, paper section 4): learn the sensing models from PyBullet renders.
+"""Calibration recorder (DESIGN 7): render views like a mission's and record what the operators
+say about every image region, with the ground truth beside it.
 
-Each sample puts one object of a random class, variant and yaw at a random distance ``d``
-(metres, from the camera's foot point) and bearing ``θ`` (from the heading) in an empty studio,
-renders, and runs the operators. An object is *in view* when its centre, 0.1 m up, projects
-into the image (at any distance: samples reach beyond the camera's nominal range, so the fit
-sees the fall-off); its *region* is the region it projects to.
+:func:`record_views` builds one PyBullet office from a :class:`~robot.world.World` exactly as
+:class:`robot.bullet.backend.BulletBackend` builds a mission's (floor plan, doors, every object,
+the robot's URDF, so the camera is the mission's ``camera_link``), and for each
+:class:`ViewSpec` stands the robot on the viewpoint cell's centre facing the look-at cell's
+centre, renders, wraps the image in a :class:`~robot.bullet.scene.BulletScene` as
+``BulletBackend.capture`` does (the view's target hidden from ``seen_objects``), and runs every
+operator of :data:`robot.vision.operators.OPERATORS` once on every region for the target's class.
 
-- VS observation ``D`` of a sample: at least two of the three operators fire for the object's
-  class on its region (the scene-level vote standing in for the SP-POMDP's terminal decision);
-  out of view, any region voting counts. The VS model
-  ``p(D|d,θ) = p_max·exp(-½((d−μ)/σ)²)·exp(-½(θ/σ_θ)²)`` is fitted to the in-view samples by
-  maximum likelihood (Bernoulli, scipy L-BFGS-B); ``false_positive`` is the rate of ``D`` with
-  the object out of view (outside the field of view, so no target in the image).
-- SP operator rates: ``tpr`` = rate of firing on the object's region for its class; ``fpr`` =
-  rate over negatives, pooled: the object's region asked about another class, and a region
-  holding no object pixel asked about the object's class.
-- ``cost_units``: a fixed per-operator cost model in VS time units (a look costs 1): colour
-  histogram 0.05 < contour shape 0.10 < feature matching 0.20, the ordering of their cost on a
-  real robot's full-resolution images. In the simulation all three take 0.2-0.3 ms a region
-  (``benchmarks/bullet.py`` reports ``ops_ms``), far below any budget and too close and
-  machine-dependent to set costs, so measured times are reported, not written here.
+*A calibration rig, not a mission:* the robot's base is put at each viewpoint with
+``resetBasePositionAndOrientation`` (at the height it settled to on its wheels once). Missions
+never do this; they drive and turn under physics. The camera pose is the same either way, and
+teleporting keeps a view's cost to one render.
 
-The same seed gives the same JSON file: renders are deterministic and no timing is written.
+Labels come from world truth by **cell projection**, as missions map cells to regions
+(``scene.region_of_cells`` of each object's cell): a region's state is ``target`` if the
+target's cell projects there, else ``distractor`` if a same-class non-target object's cell does,
+else ``other`` if any other object's cell does, else ``empty``. The segmentation mask is used
+for labels only (which objects are visible, which object a recognised blob is).
+
+Distances and bearings are measured from the camera's foot point on the floor and its heading
+(bearing positive counter-clockwise, i.e. to the image's left), to cell centres, in metres and
+degrees. Records hold plain JSON types; wall-clock timings sit under ``"timing"`` so a fit that
+drops that key is a pure function of the seed. This module never imports ``pomdp`` or ``bt``:
+``bt.calibrate`` draws the views from the VS action set and fits the model.
 """
 
 from __future__ import annotations
 
-import json
 import math
-import sys
-from collections.abc import Callable
-from dataclasses import dataclass
-from pathlib import Path
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import minimize
+import pybullet as p
 
-from asppomdp.errors import AspPomdpError
-from robot.bullet.camera import CameraConfig, CameraImage, project_points
-from robot.bullet.models import CLASS_STYLES, VARIANTS
-from robot.bullet.studio import Studio, appearance_model
-from robot.vision.operators import OPERATORS, RegionView, apply_operator
-from robot.vision.regions import padded_box, region_boxes, region_of_pixels
+from asppomdp.grid import Cell
+from robot.backend import Pose2D
+from robot.bullet.camera import CameraConfig, Transform, render
+from robot.bullet.robot import DiffDriveRobot
+from robot.bullet.scene import BulletScene, SceneConfig
+from robot.bullet.studio import appearance_model
+from robot.bullet.world import BulletWorld
+from robot.vision.operators import OPERATORS
+from robot.world import PlacedObject, World
 
-OPERATOR_COST_UNITS = {"colour": 0.05, "shape": 0.10, "features": 0.20}
-OBJECT_HEIGHT_M = 0.1
-REGION_PAD_FRAC = 0.2
-
-
-@dataclass(frozen=True)
-class CalibrationConfig:
-    samples: int = 1000
-    min_distance_m: float = 0.6
-    max_distance_m: float = 6.0
-    max_bearing_deg: float = 45.0
-    regions: tuple[int, int] = (3, 3)
-    classes: tuple[str, ...] = tuple(CLASS_STYLES)
-    votes_needed: int = 2
+REGION_STATES = ("target", "distractor", "other", "empty")
+SETTLE_STEPS = 30  # as BulletBackend: let the robot settle on its wheels once
+_DIGITS = 4
 
 
-@dataclass(frozen=True)
-class Sample:
-    cls: str
-    distance_m: float
-    bearing_deg: float
-    in_view: bool
-    detected: bool
-    operators: dict[str, bool]  # on the object's region, for its class (in view only)
+@dataclass(frozen=True, eq=False)
+class ViewSpec:
+    """One calibration view: stand on ``viewpoint`` facing ``look_at``, searching for object
+    ``target`` (a name; a made-up one stands for an absent target) of ``target_class``;
+    ``state_cells`` are the ``(n, 2)`` cells the VS-POMDP searches."""
 
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "cls": self.cls,
-            "distance_m": round(self.distance_m, 4),
-            "bearing_deg": round(self.bearing_deg, 3),
-            "in_view": self.in_view,
-            "detected": self.detected,
-            "operators": self.operators,
-        }
-
-
-def vs_probability(
-    params: npt.NDArray[np.float64], d: npt.NDArray[np.float64], theta_deg: npt.NDArray[np.float64]
-) -> npt.NDArray[np.float64]:
-    """The VS detection probability for ``params = (p_max, mu_m, sigma_m, sigma_bearing_deg)``."""
-    p_max, mu, sigma, sigma_b = params
-    return (
-        p_max * np.exp(-0.5 * ((d - mu) / sigma) ** 2) * np.exp(-0.5 * (theta_deg / sigma_b) ** 2)
+    viewpoint: Cell
+    look_at: Cell
+    target: str
+    target_class: str
+    state_cells: npt.NDArray[np.int64] = field(
+        default_factory=lambda: np.zeros((0, 2), dtype=np.int64)
     )
 
 
-def fit_vs_model(
-    d: npt.NDArray[np.float64], theta_deg: npt.NDArray[np.float64], detected: npt.NDArray[np.bool_]
-) -> dict[str, float]:
-    """Maximum-likelihood fit of the VS model to in-view samples."""
-    y = detected.astype(np.float64)
+def _r(x: float) -> float:
+    return round(float(x), _DIGITS)
 
-    def nll(params: npt.NDArray[np.float64]) -> float:
-        p = np.clip(vs_probability(params, d, theta_deg), 1e-4, 1 - 1e-4)
-        return float(-(y * np.log(p) + (1 - y) * np.log1p(-p)).sum())
 
-    x0 = np.array([0.9, 1.5, 1.5, 25.0])
-    bounds = [(0.01, 1.0), (0.0, 8.0), (0.2, 10.0), (2.0, 120.0)]
-    res = minimize(nll, x0, method="L-BFGS-B", bounds=bounds)
-    p_max, mu, sigma, sigma_b = (float(v) for v in res.x)
+def _mean_or_none(x: npt.NDArray[np.float64]) -> float | None:
+    return _r(float(x.mean())) if x.size else None
+
+
+def cell_centres_xy(floorplan_rows: int, cell_size_m: float, cells: npt.ArrayLike) -> np.ndarray:
+    """Map-frame ``(x, y)`` of the centres of ``(row, col)`` cells (vectorized)."""
+    c = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
+    return np.stack(
+        [(c[:, 1] + 0.5) * cell_size_m, (floorplan_rows - c[:, 0] - 0.5) * cell_size_m], 1
+    )
+
+
+def foot_and_heading(world_from_camera: Transform) -> tuple[npt.NDArray[np.float64], float]:
+    """The camera's foot point on the floor ``(x, y)`` and its heading (rad, REP 103)."""
+    fwd = world_from_camera.rotation[:, 0]
+    return world_from_camera.position[:2].copy(), math.atan2(float(fwd[1]), float(fwd[0]))
+
+
+def range_bearing(
+    foot_xy: npt.NDArray[np.float64], heading_rad: float, points_xy: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Distance (m) and bearing (deg, counter-clockwise from the heading, in (-180, 180])."""
+    d = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2) - foot_xy
+    dist = np.hypot(d[:, 0], d[:, 1])
+    bearing = np.arctan2(d[:, 1], d[:, 0]) - heading_rad
+    bearing = (bearing + np.pi) % (2 * np.pi) - np.pi
+    return dist, np.degrees(bearing)
+
+
+class CalibrationRig:
+    """A mission's office and robot in one ``DIRECT`` client, with the camera put by hand."""
+
+    def __init__(self, world: World, camera: CameraConfig | None = None) -> None:
+        self.world = world
+        self.floorplan = world.floorplan
+        self.camera = camera or CameraConfig()
+        self.scene_config = SceneConfig()
+        self.sim = BulletWorld(world.floorplan, world.objects)
+        x, y = self.floorplan.cell_center_xy(world.robot_start)
+        self.robot = DiffDriveRobot(self.sim.client, Pose2D(x, y, 0.0))
+        self.sim.step(SETTLE_STEPS)
+        pos, _ = self.sim.client.getBasePositionAndOrientation(self.robot.body)
+        self._base_z = float(pos[2])
+
+    def model(self, cls: str) -> Any:
+        return appearance_model(cls, self.camera)
+
+    def place_camera(self, viewpoint: Cell, look_at: Cell) -> Transform:
+        """Stand the robot on ``viewpoint``'s centre facing ``look_at``'s (rig only: a reset)."""
+        x, y = self.floorplan.cell_center_xy(viewpoint)
+        tx, ty = self.floorplan.cell_center_xy(look_at)
+        yaw = math.atan2(ty - y, tx - x) if math.hypot(tx - x, ty - y) > 1e-9 else 0.0
+        c = self.sim.client
+        c.resetBasePositionAndOrientation(
+            self.robot.body, [x, y, self._base_z], p.getQuaternionFromEuler([0.0, 0.0, yaw])
+        )
+        c.resetBaseVelocity(self.robot.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+        return self.robot.world_from_camera()
+
+    def capture(self, world_from_camera: Transform, target: str) -> BulletScene:
+        """Render and wrap the image as ``BulletBackend.capture`` does, hiding ``target``."""
+        image = render(self.sim.client, world_from_camera, self.camera)
+        return BulletScene(
+            image,
+            self.floorplan,
+            self.sim.body_object,
+            frozenset({target}),
+            self.model,
+            self.scene_config,
+        )
+
+    def close(self) -> None:
+        self.sim.close()
+
+    def __enter__(self) -> CalibrationRig:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _label_regions(
+    n_regions: int,
+    obj_region: npt.NDArray[np.int64],
+    obj_dist: npt.NDArray[np.float64],
+    objects: Sequence[PlacedObject],
+    target: str,
+    target_class: str,
+) -> tuple[list[str], list[float | None]]:
+    """Each region's state and the distance to the nearest object of that state (or None)."""
+    is_target = np.array([o.name == target for o in objects], dtype=bool)
+    same = np.array([o.cls == target_class for o in objects], dtype=bool) & ~is_target
+    states: list[str] = []
+    dists: list[float | None] = []
+    for r in range(n_regions):
+        here = obj_region == r
+        for state, kind in (("target", is_target), ("distractor", same), ("other", ~is_target)):
+            sel = here & kind
+            if sel.any():
+                states.append(state)
+                dists.append(_r(obj_dist[sel].min()))
+                break
+        else:
+            states.append("empty")
+            dists.append(None)
+    return states, dists
+
+
+def _field(blob: Any, name: str, index: int, default: Any = None) -> Any:
+    if hasattr(blob, name):
+        return getattr(blob, name)
+    if isinstance(blob, (tuple, list)) and len(blob) > index:
+        return blob[index]
+    return default
+
+
+def _blob_body(blob: Any, body: npt.NDArray[np.int32]) -> int | None:
+    """The body whose mask pixels cover a blob, if the blob says where it is in the image
+    (a boolean ``mask`` of the image's shape or a ``box`` ``(row0, row1, col0, col1)``)."""
+    mask = getattr(blob, "mask", None)
+    if mask is not None and np.shape(mask) == body.shape:
+        ids = body[np.asarray(mask, dtype=bool)]
+    else:
+        box = getattr(blob, "box", None)
+        if box is None:
+            return None
+        r0, r1, c0, c1 = (int(v) for v in box)
+        ids = body[r0:r1, c0:c1].ravel()
+    ids = ids[ids >= 0]
+    if ids.size == 0:
+        return None
+    return int(np.bincount(ids).argmax())
+
+
+def _recognised(
+    scene: BulletScene,
+    rig: CalibrationRig,
+    px_by_name: dict[str, int],
+    foot: npt.NDArray[np.float64],
+    heading: float,
+) -> tuple[str, list[dict[str, Any]]]:
+    """What the scene's recogniser reports, each entry labelled correct or not from the mask.
+
+    ``recognise()`` (per blob: name, cls, cell, distance_m, score) when the scene has it, else
+    ``seen_objects()`` (name, cls, cell, confidence; its names come from the mask, so they are
+    always correct: the record then says so in ``"recogniser"``)."""
+    recognise = getattr(scene, "recognise", None)
+    source = "recognise" if callable(recognise) else "seen_objects"
+    blobs = recognise() if callable(recognise) else scene.seen_objects()
+    rows = rig.floorplan.shape[0]
+    s = rig.floorplan.cell_size_m
+    by_name = {o.name: o for o in rig.world.objects}
+    out = []
+    for blob in blobs:
+        name = str(_field(blob, "name", 0))
+        cls = str(_field(blob, "cls", 1))
+        cell = _field(blob, "cell", 2)
+        dist = _field(blob, "distance_m", 3)
+        score = _field(blob, "score", 4, _field(blob, "confidence", 3))
+        if dist is None or source == "seen_objects":
+            dist = None
+            if cell is not None:
+                d, _ = range_bearing(foot, heading, cell_centres_xy(rows, s, [cell]))
+                dist = float(d[0])
+        covering = _blob_body(blob, scene.image.body)
+        if covering is not None:
+            truth = rig.sim.body_object.get(covering)
+            correct = truth is not None and truth.name == name
+        else:
+            # Without pixels to look at: the named object is in view (mask) and stands at the
+            # reported place (within one cell of the reported cell).
+            obj = by_name.get(name)
+            correct = obj is not None and px_by_name.get(name, 0) > 0
+            if correct and cell is not None and obj is not None:
+                correct = max(abs(obj.cell[0] - int(cell[0])), abs(obj.cell[1] - int(cell[1]))) <= 1
+        out.append(
+            {
+                "reported": name,
+                "cls": cls,
+                "distance_m": None if dist is None else _r(dist),
+                "score": None if score is None else _r(score),
+                "correct": bool(correct),
+            }
+        )
+    return source, out
+
+
+def record_view(
+    rig: CalibrationRig, view: ViewSpec, index: int = 0, world_seed: int | None = None
+) -> dict[str, Any]:
+    """Render one view and record every operator on every region with the truth beside it."""
+    world, plan = rig.world, rig.floorplan
+    rows, s = plan.shape[0], plan.cell_size_m
+    t0 = time.perf_counter()
+    wfc = rig.place_camera(view.viewpoint, view.look_at)
+    scene = rig.capture(wfc, view.target)
+    t1 = time.perf_counter()
+    foot, heading = foot_and_heading(wfc)
+    n_regions = int(np.prod(scene.regions_shape))
+
+    objects = list(world.objects)
+    obj_cells = np.array([o.cell for o in objects], dtype=np.int64).reshape(-1, 2)
+    obj_region = scene.region_of_cells(obj_cells) if objects else np.zeros(0, np.int64)
+    obj_dist, _ = range_bearing(foot, heading, cell_centres_xy(rows, s, obj_cells))
+
+    target_obj = next((o for o in objects if o.name == view.target), None)
+    target_region, t_dist, t_bear = -1, None, None
+    if target_obj is not None:
+        target_region = int(scene.region_of_cells(np.array([target_obj.cell]))[0])
+        if target_region >= 0:
+            d, bb = range_bearing(foot, heading, cell_centres_xy(rows, s, [target_obj.cell]))
+            t_dist, t_bear = _r(d[0]), _r(bb[0])
+
+    cells = np.asarray(view.state_cells, dtype=np.int64).reshape(-1, 2)
+    cell_region = scene.region_of_cells(cells) if len(cells) else np.zeros(0, np.int64)
+    cell_dist, cell_bear = range_bearing(foot, heading, cell_centres_xy(rows, s, cells))
+
+    states, dists = _label_regions(
+        n_regions, obj_region, obj_dist, objects, view.target, view.target_class
+    )
+    regions = []
+    t_ops = time.perf_counter()
+    for r in range(n_regions):
+        in_r = cell_region == r
+        ops: dict[str, bool] = {}
+        scores: dict[str, float] = {}
+        for op in OPERATORS:
+            res = scene.apply(op, r, view.target_class, view.target)
+            ops[op] = bool(res.detected)
+            scores[op] = _r(res.score)
+        mean_cells = _mean_or_none(cell_dist[in_r])
+        regions.append(
+            {
+                "state": states[r],
+                "distance_m": dists[r] if states[r] != "empty" else mean_cells,
+                "n_cells": int(in_r.sum()),
+                "cells_distance_m": mean_cells,
+                "ops": ops,
+                "scores": scores,
+            }
+        )
+    t2 = time.perf_counter()
+
+    body = scene.image.body
+    counts = np.bincount(body[body >= 0].ravel()) if (body >= 0).any() else np.zeros(0, int)
+    px_by_name: dict[str, int] = {}
+    for body_id in np.flatnonzero(counts):
+        obj = rig.sim.body_object.get(int(body_id))
+        if obj is not None:
+            px_by_name[obj.name] = int(counts[body_id])
+    min_px = rig.scene_config.min_seen_px
+    visible = []
+    for o, d in zip(objects, obj_dist):
+        n = px_by_name.get(o.name, 0)
+        if o.name != view.target and n >= min_px:
+            visible.append({"name": o.name, "cls": o.cls, "distance_m": _r(d), "px": n})
+    recogniser, recognised = _recognised(scene, rig, px_by_name, foot, heading)
+    t3 = time.perf_counter()
+
+    seen = np.flatnonzero(cell_region >= 0)
     return {
-        "p_max": round(p_max, 4),
-        "mu_m": round(mu, 4),
-        "sigma_m": round(sigma, 4),
-        "sigma_bearing_deg": round(sigma_b, 3),
-        "neg_log_likelihood": round(float(res.fun), 3),
+        "world_seed": int(world.seed if world_seed is None else world_seed),
+        "view": int(index),
+        "viewpoint": [int(v) for v in view.viewpoint],
+        "look_at": [int(v) for v in view.look_at],
+        "target": view.target,
+        "target_class": view.target_class,
+        "target_present": target_obj is not None,
+        "target_region": target_region,
+        "target_distance_m": t_dist,
+        "target_bearing_deg": t_bear,
+        "target_px": px_by_name.get(view.target, 0),
+        "regions": regions,
+        "cells": [
+            [int(cells[i, 0]), int(cells[i, 1]), int(cell_region[i]), _r(cell_dist[i]), _r(b)]
+            for i, b in zip(seen, cell_bear[seen])
+        ],
+        "recogniser": recogniser,
+        "recognised": recognised,
+        "visible": visible,
+        "timing": {
+            "render_ms": round((t1 - t0) * 1e3, 3),
+            "ops_ms": round((t2 - t_ops) * 1e3, 3),
+            "recognise_ms": round((t3 - t2) * 1e3, 3),
+        },
     }
 
 
-def _view(img: CameraImage, box: npt.NDArray[np.int64]) -> RegionView:
-    h, w = img.rgb.shape[:2]
-    r0, r1, c0, c1 = padded_box(box, h, w, REGION_PAD_FRAC)
-    return RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1])
-
-
-def _touches(mask: npt.NDArray[np.bool_], box: npt.NDArray[np.int64]) -> bool:
-    r0, r1, c0, c1 = padded_box(box, mask.shape[0], mask.shape[1], REGION_PAD_FRAC)
-    return bool(mask[r0:r1, c0:c1].any())
-
-
-def _fires(view: RegionView, cls: str) -> dict[str, bool]:
-    model = appearance_model(cls)
-    return {op: apply_operator(op, view, model).detected for op in OPERATORS}
-
-
-def run_calibration(
-    rng: np.random.Generator,
-    config: CalibrationConfig | None = None,
+def record_views(
+    world: World,
+    views: Sequence[ViewSpec],
     camera: CameraConfig | None = None,
     progress: Callable[[int, int], None] | None = None,
-) -> tuple[list[Sample], dict[str, dict[str, list[bool]]]]:
-    """Take ``config.samples`` samples; return them and each operator's positive/negative hits."""
-    cfg = config or CalibrationConfig()
-    cam = camera or CameraConfig()
-    studio = Studio(cam)
-    boxes = region_boxes(cam.height_px, cam.width_px, cfg.regions)
-    hits: dict[str, dict[str, list[bool]]] = {op: {"pos": [], "neg": []} for op in OPERATORS}
-    samples = []
-    try:
-        for i in range(cfg.samples):
-            cls = cfg.classes[int(rng.integers(len(cfg.classes)))]
-            variant = int(rng.integers(VARIANTS))
-            d = float(rng.uniform(cfg.min_distance_m, cfg.max_distance_m))
-            theta = float(rng.uniform(-cfg.max_bearing_deg, cfg.max_bearing_deg))
-            yaw = float(rng.uniform(0, 2 * math.pi))
-            other = cfg.classes[int(rng.integers(len(cfg.classes)))]
-            body = studio.place(cls, variant, d, math.radians(theta), yaw)
-            img = studio.render()
-            studio.remove(body)
-            x, y = studio.xy_at(d, math.radians(theta))
-            uv, depth = project_points(
-                np.array([[x, y, OBJECT_HEIGHT_M]]), img.world_from_camera, cam
-            )
-            region = int(region_of_pixels(uv, cam.height_px, cam.width_px, cfg.regions)[0])
-            in_view = region >= 0 and depth[0] > cam.near_m
-            if in_view:
-                ops = _fires(_view(img, boxes[region]), cls)
-                detected = sum(ops.values()) >= cfg.votes_needed
-                for op, fired in ops.items():
-                    hits[op]["pos"].append(fired)
-                if other != cls:
-                    for op, fired in _fires(_view(img, boxes[region]), other).items():
-                        hits[op]["neg"].append(fired)
-                mask = img.body == body
-                empty = [r for r, b in enumerate(boxes) if not _touches(mask, b)]
-                if empty:
-                    r = empty[int(rng.integers(len(empty)))]
-                    for op, fired in _fires(_view(img, boxes[r]), cls).items():
-                        hits[op]["neg"].append(fired)
-            else:
-                ops = {}
-                detected = any(
-                    sum(_fires(_view(img, b), cls).values()) >= cfg.votes_needed for b in boxes
-                )
-            samples.append(Sample(cls, d, theta, bool(in_view), bool(detected), ops))
+    *,
+    world_seed: int | None = None,
+) -> list[dict[str, Any]]:
+    """One record per view of ``world`` (module docstring); ``progress(done, total)`` after
+    each. ``world_seed`` is written into the records (default ``world.seed``)."""
+    out = []
+    with CalibrationRig(world, camera) as rig:
+        for i, view in enumerate(views):
+            out.append(record_view(rig, view, i, world_seed))
             if progress is not None:
-                progress(i + 1, cfg.samples)
-    finally:
-        studio.close()
-    return samples, hits
+                progress(i + 1, len(views))
+    return out
 
 
-def build_model_document(
-    samples: list[Sample],
-    hits: dict[str, dict[str, list[bool]]],
-    seed: int,
-    config: CalibrationConfig,
-    camera: CameraConfig,
-) -> dict[str, Any]:
-    """The sensing-model JSON (schema of ``pomdp.sensing.load_sensing_model``)."""
-    inv = [s for s in samples if s.in_view]
-    out = [s for s in samples if not s.in_view]
-    if len(inv) < 4:
-        raise AspPomdpError(f"calibration: only {len(inv)} samples in view; take more samples")
-    d = np.array([s.distance_m for s in inv])
-    th = np.array([s.bearing_deg for s in inv])
-    det = np.array([s.detected for s in inv])
-    fit = fit_vs_model(d, th, det)
-    # A small floor keeps the rate usable in Bayes updates when no false positive was seen.
-    fp = (sum(s.detected for s in out) + 0.5) / (len(out) + 1.0)
-    operators = {}
-    for op in OPERATORS:
-        pos, neg = hits[op]["pos"], hits[op]["neg"]
-        operators[op] = {
-            "tpr": round((sum(pos) + 0.5) / (len(pos) + 1.0), 4),
-            "fpr": round((sum(neg) + 0.5) / (len(neg) + 1.0), 4),
-            "cost_units": OPERATOR_COST_UNITS[op],
-        }
-    edges = np.linspace(config.min_distance_m, config.max_distance_m, 10)
-    idx = np.digitize(d, edges) - 1
-    binned = [
-        {
-            "distance_m": round(float((edges[k] + edges[k + 1]) / 2), 3),
-            "n": int((idx == k).sum()),
-            "rate": round(float(det[idx == k].mean()), 4) if (idx == k).any() else None,
-        }
-        for k in range(len(edges) - 1)
-    ]
-    return {
-        "version": 1,
-        "source": f"calibrate seed={seed} samples={len(samples)}",
-        "camera": {
-            "horizontal_fov_deg": camera.horizontal_fov_deg,
-            "range_m": camera.range_m,
-            "width_px": camera.width_px,
-            "height_px": camera.height_px,
-        },
-        "vs": {
-            "p_max": fit["p_max"],
-            "mu_m": fit["mu_m"],
-            "sigma_m": fit["sigma_m"],
-            "sigma_bearing_deg": fit["sigma_bearing_deg"],
-            "false_positive": round(fp, 4),
-        },
-        "sp": {"regions": list(config.regions), "operators": operators},
-        "samples": [s.to_json() for s in samples],
-        "fit": {
-            "method": "Bernoulli maximum likelihood, scipy L-BFGS-B",
-            "neg_log_likelihood": fit["neg_log_likelihood"],
-            "in_view_samples": len(inv),
-            "out_of_view_samples": len(out),
-            "votes_needed": config.votes_needed,
-            "detection_by_distance": binned,
-            "operator_counts": {
-                op: {"positives": len(hits[op]["pos"]), "negatives": len(hits[op]["neg"])}
-                for op in OPERATORS
-            },
-            "cost_model": "fixed per operator, VS time units (relative run time, see module doc)",
-        },
-    }
+def without_timing(record: dict[str, Any]) -> dict[str, Any]:
+    """The record minus its wall-clock timings (what a deterministic fit may read)."""
+    return {k: v for k, v in record.items() if k != "timing"}
 
 
-def write_plot(doc: dict[str, Any], path: Path) -> None:
-    """PNG of the detection rate against distance: binned samples and the fitted model."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    vs = doc["vs"]
-    params = np.array([vs["p_max"], vs["mu_m"], vs["sigma_m"], vs["sigma_bearing_deg"]])
-    rng_m = doc["camera"]["range_m"]
-    xs = np.linspace(0.0, rng_m, 200)
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for theta in (0.0, 15.0, 25.0):
-        ax.plot(xs, vs_probability(params, xs, np.full_like(xs, theta)), label=f"fit, θ={theta:g}°")
-    bins = [b for b in doc["fit"]["detection_by_distance"] if b["rate"] is not None]
-    ax.plot([b["distance_m"] for b in bins], [b["rate"] for b in bins], "ko", label="samples")
-    ax.axhline(vs["false_positive"], color="grey", ls=":", label="false positive")
-    ax.set_xlabel("distance (m)")
-    ax.set_ylabel("p(D)")
-    ax.set_ylim(0, 1)
-    ax.set_title(doc["source"])
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=100, metadata={"Software": None})
-    plt.close(fig)
-
-
-def calibrate(
-    out: Path,
-    seed: int = 0,
-    samples: int | None = None,
-    plot: bool = True,
-    quiet: bool = False,
-) -> dict[str, Any]:
-    """Run calibration with ``seed`` and write the JSON model to ``out`` (and a PNG beside)."""
-    cfg = CalibrationConfig() if samples is None else CalibrationConfig(samples=samples)
-    cam = CameraConfig()
-    step = max(1, cfg.samples // 20)
-
-    def progress(i: int, n: int) -> None:
-        if not quiet and (i % step == 0 or i == n):
-            print(f"calibrate: {i}/{n} samples", file=sys.stderr, flush=True)
-
-    taken, hits = run_calibration(np.random.default_rng(seed), cfg, cam, progress)
-    doc = build_model_document(taken, hits, seed, cfg, cam)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
-    if plot:
-        write_plot(doc, out.with_suffix(".png"))
-    return doc
+__all__ = [
+    "REGION_STATES",
+    "CalibrationRig",
+    "ViewSpec",
+    "record_view",
+    "record_views",
+    "without_timing",
+]

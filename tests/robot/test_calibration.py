@@ -1,4 +1,5 @@
-"""Calibration: the VS fit falls with distance, and one seed gives one file."""
+"""Calibration recorder: mission-like views labelled by cell projection, every operator on every
+region, plain JSON, and one world gives one set of records."""
 
 from __future__ import annotations
 
@@ -7,55 +8,125 @@ import json
 import numpy as np
 import pytest
 
-from bt.cli import main
-from robot.calibration import calibrate, fit_vs_model, vs_probability
+from robot.calibration import REGION_STATES, CalibrationRig, ViewSpec, record_views, without_timing
+from robot.vision.operators import OPERATORS
+from robot.world import PlacedObject
+from tests.robot.bullet_worlds import small_world
+
+OBJECTS = (
+    PlacedObject("printer1", "printer", (4, 4), "lab"),
+    PlacedObject("printer2", "printer", (5, 3), "lab"),
+    PlacedObject("printer3", "printer", (3, 6), "lab"),
+    PlacedObject("laptop1", "laptop", (5, 5), "lab", slot=1),
+)
+WORLD = small_world(objects=OBJECTS)
+STATE_CELLS = np.argwhere(WORLD.floorplan.room_index >= 0)
+VIEWS = [
+    ViewSpec((3, 2), (4, 4), "printer1", "printer", STATE_CELLS),  # target, sibling, laptop
+    ViewSpec((3, 2), (5, 5), "printer1", "printer", STATE_CELLS),
+    ViewSpec((1, 4), (4, 4), "printer1", "printer", STATE_CELLS),  # through the door
+    ViewSpec((3, 6), (5, 2), "ghost", "printer", STATE_CELLS),  # absent target, siblings only
+    ViewSpec((0, 1), (0, 8), "printer1", "printer", STATE_CELLS),  # along the hallway: nothing
+]
 
 
-def test_fit_recovers_known_parameters():
-    """Maximum likelihood on samples drawn from a known VS model gets its parameters back."""
-    rng = np.random.default_rng(0)
-    d = rng.uniform(0.5, 6.0, 4000)
-    th = rng.uniform(-30.0, 30.0, 4000)
-    truth = np.array([0.85, 1.8, 1.4, 20.0])
-    y = rng.random(4000) < vs_probability(truth, d, th)
-    fit = fit_vs_model(d, th, y)
-    got = np.array([fit["p_max"], fit["mu_m"], fit["sigma_m"], fit["sigma_bearing_deg"]])
-    assert np.allclose(got, truth, rtol=0.15)
+@pytest.fixture(scope="module")
+def records():
+    return record_views(WORLD, VIEWS, world_seed=11)
 
 
-@pytest.mark.slow
-def test_small_calibration_falls_with_distance_and_is_deterministic(tmp_path):
-    """A small calibration's fitted p(D) falls from 1.5 m to 4.5 m, the operators beat chance,
-    and a second run with the same seed writes the same file."""
-    a, b = tmp_path / "a.json", tmp_path / "b.json"
-    doc = calibrate(a, seed=3, samples=80, plot=True, quiet=True)
-    vs = doc["vs"]
-    params = np.array([vs["p_max"], vs["mu_m"], vs["sigma_m"], vs["sigma_bearing_deg"]])
-    near, far = vs_probability(params, np.array([1.5, 4.5]), np.zeros(2))
-    assert near > far
-    assert (tmp_path / "a.png").stat().st_size > 1000
-    for op in doc["sp"]["operators"].values():
-        assert op["tpr"] > op["fpr"]
-    assert len(doc["samples"]) == 80
-    calibrate(b, seed=3, samples=80, plot=False, quiet=True)
-    assert a.read_bytes() == b.read_bytes()
+def _region_of(record, cell):
+    return {(c[0], c[1]): c[2] for c in record["cells"]}.get(tuple(cell), -1)
 
 
-def test_cli_writes_a_model_the_schema_accepts(tmp_path, capsys):
-    """``asppomdp calibrate --json`` writes the file and prints a summary with the VS fit."""
-    out = tmp_path / "m.json"
-    assert main(["calibrate", "--out", str(out), "--samples", "20", "--seed", "1", "--json"]) == 0
-    summary = json.loads(capsys.readouterr().out)
-    assert summary["out"] == str(out)
-    doc = json.loads(out.read_text())
-    assert doc["version"] == 1 and set(doc["sp"]["operators"]) == {"colour", "shape", "features"}
-    assert 0.0 <= doc["vs"]["false_positive"] <= 1.0 and doc["vs"]["sigma_m"] > 0
-    from pomdp.sensing import load_sensing_model  # the reader the POMDP side uses
+def test_target_region_is_the_projection_of_the_target_cell(records):
+    """A view facing the target puts it where ``region_of_cells`` of its cell says, labelled
+    ``target``, with its distance and bearing from the camera's foot point."""
+    with CalibrationRig(WORLD) as rig:
+        scene = rig.capture(rig.place_camera((3, 2), (4, 4)), "printer1")
+        expected = int(scene.region_of_cells(np.array([[4, 4]]))[0])
+    rec = records[0]
+    assert expected >= 0 and rec["target_region"] == expected
+    assert rec["regions"][expected]["state"] == "target"
+    assert rec["target_distance_m"] == pytest.approx(np.hypot(1.0, 2.0), abs=0.05)
+    assert rec["target_bearing_deg"] == pytest.approx(0.0, abs=1.0)
+    assert rec["target_px"] > 0
 
-    load_sensing_model(str(out))
+
+def test_regions_are_labelled_from_object_cells(records):
+    """Sibling regions are ``distractor``, other-class ``other``, object-free ``empty``."""
+    seen_states = set()
+    for rec in records:
+        by_region: dict[int, list[PlacedObject]] = {}
+        for o in OBJECTS:
+            r = _region_of(rec, o.cell)
+            if r >= 0:
+                by_region.setdefault(r, []).append(o)
+        for r, region in enumerate(rec["regions"]):
+            here = by_region.get(r, [])
+            if any(o.name == rec["target"] for o in here):
+                want = "target"
+            elif any(o.cls == rec["target_class"] for o in here):
+                want = "distractor"
+            elif here:
+                want = "other"
+            else:
+                want = "empty"
+            assert region["state"] == want, (rec["view"], r)
+            seen_states.add(want)
+    assert seen_states == set(REGION_STATES)
+    first = records[0]["regions"]
+    assert first[_region_of(records[0], (3, 6))]["state"] == "distractor"
+    assert first[_region_of(records[0], (5, 5))]["state"] == "other"
 
 
-def test_cli_rejects_too_few_samples(capsys):
-    """Fewer than ten samples is a user error (exit 2, message names the flag)."""
-    assert main(["calibrate", "--samples", "3"]) == 2
-    assert "--samples" in capsys.readouterr().err
+def test_absent_target_and_empty_view(records):
+    """A made-up target name has no region; a view with nothing in it is all ``empty``."""
+    assert records[3]["target_region"] == -1 and records[3]["target_distance_m"] is None
+    assert records[3]["target_present"] is False
+    assert "distractor" in {g["state"] for g in records[3]["regions"]}
+    assert records[4]["target_region"] == -1 and records[4]["cells"] == []
+    assert {g["state"] for g in records[4]["regions"]} == {"empty"}
+    assert all(g["distance_m"] is None for g in records[4]["regions"])
+
+
+def test_every_operator_on_every_region(records):
+    """Each region of each view holds every operator's outcome and score, once."""
+    for rec in records:
+        assert len(rec["regions"]) == 9
+        for g in rec["regions"]:
+            assert set(g["ops"]) == set(OPERATORS) == set(g["scores"])
+            assert all(isinstance(v, bool) for v in g["ops"].values())
+            assert all(0.0 <= v <= 1.0 for v in g["scores"].values())
+            assert g["n_cells"] == sum(1 for c in rec["cells"] if c[2] == rec["regions"].index(g))
+
+
+def test_cells_and_visible_objects(records):
+    """Cells in the scene carry region, distance and bearing; ``visible`` never lists the
+    target and ``recognised`` entries are labelled."""
+    rec = records[0]
+    assert rec["cells"] and all(c[2] >= 0 for c in rec["cells"])
+    assert all(0.0 < c[3] <= 5.0 and -40.0 <= c[4] <= 40.0 for c in rec["cells"])
+    names = {v["name"] for v in rec["visible"]}
+    assert "printer1" not in names and names <= {o.name for o in OBJECTS}
+    assert all(v["px"] >= 20 for v in rec["visible"])
+    for r in rec["recognised"]:
+        assert set(r) == {"reported", "cls", "distance_m", "score", "correct"}
+    assert rec["recogniser"] in ("recognise", "seen_objects")
+
+
+def test_records_are_json_and_deterministic(records):
+    """Records JSON-serialise, and rendering the same views again gives the same records
+    (timings aside)."""
+    text = json.dumps([without_timing(r) for r in records], sort_keys=True)
+    assert json.loads(text)[0]["world_seed"] == 11
+    assert all(set(r["timing"]) >= {"render_ms", "ops_ms"} for r in records)
+    again = record_views(WORLD, VIEWS[:2], world_seed=11)
+    assert [without_timing(r) for r in again] == [without_timing(r) for r in records[:2]]
+
+
+def test_progress_callback():
+    """The callback hears of each view."""
+    calls = []
+    record_views(WORLD, VIEWS[:2], progress=lambda i, n: calls.append((i, n)))
+    assert calls == [(1, 2), (2, 2)]
