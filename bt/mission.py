@@ -4,8 +4,8 @@
 backend (:mod:`robot.backend`). Each method is one stage of DESIGN 8 and is called by exactly one
 kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and ``reasoning``.
 
-Time (DESIGN 6): a VS action costs 1 unit plus ``travel_cost`` per cell driven; a question costs
-2 units. What one action or question teaches (objects seen, a closed door, an answer) is told
+Time (DESIGN 6): a VS action costs 1 unit plus ``travel_cost`` per cell driven plus the cost of
+the SP operators it ran; a question costs 2 units. What one action or question teaches (objects seen, a closed door, an answer) is told
 to the KB as one batch at a new KB step (:class:`bt.knowledge.MissionKB`).
 """
 
@@ -28,7 +28,15 @@ from pomdp.human import HumanRates, Question, SimulatedHuman, choose_question, n
 from pomdp.merging import BeliefMerger, Merger, make_merger
 from pomdp.policies import NoActionError, Policy, make_policy
 from pomdp.sensing import SensingModel
-from pomdp.sp_pomdp import SceneProcessor, SPAction, SPConfig, sp_to_vs_observation, vs_to_sp_belief
+from pomdp.sp_pomdp import (
+    SceneContext,
+    SceneProcessor,
+    SPAction,
+    SPConfig,
+    region_clutter_prior,
+    sp_to_vs_observation,
+    vs_to_sp_belief,
+)
 from pomdp.visibility import VSAction
 from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
 from reasoning.priors import Prior
@@ -97,6 +105,7 @@ class Mission:
         self.kb_dirty = False
         # bookkeeping for the outcome
         self.time_units = 0.0
+        self.operator_units = 0.0
         self.path_length_m = 0.0
         self.robot_path: list[Cell] = [backend.robot_cell()]
         self.human_queries = 0
@@ -117,6 +126,7 @@ class Mission:
         self.scene: Scene | None = None
         self.sp: SceneProcessor | None = None
         self._region_of_state: np.ndarray | None = None
+        self._distance_of_state: np.ndarray | None = None
         self._last_sp: tuple[SPAction, bool] | None = None
         self.observation: VSObservation | None = None
         self._answered_access: set[str] = set()
@@ -306,9 +316,59 @@ class Mission:
         self.scene = self.backend.observe(self.action.target_cell)
         region = self.scene.region_of_cells(self.grid.state_cells)
         self._region_of_state = region
+        pose = self.backend.robot_pose()
+        cells = self.grid.state_cells
+        s = self.plan.cell_size_m
+        rows = self.plan.shape[0]
+        xy = np.stack([(cells[:, 1] + 0.5) * s, (rows - cells[:, 0] - 0.5) * s], axis=1)
+        self._distance_of_state = np.hypot(xy[:, 0] - pose.x, xy[:, 1] - pose.y)
         b0 = vs_to_sp_belief(self.belief, region, self.sp_config.n_regions)
-        self.sp = SceneProcessor(self.sp_config, b0)
+        self.sp = SceneProcessor(self.sp_config, b0, self.scene_context(region))
         self._last_sp = None
+
+    def scene_context(self, region: npt.NDArray[np.int64]) -> SceneContext:
+        """What the SP knows of the scene: each region's distance (belief-weighted over its
+        cells) and its clutter prior, from where the KB places the other objects (objects it
+        does not place are spread over the accessible rooms' cells)."""
+        assert self._distance_of_state is not None
+        n_r = self.sp_config.n_regions
+        inside = region >= 0
+        d = self._distance_of_state
+        w = self.belief + 1e-9
+        num = np.bincount(region[inside], (w * d)[inside], n_r)[:n_r]
+        den = np.bincount(region[inside], w[inside], n_r)[:n_r]
+        dist = np.where(den > 0, num / np.maximum(den, 1e-300), 2.0)
+        same, other = self._expected_objects_per_state()
+        return SceneContext(dist, region_clutter_prior(region, same, other, n_r))
+
+    def _expected_objects_per_state(self) -> tuple[FloatArray, FloatArray]:
+        """Expected non-target objects of the target's class, and of other classes, per state."""
+        grid = self.grid
+        n_rooms = len(grid.room_names)
+        room_of_state = grid.state_room
+        cells_per_room = np.bincount(room_of_state, minlength=n_rooms).astype(float)
+        acc = cells_per_room > 0
+        known_same = np.zeros(n_rooms)
+        known_other = np.zeros(n_rooms)
+        unknown_same = unknown_other = 0
+        locations = self.facts.locations if self.facts is not None else {}
+        index = {name: i for i, name in enumerate(grid.room_names)}
+        for name, cls in self.kb.classes.items():
+            if name == self.target.name:
+                continue
+            same = cls == self.target.cls
+            room = locations.get(name)
+            if room is not None and room in index:
+                (known_same if same else known_other)[index[room]] += 1
+            elif same:
+                unknown_same += 1
+            else:
+                unknown_other += 1
+        spread = np.where(acc, 1.0 / max(1, int(acc.sum())), 0.0)
+        per_cell = 1.0 / np.maximum(cells_per_room, 1.0)
+        same_room = (known_same + unknown_same * spread) * per_cell
+        other_room = (known_other + unknown_other * spread) * per_cell
+        return same_room[room_of_state], other_room[room_of_state]
 
     def step_scene(self) -> bool:
         """One SP step: apply the next operator, or reach the terminal decision (True)."""
@@ -337,12 +397,18 @@ class Mission:
         assert self.sp is not None and self.action is not None and self.scene is not None
         region, conf = self.sp.result()
         obs = sp_to_vs_observation(region, conf, self._region_of_state, self.config.sharpen)
+        assert self._region_of_state is not None and self._distance_of_state is not None
+        lik = self.sp.cell_likelihood(self._region_of_state, self._distance_of_state)
+        if obs.region_states is not None:  # sharpened: a detection is explained by its region
+            lik = np.where(obs.region_states | (self._region_of_state < 0), lik, 1e-9 * lik)
+        obs = VSObservation(obs.detected, obs.confidence, obs.region_states, lik)
         k = self.action.index
         if self.config.existence != "off":
             self.existence.observe(self.vs, self.belief, k, obs)
         self.belief, _ = self.vs.update(self.belief, k, obs)
         self.observation = obs
-        self.time_units += self.time_model.action_units
+        self.time_units += self.time_model.action_units + self.sp.cost_units
+        self.operator_units += self.sp.cost_units
         self.steps += 1
         self.kb.advance()
         for seen in self.scene.seen_objects():

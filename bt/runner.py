@@ -108,13 +108,24 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
         in_view = truth.to_map(acts.view_mask(k).astype(float)) > 0
         p = acts.p_detect_map(k)
         region = np.full(shape, -1, dtype=np.int64)
-        reg_states = acts.region_of_states(k, regions)
+        reg_states = acts.region_of_states(k, regions, sensing.camera)
         cells = truth.state_cells
         region[cells[:, 0], cells[:, 1]] = reg_states
         return in_view, p, region
 
-    ops = {o.name: (o.tpr, o.fpr) for o in sensing.sp.operators}
-    return GridSensing(view=view, operators=ops, p_max=sensing.vs.p_max, regions_shape=regions)
+    ops = {o.name: o for o in sensing.sp.operators}
+
+    def p_positive(operator: str, state: str, distance_m: float) -> float:
+        return float(ops[operator].p_positive(state, distance_m))
+
+    rec = sensing.recogniser
+    return GridSensing(
+        view=view,
+        p_positive=p_positive,
+        cell_size_m=plan.cell_size_m,
+        regions_shape=regions,
+        recogniser=None if rec is None else rec.rates,
+    )
 
 
 def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.Generator,
@@ -221,6 +232,7 @@ def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, An
         "success": bool(success),
         "spl": round(spl, 6),
         "time_units": round(m.time_units, 6),
+        "operator_units": round(m.operator_units, 6),
         "path_length_m": round(m.path_length_m, 6),
         "shortest_path_m": round(shortest, 6),
         "human_queries": m.human_queries,

@@ -16,6 +16,10 @@ module tracks ``p(¬E)`` beside it. For action ``a`` with viewed set Λ(a), dete
 ``mode="exact"``: Bayes over the states plus an "absent" state whose observation is a false
 positive with probability ``ε``: ``p(z|E) = Σ_i p(z|s_i,a) B(s_i)``, ``p(D|¬E) = ε``.
 
+An observation that carries the scene's likelihood ``ℓ`` (1 off the scene) reads the same
+equations with ``p(z|s_i,a) = ℓ_i`` and ``ε`` replaced by 1 (the evidence had the target been
+elsewhere, or nowhere): exact, ``p(e|E) = Σ_i ℓ_i B(s_i)``, ``p(e|¬E) = 1``.
+
 The two agree when Λ(a) is empty (nothing changes), on a positive observation from a perfect
 sensor (``ε = 0``: ``p(¬E|D) = 0``) and on a negative one from a perfect sensor viewing every
 state (``p(¬E|¬D) = 1``); the paper's negative update is additive, so elsewhere it differs.
@@ -97,9 +101,32 @@ class ExistenceTracker:
         self._p_absent = _clip01(new)
         return self._p_absent
 
+    def update_likelihood(self, belief: FloatArray, likelihood: FloatArray, detected: bool) -> float:
+        """:meth:`update` with the scene's likelihood over states (1 off the scene)."""
+        pa = self._p_absent
+        pe = 1.0 - pa
+        b = belief
+        in_view = likelihood != 1.0
+        out_mass = float(b[~in_view].sum())
+        p_e = float(np.dot(likelihood, b))
+        if self.mode == "paper":
+            if detected:
+                z = p_e * pe + out_mass * pa
+                new = pa if z <= 0.0 else out_mass * pa / z
+            else:
+                after_in = float((likelihood * b)[in_view].sum()) / p_e if p_e > 0.0 else 0.0
+                new = pa + pe * (float(b[in_view].sum()) - after_in)
+        else:
+            z = p_e * pe + pa
+            new = pa if z <= 0.0 else pa / z
+        self._p_absent = _clip01(new)
+        return self._p_absent
+
     def observe(self, ctx: VSPomdp, belief: FloatArray, k: int, obs: VSObservation | bool) -> float:
         """:meth:`update` for VS action ``k`` of ``ctx``; a sharpened detection views its region."""
         o = obs if isinstance(obs, VSObservation) else VSObservation(bool(obs))
+        if o.likelihood is not None:
+            return self.update_likelihood(belief, np.asarray(o.likelihood), o.detected)
         in_view = ctx.actions.view_mask(k)
         if o.detected and o.region_states is not None:
             in_view &= o.region_states

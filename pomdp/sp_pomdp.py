@@ -29,7 +29,7 @@ import numpy.typing as npt
 
 from pomdp.grid_model import FloatArray
 from pomdp.pbvi import AlphaPolicy, solve_pbvi
-from pomdp.sensing import OperatorModel, SPSensing
+from pomdp.sensing import REGION_STATES, OperatorModel, SPSensing
 from pomdp.vs_pomdp import VSObservation
 
 
@@ -136,21 +136,123 @@ def _solve_cached(cfg: SPConfig) -> AlphaPolicy:
     )  # fmt: skip
 
 
-class SceneProcessor:
-    """Runs the SP policy on one scene: next operator, update with its result, terminal decision."""
+NON_TARGET_STATES = REGION_STATES[1:]  # distractor, other, empty
 
-    def __init__(self, cfg: SPConfig, initial_belief: npt.ArrayLike) -> None:
+
+@dataclass(frozen=True)
+class SceneContext:
+    """What is known of one scene before any operator runs, region by region.
+
+    ``distance_m[r]``: the distance of what region ``r`` would hold (the belief-weighted mean
+    distance of its cells); ``p_state[r]``: the prior over the region's non-target states
+    (:data:`NON_TARGET_STATES`: a same-class distractor, only other objects, nothing), given that
+    the target is not there; rows sum to one.
+    """
+
+    distance_m: FloatArray
+    p_state: FloatArray
+
+    @classmethod
+    def uninformed(
+        cls, n_regions: int, distance_m: float = 2.0, p_state: tuple[float, float, float] = (
+            0.0, 0.4, 0.6)
+    ) -> SceneContext:  # fmt: skip
+        """The same distance and clutter prior in every region (by default no distractors:
+        the model of a scene where nothing else of the target's class can stand)."""
+        return cls(np.full(n_regions, distance_m), np.tile(np.asarray(p_state), (n_regions, 1)))
+
+
+def region_clutter_prior(
+    region_of_state: npt.ArrayLike,
+    expected_same: npt.ArrayLike,
+    expected_other: npt.ArrayLike,
+    n_regions: int,
+) -> FloatArray:
+    """``p_state`` of :class:`SceneContext` from expected object counts per state cell.
+
+    ``expected_same[s]`` / ``expected_other[s]`` are the expected numbers of non-target objects
+    of the target's class / of other classes in state cell ``s`` (from what the KB places in each
+    room, spread over the room's cells). Counts are taken as Poisson: a region holds a distractor
+    with probability ``1 - exp(-λ_same)``; failing that, other objects with ``1 - exp(-λ_other)``.
+    """
+    reg = np.asarray(region_of_state, dtype=np.int64).ravel()
+    inside = reg >= 0
+    lam_s = np.bincount(reg[inside], np.asarray(expected_same, float).ravel()[inside], n_regions)
+    lam_o = np.bincount(reg[inside], np.asarray(expected_other, float).ravel()[inside], n_regions)
+    p_d = 1.0 - np.exp(-lam_s[:n_regions])
+    p_o = (1.0 - p_d) * (1.0 - np.exp(-lam_o[:n_regions]))
+    return np.stack([p_d, p_o, 1.0 - p_d - p_o], axis=1)
+
+
+class SceneProcessor:
+    """Runs the SP policy on one scene: next operator, update with its result, terminal decision.
+
+    The belief is exact and factored: the target's region ``t`` (or not in the scene) and, per
+    region, its non-target state, independent a priori (:class:`SceneContext`). An operator's
+    output on region ``r`` depends on ``r``'s state only (:meth:`OperatorModel.p_positive`), so
+    the evidence of region ``r`` is kept as its likelihood under each state, and
+
+        p(t = r | e) ∝ p(t = r) · L_r(target) / M_r,    M_r = Σ_x p_r(x) L_r(x),
+        p(t ∉ scene | e) ∝ p(t ∉ scene).
+
+    Each (operator, region) pair runs at most once (one image gives one answer): the controller
+    never picks a pair again and :meth:`update` ignores a repeat. The controller is a one-step
+    lookahead with this exact model over the value function that PBVI solved offline for the
+    summary model (:func:`sp_tensors`): ``Q(o, r) = -cost_o + γ Σ_z p(z) V(b_z)``; terminal
+    actions are worth their expected reward.
+    """
+
+    def __init__(
+        self, cfg: SPConfig, initial_belief: npt.ArrayLike, context: SceneContext | None = None
+    ) -> None:
         b0 = np.asarray(initial_belief, dtype=np.float64)
-        if b0.shape != (cfg.n_regions + 1,) or np.any(b0 < 0) or not b0.sum() > 0:
-            raise ValueError(f"initial belief must be {cfg.n_regions + 1} non-negative values")
+        n_r = cfg.n_regions
+        if b0.shape != (n_r + 1,) or np.any(b0 < 0) or not b0.sum() > 0:
+            raise ValueError(f"initial belief must be {n_r + 1} non-negative values")
+        ctx = context or SceneContext.uninformed(n_r)
+        if ctx.distance_m.shape != (n_r,) or ctx.p_state.shape != (n_r, 3):
+            raise ValueError(f"scene context must describe {n_r} regions")
         self.cfg = cfg
+        self.context = ctx
         self.policy = solve_sp(cfg)
         self.T, self.Z, self.R = sp_tensors(cfg)
-        self.belief = np.append(b0 / b0.sum(), 0.0)  # the done state
+        self.prior = b0 / b0.sum()
+        d = ctx.distance_m
+        # rates[o, r, x] for x = target, distractor, other, empty at each region's distance
+        self._rates = np.array(
+            [[op.p_positive(x, d) for x in REGION_STATES] for op in cfg.operators]
+        ).transpose(0, 2, 1)
+        self._log_p = np.log(np.clip(ctx.p_state, 1e-12, 1.0))
+        self._log_l = np.zeros((n_r, 4))  # log L_r(x), x over REGION_STATES
+        self.applied: dict[tuple[int, int], bool] = {}  # (operator index, region) -> output
         self.steps = 0
         self.cost_units = 0.0
         self.decision: tuple[int | None, float] | None = None
+        self._refresh()
 
+    # -- belief
+    def _refresh(self) -> None:
+        n_r = self.cfg.n_regions
+        lm = self._log_p + self._log_l[:, 1:]
+        top = lm.max(axis=1, keepdims=True)
+        log_m = top[:, 0] + np.log(np.exp(lm - top).sum(axis=1))
+        self._w = np.exp(lm - log_m[:, None])  # p(region state | e, target not there)
+        log_ratio = self._log_l[:, 0] - log_m
+        logs = np.full(n_r + 1, -np.inf)
+        with np.errstate(divide="ignore"):
+            logs[:n_r] = np.log(self.prior[:n_r]) + log_ratio
+            logs[n_r] = np.log(self.prior[n_r])
+        logs -= logs.max()
+        marg = np.exp(logs)
+        self._marginal = marg / marg.sum()
+        self._log_ratio = log_ratio
+
+    @property
+    def belief(self) -> FloatArray:
+        """The marginal over the target's region, 'not in the scene', and 'done' (always 0)."""
+        return np.append(self._marginal, 0.0)
+
+    # -- control
     def describe(self, index: int) -> SPAction:
         cfg = self.cfg
         n_r = cfg.n_regions
@@ -164,11 +266,41 @@ class SceneProcessor:
     def done(self) -> bool:
         return self.decision is not None
 
+    def action_values(self) -> FloatArray:
+        """Q of every action at the current belief (``-inf`` for pairs already applied)."""
+        cfg = self.cfg
+        n_r = cfg.n_regions
+        b = self._marginal
+        alphas = self.policy.alphas[:, : n_r + 1]
+        base = alphas @ b  # (K,)
+        br = b[:n_r]
+        pt = self._rates[:, :, 0]  # (O, R)
+        s = np.einsum("rx,orx->or", self._w, self._rates[:, :, 1:])  # p(+ | not target there)
+        q = np.empty(cfg.n_apply + n_r + 1)
+        future = np.zeros((len(cfg.operators), n_r))
+        for pz_t, pz_n in ((pt, s), (1.0 - pt, 1.0 - s)):
+            p_z = br * pz_t + (1.0 - br) * pz_n  # (O, R)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                f = np.where(pz_n > 0, pz_t / pz_n, np.inf)
+            # b_z: b with b[r] scaled by f, renormalised; V(b_z) = max_k α_k·b_z
+            scale = 1.0 + br * (f - 1.0)
+            num = base[:, None, None] + alphas[:, None, :n_r] * (br * (f - 1.0))[None]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                v = np.where(np.isfinite(scale) & (scale > 0), num.max(axis=0) / scale, 0.0)
+            v = np.where(np.isfinite(f), v, alphas[:, :n_r].max(axis=0)[None, :])
+            future += np.where(p_z > 0, p_z * v, 0.0)
+        cost = np.array([op.cost_units for op in cfg.operators])[:, None]
+        q[: cfg.n_apply] = (-cost + cfg.discount * future).ravel()
+        for o, r in self.applied:
+            q[o * n_r + r] = -np.inf
+        q[cfg.n_apply : cfg.n_apply + n_r] = br * cfg.reward_found + (1 - br) * cfg.false_alarm
+        q[-1] = b[n_r] * cfg.reward_not_here + (1 - b[n_r]) * cfg.miss
+        return q
+
     def next_action(self) -> SPAction:
-        """The policy's action at the current belief (a terminal one once the step cap is hit)."""
-        values = self.policy.lookahead_values(
-            self.T, self.Z, self.R, self.cfg.discount, self.belief
-        )
+        """The controller's action at the current belief (a terminal one once the step cap is
+        hit or every pair has run)."""
+        values = self.action_values()
         if self.steps >= self.cfg.max_operator_steps:
             values[: self.cfg.n_apply] = -np.inf
         action = self.describe(int(np.argmax(values)))
@@ -177,29 +309,66 @@ class SceneProcessor:
         return action
 
     def update(self, action: SPAction, detected: bool) -> None:
-        """Bayes update with an operator's output on its region."""
+        """Exact update with an operator's output on its region; a repeat tells nothing."""
         if action.terminal:
             self._decide(action)
             return
-        z = 0 if detected else 1
-        post = self.Z[action.index, :, z] * self.belief
-        if post.sum() > 0:
-            self.belief = post / post.sum()
+        n_r = self.cfg.n_regions
+        o, r = divmod(action.index, n_r)
+        if (o, r) in self.applied:
+            return
+        self.applied[(o, r)] = bool(detected)
+        p = self._rates[o, r]
+        with np.errstate(divide="ignore"):
+            self._log_l[r] += np.log(p if detected else 1.0 - p)
+        self._refresh()
         self.steps += 1
-        self.cost_units += self.cfg.operators[action.index // self.cfg.n_regions].cost_units
+        self.cost_units += self.cfg.operators[o].cost_units
 
     def _decide(self, action: SPAction) -> None:
         if action.kind == "declare":
             assert action.region is not None
-            self.decision = (action.region, float(self.belief[action.region]))
+            self.decision = (action.region, float(self._marginal[action.region]))
         else:
-            self.decision = (None, float(self.belief[self.cfg.n_regions]))
+            self.decision = (None, float(self._marginal[self.cfg.n_regions]))
 
     def result(self) -> tuple[int | None, float]:
         """``(declared region or None for not-here, confidence = its belief)``."""
         if self.decision is None:
             raise RuntimeError("the scene processor has not reached a terminal action")
         return self.decision
+
+    def cell_likelihood(
+        self, region_of_cell: npt.ArrayLike, distance_m: npt.ArrayLike
+    ) -> FloatArray:
+        """The scene's evidence as a likelihood over VS cells, up to a constant.
+
+        A cell outside the scene gets 1 (the evidence as if the target were not in the scene);
+        a cell of region ``r`` at distance ``d`` gets ``L_r(target; d) / M_r``: the operators'
+        outputs on ``r`` if the target stood in that cell, over the same outputs explained by the
+        region's other states. No operator on ``r`` leaves its cells at 1: an unexamined region
+        teaches nothing, so a 'not here' after little evidence is a weak negative.
+        """
+        reg = np.asarray(region_of_cell, dtype=np.int64).ravel()
+        d = np.asarray(distance_m, dtype=np.float64).ravel()
+        out = np.ones(reg.size)
+        n_r = self.cfg.n_regions
+        lm = self._log_p + self._log_l[:, 1:]
+        top = lm.max(axis=1, keepdims=True)
+        log_m = top[:, 0] + np.log(np.exp(lm - top).sum(axis=1))
+        for r in range(n_r):
+            cells = np.flatnonzero(reg == r)
+            if cells.size == 0:
+                continue
+            log_t = np.zeros(cells.size)
+            for (o, rr), z in self.applied.items():
+                if rr != r:
+                    continue
+                pt = self.cfg.operators[o].p_positive("target", d[cells])
+                with np.errstate(divide="ignore"):
+                    log_t += np.log(pt if z else 1.0 - pt)
+            out[cells] = np.exp(np.clip(log_t - log_m[r], -700.0, 700.0))
+        return out
 
 
 def vs_to_sp_belief(

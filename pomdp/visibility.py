@@ -234,23 +234,30 @@ class ActionSet:
     def actions_for_target(self, state: int) -> IntArray:
         return np.flatnonzero(self.target_states == state)
 
-    def region_of_states(self, k: int, regions: tuple[int, int]) -> IntArray:
+    def region_of_states(
+        self, k: int, regions: tuple[int, int], camera: CameraModel | None = None
+    ) -> IntArray:
         """The image region (row-major, ``rows x cols``) of each state in Λ(a_k), else ``-1``.
 
-        Columns split the field of view by bearing (column 0 on the image's left, i.e. positive
-        bearing); rows split the range by distance (the bottom row nearest the camera).
+        With ``camera``, each cell centre (raised to the camera's ``object_height_m``) is
+        projected through its pitched pinhole, as a rendered image would place it (the camera
+        stands at the viewpoint's centre facing the action's heading; positive bearing is to the
+        left). Without, columns split the field of view by bearing and rows the range by
+        distance (the bottom row nearest). Cells of Λ(a_k) that project off the image keep the
+        nearest region: Λ(a_k) is what the sensing model calls in view.
         """
         rows, cols = regions
         lo, hi = self.indptr[k], self.indptr[k + 1]
+        bearing, dist = self.bearing_rad[lo:hi], self.distance_m[lo:hi]
         fov = 2.0 * self.half_fov_rad
-        col = np.clip(
-            ((fov / 2 - self.bearing_rad[lo:hi]) / fov * cols).astype(np.int64), 0, cols - 1
-        )
-        row = (
-            rows
-            - 1
-            - np.clip((self.distance_m[lo:hi] / self.range_m * rows).astype(np.int64), 0, rows - 1)
-        )
+        col = np.clip(((fov / 2 - bearing) / fov * cols).astype(np.int64), 0, cols - 1)
+        row = rows - 1 - np.clip((dist / self.range_m * rows).astype(np.int64), 0, rows - 1)
+        if camera is not None:
+            u, v = camera.pixel_of(dist * np.cos(bearing), dist * np.sin(bearing))
+            u = np.nan_to_num(u, nan=camera.width_px / 2)
+            v = np.nan_to_num(v, nan=camera.height_px - 1)
+            col = np.clip((u * cols / camera.width_px).astype(np.int64), 0, cols - 1)
+            row = np.clip((v * rows / camera.height_px).astype(np.int64), 0, rows - 1)
         out = np.full(self.grid.n_states, -1, dtype=np.int64)
         out[self.cols[lo:hi]] = row * cols + col
         return out

@@ -78,11 +78,17 @@ class VSObservation:
     ``region_states`` (optional) is the boolean state mask of the cells projecting into the image
     region the SP-POMDP declared; when given, a detection is explained only by those cells
     (DESIGN 6's sharpening option).
+
+    ``likelihood`` (optional) is the scene's evidence over all states, up to a constant, as the
+    SP-POMDP computed it (:meth:`pomdp.sp_pomdp.SceneProcessor.cell_likelihood`: 1 off the
+    scene). When given, the update uses it instead of the binary model, so the decision's
+    confidence reaches the VS belief: a 'not here' after little evidence moves it little.
     """
 
     detected: bool
     confidence: float = 1.0
     region_states: BoolArray | None = None
+    likelihood: FloatArray | None = None
 
 
 class VSPomdp:
@@ -109,6 +115,8 @@ class VSPomdp:
     def likelihood(self, k: int, obs: VSObservation | bool) -> FloatArray:
         """p(z | s_j, a_k) over all states for observation ``z``."""
         o = obs if isinstance(obs, VSObservation) else VSObservation(bool(obs))
+        if o.likelihood is not None:
+            return np.asarray(o.likelihood, dtype=np.float64)
         p_d = np.full(self.n_states, self.epsilon)
         view = self.actions.view_states(k)
         p_view = self.actions.p[self.actions.indptr[k] : self.actions.indptr[k + 1]]

@@ -5,14 +5,19 @@ calibrated models: whoever builds the backend passes a :class:`GridSensing` (the
 layer builds it from ``pomdp``'s sensing model, since ``robot`` never imports ``pomdp``).
 
 - A scene's image regions (``rows x cols``, default 3x3) come with the view: the sensing's
-  ``view`` function maps each cell in view to the region it projects into, as a camera would
-  (bearing splits the columns, distance the rows).
-- Operator ``o`` on region ``r`` reports the target with probability
-  ``fpr_o + (tpr_o - fpr_o) * v`` when the target stands in a cell of ``r``, where
-  ``v = min(1, p(D|cell) / p_max)`` is the cell's visibility under the VS sensing model, and
-  with probability ``fpr_o`` otherwise.
-- Non-target objects in view are recognised with probability ``p(D|cell)`` and reported with
-  that probability as their confidence (for KB revision).
+  ``view`` function maps each cell in view to the region it projects into, as the camera's
+  pinhole would.
+- Operators sample the same context-dependent model the SP-POMDP reasons with (DESIGN 6): the
+  backend knows which objects stand in the cells of each region, so a region's *state* is
+  ``target`` (the target's cell projects there), ``distractor`` (else an object of the target's
+  class), ``other`` (else any object) or ``empty``, at the distance of the nearest such object
+  (of the region's cells, when empty). Operator ``o`` on region ``r`` is positive with the
+  calibrated ``p_positive(o, state, distance)``; the answer is drawn once per (operator,
+  region) of one view and repeated if asked again, as one image gives one answer.
+- Non-target objects in view are named by the calibrated recogniser: at distance ``d`` an
+  object is named right with ``correct(d)``, given a same-class sibling's name with
+  ``confused(d)``, and the name comes with the recogniser's ``precision(d)`` as its confidence.
+  Without a recogniser model, objects are named right with probability ``p(D|cell)``.
 - Doors: paths are planned with every door open except those of ``avoid_rooms``; stepping into a
   door that is closed in the true world ends the navigation ``blocked`` with the door's room.
 
@@ -45,13 +50,15 @@ class GridSensing:
     ``view(viewpoint, look_at)`` returns ``(in_view, p_detect, region)``: HxW arrays of the
     viewed set Λ, of p(D | target in cell) and of the image region of each cell (-1 outside
     Λ) for a camera at ``viewpoint`` facing ``look_at``.
-    ``operators`` maps an operator name to ``(tpr, fpr)``.
+    ``p_positive(operator, region_state, distance_m)`` is the operator's positive rate;
+    ``recogniser(distance_m)`` gives ``(correct, confused, precision)`` or is ``None``.
     """
 
     view: ViewFn
-    operators: Mapping[str, tuple[float, float]]
-    p_max: float
+    p_positive: Callable[[str, str, float], float]
+    cell_size_m: float = 1.0
     regions_shape: tuple[int, int] = (3, 3)
+    recogniser: Callable[[float], tuple[float, float, float]] | None = None
 
 
 class GridNavigation:
@@ -98,12 +105,15 @@ class GridNavigation:
 
 
 class GridScene:
-    """One sampled view: region projection, operator outcomes, recognised objects."""
+    """One sampled view: region projection, region states, operator outcomes, named objects."""
 
     def __init__(self, backend: GridBackend, viewpoint: Cell, look_at: Cell) -> None:
         s = backend.sensing
         self._b = backend
+        self._vp = viewpoint
         self._in_view, self._p, self._regions = s.view(viewpoint, look_at)
+        self._answers: dict[tuple[str, int, str], OperatorResult] = {}
+        self._states: dict[str, list[tuple[str, float]]] = {}
         self._seen = self._recognise()
 
     @property
@@ -115,31 +125,84 @@ class GridScene:
         reg = self._regions[cells[:, 0], cells[:, 1]]
         return np.where(self._in_view[cells[:, 0], cells[:, 1]], reg, -1).astype(np.int64)
 
-    def _target_region(self) -> tuple[int, float]:
-        t = self._b.target_cell
-        if t is None or not self._in_view[t]:
-            return -1, 0.0
-        v = min(1.0, float(self._p[t]) / max(self._b.sensing.p_max, 1e-9))
-        return int(self._regions[t]), v
+    def _distance_m(self, cell: Cell) -> float:
+        return math.hypot(cell[0] - self._vp[0], cell[1] - self._vp[1]) * self._b.sensing.cell_size_m
+
+    def region_states(self, target_class: str) -> list[tuple[str, float]]:
+        """Per region, its state for a target of ``target_class`` and the distance of what
+        decides it (module docstring)."""
+        if target_class in self._states:
+            return self._states[target_class]
+        n = self.regions_shape[0] * self.regions_shape[1]
+        rank = {"target": 0, "distractor": 1, "other": 2}
+        best: list[tuple[int, float]] = [(3, math.inf)] * n
+        target = self._b.world.target
+        for o in self._b.world.objects:
+            if not self._in_view[o.cell]:
+                continue
+            r = int(self._regions[o.cell])
+            if o.name == target.name:
+                kind = "target"
+            elif o.cls == target_class:
+                kind = "distractor"
+            else:
+                kind = "other"
+            key = (rank[kind], self._distance_m(o.cell))
+            best[r] = min(best[r], key)
+        cells = np.argwhere(self._in_view)
+        regs = self._regions[cells[:, 0], cells[:, 1]]
+        names = ("target", "distractor", "other", "empty")
+        out = []
+        for r, (k, d) in enumerate(best):
+            if k == 3:
+                mine = cells[regs == r]
+                d = (
+                    float(np.mean([self._distance_m((int(a), int(b))) for a, b in mine]))
+                    if len(mine)
+                    else 2.0
+                )
+            out.append((names[k], d))
+        self._states[target_class] = out
+        return out
 
     def apply(
         self, operator: str, region: int, target_class: str, target_name: str | None = None
     ) -> OperatorResult:
-        tpr, fpr = self._b.sensing.operators[operator]
-        t_region, v = self._target_region()
-        p = fpr + (tpr - fpr) * v if region == t_region else fpr
+        key = (operator, region, target_class)
+        if key in self._answers:
+            return self._answers[key]
+        state, d = self.region_states(target_class)[region]
+        p = float(self._b.sensing.p_positive(operator, state, d))
         detected = bool(self._b.rng.random() < p)
         score = float(np.clip(p if detected else 1.0 - p, 0.0, 1.0))
-        return OperatorResult(detected, score)
+        self._answers[key] = OperatorResult(detected, score)
+        return self._answers[key]
 
     def _recognise(self) -> list[SeenObject]:
+        world = self._b.world
+        rec = self._b.sensing.recogniser
         out = []
-        for o in self._b.world.objects:
-            if o.name == self._b.world.target.name or not self._in_view[o.cell]:
+        for o in world.objects:
+            if o.name == world.target.name or not self._in_view[o.cell]:
                 continue
-            p = float(self._p[o.cell])
-            if self._b.rng.random() < p:
-                out.append(SeenObject(o.name, o.cls, o.cell, p))
+            if rec is None:
+                p = float(self._p[o.cell])
+                if self._b.rng.random() < p:
+                    out.append(SeenObject(o.name, o.cls, o.cell, p))
+                continue
+            correct, confused, precision = rec(self._distance_m(o.cell))
+            u = self._b.rng.random()
+            if u < correct:
+                out.append(SeenObject(o.name, o.cls, o.cell, precision))
+            elif u < correct + confused:
+                siblings = sorted(
+                    x.name
+                    for x in world.objects
+                    if x.cls == o.cls and x.name not in (o.name, world.target.name)
+                )
+                if siblings:
+                    name = siblings[int(self._b.rng.integers(len(siblings)))]
+                    out.append(SeenObject(name, o.cls, o.cell, precision))
         return out
 
     def seen_objects(self) -> list[SeenObject]:
