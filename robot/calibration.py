@@ -207,6 +207,37 @@ def _blob_body(blob: Any, body: npt.NDArray[np.int32]) -> int | None:
     return int(np.bincount(ids).argmax())
 
 
+def _blob_truth(
+    blob: Any,
+    scene: BulletScene,
+    rig: CalibrationRig,
+    px_by_name: dict[str, int],
+    name: str,
+    cell: Any,
+) -> str | None:
+    """The true name of the object a recognised blob is (segmentation mask: labels only).
+
+    The object whose pixels cover the blob when the blob says where it is; otherwise, among
+    the objects with mask pixels standing within one cell of the reported cell, the reported
+    name if it is one of them, else the nearest same-class one (a sibling confusion), else the
+    nearest; ``None`` when no object in view stands there."""
+    covering = _blob_body(blob, scene.image.body)
+    if covering is not None:
+        obj = rig.sim.body_object.get(covering)
+        return None if obj is None else obj.name
+    in_view = [o for o in rig.world.objects if px_by_name.get(o.name, 0) > 0]
+    if cell is not None:
+        r, c = int(cell[0]), int(cell[1])
+        in_view = [o for o in in_view if max(abs(o.cell[0] - r), abs(o.cell[1] - c)) <= 1]
+        in_view.sort(key=lambda o: (abs(o.cell[0] - r) + abs(o.cell[1] - c), o.name))
+    if any(o.name == name for o in in_view):
+        return name
+    cls = next((o.cls for o in rig.world.objects if o.name == name), None)
+    same = [o for o in in_view if o.cls == cls]
+    pick = same or in_view
+    return pick[0].name if pick else None
+
+
 def _recognised(
     scene: BulletScene,
     rig: CalibrationRig,
@@ -214,7 +245,8 @@ def _recognised(
     foot: npt.NDArray[np.float64],
     heading: float,
 ) -> tuple[str, list[dict[str, Any]]]:
-    """What the scene's recogniser reports, each entry labelled correct or not from the mask.
+    """What the scene's recogniser reports, each entry labelled with the true name of the
+    object it is (``truth``, from the mask) and whether the report is ``correct``.
 
     ``recognise()`` (per blob: name, cls, cell, distance_m, score) when the scene has it, else
     ``seen_objects()`` (name, cls, cell, confidence; its names come from the mask, so they are
@@ -224,7 +256,6 @@ def _recognised(
     blobs = recognise() if callable(recognise) else scene.seen_objects()
     rows = rig.floorplan.shape[0]
     s = rig.floorplan.cell_size_m
-    by_name = {o.name: o for o in rig.world.objects}
     out = []
     for blob in blobs:
         name = str(_field(blob, "name", 0))
@@ -237,24 +268,15 @@ def _recognised(
             if cell is not None:
                 d, _ = range_bearing(foot, heading, cell_centres_xy(rows, s, [cell]))
                 dist = float(d[0])
-        covering = _blob_body(blob, scene.image.body)
-        if covering is not None:
-            truth = rig.sim.body_object.get(covering)
-            correct = truth is not None and truth.name == name
-        else:
-            # Without pixels to look at: the named object is in view (mask) and stands at the
-            # reported place (within one cell of the reported cell).
-            obj = by_name.get(name)
-            correct = obj is not None and px_by_name.get(name, 0) > 0
-            if correct and cell is not None and obj is not None:
-                correct = max(abs(obj.cell[0] - int(cell[0])), abs(obj.cell[1] - int(cell[1]))) <= 1
+        truth = _blob_truth(blob, scene, rig, px_by_name, name, cell)
         out.append(
             {
                 "reported": name,
                 "cls": cls,
                 "distance_m": None if dist is None else _r(dist),
                 "score": None if score is None else _r(score),
-                "correct": bool(correct),
+                "correct": truth == name,
+                "truth": truth,
             }
         )
     return source, out

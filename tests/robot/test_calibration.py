@@ -111,7 +111,8 @@ def test_cells_and_visible_objects(records):
     assert "printer1" not in names and names <= {o.name for o in OBJECTS}
     assert all(v["px"] >= 20 for v in rec["visible"])
     for r in rec["recognised"]:
-        assert set(r) == {"reported", "cls", "distance_m", "score", "correct"}
+        assert set(r) == {"reported", "cls", "distance_m", "score", "correct", "truth"}
+        assert r["correct"] == (r["truth"] == r["reported"])
     assert rec["recogniser"] in ("recognise", "seen_objects")
 
 

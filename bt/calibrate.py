@@ -1,0 +1,335 @@
+"""Calibration, orchestrated (DESIGN 7): views drawn like a mission's, recorded, then fitted.
+
+For each of ``worlds`` world seeds spawned from the run's seed (``numpy.random.SeedSequence``),
+the generator draws an office (:func:`robot.generator.build_world`, the bundled scenario by
+default); the VS action set is the one missions plan over (the *true* floor plan's search grid,
+closed doors occluding, and :class:`pomdp.vs_pomdp.VSPomdp` with the packaged sensing model).
+Each view stands on an action's viewpoint cell, facing its target cell. The view's target is,
+with probability 0.5, an object whose cell is in the action's viewed set Λ(a) (so positives are
+common; the action is drawn uniformly among those whose Λ(a) holds an object); with probability
+0.2, an object out of view whose class has a sibling in view (the scenes where class-level
+operators mislead; the action drawn among those where this can happen); otherwise any object,
+the action drawn uniformly among all. A case no action allows falls back to the last.
+:func:`robot.calibration.record_views` renders and records;
+:func:`pomdp.calibration.fit_sensing_model` fits, holding out the last quarter of the worlds.
+The same seed gives the same JSON file (timings are kept out of the fit's input).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy import sparse
+
+from asppomdp.errors import AspPomdpError
+from bt.mission import search_grid
+from pomdp.sensing import load_sensing_model
+from pomdp.vs_pomdp import VSPomdp
+from robot.bullet.camera import CameraConfig
+from robot.calibration import ViewSpec, record_views, without_timing
+from robot.generator import build_world
+from robot.scenario import load_scenario
+from robot.world import World
+
+DEFAULT_WORLDS = 8
+DEFAULT_VIEWS_PER_WORLD = 150
+P_TARGET_IN_VIEW = 0.5
+P_SIBLING_ONLY = 0.2
+RECORDS_SUFFIX = ".records.jsonl"
+
+Progress = Callable[[int, int], None]
+
+
+def world_seeds(seed: int, worlds: int) -> list[int]:
+    """``worlds`` independent 63-bit world seeds spawned from ``seed``."""
+    kids = np.random.SeedSequence(seed).spawn(worlds)
+    return [int(k.generate_state(1, np.uint64)[0] >> np.uint64(1)) for k in kids]
+
+
+def _eligible_actions(vs: VSPomdp, obj_state: np.ndarray, obj_cls: list[str]) -> dict[str, Any]:
+    """Per case, the actions it may draw: ``in_view`` those whose Λ(a) holds an object,
+    ``sibling_only`` those whose Λ(a) holds an object of a class with a member out of it."""
+    acts, n = vs.actions, vs.grid.n_states
+    rows = np.repeat(np.arange(acts.n_actions), np.diff(acts.indptr))
+    view = sparse.csr_matrix((np.ones(rows.size), (rows, acts.cols)), shape=(acts.n_actions, n))
+    on_states = obj_state >= 0
+    any_obj = np.bincount(obj_state[on_states], minlength=n).astype(np.float64)
+    sib = np.zeros(acts.n_actions, dtype=bool)
+    for cls in sorted(set(obj_cls)):
+        of_cls = on_states & np.array([c == cls for c in obj_cls])
+        count = view @ np.bincount(obj_state[of_cls], minlength=n).astype(np.float64)
+        sib |= (count > 0) & (count < sum(c == cls for c in obj_cls))
+    return {
+        "in_view": np.flatnonzero(view @ any_obj > 0),
+        "sibling_only": np.flatnonzero(sib),
+        "any": np.arange(acts.n_actions),
+    }
+
+
+def draw_views(
+    world: World, vs: VSPomdp, n_views: int, rng: np.random.Generator
+) -> tuple[list[ViewSpec], list[dict[str, Any]]]:
+    """``n_views`` views drawn as the module docstring says, and per view what the VS action
+    says of it (``action``, ``case`` drawn, ``target_in_action_view``).
+
+    A case is drawn first, then an action uniformly among those where the case can happen
+    (any action for ``any``), then the target uniformly among the case's candidates."""
+    acts, grid = vs.actions, vs.grid
+    if acts.n_actions == 0:
+        raise AspPomdpError("calibrate: the scenario's floor plan has no VS action")
+    objects = list(world.objects)
+    if not objects:
+        raise AspPomdpError("calibrate: the scenario's world has no object to look for")
+    state_cells = np.asarray(grid.state_cells, dtype=np.int64)
+    obj_state = np.array(
+        [int(grid.state_of_cell[o.cell]) if grid.state_mask[o.cell] else -1 for o in objects],
+        dtype=np.int64,
+    )
+    eligible = _eligible_actions(vs, obj_state, [o.cls for o in objects])
+    views, extra = [], []
+    for _ in range(n_views):
+        u = float(rng.random())
+        case = "any"
+        if u < P_TARGET_IN_VIEW:
+            case = "in_view"
+        elif u < P_TARGET_IN_VIEW + P_SIBLING_ONLY:
+            case = "sibling_only"
+        if eligible[case].size == 0:
+            case = "any"
+        k = int(eligible[case][int(rng.integers(eligible[case].size))])
+        a = acts.action(k)
+        in_view = np.isin(obj_state, acts.view_states(k)) & (obj_state >= 0)
+        if case == "in_view":
+            cands = [int(i) for i in np.flatnonzero(in_view)]
+        elif case == "sibling_only":
+            classes = {objects[i].cls for i in np.flatnonzero(in_view)}
+            cands = [i for i, o in enumerate(objects) if o.cls in classes and not in_view[i]]
+        else:
+            cands = list(range(len(objects)))
+        i = cands[int(rng.integers(len(cands)))]
+        target = objects[i]
+        views.append(
+            ViewSpec(a.viewpoint_cell, a.target_cell, target.name, target.cls, state_cells)
+        )
+        extra.append({"action": k, "case": case, "target_in_action_view": bool(in_view[i])})
+    return views, extra
+
+
+def collect_records(
+    seed: int,
+    worlds: int,
+    views_per_world: int,
+    scenario: str = "office",
+    progress: Progress | None = None,
+) -> list[dict[str, Any]]:
+    """Render and record ``worlds * views_per_world`` views; ``progress(done, total)``."""
+    scen = load_scenario(scenario)
+    sensing = load_sensing_model()
+    total = worlds * views_per_world
+    out: list[dict[str, Any]] = []
+    for w, wseed in enumerate(world_seeds(seed, worlds)):
+        rng = np.random.default_rng(wseed)
+        world = build_world(scen, rng, knowledge_fraction=0.0)
+        plan = world.floorplan
+        vs = VSPomdp(search_grid(plan, plan.opaque), sensing)
+        views, extra = draw_views(world, vs, views_per_world, rng)
+        done = len(out)
+
+        def tick(i: int, _n: int, done: int = done) -> None:
+            if progress is not None:
+                progress(done + i, total)
+
+        recs = record_views(world, views, CameraConfig(), tick, world_seed=wseed)
+        for rec, more in zip(recs, extra):
+            rec["world"] = w
+            rec.update(more)
+        out.extend(recs)
+    return out
+
+
+def split_by_world(
+    records: list[dict[str, Any]], heldout_fraction: float = 0.25
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]], list[int]]:
+    """Train and held-out records: the last ``heldout_fraction`` of the worlds (at least one
+    when there are two or more) are held out. Returns the held-out world indices too."""
+    ids = sorted({int(r["world"]) for r in records})
+    n_out = round(len(ids) * heldout_fraction)
+    if len(ids) >= 2 and heldout_fraction > 0:
+        n_out = min(max(1, n_out), len(ids) - 1)
+    held = set(ids[len(ids) - n_out :]) if n_out else set()
+    train = [r for r in records if int(r["world"]) not in held]
+    heldout = [r for r in records if int(r["world"]) in held]
+    return train, heldout, sorted(held)
+
+
+def records_path(out: Path) -> Path:
+    return out.with_suffix(RECORDS_SUFFIX)
+
+
+def write_records(path: Path, records: list[dict[str, Any]], meta: dict[str, Any]) -> None:
+    """JSONL: a first line ``{"meta": ...}``, then one record a line."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", encoding="utf-8") as f:
+        f.write(json.dumps({"meta": meta}) + "\n")
+        for r in records:
+            f.write(json.dumps(r) + "\n")
+
+
+def read_records(path: Path) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """Records and meta from :func:`write_records`'s JSONL (the meta line is optional)."""
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except OSError as exc:
+        raise AspPomdpError(f"--records: cannot read {path}: {exc.strerror}") from exc
+    meta: dict[str, Any] = {}
+    records = []
+    for i, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            doc = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise AspPomdpError(f"--records: {path}: line {i}: not JSON: {exc.msg}") from exc
+        if not isinstance(doc, dict):
+            raise AspPomdpError(f"--records: {path}: line {i}: not a JSON object")
+        if "meta" in doc and len(doc) == 1:
+            meta = dict(doc["meta"])
+        elif "regions" in doc and "world" in doc:
+            records.append(doc)
+        else:
+            raise AspPomdpError(f"--records: {path}: line {i}: not a calibration record")
+    if not records:
+        raise AspPomdpError(f"--records: {path}: no calibration records")
+    return records, meta
+
+
+def timing_summary(records: list[dict[str, Any]]) -> dict[str, float]:
+    """Mean milliseconds per view of rendering, the operators and recognition."""
+    keys = ("render_ms", "ops_ms", "recognise_ms")
+    rows = [r["timing"] for r in records if "timing" in r]
+    return (
+        {k: round(float(np.mean([t.get(k, 0.0) for t in rows])), 2) for k in keys} if rows else {}
+    )
+
+
+def stderr_progress(quiet: bool, label: str = "views") -> Progress:
+    """A callback printing ``calibrate: i/n views`` on stderr every 5%."""
+    last = [-1]
+
+    def report(i: int, n: int) -> None:
+        step = max(1, n // 20)
+        if quiet or (i % step and i != n) or i == last[0]:
+            return
+        last[0] = i
+        print(f"calibrate: {i}/{n} {label}", file=sys.stderr, flush=True)
+
+    return report
+
+
+def fit_and_write(
+    out: Path,
+    records: list[dict[str, Any]],
+    meta: dict[str, Any],
+    heldout_fraction: float = 0.25,
+    plot: bool = True,
+) -> dict[str, Any]:
+    """Fit with :mod:`pomdp.calibration`; write the JSON (and the PNG beside it)."""
+    from pomdp.calibration import fit_sensing_model, write_plots
+
+    clean = [without_timing(r) for r in records]
+    train, heldout, held = split_by_world(clean, heldout_fraction)
+    if not train:
+        raise AspPomdpError("calibrate: no training records (more worlds are needed)")
+    meta = {**meta, "heldout_fraction": heldout_fraction, "heldout_worlds": held}
+    doc = fit_sensing_model(train, heldout, meta)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    if plot:
+        write_plots(doc, clean, out.with_suffix(".png"))
+    return doc
+
+
+def calibration_meta(
+    seed: int, worlds: int, views_per_world: int, scenario: str, camera: CameraConfig
+) -> dict[str, Any]:
+    from robot.vision.operators import OPERATORS
+
+    return {
+        "source": (
+            f"calibrate scenario={scenario} seed={seed} worlds={worlds} "
+            f"views_per_world={views_per_world}"
+        ),
+        "scenario": scenario,
+        "seed": seed,
+        "worlds": worlds,
+        "views_per_world": views_per_world,
+        "world_seeds": world_seeds(seed, worlds),
+        "camera": {
+            "horizontal_fov_deg": camera.horizontal_fov_deg,
+            "range_m": camera.range_m,
+            "width_px": camera.width_px,
+            "height_px": camera.height_px,
+        },
+        "regions": [3, 3],
+        "operators": list(OPERATORS),
+    }
+
+
+def calibrate(
+    out: Path,
+    seed: int = 0,
+    worlds: int = DEFAULT_WORLDS,
+    views_per_world: int = DEFAULT_VIEWS_PER_WORLD,
+    heldout_fraction: float = 0.25,
+    plot: bool = True,
+    quiet: bool = False,
+    scenario: str = "office",
+) -> dict[str, Any]:
+    """Render, record and fit; write ``out`` (JSON, indent 1), its PNG and its records JSONL.
+
+    Returns the fitted document (``load_sensing_model``'s schema)."""
+    t0 = time.perf_counter()
+    records = collect_records(seed, worlds, views_per_world, scenario, stderr_progress(quiet))
+    meta = calibration_meta(seed, worlds, views_per_world, scenario, CameraConfig())
+    write_records(records_path(out), records, meta)
+    doc = fit_and_write(out, records, meta, heldout_fraction, plot)
+    if not quiet:
+        t = timing_summary(records)
+        print(
+            f"calibrate: {len(records)} views in {time.perf_counter() - t0:.1f} s "
+            f"(per view: render {t.get('render_ms')} ms, operators {t.get('ops_ms')} ms, "
+            f"recogniser {t.get('recognise_ms')} ms)",
+            file=sys.stderr,
+            flush=True,
+        )
+    return doc
+
+
+def refit(
+    records_file: Path, out: Path, heldout_fraction: float = 0.25, plot: bool = True
+) -> dict[str, Any]:
+    """Fit again from a saved records JSONL without rendering."""
+    records, meta = read_records(records_file)
+    if not meta:
+        worlds = len({int(r["world"]) for r in records})
+        meta = {"source": f"refit of {records_file.name}", "worlds": worlds}
+    return fit_and_write(out, records, meta, heldout_fraction, plot)
+
+
+__all__ = [
+    "DEFAULT_VIEWS_PER_WORLD",
+    "DEFAULT_WORLDS",
+    "calibrate",
+    "collect_records",
+    "draw_views",
+    "read_records",
+    "refit",
+    "split_by_world",
+    "world_seeds",
+]

@@ -1,0 +1,166 @@
+"""Calibration orchestration: views drawn from the mission's VS action set, deterministic per
+seed, split by world, written as JSON + PNG + records, and the command's user errors."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import sys
+import types
+from collections import Counter
+
+import numpy as np
+import pytest
+
+from bt.calibrate import (
+    collect_records,
+    draw_views,
+    read_records,
+    refit,
+    split_by_world,
+    world_seeds,
+    write_records,
+)
+from bt.cli import main
+from bt.mission import search_grid
+from pomdp.sensing import load_sensing_model
+from pomdp.vs_pomdp import VSPomdp
+from robot.calibration import without_timing
+from robot.generator import build_world
+from robot.scenario import load_scenario
+
+HAVE_FITTER = importlib.util.find_spec("pomdp.calibration") is not None
+
+
+def _office(seed: int):
+    world = build_world(load_scenario("office"), np.random.default_rng(seed))
+    vs = VSPomdp(search_grid(world.floorplan, world.floorplan.opaque), load_sensing_model())
+    return world, vs
+
+
+def test_world_seeds_are_deterministic_and_distinct():
+    """One seed spawns the same distinct world seeds every time; another seed, others."""
+    a = world_seeds(3, 5)
+    assert a == world_seeds(3, 5) and len(set(a)) == 5
+    assert world_seeds(3, 2) == a[:2] and not set(a) & set(world_seeds(4, 5))
+
+
+def test_views_come_from_the_action_set_deterministically():
+    """Each view stands on an action's viewpoint facing its target cell; one seed, one draw;
+    targets of the in-view case stand in Λ(a) and sibling-only targets do not."""
+    world, vs = _office(1)
+    views, extra = draw_views(world, vs, 200, np.random.default_rng(5))
+    again, extra2 = draw_views(world, vs, 200, np.random.default_rng(5))
+    assert [(v.viewpoint, v.look_at, v.target) for v in views] == [
+        (v.viewpoint, v.look_at, v.target) for v in again
+    ]
+    assert extra == extra2
+    acts = vs.actions
+    names = {o.name: o for o in world.objects}
+    for v, e in zip(views, extra):
+        a = acts.action(e["action"])
+        assert v.viewpoint == a.viewpoint_cell and v.look_at == a.target_cell
+        assert v.target in names and v.target_class == names[v.target].cls
+        assert np.array_equal(v.state_cells, vs.grid.state_cells)
+        if e["case"] == "in_view":
+            assert e["target_in_action_view"]
+        if e["case"] == "sibling_only":
+            assert not e["target_in_action_view"]
+    cases = Counter(e["case"] for e in extra)
+    assert 0.35 < cases["in_view"] / 200 < 0.65 and cases["sibling_only"] > 15
+
+
+def test_split_holds_out_the_last_worlds():
+    """The last quarter of the worlds (at least one) is held out, whole."""
+    recs = [{"world": w, "view": i} for w in range(8) for i in range(3)]
+    train, held, ids = split_by_world(recs)
+    assert ids == [6, 7] and len(held) == 6 and len(train) == 18
+    _, held2, ids2 = split_by_world([r for r in recs if r["world"] < 2])
+    assert ids2 == [1] and len(held2) == 3
+
+
+def test_records_round_trip(tmp_path):
+    """Records written as JSONL read back equal, with their meta line."""
+    recs = [{"world": 0, "view": 0, "regions": [], "timing": {"render_ms": 1.0}}]
+    path = tmp_path / "m.records.jsonl"
+    write_records(path, recs, {"seed": 2})
+    assert read_records(path) == (recs, {"seed": 2})
+
+
+def test_collect_records_is_deterministic_per_seed():
+    """Two worlds, a few views each: records carry their world, the VS action and case, and
+    the same seed gives the same records (timings aside)."""
+    a = collect_records(2, 2, 4)
+    b = collect_records(2, 2, 4)
+    assert [without_timing(r) for r in a] == [without_timing(r) for r in b]
+    assert [r["world"] for r in a] == [0, 0, 0, 0, 1, 1, 1, 1]
+    assert {r["world_seed"] for r in a} == set(world_seeds(2, 2))
+    assert all({"action", "case", "target_in_action_view"} <= set(r) for r in a)
+    json.dumps(a)
+
+
+@pytest.fixture
+def stub_fitter(monkeypatch):
+    """A stand-in ``pomdp.calibration`` when the real one is not installed yet."""
+    if HAVE_FITTER:
+        return None
+    mod = types.ModuleType("pomdp.calibration")
+    seen = {}
+
+    def fit_sensing_model(train, heldout, meta):
+        seen.update(train=train, heldout=heldout, meta=meta)
+        return {"version": 2, "source": meta["source"], "n_train": len(train)}
+
+    def write_plots(doc, records, png_path):
+        png_path.write_bytes(b"\x89PNG stub")
+
+    mod.fit_sensing_model = fit_sensing_model  # type: ignore[attr-defined]
+    mod.write_plots = write_plots  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "pomdp.calibration", mod)
+    return seen
+
+
+@pytest.mark.slow
+def test_cli_writes_json_png_records_and_refits(tmp_path, capsys, stub_fitter):
+    """``calibrate --json`` writes the model, its PNG and its records; the same seed gives the
+    same JSON; ``--records`` refits to the same document without rendering."""
+    a, b, c = tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json"
+    args = ["calibrate", "--samples", "12", "--worlds", "2", "--seed", "1", "--json"]
+    assert main([*args, "--out", str(a)]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["out"] == str(a)
+    assert a.with_suffix(".png").is_file()
+    recs, meta = read_records(a.with_suffix(".records.jsonl"))
+    assert len(recs) == 12 and meta["worlds"] == 2 and meta["seed"] == 1
+    if stub_fitter is not None:
+        assert stub_fitter["meta"]["heldout_worlds"] == [1]
+        assert all("timing" not in r for r in stub_fitter["train"] + stub_fitter["heldout"])
+    assert main([*args, "--out", str(b), "--no-plot"]) == 0
+    assert a.read_bytes() == b.read_bytes()
+    rec = str(a.with_suffix(".records.jsonl"))
+    assert main(["calibrate", "--records", rec, "--out", str(c), "--no-plot", "--json"]) == 0
+    assert c.read_bytes() == a.read_bytes()
+
+
+@pytest.mark.parametrize(
+    ("argv", "flag"),
+    [
+        (["--samples", "3"], "--samples"),
+        (["--worlds", "1"], "--worlds"),
+        (["--worlds", "20", "--samples", "12"], "--samples"),
+        (["--records", "/nonexistent/r.jsonl"], "--records"),
+        (["--records", "/nonexistent/r.jsonl", "--samples", "40"], "--samples"),
+    ],
+)
+def test_cli_rejects_bad_values(argv, flag, capsys):
+    """Bad values are user errors: exit 2, with a message naming the option."""
+    assert main(["calibrate", *argv]) == 2
+    assert flag in capsys.readouterr().err
+
+
+def test_refit_rejects_a_file_without_records(tmp_path):
+    """A JSONL without calibration records is refused, naming --records."""
+    path = tmp_path / "x.jsonl"
+    path.write_text('{"hello": 1}\n')
+    with pytest.raises(Exception, match="--records"):
+        refit(path, tmp_path / "out.json")
