@@ -9,8 +9,16 @@ a few per cent and shifts the hue by a few degrees, drawn from a generator seede
 Footprints stay within ``MAX_FOOTPRINT_M`` square so an object standing in a cell quadrant leaves
 the cell-centre lines free for the robot (objects sit 0.25 m off the centre of a 1 m cell).
 
+Every model also carries a *label*: a band wrapped round the four vertical sides of its tallest
+body part (4 mm proud of it), mid-height, with texture coordinates that show the whole label on
+each side, read left to right from outside, so it is seen from every yaw. The band is white in
+the URDF; the instance's own black/white code pattern is a texture put on it at load time
+(:mod:`robot.bullet.labels`), so one model file serves every instance of the variant. Bands
+under 3.5 cm tall carry one code row, taller ones two.
+
 A model is written as one URDF per variant (``<cls>_<v>.urdf``) with one OBJ per colour
-(``<cls>_<v>_body.obj``, ``<cls>_<v>_trim.obj``) and a box collision shape. Classes that are not
+(``<cls>_<v>_body.obj``, ``<cls>_<v>_trim.obj``, ``<cls>_<v>_label.obj``, the last with ``vt``
+texture coordinates) and a box collision shape. Classes that are not
 in :data:`CLASS_STYLES` get a box-and-trim model with a hue drawn from the class name.
 
 Run ``python -m robot.bullet.models [--out DIR]`` to (re)write the committed ``urdf/objects``.
@@ -31,6 +39,11 @@ import trimesh
 MAX_FOOTPRINT_M = 0.22
 VARIANTS = 3
 TRIM_RGBA = (0.18, 0.18, 0.2, 1.0)
+LABEL_RGBA = (1.0, 1.0, 1.0, 1.0)  # the texture's colours show unchanged
+LABEL_COLS = 5
+LABEL_MAX_HEIGHT_M = 0.07
+LABEL_PROUD_M = 0.004
+ROLES = ("body", "trim", "label")
 
 Part = tuple[trimesh.Trimesh, str]  # mesh, "body" or "trim"
 
@@ -191,6 +204,32 @@ class ObjectModel:
     box_extents_m: tuple[float, float, float]
     box_center_m: tuple[float, float, float]
     mass_kg: float
+    label_rows: int = 2
+    label_cols: int = LABEL_COLS
+
+
+def label_band(part: trimesh.Trimesh) -> tuple[trimesh.Trimesh, int]:
+    """A four-sided band round ``part``'s bounding box, mid-height, with per-side UVs, and
+    the number of code rows it carries. Parts under 8 cm tall get a band of 60% their height
+    (more would hide their body colour)."""
+    lo, hi = part.bounds
+    h = float(hi[2] - lo[2])
+    band = 0.6 * h if h < 0.08 else min(LABEL_MAX_HEIGHT_M, 0.5 * h)
+    zm = float(lo[2] + hi[2]) / 2
+    z0, z1 = zm - band / 2, zm + band / 2
+    x0, y0 = lo[0] - LABEL_PROUD_M, lo[1] - LABEL_PROUD_M
+    x1, y1 = hi[0] + LABEL_PROUD_M, hi[1] + LABEL_PROUD_M
+    corners = [(x1, y0), (x1, y1), (x0, y1), (x0, y0)]  # counter-clockwise from above
+    verts, uv, faces = [], [], []
+    for k in range(4):
+        (ax, ay), (bx, by) = corners[k], corners[(k + 1) % 4]
+        verts += [(ax, ay, z0), (bx, by, z0), (bx, by, z1), (ax, ay, z1)]
+        uv += [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+        b = 4 * k
+        faces += [(b, b + 1, b + 2), (b, b + 2, b + 3)]
+    mesh = trimesh.Trimesh(np.array(verts), np.array(faces), process=False)
+    mesh.visual = trimesh.visual.TextureVisuals(uv=np.array(uv))
+    return mesh, 2 if band >= 0.035 else 1
 
 
 def make_model(cls: str, variant: int) -> ObjectModel:
@@ -200,11 +239,14 @@ def make_model(cls: str, variant: int) -> ObjectModel:
     scale = 1.0 + (rng.uniform(-0.08, 0.08, size=3) if variant else np.zeros(3))
     hue = (style.hue_deg + (rng.uniform(-4.0, 4.0) if variant else 0.0)) % 360.0
     parts = style.build(scale)
+    tallest = max((m for m, r in parts if r == "body"), key=lambda m: m.extents[2])
+    label, rows = label_band(tallest)
     meshes = {
         role: trimesh.util.concatenate([m for m, r in parts if r == role])
         for role in ("body", "trim")
         if any(r == role for _, r in parts)
     }
+    meshes["label"] = label
     allm = trimesh.util.concatenate(list(meshes.values()))
     lo, hi = allm.bounds
     # Centre the footprint on the origin, feet on z = 0, and keep it inside the bound.
@@ -222,11 +264,29 @@ def make_model(cls: str, variant: int) -> ObjectModel:
         cls=cls,
         variant=variant,
         meshes=meshes,
-        rgba={"body": (r, g, b, 1.0), "trim": TRIM_RGBA},
+        rgba={"body": (r, g, b, 1.0), "trim": TRIM_RGBA, "label": LABEL_RGBA},
         box_extents_m=ext,  # type: ignore[arg-type]
         box_center_m=tuple(float(v) for v in (lo + hi) / 2),  # type: ignore[arg-type]
         mass_kg=round(float(600.0 * np.prod(ext) + 0.3), 3),
+        label_rows=rows,
     )
+
+
+def label_shape_index(model: ObjectModel) -> int:
+    """Index of the label among the link's visual shapes (URDF visual order)."""
+    return list(model.meshes).index("label")
+
+
+def _label_obj_text(mesh: trimesh.Trimesh) -> str:
+    """OBJ text of the label band with one ``vt`` and ``vn`` per vertex (pybullet reads them)."""
+    uv = mesh.visual.uv
+    normals = mesh.vertex_normals
+    lines = ["# label band: written by robot.bullet.models"]
+    lines += [f"v {x:.5f} {y:.5f} {z:.5f}" for x, y, z in mesh.vertices]
+    lines += [f"vt {u:.5f} {v:.5f}" for u, v in uv]
+    lines += [f"vn {x:.5f} {y:.5f} {z:.5f}" for x, y, z in normals]
+    lines += ["f " + " ".join(f"{i + 1}/{i + 1}/{i + 1}" for i in f) for f in mesh.faces]
+    return "\n".join(lines) + "\n"
 
 
 def _urdf_text(model: ObjectModel, stem: str) -> str:
@@ -266,9 +326,12 @@ def write_model(model: ObjectModel, out_dir: Path) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = f"{model.cls}_{model.variant}"
     for role, mesh in model.meshes.items():
-        text = trimesh.exchange.obj.export_obj(
-            mesh, include_normals=True, include_color=False, include_texture=False, digits=5
-        )
+        if role == "label":
+            text = _label_obj_text(mesh)
+        else:
+            text = trimesh.exchange.obj.export_obj(
+                mesh, include_normals=True, include_color=False, include_texture=False, digits=5
+            )
         (out_dir / f"{stem}_{role}.obj").write_text(text)
     path = out_dir / f"{stem}.urdf"
     path.write_text(_urdf_text(model, stem))

@@ -1,6 +1,7 @@
 """A photo studio: an empty walled hall, the robot standing still, objects put at known places.
 
-Used to fit the per-class appearance models (renders of each class's models at a reference
+Used to fit the per-class appearance models, the per-instance models (renders of one named
+object, wearing its label, at a few reference distances and yaws) (renders of each class's models at a reference
 distance, turned through several yaws) and by calibration (objects at known distances and
 bearings). Positions are given relative to the robot: ``distance_m`` from the camera's foot
 point on the floor and ``bearing_rad`` from the camera's heading, counter-clockwise.
@@ -15,23 +16,26 @@ import pickle
 from functools import cache
 from pathlib import Path
 
-import pybullet as p
-
 from robot.backend import Pose2D
-from robot.bullet.assets import cache_dir, object_urdf_path
+from robot.bullet import labels as labels_module
+from robot.bullet.assets import cache_dir, object_urdf_path, variant_of
 from robot.bullet.camera import CameraConfig, CameraImage, render
 from robot.bullet.models import VARIANTS
 from robot.bullet.robot import DiffDriveRobot
 from robot.bullet.world import BulletWorld
 from robot.floorplan import FloorPlan
 from robot.vision import appearance as appearance_module
+from robot.vision import instances as instances_module
 from robot.vision.appearance import AppearanceModel, View, fit_appearance
+from robot.vision.instances import InstanceModel, fit_instance
 
 STUDIO_ROWS = 14
 STUDIO_COLS = 13
 REFERENCE_DISTANCE_M = 1.5
 VIEW_YAWS_PER_VARIANT = 8
-MODEL_FORMAT = 1  # bump when the appearance features change, to refit cached models
+INSTANCE_DISTANCES_M = (1.0, 1.6, 2.2)
+INSTANCE_YAWS = 12
+MODEL_FORMAT = 2  # bump when the appearance features change, to refit cached models
 
 
 class Studio:
@@ -56,17 +60,19 @@ class Studio:
         )
 
     def place(
-        self, cls: str, variant: int, distance_m: float, bearing_rad: float, yaw_rad: float
+        self,
+        cls: str,
+        variant: int,
+        distance_m: float,
+        bearing_rad: float,
+        yaw_rad: float,
+        name: str | None = None,
     ) -> int:
+        """Put down ``cls`` variant ``variant`` wearing ``name``'s label (default: a studio name
+        of the class and variant), through the same loader as a mission's world."""
         x, y = self.xy_at(distance_m, bearing_rad)
-        return int(
-            self.world.client.loadURDF(
-                str(object_urdf_path(cls, variant)),
-                basePosition=[x, y, 0.0],
-                baseOrientation=p.getQuaternionFromEuler([0, 0, yaw_rad]),
-                useFixedBase=True,
-            )
-        )
+        label = f"{cls}-studio-{variant}" if name is None else name
+        return self.world.load_object(label, cls, variant, (x, y), yaw_rad)
 
     def remove(self, body: int) -> None:
         self.world.client.removeBody(body)
@@ -84,7 +90,23 @@ def class_views(studio: Studio, cls: str) -> list[View]:
     for v in range(VARIANTS):
         for k in range(VIEW_YAWS_PER_VARIANT):
             yaw = 2 * math.pi * (k + v / VARIANTS) / VIEW_YAWS_PER_VARIANT
-            body = studio.place(cls, v, REFERENCE_DISTANCE_M, 0.0, yaw)
+            # A made-up name per view: the class model sees many labels and learns none.
+            body = studio.place(cls, v, REFERENCE_DISTANCE_M, 0.0, yaw, f"{cls}-view-{v}-{k}")
+            img = studio.render()
+            studio.remove(body)
+            views.append(View(img.rgb, img.body == body, img.depth_m))
+    return views
+
+
+def instance_views(studio: Studio, name: str, cls: str) -> list[View]:
+    """Renders of object ``name`` (its variant, its label) at each reference distance, turned
+    through ``INSTANCE_YAWS`` yaws."""
+    variant = variant_of(name)
+    views = []
+    for d in INSTANCE_DISTANCES_M:
+        for k in range(INSTANCE_YAWS):
+            yaw = 2 * math.pi * (k + 0.5 * (d == INSTANCE_DISTANCES_M[1])) / INSTANCE_YAWS
+            body = studio.place(cls, variant, d, 0.0, yaw, name)
             img = studio.render()
             studio.remove(body)
             views.append(View(img.rgb, img.body == body, img.depth_m))
@@ -129,10 +151,64 @@ def appearance_model(cls: str, camera: CameraConfig | None = None) -> Appearance
     return model
 
 
+def _read_cached(path: Path, kind: type, **fields: str) -> object | None:
+    if not path.is_file():
+        return None
+    try:
+        model = pickle.loads(path.read_bytes())
+    except (pickle.UnpicklingError, EOFError, AttributeError, ImportError):
+        return None
+    ok = isinstance(model, kind) and all(getattr(model, k) == v for k, v in fields.items())
+    return model if ok else None
+
+
+def _write_cached(path: Path, model: object) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".{os.getpid()}.tmp")
+    tmp.write_bytes(pickle.dumps(model))
+    tmp.replace(path)
+
+
+def _instance_cache_path(name: str, cls: str, camera: CameraConfig) -> Path:
+    """Cache file for instance ``name``: keyed by its name, class, model files, camera, views
+    and the label and matching code."""
+    h = hashlib.sha256(
+        f"{MODEL_FORMAT}|{name}|{cls}|{camera}|{INSTANCE_DISTANCES_M}|{INSTANCE_YAWS}".encode()
+    )
+    h.update(_model_cache_path(cls, camera).name.encode())
+    for mod in (instances_module, labels_module):
+        h.update(Path(mod.__file__ or "").read_bytes())
+    safe = "".join(ch if ch.isalnum() or ch in "_-." else "_" for ch in name)[:40]
+    return cache_dir() / "instances" / f"{safe}-{h.hexdigest()[:16]}.pkl"
+
+
+@cache
+def instance_model(name: str, cls: str, camera: CameraConfig | None = None) -> InstanceModel:
+    """The instance model of object ``name`` of class ``cls`` (any name, present or made up):
+    fitted from its studio renders once, then kept in memory and in the user cache."""
+    cam = camera or CameraConfig()
+    path = _instance_cache_path(name, cls, cam)
+    cached = _read_cached(path, InstanceModel, name=name, cls=cls)
+    if isinstance(cached, InstanceModel):
+        return cached
+    hist = appearance_model(cls, cam).hist
+    views = instance_views(_studio(cam), name, cls)
+    model = fit_instance(name, cls, hist, views, INSTANCE_DISTANCES_M)
+    _write_cached(path, model)
+    return model
+
+
 def appearance_models(
     classes: list[str], camera: CameraConfig | None = None
 ) -> dict[str, AppearanceModel]:
     return {c: appearance_model(c, camera) for c in classes}
 
 
-__all__ = ["Studio", "appearance_model", "appearance_models", "class_views"]
+__all__ = [
+    "Studio",
+    "appearance_model",
+    "appearance_models",
+    "class_views",
+    "instance_model",
+    "instance_views",
+]

@@ -6,7 +6,8 @@ time. Walls are merged row runs of ``#`` cells, a full cell thick; the map's out
 thin wall all round whether or not a hallway runs along it. A closed door (``=``) has a leaf
 across its cell; an open door's leaf stands folded along one side of the cell, clear of the way.
 Objects stand, fixed, at their cell-quadrant centres, turned by a multiple of 90° drawn from
-their name (so footprints stay inside the quadrant).
+their name (so footprints stay inside the quadrant), wearing their name's label
+(:mod:`robot.bullet.labels`).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from asppomdp.grid import Cell
 from robot.bullet.assets import object_urdf_path, variant_of
+from robot.bullet.labels import LabelTextures
 from robot.floorplan import FloorPlan
 from robot.world import PlacedObject
 
@@ -102,6 +104,7 @@ class BulletWorld:
             body = self._build_door(door.cell, door.is_open)
             self.door_leaves[body] = door.cell
             self.door_body[door.cell] = body
+        self.labels = LabelTextures(c)
         self.object_body: dict[str, int] = {}
         self.body_object: dict[int, PlacedObject] = {}
         for obj in objects:
@@ -214,16 +217,25 @@ class BulletWorld:
         x, y = self.floorplan.cell_center_xy(obj.cell)
         dx, dy = obj.offset_xy(self.floorplan.cell_size_m)
         v = variant_of(obj.name) if variant is None else variant
+        body = self.load_object(obj.name, obj.cls, v, (x + dx, y + dy), object_yaw(obj.name))
+        self.object_body[obj.name] = body
+        self.body_object[body] = obj
+        return body
+
+    def load_object(
+        self, name: str, cls: str, variant: int, xy: tuple[float, float], yaw: float
+    ) -> int:
+        """Load a fixed model of ``cls`` variant ``variant`` wearing ``name``'s label (the one
+        path by which missions and the studio put objects down); returns its body id."""
         body = int(
             self.client.loadURDF(
-                str(object_urdf_path(obj.cls, v)),
-                basePosition=[x + dx, y + dy, 0.0],
-                baseOrientation=p.getQuaternionFromEuler([0, 0, object_yaw(obj.name)]),
+                str(object_urdf_path(cls, variant)),
+                basePosition=[xy[0], xy[1], 0.0],
+                baseOrientation=p.getQuaternionFromEuler([0, 0, yaw]),
                 useFixedBase=True,
             )
         )
-        self.object_body[obj.name] = body
-        self.body_object[body] = obj
+        self.labels.apply(body, name, cls, variant)
         return body
 
     # -- running -------------------------------------------------------------------------

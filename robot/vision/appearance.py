@@ -7,8 +7,11 @@ keeps what each operator matches against:
   back-projected), blurred by one bin and scaled to a peak of 255;
 - ``shape_features``: one row per view of silhouette features (log Hu moment 1, log aspect
   ratio, extent, solidity) of the object's foreground pixels (shape operator, nearest neighbour);
-- ``templates``: the object's BGR crop, its mask and its median depth per view (features
-  operator, rescaled to the observed depth and matched by normalised cross-correlation).
+- ``templates``: the object's BGR crop, the mask of its saturated (body-colour) pixels and its
+  median depth per view (the class-level features fallback, rescaled to the observed depth and
+  matched by normalised cross-correlation). Only pixels of the body colour count: the black
+  cells of an instance label and the trim are left out, since labels differ between instances
+  and a class model must not learn one.
 """
 
 from __future__ import annotations
@@ -101,7 +104,8 @@ def fit_appearance(
         r0, r1, c0, c1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
         bgr = cv2.cvtColor(np.ascontiguousarray(view.rgb[r0:r1, c0:c1]), cv2.COLOR_RGB2BGR)
         depth = float(np.median(view.depth_m[sil.astype(bool)]))
-        templates.append(Template(bgr, sil[r0:r1, c0:c1] * 255, depth))
+        body = (view.mask & saturated_mask(hsv, fg)).astype(np.uint8)[r0:r1, c0:c1]
+        templates.append(Template(bgr, body * 255, depth))
     if not templates:
         raise ValueError(f"no usable view of class {cls!r}")
     hist = cv2.GaussianBlur(hist, (3, 3), 0)

@@ -15,6 +15,10 @@
       <geometry><mesh filename="camera_1_trim.obj"/></geometry>
       <material name="camera_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="camera_1_label.obj"/></geometry>
+      <material name="camera_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.1251"/>
       <geometry><box size="0.1550 0.1400 0.2501"/></geometry>

@@ -15,6 +15,10 @@
       <geometry><mesh filename="camera_2_trim.obj"/></geometry>
       <material name="camera_2_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="camera_2_label.obj"/></geometry>
+      <material name="camera_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.1307"/>
       <geometry><box size="0.1550 0.1400 0.2614"/></geometry>

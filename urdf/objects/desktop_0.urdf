@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.1600"/>
-      <mass value="4.236"/>
-      <inertia ixx="0.039677" ixy="0" ixz="0" iyy="0.050982" iyz="0" izz="0.018365"/>
+      <mass value="4.634"/>
+      <inertia ixx="0.044048" ixy="0" ixz="0" iyy="0.056412" iyz="0" izz="0.021372"/>
     </inertial>
     <visual>
       <geometry><mesh filename="desktop_0_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="desktop_0_trim.obj"/></geometry>
       <material name="desktop_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="desktop_0_label.obj"/></geometry>
+      <material name="desktop_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.1600"/>
-      <geometry><box size="0.2050 0.1000 0.3200"/></geometry>
+      <geometry><box size="0.2090 0.1080 0.3200"/></geometry>
     </collision>
   </link>
 </robot>

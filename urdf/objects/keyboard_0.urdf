@@ -3,9 +3,9 @@
 <robot name="keyboard_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0175"/>
-      <mass value="0.716"/>
-      <inertia ixx="0.002961" ixy="0" ixz="0" iyy="0.000556" iyz="0" izz="0.003371"/>
+      <origin xyz="0.0000 0.0000 0.0169"/>
+      <mass value="0.722"/>
+      <inertia ixx="0.002981" ixy="0" ixz="0" iyy="0.000607" iyz="0" izz="0.003450"/>
     </inertial>
     <visual>
       <geometry><mesh filename="keyboard_0_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="keyboard_0_trim.obj"/></geometry>
       <material name="keyboard_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="keyboard_0_label.obj"/></geometry>
+      <material name="keyboard_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0175"/>
-      <geometry><box size="0.0900 0.2200 0.0350"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0169"/>
+      <geometry><box size="0.0946 0.2200 0.0338"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="keyboard_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0162"/>
-      <mass value="0.671"/>
-      <inertia ixx="0.002765" ixy="0" ixz="0" iyy="0.000477" iyz="0" izz="0.003124"/>
+      <origin xyz="0.0000 0.0000 0.0157"/>
+      <mass value="0.677"/>
+      <inertia ixx="0.002786" ixy="0" ixz="0" iyy="0.000521" iyz="0" izz="0.003196"/>
     </inertial>
     <visual>
       <geometry><mesh filename="keyboard_1_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="keyboard_1_trim.obj"/></geometry>
       <material name="keyboard_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="keyboard_1_label.obj"/></geometry>
+      <material name="keyboard_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0162"/>
-      <geometry><box size="0.0865 0.2200 0.0325"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0157"/>
+      <geometry><box size="0.0908 0.2200 0.0314"/></geometry>
     </collision>
   </link>
 </robot>

@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0788"/>
-      <mass value="4.13"/>
-      <inertia ixx="0.023439" ixy="0" ixz="0" iyy="0.021600" iyz="0" izz="0.027946"/>
+      <mass value="4.359"/>
+      <inertia ixx="0.025971" ixy="0" ixz="0" iyy="0.023369" iyz="0" izz="0.031300"/>
     </inertial>
     <visual>
       <geometry><mesh filename="laptop_1_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="laptop_1_trim.obj"/></geometry>
       <material name="laptop_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="laptop_1_label.obj"/></geometry>
+      <material name="laptop_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0788"/>
-      <geometry><box size="0.1948 0.2080 0.1576"/></geometry>
+      <geometry><box size="0.1988 0.2160 0.1576"/></geometry>
     </collision>
   </link>
 </robot>

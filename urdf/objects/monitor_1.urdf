@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.1204"/>
-      <mass value="3.258"/>
-      <inertia ixx="0.027119" ixy="0" ixz="0" iyy="0.018455" iyz="0" izz="0.014094"/>
+      <mass value="3.373"/>
+      <inertia ixx="0.029015" ixy="0" ixz="0" iyy="0.019106" iyz="0" izz="0.015530"/>
     </inertial>
     <visual>
       <geometry><mesh filename="monitor_1_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="monitor_1_trim.obj"/></geometry>
       <material name="monitor_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="monitor_1_label.obj"/></geometry>
+      <material name="monitor_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.1204"/>
-      <geometry><box size="0.1000 0.2047 0.2408"/></geometry>
+      <geometry><box size="0.1000 0.2127 0.2408"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="monitor_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1216"/>
-      <mass value="3.304"/>
-      <inertia ixx="0.029609" ixy="0" ixz="0" iyy="0.018694" iyz="0" izz="0.015737"/>
+      <origin xyz="0.0000 0.0000 0.1176"/>
+      <mass value="3.109"/>
+      <inertia ixx="0.026870" ixy="0" ixz="0" iyy="0.016452" iyz="0" izz="0.014661"/>
     </inertial>
     <visual>
       <geometry><mesh filename="monitor_2_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="monitor_2_trim.obj"/></geometry>
       <material name="monitor_2_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="monitor_2_label.obj"/></geometry>
+      <material name="monitor_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1216"/>
-      <geometry><box size="0.0936 0.2200 0.2432"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1176"/>
+      <geometry><box size="0.0905 0.2200 0.2352"/></geometry>
     </collision>
   </link>
 </robot>

@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0478"/>
-      <mass value="1.95"/>
-      <inertia ixx="0.006747" ixy="0" ixz="0" iyy="0.005642" iyz="0" izz="0.009425"/>
+      <mass value="2.11"/>
+      <inertia ixx="0.007818" ixy="0" ixz="0" iyy="0.006566" iyz="0" izz="0.011177"/>
     </inertial>
     <visual>
       <geometry><mesh filename="phone_0_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="phone_0_trim.obj"/></geometry>
       <material name="phone_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="phone_0_label.obj"/></geometry>
+      <material name="phone_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0478"/>
-      <geometry><box size="0.1600 0.1800 0.0955"/></geometry>
+      <geometry><box size="0.1680 0.1880 0.0955"/></geometry>
     </collision>
   </link>
 </robot>

@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0478"/>
-      <mass value="2.077"/>
-      <inertia ixx="0.007738" ixy="0" ixz="0" iyy="0.006257" iyz="0" izz="0.010838"/>
+      <mass value="2.243"/>
+      <inertia ixx="0.008933" ixy="0" ixz="0" iyy="0.007261" iyz="0" izz="0.012784"/>
     </inertial>
     <visual>
       <geometry><mesh filename="phone_1_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="phone_1_trim.obj"/></geometry>
       <material name="phone_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="phone_1_label.obj"/></geometry>
+      <material name="phone_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0478"/>
-      <geometry><box size="0.1644 0.1886 0.0955"/></geometry>
+      <geometry><box size="0.1724 0.1966 0.0955"/></geometry>
     </collision>
   </link>
 </robot>

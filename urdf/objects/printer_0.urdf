@@ -3,9 +3,9 @@
 <robot name="printer_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0760"/>
-      <mass value="4.012"/>
-      <inertia ixx="0.023906" ixy="0" ixz="0" iyy="0.019167" iyz="0" izz="0.027624"/>
+      <origin xyz="0.0000 0.0000 0.0733"/>
+      <mass value="3.831"/>
+      <inertia ixx="0.022319" ixy="0" ixz="0" iyy="0.017485" iyz="0" izz="0.026069"/>
     </inertial>
     <visual>
       <geometry><mesh filename="printer_0_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="printer_0_trim.obj"/></geometry>
       <material name="printer_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="printer_0_label.obj"/></geometry>
+      <material name="printer_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0760"/>
-      <geometry><box size="0.1850 0.2200 0.1520"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0733"/>
+      <geometry><box size="0.1824 0.2200 0.1467"/></geometry>
     </collision>
   </link>
 </robot>

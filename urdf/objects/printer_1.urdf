@@ -3,9 +3,9 @@
 <robot name="printer_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0780"/>
-      <mass value="3.83"/>
-      <inertia ixx="0.023215" ixy="0" ixz="0" iyy="0.017146" iyz="0" izz="0.024826"/>
+      <origin xyz="0.0000 0.0000 0.0753"/>
+      <mass value="3.667"/>
+      <inertia ixx="0.021727" ixy="0" ixz="0" iyy="0.015697" iyz="0" izz="0.023550"/>
     </inertial>
     <visual>
       <geometry><mesh filename="printer_1_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="printer_1_trim.obj"/></geometry>
       <material name="printer_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="printer_1_label.obj"/></geometry>
+      <material name="printer_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0780"/>
-      <geometry><box size="0.1714 0.2200 0.1560"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0753"/>
+      <geometry><box size="0.1693 0.2200 0.1507"/></geometry>
     </collision>
   </link>
 </robot>

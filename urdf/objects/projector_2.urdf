@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0463"/>
-      <mass value="2.228"/>
-      <inertia ixx="0.007903" ixy="0" ixz="0" iyy="0.008169" iyz="0" izz="0.012887"/>
+      <mass value="2.355"/>
+      <inertia ixx="0.008945" ixy="0" ixz="0" iyy="0.008933" iyz="0" izz="0.014512"/>
     </inertial>
     <visual>
       <geometry><mesh filename="projector_2_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="projector_2_trim.obj"/></geometry>
       <material name="projector_2_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="projector_2_label.obj"/></geometry>
+      <material name="projector_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0463"/>
-      <geometry><box size="0.1882 0.1844 0.0926"/></geometry>
+      <geometry><box size="0.1922 0.1924 0.0926"/></geometry>
     </collision>
   </link>
 </robot>

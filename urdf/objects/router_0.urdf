@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.1000"/>
-      <mass value="3.42"/>
-      <inertia ixx="0.022800" ixy="0" ixz="0" iyy="0.016217" iyz="0" izz="0.016217"/>
+      <mass value="3.744"/>
+      <inertia ixx="0.025978" ixy="0" ixz="0" iyy="0.018422" iyz="0" izz="0.019440"/>
     </inertial>
     <visual>
       <geometry><mesh filename="router_0_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="router_0_trim.obj"/></geometry>
       <material name="router_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="router_0_label.obj"/></geometry>
+      <material name="router_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.1000"/>
-      <geometry><box size="0.1300 0.2000 0.2000"/></geometry>
+      <geometry><box size="0.1380 0.2080 0.2000"/></geometry>
     </collision>
   </link>
 </robot>

@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <mass value="3.042"/>
-      <inertia ixx="0.018811" ixy="0" ixz="0" iyy="0.013985" iyz="0" izz="0.012565"/>
+      <mass value="3.346"/>
+      <inertia ixx="0.021534" ixy="0" ixz="0" iyy="0.015951" iyz="0" izz="0.015234"/>
     </inertial>
     <visual>
       <geometry><mesh filename="router_1_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="router_1_trim.obj"/></geometry>
       <material name="router_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="router_1_label.obj"/></geometry>
+      <material name="router_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <geometry><box size="0.1235 0.1852 0.1998"/></geometry>
+      <geometry><box size="0.1315 0.1932 0.1998"/></geometry>
     </collision>
   </link>
 </robot>

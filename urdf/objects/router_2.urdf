@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <mass value="3.376"/>
-      <inertia ixx="0.020845" ixy="0" ixz="0" iyy="0.016658" iyz="0" izz="0.015026"/>
+      <mass value="3.694"/>
+      <inertia ixx="0.023738" ixy="0" ixz="0" iyy="0.018930" iyz="0" izz="0.018075"/>
     </inertial>
     <visual>
       <geometry><mesh filename="router_2_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="router_2_trim.obj"/></geometry>
       <material name="router_2_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="router_2_label.obj"/></geometry>
+      <material name="router_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <geometry><box size="0.1388 0.1848 0.1999"/></geometry>
+      <geometry><box size="0.1468 0.1928 0.1999"/></geometry>
     </collision>
   </link>
 </robot>

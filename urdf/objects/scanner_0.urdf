@@ -3,9 +3,9 @@
 <robot name="scanner_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0425"/>
-      <mass value="2.095"/>
-      <inertia ixx="0.009711" ixy="0" ixz="0" iyy="0.005731" iyz="0" izz="0.012919"/>
+      <origin xyz="0.0000 0.0000 0.0410"/>
+      <mass value="2.055"/>
+      <inertia ixx="0.009440" ixy="0" ixz="0" iyy="0.005652" iyz="0" izz="0.012789"/>
     </inertial>
     <visual>
       <geometry><mesh filename="scanner_0_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="scanner_0_trim.obj"/></geometry>
       <material name="scanner_0_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="scanner_0_label.obj"/></geometry>
+      <material name="scanner_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0425"/>
-      <geometry><box size="0.1600 0.2200 0.0850"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0410"/>
+      <geometry><box size="0.1621 0.2200 0.0820"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="scanner_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0421"/>
-      <mass value="2.056"/>
-      <inertia ixx="0.009359" ixy="0" ixz="0" iyy="0.005564" iyz="0" izz="0.012489"/>
+      <origin xyz="0.0000 0.0000 0.0410"/>
+      <mass value="2.063"/>
+      <inertia ixx="0.009478" ixy="0" ixz="0" iyy="0.005716" iyz="0" izz="0.012880"/>
     </inertial>
     <visual>
       <geometry><mesh filename="scanner_1_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="scanner_1_trim.obj"/></geometry>
       <material name="scanner_1_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="scanner_1_label.obj"/></geometry>
+      <material name="scanner_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0421"/>
-      <geometry><box size="0.1593 0.2180 0.0843"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0410"/>
+      <geometry><box size="0.1628 0.2200 0.0820"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="scanner_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0426"/>
-      <mass value="2.161"/>
-      <inertia ixx="0.010022" ixy="0" ixz="0" iyy="0.006245" iyz="0" izz="0.013656"/>
+      <origin xyz="0.0000 0.0000 0.0411"/>
+      <mass value="2.118"/>
+      <inertia ixx="0.009736" ixy="0" ixz="0" iyy="0.006144" iyz="0" izz="0.013494"/>
     </inertial>
     <visual>
       <geometry><mesh filename="scanner_2_body.obj"/></geometry>
@@ -15,9 +15,13 @@
       <geometry><mesh filename="scanner_2_trim.obj"/></geometry>
       <material name="scanner_2_trim"><color rgba="0.1800 0.1800 0.2000 1.0000"/></material>
     </visual>
+    <visual>
+      <geometry><mesh filename="scanner_2_label.obj"/></geometry>
+      <material name="scanner_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
+    </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0426"/>
-      <geometry><box size="0.1656 0.2200 0.0851"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0411"/>
+      <geometry><box size="0.1675 0.2200 0.0822"/></geometry>
     </collision>
   </link>
 </robot>

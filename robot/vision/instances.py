@@ -1,0 +1,187 @@
+"""Instance models: what one named object looks like, learned from its own studio views.
+
+Siblings of a class share hue and silhouette; what tells them apart is the code pattern of
+their labels (black and body-colour cells). An :class:`InstanceModel` keeps, per studio view
+(yaws x reference distances), the object's grey-level crop with the mask of its body-colour and
+label pixels, and its median depth; plus the class's hue histogram, to find candidate blobs.
+
+Matching (:func:`match_instance`): candidate blobs are the class-colour blobs of the image;
+for each, the templates from the reference distance nearest the blob's depth are rescaled to
+that depth and slid over a window round the blob (masked ``TM_CCOEFF_NORMED`` on grey levels, so
+body brightness cancels and the layout of the black label cells decides). A blob narrower than ``min_instance_px`` pixels (about 0.2 m at 2.3 m
+for the 277 px focal length) is too small to resolve a label cell and is not matched: the
+operator then scores 0 rather than guess.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from robot.vision.appearance import HIST_RANGES, ForegroundConfig, View, saturated_mask, to_hsv
+
+_KERNEL = np.ones((3, 3), np.uint8)
+_BRIDGE = np.ones((9, 5), np.uint8)  # joins a body split by a row of black label cells
+
+
+@dataclass(frozen=True)
+class InstanceConfig:
+    """Matching thresholds (pixel counts for a 320x240 image)."""
+
+    foreground: ForegroundConfig = ForegroundConfig()
+    backprojection_min: int = 40
+    min_blob_px: int = 30
+    min_instance_px: int = 24
+    max_blobs: int = 3
+    similarity_floor: float = 0.45
+    similarity_threshold: float = 0.7
+
+
+@dataclass(frozen=True)
+class InstanceTemplate:
+    grey: npt.NDArray[np.uint8]
+    mask: npt.NDArray[np.uint8]
+    depth_m: float
+
+
+@dataclass(frozen=True)
+class InstanceModel:
+    name: str
+    cls: str
+    hist: npt.NDArray[np.float32]
+    templates: tuple[InstanceTemplate, ...]
+    distances_m: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Blob:
+    """A class-colour blob: bounding box ``(x, y, w, h)`` in its image, pixel count, depth and
+    centroid ``(u, v)``."""
+
+    box: tuple[int, int, int, int]
+    area_px: int
+    depth_m: float
+    centroid_uv: tuple[float, float]
+
+
+def fit_instance(
+    name: str,
+    cls: str,
+    hist: npt.NDArray[np.float32],
+    views: Sequence[View],
+    distances_m: Sequence[float],
+    fg: ForegroundConfig | None = None,
+) -> InstanceModel:
+    """Fit ``name``'s templates from its labelled studio views (the mask is studio ground
+    truth, used for fitting only)."""
+    fg = fg or ForegroundConfig()
+    templates = []
+    for view in views:
+        hsv = to_hsv(view.rgb)
+        m = view.mask & (saturated_mask(hsv, fg) | (hsv[..., 2] <= fg.dark_val_max))
+        if m.sum() < 20:
+            continue
+        ys, xs = np.nonzero(m)
+        r0, r1, c0, c1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
+        grey = cv2.cvtColor(np.ascontiguousarray(view.rgb[r0:r1, c0:c1]), cv2.COLOR_RGB2GRAY)
+        depth = float(np.median(view.depth_m[m]))
+        templates.append(InstanceTemplate(grey, m[r0:r1, c0:c1].astype(np.uint8) * 255, depth))
+    if not templates:
+        raise ValueError(f"no usable view of object {name!r} ({cls})")
+    return InstanceModel(name, cls, hist, tuple(templates), tuple(distances_m))
+
+
+def class_blobs(
+    hsv: npt.NDArray[np.uint8],
+    depth_m: npt.NDArray[np.float32],
+    hist: npt.NDArray[np.float32],
+    cfg: InstanceConfig,
+) -> list[Blob]:
+    """The largest blobs of pixels matching ``hist`` (back-projection), biggest first."""
+    prob = cv2.calcBackProject([hsv], [0, 1], hist, HIST_RANGES, 1)
+    hit = ((prob >= cfg.backprojection_min) & saturated_mask(hsv, cfg.foreground)).astype(np.uint8)
+    hit = cv2.morphologyEx(hit, cv2.MORPH_OPEN, _KERNEL)
+    return blobs_of(hit, depth_m, cfg.min_blob_px, cfg.max_blobs)
+
+
+def blobs_of(
+    hit: npt.NDArray[np.uint8], depth_m: npt.NDArray[np.float32], min_px: int, limit: int
+) -> list[Blob]:
+    """Blobs of ``hit`` after bridging label rows, biggest first, at most ``limit``."""
+    joined = cv2.dilate(hit, _BRIDGE)
+    n, labels, stats, cents = cv2.connectedComponentsWithStats(joined, connectivity=8)
+    if n <= 1:
+        return []
+    own = hit.astype(bool)
+    areas = np.bincount(labels[own], minlength=n)
+    out = []
+    for i in np.argsort(-areas[1:])[:limit] + 1:
+        if areas[i] < min_px:
+            break
+        x, y, w, h = (int(v) for v in stats[i, :4])
+        sub = (labels[y : y + h, x : x + w] == i) & own[y : y + h, x : x + w]
+        d = float(np.median(depth_m[y : y + h, x : x + w][sub]))
+        ys, xs = np.nonzero(sub)
+        out.append(
+            Blob((x, y, w, h), int(areas[i]), d, (float(xs.mean() + x), float(ys.mean() + y)))
+        )
+    return out
+
+
+def match_blob(
+    grey: npt.NDArray[np.uint8], blob: Blob, model: InstanceModel, cfg: InstanceConfig
+) -> float:
+    """Best masked correlation of ``model``'s templates round ``blob``; -1 when too small."""
+    x, y, bw, bh = blob.box
+    if bw < cfg.min_instance_px:
+        return -1.0
+    h_img, w_img = grey.shape
+    ref = min(model.distances_m, key=lambda d: abs(d - blob.depth_m))
+    best = -1.0
+    for t in model.templates:
+        if abs(t.depth_m - ref) > 0.3:
+            continue
+        k = t.depth_m / max(blob.depth_m, 0.05)
+        th, tw = round(t.grey.shape[0] * k), round(t.grey.shape[1] * k)
+        if th < 6 or tw < 6 or th > h_img or tw > w_img:
+            continue
+        mr, mc = max(3, th // 4), max(3, tw // 4)
+        r0, c0 = max(0, y - mr), max(0, x - mc)
+        r1, c1 = min(h_img, max(y + bh + mr, r0 + th)), min(w_img, max(x + bw + mc, c0 + tw))
+        win = grey[r0:r1, c0:c1]
+        if win.shape[0] < th or win.shape[1] < tw:
+            continue
+        tmpl = cv2.resize(t.grey, (tw, th), interpolation=cv2.INTER_AREA)
+        tmask = cv2.resize(t.mask, (tw, th), interpolation=cv2.INTER_NEAREST)
+        res = cv2.matchTemplate(win, tmpl, cv2.TM_CCOEFF_NORMED, mask=tmask)
+        res = np.nan_to_num(res, nan=-1.0, posinf=-1.0, neginf=-1.0)
+        best = max(best, float(res.max()))
+    return best
+
+
+def similarity_score(sim: float, cfg: InstanceConfig) -> float:
+    """``(sim - floor) / (2 (threshold - floor))`` clipped to [0, 1]: 0.5 at the threshold."""
+    span = 2.0 * (cfg.similarity_threshold - cfg.similarity_floor)
+    return float(np.clip((sim - cfg.similarity_floor) / span, 0.0, 1.0))
+
+
+def match_instance(
+    rgb: npt.NDArray[np.uint8],
+    depth_m: npt.NDArray[np.float32],
+    model: InstanceModel,
+    cfg: InstanceConfig | None = None,
+    hsv: npt.NDArray[np.uint8] | None = None,
+) -> float:
+    """Score in [0, 1] that ``model``'s instance is in the image ``rgb`` (0 if no class blob
+    is large enough to resolve its label)."""
+    cfg = cfg or InstanceConfig()
+    hsv = to_hsv(rgb) if hsv is None else hsv
+    blobs = class_blobs(hsv, depth_m, model.hist, cfg)
+    if not blobs:
+        return 0.0
+    grey = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2GRAY)
+    return similarity_score(max(match_blob(grey, b, model, cfg) for b in blobs), cfg)
