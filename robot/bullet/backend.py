@@ -19,10 +19,11 @@ from robot.bullet.camera import CameraConfig, render
 from robot.bullet.navigation import BulletNavigation, NavConfig, wrap_angle
 from robot.bullet.robot import DiffDriveRobot
 from robot.bullet.scene import BulletScene, SceneConfig
-from robot.bullet.studio import appearance_model
+from robot.bullet.studio import appearance_model, instance_model
 from robot.bullet.world import BulletWorld, PhysicsConfig
 from robot.floorplan import FloorPlan
 from robot.vision.appearance import AppearanceModel
+from robot.vision.instances import InstanceModel
 from robot.world import World
 
 
@@ -64,6 +65,8 @@ class BulletBackend:
         self.sim.step(30)  # settle on the wheels
         self.blocked_cells: set[Cell] = set()
         self._hidden = frozenset(t.name for t in world.targets)
+        # What the recogniser may name: the world's objects, the ones the KB is told of.
+        self.candidates = tuple((o.name, o.cls) for o in world.objects)
 
     def robot_pose(self) -> Pose2D:
         return self.robot.pose()
@@ -96,11 +99,20 @@ class BulletBackend:
     def model(self, cls: str) -> AppearanceModel:
         return appearance_model(cls, self.camera)
 
+    def instance(self, name: str, cls: str) -> InstanceModel:
+        return instance_model(name, cls, self.camera)
+
     def capture(self) -> BulletScene:
         """Render the camera as it points now."""
         image = render(self.sim.client, self.robot.world_from_camera(), self.camera)
         return BulletScene(
-            image, self.floorplan, self.sim.body_object, self._hidden, self.model, self.scene_config
+            image,
+            self.floorplan,
+            self.candidates,
+            self._hidden,
+            self.model,
+            self.scene_config,
+            instance_models=self.instance,
         )
 
     def observe(self, look_at: Cell) -> BulletScene:

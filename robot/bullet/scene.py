@@ -3,26 +3,57 @@
 ``region_of_cells`` projects cell centres, raised to ``object_height_m``, through the camera;
 a cell counts as seen when it projects inside the image, lies within ``range_m`` and the
 rendered depth at its pixel is not much nearer than the cell (a wall in between hides it).
-``seen_objects`` reads the segmentation mask: each non-target object with at least
-``min_seen_px`` pixels, with confidence ``min(1, px / full_px) * exp(-max(0, d - 2) / 2)`` for
-its median depth ``d`` in metres.
+Operators run on the rendered RGB and depth only; an instance-level operator (``features``)
+uses the instance model of ``target_name`` when one is named.
+
+``recognise`` names objects from the image, never the segmentation mask (ground truth, for
+calibration labels only): the saturated pixels' blobs (black label rows bridged, at most
+``max_recognise_blobs``, each of at least ``min_seen_px`` pixels); each blob's class is the
+candidate class whose hue-saturation histogram it best intersects (at least
+``min_class_overlap``); its instance is the best-matching candidate of that class by the
+instance matcher, if its similarity reaches ``recognise_threshold`` and beats the runner-up by
+``recognise_margin``. Its cell is the blob's pixel centroid back-projected at
+its median depth. ``seen_objects`` reports the recognised non-targets with
+``confidence(distance_m)``; the default, :func:`default_confidence`, is a placeholder until
+calibration supplies measured precision per distance bin.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+import cv2
 import numpy as np
 import numpy.typing as npt
 
+from asppomdp.grid import Cell
 from robot.backend import OperatorResult, SeenObject
 from robot.bullet.camera import CameraImage, project_points
 from robot.floorplan import FloorPlan
-from robot.vision.appearance import AppearanceModel
-from robot.vision.operators import OperatorConfig, RegionView, apply_operator
+from robot.vision.appearance import HIST_BINS, HIST_RANGES, AppearanceModel, saturated_mask
+from robot.vision.instances import InstanceModel, blobs_of, match_blob, similarity_score
+from robot.vision.operators import OPERATOR_LEVELS, OperatorConfig, RegionView, apply_operator
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
-from robot.world import PlacedObject
+
+_KERNEL = np.ones((3, 3), np.uint8)
+
+
+def default_confidence(distance_m: float) -> float:
+    """Placeholder recogniser confidence: 0.9 up to 2 m, then ``0.9 exp(-(d - 2) / 2)``."""
+    return 0.9 * math.exp(-max(0.0, distance_m - 2.0) / 2.0)
+
+
+@dataclass(frozen=True)
+class Recognised:
+    """One blob the recogniser named: the object, its cell, its distance and match score."""
+
+    name: str
+    cls: str
+    cell: Cell
+    distance_m: float
+    score: float
 
 
 @dataclass(frozen=True)
@@ -31,19 +62,22 @@ class SceneConfig:
     object_height_m: float = 0.1
     region_pad_frac: float = 0.2
     occlusion_slack_cells: float = 0.75
-    min_seen_px: int = 20
-    full_px: int = 150
+    min_seen_px: int = 30
+    max_recognise_blobs: int = 6
+    min_class_overlap: float = 0.15
 
 
 @dataclass
 class BulletScene:
     image: CameraImage
     floorplan: FloorPlan
-    objects_by_body: Mapping[int, PlacedObject]
+    candidates: Sequence[tuple[str, str]]  # (name, cls) of the objects the KB knows
     hidden_names: frozenset[str]
     models: Callable[[str], AppearanceModel]
     config: SceneConfig = field(default_factory=SceneConfig)
     operator_config: OperatorConfig = field(default_factory=OperatorConfig)
+    instance_models: Callable[[str, str], InstanceModel] | None = None
+    confidence: Callable[[float], float] = default_confidence
 
     def __post_init__(self) -> None:
         h, w = self.image.rgb.shape[:2]
@@ -98,29 +132,103 @@ class BulletScene:
     def apply(
         self, operator: str, region: int, target_class: str, target_name: str | None = None
     ) -> OperatorResult:
-        """Run ``operator`` for ``target_class`` on image region ``region`` (the operators are
-        class-level here, so ``target_name`` is accepted and not yet used)."""
+        """Run ``operator`` for ``target_class`` on image region ``region``; an instance-level
+        operator looks for ``target_name``'s own appearance (class-level when ``None``)."""
         n = self._boxes.shape[0]
         if not 0 <= region < n:
             raise ValueError(f"region {region} outside 0..{n - 1}")
+        instance = None
+        if (
+            target_name is not None
+            and self.instance_models is not None
+            and OPERATOR_LEVELS.get(operator) == "instance"
+        ):
+            instance = self.instance_models(target_name, target_class)
         return apply_operator(
-            operator, self._view(region), self.models(target_class), self.operator_config
+            operator,
+            self._view(region),
+            self.models(target_class),
+            self.operator_config,
+            instance,
         )
 
-    def seen_objects(self) -> list[SeenObject]:
-        """Non-target objects in view (from the segmentation mask), by name."""
-        body = self.image.body
-        fg = body >= 0
-        ids = body[fg]
-        if ids.size == 0:
+    def _cell_of(self, u: float, v: float, depth_m: float) -> Cell | None:
+        """The map cell of pixel ``(u, v)`` at ``depth_m`` along the optical axis."""
+        cam = self.image.config
+        f = cam.focal_px
+        pt = np.array(
+            [[depth_m, (cam.width_px / 2 - u) * depth_m / f, (cam.height_px / 2 - v) * depth_m / f]]
+        )
+        x, y, _ = self.image.world_from_camera.apply(pt)[0]
+        rows, cols = self.floorplan.shape
+        s = self.floorplan.cell_size_m
+        if not (0 <= x < cols * s and 0 <= y < rows * s):
+            return None
+        return self.floorplan.xy_to_cell(float(x), float(y))
+
+    def recognise(self) -> list[Recognised]:
+        """Every blob of the image named as one of ``candidates`` (RGB and depth only)."""
+        if self.instance_models is None or not self.candidates:
             return []
-        counts = np.bincount(ids)
+        cfg = self.config
+        if not hasattr(self, "_hsv"):
+            self._hsv = cv2.cvtColor(np.ascontiguousarray(self.image.rgb), cv2.COLOR_RGB2HSV)
+        hsv = self._hsv
+        sat = saturated_mask(hsv, self.operator_config.foreground).astype(np.uint8)
+        sat = cv2.morphologyEx(sat, cv2.MORPH_OPEN, _KERNEL)
+        blobs = blobs_of(sat, self.image.depth_m, cfg.min_seen_px, cfg.max_recognise_blobs)
+        if not blobs:
+            return []
+        by_class: dict[str, list[str]] = {}
+        for name, cls in self.candidates:
+            by_class.setdefault(cls, []).append(name)
+        hists = {}
+        for cls in by_class:
+            h = self.models(cls).hist
+            hists[cls] = h / max(float(h.sum()), 1e-9)
+        grey = cv2.cvtColor(np.ascontiguousarray(self.image.rgb), cv2.COLOR_RGB2GRAY)
+        icfg = self.operator_config.instance
         out = []
-        for b in np.flatnonzero(counts >= self.config.min_seen_px):
-            obj = self.objects_by_body.get(int(b))
-            if obj is None or obj.name in self.hidden_names:
+        for blob in blobs:
+            x, y, w, h = blob.box
+            bh = cv2.calcHist(
+                [hsv[y : y + h, x : x + w]],
+                [0, 1],
+                sat[y : y + h, x : x + w],
+                list(HIST_BINS),
+                HIST_RANGES,
+            )
+            bh /= max(float(bh.sum()), 1e-9)
+            overlap = {c: float(np.minimum(bh, hc).sum()) for c, hc in hists.items()}
+            cls = max(overlap, key=lambda c: overlap[c])
+            if overlap[cls] < cfg.min_class_overlap:
                 continue
-            d = float(np.median(self.image.depth_m[body == b]))
-            conf = min(1.0, counts[b] / self.config.full_px) * np.exp(-max(0.0, d - 2.0) / 2.0)
-            out.append(SeenObject(obj.name, obj.cls, obj.cell, float(conf)))
-        return sorted(out, key=lambda o: o.name)
+            scores = {
+                n: match_blob(grey, blob, self.instance_models(n, cls), icfg)
+                for n in by_class[cls]
+            }
+            ranked = sorted(scores, key=lambda n: -scores[n])
+            name = ranked[0]
+            score = similarity_score(scores[name], icfg, icfg.recognise_threshold)
+            runner_up = scores[ranked[1]] if len(ranked) > 1 else -1.0
+            cell = self._cell_of(*blob.centroid_uv, blob.depth_m)
+            if score < 0.5 or scores[name] - runner_up < icfg.recognise_margin or cell is None:
+                continue
+            out.append(Recognised(name, cls, cell, blob.depth_m, score))
+        return out
+
+    def seen_objects(self) -> list[SeenObject]:
+        """Recognised non-target objects, by name, with ``confidence(distance_m)``."""
+        best: dict[str, Recognised] = {}
+        for r in self.recognise():
+            if r.name in self.hidden_names:
+                continue
+            if r.name not in best or r.score > best[r.name].score:
+                best[r.name] = r
+        return sorted(
+            (
+                SeenObject(r.name, r.cls, r.cell, float(self.confidence(r.distance_m)))
+                for r in best.values()
+            ),
+            key=lambda o: o.name,
+        )

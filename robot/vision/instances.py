@@ -37,8 +37,12 @@ class InstanceConfig:
     min_blob_px: int = 30
     min_instance_px: int = 24
     max_blobs: int = 3
-    similarity_floor: float = 0.45
-    similarity_threshold: float = 0.7
+    similarity_floor: float = 0.5
+    similarity_threshold: float = 0.75
+    # The recogniser picks the best of a class's candidates, so it can accept a lower
+    # similarity than the operator, which answers "is it this one?" on its own.
+    recognise_threshold: float = 0.55
+    recognise_margin: float = 0.03
 
 
 @dataclass(frozen=True)
@@ -163,9 +167,10 @@ def match_blob(
     return best
 
 
-def similarity_score(sim: float, cfg: InstanceConfig) -> float:
+def similarity_score(sim: float, cfg: InstanceConfig, threshold: float | None = None) -> float:
     """``(sim - floor) / (2 (threshold - floor))`` clipped to [0, 1]: 0.5 at the threshold."""
-    span = 2.0 * (cfg.similarity_threshold - cfg.similarity_floor)
+    thr = cfg.similarity_threshold if threshold is None else threshold
+    span = 2.0 * (thr - cfg.similarity_floor)
     return float(np.clip((sim - cfg.similarity_floor) / span, 0.0, 1.0))
 
 

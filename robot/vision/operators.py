@@ -9,7 +9,11 @@ All work on whole arrays (OpenCV and numpy), never pixel by pixel. Each returns 
 - ``shape``: the silhouettes of foreground blobs (saturated or dark pixels) against the
   class's silhouette features (Hu moment, aspect ratio, extent, solidity), nearest neighbour;
   ``score = exp(-distance / shape_scale)``.
-- ``features``: the class's view templates, rescaled by the ratio of their depth to the blob's
+- ``features`` is *instance-level* (:data:`OPERATOR_LEVELS`): given an
+  :class:`~robot.vision.instances.InstanceModel` it matches that object's own label-bearing
+  templates round the class-colour blobs (:func:`robot.vision.instances.match_instance`), and
+  scores 0 on blobs under ``min_instance_px`` wide, too small to resolve a label. Given a class
+  :class:`AppearanceModel` (no instance named) it falls back to the class's view templates, rescaled by the ratio of their depth to the blob's
   depth, matched around each blob by masked normalised squared difference (colour and layout);
   with similarity ``1 - sqdiff``, ``score = (sim - floor) / (2 * (threshold - floor))`` clipped.
 """
@@ -25,6 +29,7 @@ import numpy as np
 import numpy.typing as npt
 
 from robot.backend import OperatorResult
+from robot.vision.instances import InstanceConfig, InstanceModel, match_instance
 from robot.vision.appearance import (
     HIST_RANGES,
     AppearanceModel,
@@ -36,6 +41,9 @@ from robot.vision.appearance import (
 )
 
 OPERATORS = ("colour", "shape", "features")
+# What each operator tells apart: "class" operators fire on any object of the class (siblings
+# too); "instance" operators fire on the named object only.
+OPERATOR_LEVELS = {"colour": "class", "shape": "class", "features": "instance"}
 NOTHING = OperatorResult(False, 0.0)
 _KERNEL = np.ones((3, 3), np.uint8)
 
@@ -52,6 +60,7 @@ class OperatorConfig:
     similarity_floor: float = 0.6
     similarity_threshold: float = 0.8
     max_blobs: int = 3
+    instance: InstanceConfig = field(default_factory=InstanceConfig)
 
 
 @dataclass(frozen=True)
@@ -155,15 +164,26 @@ DETECTORS: dict[str, Callable[[RegionView, AppearanceModel, OperatorConfig], Ope
 }
 
 
+def detect_instance(view: RegionView, model: InstanceModel, cfg: OperatorConfig) -> OperatorResult:
+    """Features, instance-level: the named object's label templates round class blobs."""
+    score = match_instance(view.rgb, view.depth_m, model, cfg.instance, hsv=view.hsv)
+    return OperatorResult(score >= 0.5, score)
+
+
 def apply_operator(
     operator: str,
     view: RegionView,
     model: AppearanceModel,
     cfg: OperatorConfig | None = None,
+    instance: InstanceModel | None = None,
 ) -> OperatorResult:
-    """Run ``operator`` (one of :data:`OPERATORS`) for ``model``'s class on ``view``."""
+    """Run ``operator`` (one of :data:`OPERATORS`) for ``model``'s class on ``view``; an
+    instance-level operator uses ``instance`` when given (else the class-level fallback)."""
     try:
         detect = DETECTORS[operator]
     except KeyError:
         raise ValueError(f"unknown operator {operator!r}; expected one of {OPERATORS}") from None
-    return detect(view, model, cfg or OperatorConfig())
+    cfg = cfg or OperatorConfig()
+    if instance is not None and OPERATOR_LEVELS[operator] == "instance":
+        return detect_instance(view, instance, cfg)
+    return detect(view, model, cfg)

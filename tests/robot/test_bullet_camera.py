@@ -62,7 +62,8 @@ def test_region_of_cells_hides_cells_behind_walls_and_out_of_view():
 
 
 def test_seen_objects_lists_visible_non_targets_only():
-    """Seen objects come from the mask: the visible printer is listed, the target laptop is not."""
+    """Seen objects are recognised from the image: the visible printer is listed, the target
+    laptop is not."""
     world = small_world(objects=(PRINTER, LAPTOP), start=(4, 3), target="laptop1")
     with BulletBackend(world) as backend:
         scene = backend.observe(PRINTER.cell)

@@ -1,0 +1,126 @@
+"""Instance labels, the instance-level features operator and the image-only recogniser."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from robot.bullet.assets import variant_of
+from robot.bullet.backend import BulletBackend
+from robot.bullet.labels import label_code
+from robot.bullet.scene import BulletScene
+from robot.bullet.studio import Studio, appearance_model, instance_model
+from robot.vision.operators import OPERATOR_LEVELS, RegionView, apply_operator
+from robot.vision.regions import padded_box, region_boxes, region_of_pixels
+from robot.world import PlacedObject
+from tests.robot.bullet_worlds import small_world
+
+SIBLINGS = ("printer1", "printer2", "printer3")
+
+
+@pytest.fixture(scope="module")
+def studio():
+    s = Studio()
+    yield s
+    s.close()
+
+
+def shot(studio, name: str, cls: str, distance_m: float, yaw: float):
+    body = studio.place(cls, variant_of(name), distance_m, 0.0, yaw, name)
+    img = studio.render()
+    studio.remove(body)
+    ys, xs = np.nonzero(img.body == body)
+    region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), 240, 320, (3, 3))[0])
+    r0, r1, c0, c1 = padded_box(region_boxes(240, 320, (3, 3))[region], 240, 320, 0.2)
+    return img, RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1])
+
+
+def test_label_codes_are_reproducible_and_differ_between_names():
+    """A name's code is the same every time; siblings' codes differ; rows hold both colours."""
+    a, b = label_code("printer1", 2, 5), label_code("printer2", 2, 5)
+    assert (a == label_code("printer1", 2, 5)).all()
+    assert not (a == b).all()
+    assert all(0 < row.sum() < 5 for row in a)
+    assert label_code("my-made-up-stapler", 1, 5).shape == (1, 5)
+
+
+def test_operator_levels_constant():
+    """Colour and shape are class-level, features instance-level."""
+    assert OPERATOR_LEVELS == {"colour": "class", "shape": "class", "features": "instance"}
+
+
+def test_sibling_renders_differ_in_their_label(studio):
+    """Two printers of one variant at one pose render differently (only the label differs)."""
+    names = [n for n in ("printer1", "printer2", "printer3", "printer4") if variant_of(n) == 0]
+    names = names or ["printer1", "printer4"]
+    imgs = []
+    for n in names[:2]:
+        body = studio.place("printer", 0, 1.5, 0.0, studio.heading + 0.3, n)
+        imgs.append(studio.render().rgb.astype(int))
+        studio.remove(body)
+    assert (np.abs(imgs[0] - imgs[1]).sum(axis=2) > 60).sum() > 40
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("distance_m", [1.5, 2.0])
+def test_features_fires_on_target_and_not_on_siblings(studio, distance_m):
+    """Over siblings and poses, features fires on the named printer far more than on siblings,
+    and colour (class-level) fires on both."""
+    hits, false_hits, colour = [], [], []
+    for i, target in enumerate(SIBLINGS):
+        for yaw in (0.4, 2.0):
+            _, view = shot(studio, target, "printer", distance_m, yaw + i)
+            for name in SIBLINGS:
+                res = apply_operator(
+                    "features", view, appearance_model("printer"), None,
+                    instance_model(name, "printer"),
+                )
+                (hits if name == target else false_hits).append(res.detected)
+            colour.append(apply_operator("colour", view, appearance_model("printer")).detected)
+    assert np.mean(hits) >= 0.6
+    assert np.mean(false_hits) <= 0.25
+    assert all(colour)
+
+
+def test_features_does_not_fire_when_the_object_is_tiny(studio):
+    """At 5 m a printer is ~12 px wide, under the 24 px the label needs: score 0."""
+    _, view = shot(studio, "printer1", "printer", 5.0, 0.4)
+    res = apply_operator(
+        "features", view, appearance_model("printer"), None, instance_model("printer1", "printer")
+    )
+    assert not res.detected and res.score == 0.0
+
+
+PRINTER = PlacedObject("printer1", "printer", (4, 5), "lab", slot=2)
+LAPTOP = PlacedObject("laptop1", "laptop", (4, 5), "lab", slot=1)
+
+
+def test_recogniser_names_a_visible_object_without_the_mask():
+    """The printer at ~1.7 m is named, in its cell, from the image alone: the scene rebuilt with
+    every segmentation pixel set to -1 still names it; the target laptop is not reported."""
+    world = small_world(objects=(PRINTER, LAPTOP), start=(4, 3), target="laptop1")
+    with BulletBackend(world) as backend:
+        scene = backend.observe(PRINTER.cell)
+        blind_image = dataclasses.replace(
+            scene.image,
+            body=np.full_like(scene.image.body, -1),
+            link=np.full_like(scene.image.link, -1),
+        )
+        blind = BulletScene(
+            blind_image,
+            scene.floorplan,
+            scene.candidates,
+            scene.hidden_names,
+            scene.models,
+            scene.config,
+            instance_models=scene.instance_models,
+            confidence=lambda d: 0.42,
+        )
+        rec = {r.name: r for r in blind.recognise()}
+        assert "printer1" in rec and rec["printer1"].cell == PRINTER.cell
+        assert 1.2 < rec["printer1"].distance_m < 2.2
+        seen = blind.seen_objects()
+        assert [s.name for s in seen] == ["printer1"]
+        assert seen[0].confidence == 0.42 and seen[0].cls == "printer"
