@@ -6,7 +6,10 @@ On the bundled office (world seed 7, fifty objects), DIRECT mode:
   included);
 - ``render_ms_320x240``: one RGB + depth + segmentation render (TinyRenderer), mean;
 - ``ops_ms_per_scene``: every operator (colour, shape, features) on every region (3x3) of one
-  320x240 scene for the target class, mean over scenes; aim <= 20 ms;
+  320x240 scene for the target (features instance-level, for the target's name), mean over
+  scenes; aim <= 20 ms;
+- ``recognise_ms_per_scene``: ``seen_objects`` (the image-only recogniser), mean over scenes,
+  instance models fitted beforehand;
 - ``drive_sim_to_wall``: simulated seconds per wall second over whole navigations; aim >= 10;
 - ``ops_ms``: the per-operator split (mean per region), the basis of the calibration's fixed
   operator costs.
@@ -36,7 +39,11 @@ def measure(repeats: int) -> dict[str, object]:
     world = build_world(load_scenario("office"), np.random.default_rng(7))
     target = world.target
     with BulletBackend(world) as backend:
-        backend.model(target.cls)  # fit (or load) the appearance model outside the timing
+        backend.model(target.cls)  # fit (or load) the appearance models outside the timing
+        backend.instance(target.name, target.cls)
+        for name, cls in backend.candidates:
+            backend.model(cls)
+            backend.instance(name, cls)
         steps, sim0, t0 = 0, backend.sim.sim_time_s, time.perf_counter()
         for goal in GOALS:
             nav = backend.navigate(goal)
@@ -51,21 +58,25 @@ def measure(repeats: int) -> dict[str, object]:
             render(backend.sim.client, cam, backend.camera)
         render_ms = (time.perf_counter() - t0) / repeats * 1e3
         per_op = {op: 0.0 for op in OPERATORS}
-        scene_ms = []
+        scene_ms, rec_ms = [], []
         for look in LOOKS:
             scene = backend.observe(look)
             t0 = time.perf_counter()
             for region in range(9):
                 for op in OPERATORS:
                     t1 = time.perf_counter()
-                    scene.apply(op, region, target.cls)
+                    scene.apply(op, region, target.cls, target.name)
                     per_op[op] += time.perf_counter() - t1
             scene_ms.append((time.perf_counter() - t0) * 1e3)
+            t0 = time.perf_counter()
+            scene.seen_objects()
+            rec_ms.append((time.perf_counter() - t0) * 1e3)
     n = len(LOOKS) * 9
     return {
         "steps_per_s": round(steps / wall),
         "render_ms_320x240": round(render_ms, 2),
         "ops_ms_per_scene": round(float(np.mean(scene_ms)), 2),
+        "recognise_ms_per_scene": round(float(np.mean(rec_ms)), 2),
         "drive_sim_to_wall": round(sim / wall, 1),
         "ops_ms": {op: round(t / n * 1e3, 3) for op, t in per_op.items()},
         "sim_s": round(sim, 1),
