@@ -247,7 +247,10 @@ def fit_and_write(
     if not train:
         raise AspPomdpError("calibrate: no training records (more worlds are needed)")
     meta = {**meta, "heldout_fraction": heldout_fraction, "heldout_worlds": held}
-    doc = fit_sensing_model(train, heldout, meta)
+    try:
+        doc = fit_sensing_model(train, heldout, meta)
+    except ValueError as exc:  # too few views of some kind: the user asked for too few
+        raise AspPomdpError(f"{exc}; render more views (--samples, --worlds)") from exc
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     if plot:
@@ -256,9 +259,19 @@ def fit_and_write(
 
 
 def calibration_meta(
-    seed: int, worlds: int, views_per_world: int, scenario: str, camera: CameraConfig
+    seed: int,
+    worlds: int,
+    views_per_world: int,
+    scenario: str,
+    camera: CameraConfig,
+    records: list[dict[str, Any]] | None = None,
 ) -> dict[str, Any]:
+    """What the fitter is told besides the records: the run, and the camera as rendered (its
+    height and downward pitch measured on the rig, the cell-projection height of the scene)."""
+    from robot.bullet.scene import SceneConfig
     from robot.vision.operators import OPERATORS
+
+    rig = (records or [{}])[0].get("camera", {})
 
     return {
         "source": (
@@ -275,8 +288,10 @@ def calibration_meta(
             "range_m": camera.range_m,
             "width_px": camera.width_px,
             "height_px": camera.height_px,
+            **{k: rig[k] for k in ("height_m", "pitch_deg") if k in rig},
+            "object_height_m": SceneConfig().object_height_m,
         },
-        "regions": [3, 3],
+        "regions": list(SceneConfig().regions_shape),
         "operators": list(OPERATORS),
     }
 
@@ -296,7 +311,7 @@ def calibrate(
     Returns the fitted document (``load_sensing_model``'s schema)."""
     t0 = time.perf_counter()
     records = collect_records(seed, worlds, views_per_world, scenario, stderr_progress(quiet))
-    meta = calibration_meta(seed, worlds, views_per_world, scenario, CameraConfig())
+    meta = calibration_meta(seed, worlds, views_per_world, scenario, CameraConfig(), records)
     write_records(records_path(out), records, meta)
     doc = fit_and_write(out, records, meta, heldout_fraction, plot)
     if not quiet:
@@ -318,7 +333,8 @@ def refit(
     records, meta = read_records(records_file)
     if not meta:
         worlds = len({int(r["world"]) for r in records})
-        meta = {"source": f"refit of {records_file.name}", "worlds": worlds}
+        meta = calibration_meta(-1, worlds, 0, "unknown", CameraConfig(), records)
+        meta["source"] = f"refit of {records_file.name}"
     return fit_and_write(out, records, meta, heldout_fraction, plot)
 
 

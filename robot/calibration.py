@@ -1,13 +1,12 @@
 """Calibration recorder (DESIGN 7): render views like a mission's and record what the operators
 say about every image region, with the ground truth beside it.
 
-:func:`record_views` builds one PyBullet office from a :class:`~robot.world.World` exactly as
-:class:`robot.bullet.backend.BulletBackend` builds a mission's (floor plan, doors, every object,
-the robot's URDF, so the camera is the mission's ``camera_link``), and for each
-:class:`ViewSpec` stands the robot on the viewpoint cell's centre facing the look-at cell's
-centre, renders, wraps the image in a :class:`~robot.bullet.scene.BulletScene` as
-``BulletBackend.capture`` does (the view's target hidden from ``seen_objects``), and runs every
-operator of :data:`robot.vision.operators.OPERATORS` once on every region for the target's class.
+:func:`record_views` builds a mission's :class:`robot.bullet.backend.BulletBackend` on a
+:class:`~robot.world.World` (floor plan, doors, every object, the robot's URDF, so the camera is
+the mission's ``camera_link``), and for each :class:`ViewSpec` stands the robot on the viewpoint
+cell's centre facing the look-at cell's centre and takes the backend's own ``capture()`` (the
+view's target, only, hidden from the recogniser's report), then runs every operator of
+:data:`robot.vision.operators.OPERATORS` once on every region for the target's class and name.
 
 *A calibration rig, not a mission:* the robot's base is put at each viewpoint with
 ``resetBasePositionAndOrientation`` (at the height it settled to on its wheels once). Missions
@@ -29,6 +28,7 @@ drops that key is a pure function of the seed. This module never imports ``pomdp
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -40,17 +40,14 @@ import numpy.typing as npt
 import pybullet as p
 
 from asppomdp.grid import Cell
-from robot.backend import Pose2D
-from robot.bullet.camera import CameraConfig, Transform, render
-from robot.bullet.robot import DiffDriveRobot
-from robot.bullet.scene import BulletScene, SceneConfig
-from robot.bullet.studio import appearance_model
-from robot.bullet.world import BulletWorld
+from robot.bullet.backend import BulletBackend
+from robot.bullet.camera import CameraConfig, Transform
+from robot.bullet.scene import BulletScene
 from robot.vision.operators import OPERATORS
 from robot.world import PlacedObject, World
 
 REGION_STATES = ("target", "distractor", "other", "empty")
-SETTLE_STEPS = 30  # as BulletBackend: let the robot settle on its wheels once
+VISIBLE_MIN_PX = 20  # mask pixels for an object to count as visible (a label)
 _DIGITS = 4
 
 
@@ -103,22 +100,19 @@ def range_bearing(
 
 
 class CalibrationRig:
-    """A mission's office and robot in one ``DIRECT`` client, with the camera put by hand."""
+    """A mission's backend (:class:`~robot.bullet.backend.BulletBackend`, ``DIRECT``) whose
+    robot is put at each viewpoint by hand: the office, robot, camera and scene are the
+    mission's own, only the way the camera gets there differs."""
 
     def __init__(self, world: World, camera: CameraConfig | None = None) -> None:
         self.world = world
         self.floorplan = world.floorplan
-        self.camera = camera or CameraConfig()
-        self.scene_config = SceneConfig()
-        self.sim = BulletWorld(world.floorplan, world.objects)
-        x, y = self.floorplan.cell_center_xy(world.robot_start)
-        self.robot = DiffDriveRobot(self.sim.client, Pose2D(x, y, 0.0))
-        self.sim.step(SETTLE_STEPS)
+        self.backend = BulletBackend(world, camera=camera)
+        self.camera = self.backend.camera
+        self.sim = self.backend.sim
+        self.robot = self.backend.robot
         pos, _ = self.sim.client.getBasePositionAndOrientation(self.robot.body)
-        self._base_z = float(pos[2])
-
-    def model(self, cls: str) -> Any:
-        return appearance_model(cls, self.camera)
+        self._base_z = float(pos[2])  # the height it settled to on its wheels
 
     def place_camera(self, viewpoint: Cell, look_at: Cell) -> Transform:
         """Stand the robot on ``viewpoint``'s centre facing ``look_at``'s (rig only: a reset)."""
@@ -132,20 +126,13 @@ class CalibrationRig:
         c.resetBaseVelocity(self.robot.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
         return self.robot.world_from_camera()
 
-    def capture(self, world_from_camera: Transform, target: str) -> BulletScene:
-        """Render and wrap the image as ``BulletBackend.capture`` does, hiding ``target``."""
-        image = render(self.sim.client, world_from_camera, self.camera)
-        return BulletScene(
-            image,
-            self.floorplan,
-            self.sim.body_object,
-            frozenset({target}),
-            self.model,
-            self.scene_config,
-        )
+    def capture(self, target: str) -> BulletScene:
+        """The mission's ``BulletBackend.capture()`` from where the camera stands, with
+        ``target`` (only) hidden from the recogniser's report."""
+        return dataclasses.replace(self.backend.capture(), hidden_names=frozenset({target}))
 
     def close(self) -> None:
-        self.sim.close()
+        self.backend.close()
 
     def __enter__(self) -> CalibrationRig:
         return self
@@ -290,7 +277,7 @@ def record_view(
     rows, s = plan.shape[0], plan.cell_size_m
     t0 = time.perf_counter()
     wfc = rig.place_camera(view.viewpoint, view.look_at)
-    scene = rig.capture(wfc, view.target)
+    scene = rig.capture(view.target)
     t1 = time.perf_counter()
     foot, heading = foot_and_heading(wfc)
     n_regions = int(np.prod(scene.regions_shape))
@@ -345,7 +332,7 @@ def record_view(
         obj = rig.sim.body_object.get(int(body_id))
         if obj is not None:
             px_by_name[obj.name] = int(counts[body_id])
-    min_px = rig.scene_config.min_seen_px
+    min_px = VISIBLE_MIN_PX
     visible = []
     for o, d in zip(objects, obj_dist):
         n = px_by_name.get(o.name, 0)
@@ -367,6 +354,10 @@ def record_view(
         "target_distance_m": t_dist,
         "target_bearing_deg": t_bear,
         "target_px": px_by_name.get(view.target, 0),
+        "camera": {
+            "height_m": _r(wfc.position[2]),
+            "pitch_deg": _r(-math.degrees(math.asin(float(np.clip(wfc.rotation[2, 0], -1, 1))))),
+        },
         "regions": regions,
         "cells": [
             [int(cells[i, 0]), int(cells[i, 1]), int(cell_region[i]), _r(cell_dist[i]), _r(b)]

@@ -109,7 +109,7 @@ def stub_fitter(monkeypatch):
 
     def fit_sensing_model(train, heldout, meta):
         seen.update(train=train, heldout=heldout, meta=meta)
-        return {"version": 2, "source": meta["source"], "n_train": len(train)}
+        return {"version": 2, "source": meta["source"], "camera": meta["camera"]}
 
     def write_plots(doc, records, png_path):
         png_path.write_bytes(b"\x89PNG stub")
@@ -125,13 +125,15 @@ def test_cli_writes_json_png_records_and_refits(tmp_path, capsys, stub_fitter):
     """``calibrate --json`` writes the model, its PNG and its records; the same seed gives the
     same JSON; ``--records`` refits to the same document without rendering."""
     a, b, c = tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json"
-    args = ["calibrate", "--samples", "12", "--worlds", "2", "--seed", "1", "--json"]
+    args = ["calibrate", "--samples", "60", "--worlds", "2", "--seed", "1", "--json"]
     assert main([*args, "--out", str(a)]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["out"] == str(a)
+    assert {"height_m", "pitch_deg"} <= set(summary["camera"])
+    assert summary["camera"]["height_m"] == pytest.approx(0.485, abs=0.02)
     assert a.with_suffix(".png").is_file()
     recs, meta = read_records(a.with_suffix(".records.jsonl"))
-    assert len(recs) == 12 and meta["worlds"] == 2 and meta["seed"] == 1
+    assert len(recs) == 60 and meta["worlds"] == 2 and meta["seed"] == 1
     if stub_fitter is not None:
         assert stub_fitter["meta"]["heldout_worlds"] == [1]
         assert all("timing" not in r for r in stub_fitter["train"] + stub_fitter["heldout"])

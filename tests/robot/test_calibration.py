@@ -43,7 +43,8 @@ def test_target_region_is_the_projection_of_the_target_cell(records):
     """A view facing the target puts it where ``region_of_cells`` of its cell says, labelled
     ``target``, with its distance and bearing from the camera's foot point."""
     with CalibrationRig(WORLD) as rig:
-        scene = rig.capture(rig.place_camera((3, 2), (4, 4)), "printer1")
+        rig.place_camera((3, 2), (4, 4))
+        scene = rig.capture("printer1")
         expected = int(scene.region_of_cells(np.array([[4, 4]]))[0])
     rec = records[0]
     assert expected >= 0 and rec["target_region"] == expected
