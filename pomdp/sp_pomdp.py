@@ -40,7 +40,7 @@ class SPConfig:
     regions: tuple[int, int] = (3, 3)
     operators: tuple[OperatorModel, ...] = ()
     reward_found: float = 5.0
-    reward_not_here: float = 0.5
+    reward_not_here: float = 2.0
     false_alarm: float = -5.0
     miss: float = -5.0
     discount: float = 0.95
@@ -196,10 +196,12 @@ class SceneProcessor:
         p(t ∉ scene | e) ∝ p(t ∉ scene).
 
     Each (operator, region) pair runs at most once (one image gives one answer): the controller
-    never picks a pair again and :meth:`update` ignores a repeat. The controller is a one-step
-    lookahead with this exact model over the value function that PBVI solved offline for the
-    summary model (:func:`sp_tensors`): ``Q(o, r) = -cost_o + γ Σ_z p(z) V(b_z)``; terminal
-    actions are worth their expected reward.
+    never picks a pair again and :meth:`update` ignores a repeat. The controller is a two-step
+    expectimax on this exact model (:meth:`action_values`). The PBVI policy of the summary
+    model (:func:`sp_tensors`, :func:`solve_sp`) is not what acts: that model lets an operator
+    run again on one region as fresh evidence, so its values overrate every belief and made the
+    controller spend its steps on the cheapest operator everywhere; it stays the offline model
+    of the paper's SP level and is solved by the same (Tiger-checked) PBVI.
     """
 
     def __init__(
@@ -214,8 +216,6 @@ class SceneProcessor:
             raise ValueError(f"scene context must describe {n_r} regions")
         self.cfg = cfg
         self.context = ctx
-        self.policy = solve_sp(cfg)
-        self.T, self.Z, self.R = sp_tensors(cfg)
         self.prior = b0 / b0.sum()
         d = ctx.distance_m
         # rates[o, r, x] for x = target, distractor, other, empty at each region's distance
@@ -266,35 +266,91 @@ class SceneProcessor:
     def done(self) -> bool:
         return self.decision is not None
 
+    def _terminal(self, region_max: FloatArray, none: FloatArray) -> FloatArray:
+        """Best terminal value given the largest region belief and the 'not here' belief."""
+        cfg = self.cfg
+        declare = region_max * (cfg.reward_found - cfg.false_alarm) + cfg.false_alarm
+        not_here = none * (cfg.reward_not_here - cfg.miss) + cfg.miss
+        return np.maximum(declare, not_here)
+
     def action_values(self) -> FloatArray:
-        """Q of every action at the current belief (``-inf`` for pairs already applied)."""
+        """Q of every action at the current belief (``-inf`` for pairs already applied).
+
+        Terminal actions are worth their expected reward. ``apply(o, r)`` is worth the
+        expectimax over its output and, after it, the best of stopping or one more unapplied
+        pair (then stopping): a two-step lookahead on the exact model, so an operator is valued
+        for what it can change, e.g. feature matching after colour fired on a region that may
+        hold a sibling.
+        """
         cfg = self.cfg
         n_r = cfg.n_regions
+        n_o = len(cfg.operators)
+        n_a = n_o * n_r
         b = self._marginal
-        alphas = self.policy.alphas[:, : n_r + 1]
-        base = alphas @ b  # (K,)
-        br = b[:n_r]
-        pt = self._rates[:, :, 0]  # (O, R)
-        s = np.einsum("rx,orx->or", self._w, self._rates[:, :, 1:])  # p(+ | not target there)
-        q = np.empty(cfg.n_apply + n_r + 1)
-        future = np.zeros((len(cfg.operators), n_r))
-        for pz_t, pz_n in ((pt, s), (1.0 - pt, 1.0 - s)):
-            p_z = br * pz_t + (1.0 - br) * pz_n  # (O, R)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                f = np.where(pz_n > 0, pz_t / pz_n, np.inf)
-            # b_z: b with b[r] scaled by f, renormalised; V(b_z) = max_k α_k·b_z
-            scale = 1.0 + br * (f - 1.0)
-            num = base[:, None, None] + alphas[:, None, :n_r] * (br * (f - 1.0))[None]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                v = np.where(np.isfinite(scale) & (scale > 0), num.max(axis=0) / scale, 0.0)
-            v = np.where(np.isfinite(f), v, alphas[:, :n_r].max(axis=0)[None, :])
-            future += np.where(p_z > 0, p_z * v, 0.0)
-        cost = np.array([op.cost_units for op in cfg.operators])[:, None]
-        q[: cfg.n_apply] = (-cost + cfg.discount * future).ravel()
+        B, bn = b[:n_r], b[n_r]
+        reg = np.tile(np.arange(n_r), n_o)  # region of apply action a = o * n_r + r
+        op = np.repeat(np.arange(n_o), n_r)
+        rt = self._rates[op, reg]  # (A, 4): rates of each state
+        zs = np.stack([rt, 1.0 - rt], axis=1)  # (A, Z, 4): p(z | state)
+        PT = zs[:, :, 0]
+        RX = zs[:, :, 1:]  # (A, Z, 3)
+        S = np.maximum(np.einsum("azx,ax->az", RX, self._w[reg]), 1e-12)
+        F1 = PT / S
+        Br = B[reg][:, None]
+        scale1 = 1.0 + Br * (F1 - 1.0)
+        P1 = Br * PT + (1.0 - Br) * S
+        W1 = self._w[reg][:, None, :] * RX / S[:, :, None]  # (A, Z, 3)
+        b1_r = Br * F1 / scale1
+        # largest other region belief, excluding up to two regions: top-3 of B
+        order = np.argsort(-B)[:3]
+        top = B[order]
+
+        def max_excluding(r1: npt.NDArray[np.int64], r2: npt.NDArray[np.int64]) -> FloatArray:
+            out = np.zeros(np.broadcast(r1, r2).shape)
+            done = np.zeros(out.shape, dtype=bool)
+            for idx, val in zip(order, top):
+                take = ~done & (r1 != idx) & (r2 != idx)
+                out = np.where(take, val, out)
+                done |= take
+            return out
+
+        others1 = max_excluding(reg, reg)[:, None] / scale1
+        T1 = self._terminal(np.maximum(b1_r, others1), bn / scale1)
+        cost = np.array([o.cost_units for o in cfg.operators])[op]
+        applied = np.zeros(n_a, dtype=bool)
         for o, r in self.applied:
-            q[o * n_r + r] = -np.inf
-        q[cfg.n_apply : cfg.n_apply + n_r] = br * cfg.reward_found + (1 - br) * cfg.false_alarm
-        q[-1] = b[n_r] * cfg.reward_not_here + (1 - b[n_r]) * cfg.miss
+            applied[o * n_r + r] = True
+        if self.steps + 1 < cfg.max_operator_steps:
+            r1 = reg[:, None, None, None]
+            r2 = reg[None, None, :, None]
+            same = r1 == r2
+            PT2 = PT[None, None, :, :]
+            S2 = np.where(
+                same,
+                np.einsum("aex,bzx->aebz", W1, RX),
+                S[None, None, :, :],
+            )
+            S2 = np.maximum(S2, 1e-12)
+            s1 = scale1[:, :, None, None]
+            B2 = np.where(same, b1_r[:, :, None, None], B[reg][None, None, :, None] / s1)
+            F2 = PT2 / S2
+            scale2 = 1.0 + B2 * (F2 - 1.0)
+            P2 = B2 * PT2 + (1.0 - B2) * S2
+            b12_r2 = B2 * F2 / scale2
+            b12_r1 = np.where(same, 0.0, b1_r[:, :, None, None] / scale2)
+            rest = max_excluding(r1, r2) / (s1 * scale2)
+            T2 = self._terminal(np.maximum(np.maximum(b12_r2, b12_r1), rest), bn / (s1 * scale2))
+            Q2 = -cost[None, None, :] + cfg.discount * (P2 * T2).sum(axis=3)  # (A, Z, A)
+            Q2[:, :, applied] = -np.inf
+            Q2[np.arange(n_a), :, np.arange(n_a)] = -np.inf
+            V1 = np.maximum(T1, Q2.max(axis=2))
+        else:
+            V1 = T1
+        q = np.empty(n_a + n_r + 1)
+        q[:n_a] = -cost + cfg.discount * (P1 * V1).sum(axis=1)
+        q[:n_a][applied] = -np.inf
+        q[n_a : n_a + n_r] = B * cfg.reward_found + (1 - B) * cfg.false_alarm
+        q[-1] = bn * cfg.reward_not_here + (1 - bn) * cfg.miss
         return q
 
     def next_action(self) -> SPAction:

@@ -40,11 +40,11 @@ def test_no_operator_is_repeated_on_an_emptied_region():
 
 
 def test_lookahead_values_of_terminal_actions_are_their_rewards():
-    """A terminal action's lookahead value is its expected reward (it leads to 'done', worth 0)."""
+    """A terminal action's value is its expected reward (it leads to 'done', worth 0)."""
     cfg = CALIBRATED
     T, Z, R = sp_tensors(cfg)
     sp = SceneProcessor(cfg, _scene_prior(cfg.n_regions, 0.5, 3))
-    q = sp.policy.lookahead_values(T, Z, R, cfg.discount, sp.belief)
+    q = sp.action_values()
     terminal = np.arange(cfg.n_apply, T.shape[0])
     np.testing.assert_allclose(q[terminal], R[terminal] @ sp.belief, atol=1e-9)
 

@@ -1,0 +1,506 @@
+"""Fit the sensing model (DESIGN 7) from calibration records of mission-like views.
+
+The records come from :mod:`robot.calibration` (rendered by PyBullet, labelled from the world's
+truth): per view, every operator's output on every image region, the region's *state* for the
+view's target (``target``, ``distractor``, ``other``, ``empty``) and the distance of what it
+holds, the target's region, distance and bearing, and the recogniser's names against the objects
+in view. This module is pure: plain records in, a sensing-model document out.
+
+What is fitted, and how:
+
+- **Operator rates** by region state and distance bin (``distance_edges_m``): the rate of
+  positive outputs, shrunk toward the state's pooled rate with ``SHRINK`` pseudo-counts (sparse
+  bins borrow from their state) and kept off 0 and 1 by half a count. ``tpr`` / ``fpr`` summarise
+  them (target regions / every other region, as calibration met them).
+- **The VS detection model of the whole SP pipeline**: each view's recorded outputs are replayed
+  through :class:`pomdp.sp_pomdp.SceneProcessor` with the fitted rates, exactly as a mission runs
+  it (each (operator, region) once; no re-rendering is needed since one image gives one answer).
+  ``D`` is the SP declaring a region. ``p(D|d,θ) = p_max·exp(-½((d−μ)/σ)²)·exp(-½(θ/σ_θ)²)`` is
+  fitted by Bernoulli maximum likelihood to the views with the target in the scene; ``ε`` is the
+  rate of ``D`` in views without it (siblings in view included).
+- **The recogniser**: per distance bin, the share of visible non-target objects named right
+  (``correct``), named as another object (``confused``), and the precision of its names.
+- **Held-out check**: the model fitted on some worlds predicts, on the others, the pipeline's
+  detection rate per distance bin and each operator's positive rate; the document reports both
+  with their errors.
+
+Replays use a scene prior like a mission's: the target in the scene with probability
+``SCENE_PRIOR_IN`` spread over regions by their number of state cells, and each region's clutter
+prior from the frequency of its states in the training views.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from scipy.optimize import minimize
+
+from pomdp.sensing import (
+    REGION_STATES,
+    CameraModel,
+    OperatorModel,
+    RateTable,
+    SPSensing,
+)
+from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
+
+DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
+RECOGNISER_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
+SHRINK = 4.0
+SCENE_PRIOR_IN = 0.5
+OPERATOR_COST_UNITS = {"colour": 0.05, "shape": 0.10, "features": 0.20}
+OPERATOR_LEVELS = {"colour": "class", "shape": "class", "features": "instance"}
+
+Record = Mapping[str, Any]
+
+
+def _bins(edges: Sequence[float], d: npt.ArrayLike) -> npt.NDArray[np.int64]:
+    x = np.nan_to_num(np.asarray(d, dtype=np.float64), nan=edges[0])
+    return np.clip(np.searchsorted(np.asarray(edges), x, side="right") - 1, 0, len(edges) - 2)
+
+
+def _region_rows(records: Sequence[Record]) -> list[tuple[str, float, dict[str, bool]]]:
+    rows = []
+    for rec in records:
+        for reg in rec["regions"]:
+            d = reg.get("distance_m")
+            if d is None:
+                d = reg.get("cells_distance_m")
+            rows.append((reg["state"], float(d) if d is not None else math.nan, reg["ops"]))
+    return rows
+
+
+def operator_names(records: Sequence[Record]) -> list[str]:
+    for rec in records:
+        for reg in rec["regions"]:
+            return list(reg["ops"])
+    raise ValueError("calibration records hold no region")
+
+
+def fit_rates(
+    records: Sequence[Record], edges: Sequence[float] = DISTANCE_EDGES_M
+) -> dict[str, dict[str, Any]]:
+    """Per operator: rates by state and bin, counts, and the tpr / fpr summaries."""
+    rows = _region_rows(records)
+    n_bins = len(edges) - 1
+    out: dict[str, dict[str, Any]] = {}
+    for op in operator_names(records):
+        rates, counts = {}, {}
+        pos_t = n_t = pos_o = n_o = 0
+        for state in REGION_STATES:
+            sel = [(d, ops[op]) for st, d, ops in rows if st == state and op in ops]
+            n = np.zeros(n_bins)
+            k = np.zeros(n_bins)
+            if sel:
+                b = _bins(edges, [d for d, _ in sel])
+                np.add.at(n, b, 1)
+                np.add.at(k, b, [float(z) for _, z in sel])
+            pooled = (k.sum() + 0.5) / (n.sum() + 1.0)
+            r = (k + SHRINK * pooled) / (n + SHRINK)
+            rates[state] = [round(float(v), 4) for v in np.clip(r, 0.5 / (n + 1.0 + SHRINK), 1.0)]
+            counts[state] = [int(v) for v in n]
+            if state == "target":
+                pos_t, n_t = int(k.sum()), int(n.sum())
+            else:
+                pos_o += int(k.sum())
+                n_o += int(n.sum())
+        out[op] = {
+            "tpr": round((pos_t + 0.5) / (n_t + 1.0), 4),
+            "fpr": round((pos_o + 0.5) / (n_o + 1.0), 4),
+            "cost_units": OPERATOR_COST_UNITS.get(op, 0.2),
+            "level": OPERATOR_LEVELS.get(op, "class"),
+            "rates": rates,
+            "counts": counts,
+        }
+    return out
+
+
+def _operators(fitted: Mapping[str, Mapping[str, Any]], edges: Sequence[float]) -> tuple[
+        OperatorModel, ...]:  # fmt: skip
+    return tuple(
+        OperatorModel(
+            name,
+            float(f["tpr"]),
+            float(f["fpr"]),
+            float(f["cost_units"]),
+            str(f["level"]),
+            RateTable(
+                tuple(float(e) for e in edges),
+                tuple(tuple(float(v) for v in f["rates"][s]) for s in REGION_STATES),
+            ),
+        )
+        for name, f in fitted.items()
+    )
+
+
+def clutter_prior(records: Sequence[Record]) -> npt.NDArray[np.float64]:
+    """Per region position, the frequency of distractor / other / empty among non-target regions."""
+    n_r = len(records[0]["regions"])
+    counts = np.ones((n_r, 3))  # one pseudo-count each
+    for rec in records:
+        for r, reg in enumerate(rec["regions"]):
+            if reg["state"] != "target":
+                counts[r, REGION_STATES.index(reg["state"]) - 1] += 1
+    return counts / counts.sum(axis=1, keepdims=True)
+
+
+def replay(
+    record: Record,
+    cfg: SPConfig,
+    p_state: npt.NDArray[np.float64],
+    in_scene: float = SCENE_PRIOR_IN,
+) -> tuple[int | None, float, int]:
+    """Run the SP controller on a recorded view: ``(declared region or None, confidence, steps)``."""
+    regions = record["regions"]
+    n_r = len(regions)
+    cells = np.array([float(reg.get("n_cells") or 0) for reg in regions])
+    if cells.sum() <= 0:
+        cells = np.ones(n_r)
+    b0 = np.append(in_scene * cells / cells.sum(), 1.0 - in_scene)
+    dist = np.array(
+        [
+            float(reg["cells_distance_m"]) if reg.get("cells_distance_m") is not None else 2.0
+            for reg in regions
+        ]
+    )
+    sp = SceneProcessor(cfg, b0, SceneContext(dist, p_state))
+    while True:
+        a = sp.next_action()
+        if a.terminal:
+            region, conf = sp.result()
+            return region, conf, sp.steps
+        assert a.operator is not None and a.region is not None
+        sp.update(a, bool(regions[a.region]["ops"][a.operator]))
+
+
+def vs_probability(
+    params: npt.ArrayLike, d: npt.ArrayLike, theta_deg: npt.ArrayLike
+) -> npt.NDArray[np.float64]:
+    """The VS detection probability for ``params = (p_max, mu_m, sigma_m, sigma_bearing_deg)``."""
+    p_max, mu, sigma, sigma_b = np.asarray(params, dtype=np.float64)
+    d = np.asarray(d, dtype=np.float64)
+    th = np.asarray(theta_deg, dtype=np.float64)
+    return np.asarray(
+        p_max * np.exp(-0.5 * ((d - mu) / sigma) ** 2) * np.exp(-0.5 * (th / sigma_b) ** 2)
+    )
+
+
+def fit_vs_model(
+    d: npt.ArrayLike, theta_deg: npt.ArrayLike, detected: npt.ArrayLike
+) -> dict[str, float]:
+    """Bernoulli maximum-likelihood fit of the VS model (scipy L-BFGS-B)."""
+    y = np.asarray(detected, dtype=np.float64)
+    d = np.asarray(d, dtype=np.float64)
+    th = np.asarray(theta_deg, dtype=np.float64)
+
+    def nll(params: npt.NDArray[np.float64]) -> float:
+        p = np.clip(vs_probability(params, d, th), 1e-4, 1 - 1e-4)
+        return float(-(y * np.log(p) + (1 - y) * np.log1p(-p)).sum())
+
+    best = None
+    for x0 in ([0.9, 1.5, 1.5, 25.0], [0.8, 0.5, 3.0, 40.0]):
+        res = minimize(
+            nll, np.array(x0), method="L-BFGS-B",
+            bounds=[(0.01, 1.0), (0.0, 8.0), (0.2, 10.0), (2.0, 120.0)],
+        )  # fmt: skip
+        if best is None or res.fun < best.fun:
+            best = res
+    assert best is not None
+    p_max, mu, sigma, sigma_b = (float(v) for v in best.x)
+    return {
+        "p_max": round(p_max, 4),
+        "mu_m": round(mu, 4),
+        "sigma_m": round(sigma, 4),
+        "sigma_bearing_deg": round(sigma_b, 3),
+        "neg_log_likelihood": round(float(best.fun), 3),
+    }
+
+
+def pipeline_outcomes(
+    records: Sequence[Record], cfg: SPConfig, p_state: npt.NDArray[np.float64]
+) -> list[dict[str, Any]]:
+    """Replay every view: target in scene, its distance and bearing, what the SP declared."""
+    out = []
+    for rec in records:
+        region, conf, steps = replay(rec, cfg, p_state)
+        t = int(rec.get("target_region", -1))
+        out.append(
+            {
+                "in_scene": t >= 0,
+                "distance_m": rec.get("target_distance_m"),
+                "bearing_deg": rec.get("target_bearing_deg"),
+                "detected": region is not None,
+                "localised": region is not None and region == t,
+                "sibling_declared": region is not None
+                and region != t
+                and rec["regions"][region]["state"] == "distractor",
+                "steps": steps,
+            }
+        )
+    return out
+
+
+def _binned_rate(d: npt.ArrayLike, y: npt.ArrayLike, edges: Sequence[float]) -> list[dict[str, Any]]:
+    d = np.asarray(d, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    b = _bins(edges, d)
+    rows = []
+    for k in range(len(edges) - 1):
+        sel = b == k
+        rows.append(
+            {
+                "distance_m": round((edges[k] + edges[k + 1]) / 2, 3),
+                "n": int(sel.sum()),
+                "rate": round(float(y[sel].mean()), 4) if sel.any() else None,
+            }
+        )
+    return rows
+
+
+def fit_recogniser(
+    records: Sequence[Record], edges: Sequence[float] = RECOGNISER_EDGES_M
+) -> dict[str, Any]:
+    """Recogniser rates per distance bin (module docstring); None-safe on empty bins."""
+    n_bins = len(edges) - 1
+    vis = np.zeros(n_bins)
+    right = np.zeros(n_bins)
+    wrong = np.zeros(n_bins)
+    for rec in records:
+        for v in rec.get("visible", []):
+            vis[_bins(edges, v["distance_m"])] += 1
+        for r in rec.get("recognised", []):
+            b = _bins(edges, r["distance_m"])
+            if r["correct"]:
+                right[b] += 1
+            else:
+                wrong[b] += 1
+    correct = np.clip((right + 0.5) / (vis + 1.0), 0.0, 1.0)
+    confused = np.clip((wrong + 0.5) / (vis + 1.0), 0.0, 1.0 - correct)
+    precision = (right + 0.5) / (right + wrong + 1.0)
+    return {
+        "distance_edges_m": list(edges),
+        "correct": [round(float(v), 4) for v in correct],
+        "confused": [round(float(v), 4) for v in confused],
+        "precision": [round(float(v), 4) for v in precision],
+        "counts": {
+            "visible": [int(v) for v in vis],
+            "named_right": [int(v) for v in right],
+            "named_wrong": [int(v) for v in wrong],
+        },
+    }
+
+
+def _sp_config(operators: tuple[OperatorModel, ...], regions: tuple[int, int]) -> SPConfig:
+    return SPConfig.from_sensing(SPSensing(regions, operators))
+
+
+def fit_sensing_model(
+    train: Sequence[Record], heldout: Sequence[Record], meta: Mapping[str, Any]
+) -> dict[str, Any]:
+    """The sensing-model document (schema of :mod:`pomdp.sensing`, version 2).
+
+    ``meta`` carries ``camera`` (the :class:`pomdp.sensing.CameraModel` fields), ``regions``
+    ``[rows, cols]``, ``source`` and anything else to report under ``fit``.
+    """
+    if not train:
+        raise ValueError("calibration: no training records")
+    regions = tuple(int(x) for x in meta.get("regions", (3, 3)))
+    assert len(regions) == 2
+    fitted = fit_rates(train)
+    ops = _operators(fitted, DISTANCE_EDGES_M)
+    cfg = _sp_config(ops, (regions[0], regions[1]))
+    p_state = clutter_prior(train)
+    outcomes = pipeline_outcomes(train, cfg, p_state)
+    inv = [o for o in outcomes if o["in_scene"] and o["distance_m"] is not None]
+    outv = [o for o in outcomes if not o["in_scene"]]
+    if len(inv) < 4:
+        raise ValueError(f"calibration: only {len(inv)} views with the target in the scene")
+    d = np.array([o["distance_m"] for o in inv])
+    th = np.array([o["bearing_deg"] or 0.0 for o in inv])
+    det = np.array([o["detected"] for o in inv])
+    vs = fit_vs_model(d, th, det)
+    eps = (sum(o["detected"] for o in outv) + 0.5) / (len(outv) + 1.0)
+    camera = dict(meta["camera"])
+    doc: dict[str, Any] = {
+        "version": 2,
+        "source": str(meta.get("source", "calibrate")),
+        "camera": camera,
+        "vs": {
+            "p_max": vs["p_max"],
+            "mu_m": vs["mu_m"],
+            "sigma_m": vs["sigma_m"],
+            "sigma_bearing_deg": vs["sigma_bearing_deg"],
+            "false_positive": round(eps, 4),
+        },
+        "sp": {
+            "regions": list(regions),
+            "distance_edges_m": list(DISTANCE_EDGES_M),
+            "operators": {
+                name: {k: f[k] for k in ("tpr", "fpr", "cost_units", "level", "rates")}
+                for name, f in fitted.items()
+            },
+        },
+        "recogniser": {
+            k: v for k, v in fit_recogniser(train).items() if k != "counts"
+        },
+    }
+    doc["fit"] = {
+        "method": "operator rates by region state and distance (shrunk counts); VS curve by "
+        "Bernoulli maximum likelihood (scipy L-BFGS-B) on SP-pipeline replays",
+        "train_views": len(train),
+        "heldout_views": len(heldout),
+        "neg_log_likelihood": vs["neg_log_likelihood"],
+        "pipeline": _pipeline_summary(outcomes),
+        "detection_by_distance": _binned_rate(d, det, DISTANCE_EDGES_M),
+        "operator_counts": {name: f["counts"] for name, f in fitted.items()},
+        "recogniser_counts": fit_recogniser(train)["counts"],
+        "clutter_prior": [[round(float(v), 4) for v in row] for row in p_state],
+        **{k: v for k, v in meta.items() if k not in ("camera", "regions", "source")},
+    }
+    if heldout:
+        doc["heldout"] = heldout_check(doc, heldout, cfg, p_state)
+    return doc
+
+
+def _pipeline_summary(outcomes: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    inv = [o for o in outcomes if o["in_scene"]]
+    outv = [o for o in outcomes if not o["in_scene"]]
+    rate = lambda xs, k: round(sum(bool(x[k]) for x in xs) / len(xs), 4) if xs else None  # noqa: E731
+    return {
+        "views_target_in_scene": len(inv),
+        "views_target_not_in_scene": len(outv),
+        "detected_in_scene": rate(inv, "detected"),
+        "right_region_in_scene": rate(inv, "localised"),
+        "sibling_declared_in_scene": rate(inv, "sibling_declared"),
+        "detected_not_in_scene": rate(outv, "detected"),
+        "sibling_declared_not_in_scene": rate(outv, "sibling_declared"),
+        "mean_operator_steps": round(float(np.mean([o["steps"] for o in outcomes])), 3),
+    }
+
+
+def heldout_check(
+    doc: Mapping[str, Any],
+    heldout: Sequence[Record],
+    cfg: SPConfig,
+    p_state: npt.NDArray[np.float64],
+) -> dict[str, Any]:
+    """Predicted against observed on held-out worlds: the pipeline's detection rate by distance
+    (fitted VS curve vs replayed SP) and each operator's positive rate by region state."""
+    vs = doc["vs"]
+    params = (vs["p_max"], vs["mu_m"], vs["sigma_m"], vs["sigma_bearing_deg"])
+    outcomes = pipeline_outcomes(heldout, cfg, p_state)
+    inv = [o for o in outcomes if o["in_scene"] and o["distance_m"] is not None]
+    bins = []
+    if inv:
+        d = np.array([o["distance_m"] for o in inv])
+        th = np.array([o["bearing_deg"] or 0.0 for o in inv])
+        y = np.array([o["detected"] for o in inv], dtype=float)
+        pred = vs_probability(params, d, th)
+        b = _bins(DISTANCE_EDGES_M, d)
+        for k in range(len(DISTANCE_EDGES_M) - 1):
+            sel = b == k
+            if sel.any():
+                bins.append(
+                    {
+                        "distance_m": round((DISTANCE_EDGES_M[k] + DISTANCE_EDGES_M[k + 1]) / 2, 3),
+                        "n": int(sel.sum()),
+                        "observed": round(float(y[sel].mean()), 4),
+                        "predicted": round(float(pred[sel].mean()), 4),
+                    }
+                )
+    weights = np.array([x["n"] for x in bins], dtype=float)
+    errs = np.array([abs(x["observed"] - x["predicted"]) for x in bins])
+    ops_check: dict[str, Any] = {}
+    models = {o.name: o for o in cfg.operators}
+    rows = _region_rows(heldout)
+    for name, op in models.items():
+        per_state = {}
+        for state in REGION_STATES:
+            sel = [(d, ops[name]) for st, d, ops in rows if st == state and name in ops]
+            if not sel:
+                continue
+            obs = float(np.mean([z for _, z in sel]))
+            pred_s = float(np.mean([op.p_positive(state, d) for d, _ in sel]))
+            per_state[state] = {
+                "n": len(sel), "observed": round(obs, 4), "predicted": round(pred_s, 4)
+            }
+        ops_check[name] = per_state
+    eps_obs = [o["detected"] for o in outcomes if not o["in_scene"]]
+    return {
+        "views": len(heldout),
+        "detection_by_distance": bins,
+        "detection_mean_abs_error": round(float((weights * errs).sum() / weights.sum()), 4)
+        if bins
+        else None,
+        "false_positive_observed": round(float(np.mean(eps_obs)), 4) if eps_obs else None,
+        "false_positive_predicted": vs["false_positive"],
+        "pipeline": _pipeline_summary(outcomes),
+        "operators": ops_check,
+    }
+
+
+def camera_fields(camera: CameraModel) -> dict[str, Any]:
+    return {
+        "horizontal_fov_deg": camera.horizontal_fov_deg,
+        "range_m": camera.range_m,
+        "width_px": camera.width_px,
+        "height_px": camera.height_px,
+        "height_m": camera.height_m,
+        "pitch_deg": camera.pitch_deg,
+        "object_height_m": camera.object_height_m,
+    }
+
+
+def write_plots(doc: Mapping[str, Any], records: Sequence[Record], png_path: Path) -> None:
+    """PNG: the pipeline's detection curve (fit, training bins, held-out bins), each operator's
+    rate by region state against distance, and the recogniser's rates."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    vs = doc["vs"]
+    params = (vs["p_max"], vs["mu_m"], vs["sigma_m"], vs["sigma_bearing_deg"])
+    ops = doc["sp"]["operators"]
+    fig, axes = plt.subplots(1, 2 + len(ops), figsize=(4.2 * (2 + len(ops)), 3.8))
+    ax = axes[0]
+    xs = np.linspace(0.0, float(doc["camera"]["range_m"]) + 0.5, 200)
+    for theta in (0.0, 15.0, 25.0):
+        ax.plot(xs, vs_probability(params, xs, np.full_like(xs, theta)), label=f"fit θ={theta:g}°")
+    train_bins = [b for b in doc["fit"]["detection_by_distance"] if b["rate"] is not None]
+    ax.plot([b["distance_m"] for b in train_bins], [b["rate"] for b in train_bins], "ko",
+            label="train")  # fmt: skip
+    held = doc.get("heldout", {}).get("detection_by_distance", [])
+    if held:
+        ax.plot([b["distance_m"] for b in held], [b["observed"] for b in held], "rs",
+                label="held-out")  # fmt: skip
+    ax.axhline(vs["false_positive"], color="grey", ls=":", label="ε")
+    ax.set(xlabel="target distance (m)", ylabel="p(SP declares a region)", ylim=(0, 1),
+           title="VS: whole SP pipeline")  # fmt: skip
+    ax.legend(fontsize=7)
+    edges = doc["sp"]["distance_edges_m"]
+    mids = [(a + b) / 2 for a, b in zip(edges[:-1], edges[1:])]
+    for ax, (name, op) in zip(axes[1:], ops.items()):
+        for state in REGION_STATES:
+            ax.plot(mids, op["rates"][state], marker="o", label=state)
+        ax.set(xlabel="distance (m)", ylabel="p(positive)", ylim=(0, 1),
+               title=f"{name} ({op['level']})")  # fmt: skip
+        ax.legend(fontsize=7)
+    ax = axes[-1]
+    rec = doc.get("recogniser")
+    if rec:
+        e = rec["distance_edges_m"]
+        m = [(a + b) / 2 for a, b in zip(e[:-1], e[1:])]
+        for key in ("correct", "confused", "precision"):
+            ax.plot(m, rec[key], marker="o", label=key)
+        ax.set(xlabel="distance (m)", ylim=(0, 1), title="recogniser")
+        ax.legend(fontsize=7)
+    fig.suptitle(f"{doc['source']}: {len(records)} views")
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=90, metadata={"Software": None})
+    plt.close(fig)

@@ -1,0 +1,106 @@
+"""Fitting the sensing model from calibration records: synthetic records of a known sensor."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from pomdp.calibration import fit_sensing_model, replay, write_plots
+from pomdp.sensing import parse_sensing_model
+from pomdp.sp_pomdp import SPConfig
+
+TRUE = {  # operator -> state -> rate (distance-free except features, which fades past 2.5 m)
+    "colour": {"target": 0.85, "distractor": 0.8, "other": 0.08, "empty": 0.02},
+    "shape": {"target": 0.5, "distractor": 0.45, "other": 0.1, "empty": 0.02},
+    "features": {"target": 0.9, "distractor": 0.05, "other": 0.02, "empty": 0.01},
+}
+CAMERA = {"horizontal_fov_deg": 60.0, "range_m": 4.0, "width_px": 320, "height_px": 240}
+
+
+def _rate(op, state, d):
+    r = TRUE[op][state]
+    if op == "features" and state == "target" and d > 2.5:
+        r = 0.1
+    return r
+
+
+def _records(n, seed):
+    rng = np.random.default_rng(seed)
+    out = []
+    for v in range(n):
+        t = int(rng.integers(9)) if rng.random() < 0.6 else -1
+        regions = []
+        for r in range(9):
+            d = float(rng.uniform(0.8, 4.0))
+            state = "target" if r == t else str(rng.choice(["distractor", "other", "empty"],
+                                                           p=[0.2, 0.3, 0.5]))  # fmt: skip
+            ops = {op: bool(rng.random() < _rate(op, state, d)) for op in TRUE}
+            regions.append({"state": state, "distance_m": d, "n_cells": 3,
+                            "cells_distance_m": d, "ops": ops})  # fmt: skip
+        td = regions[t]["distance_m"] if t >= 0 else None
+        out.append({"world_seed": seed, "view": v, "target_region": t, "target_distance_m": td,
+                    "target_bearing_deg": float(rng.uniform(-25, 25)) if t >= 0 else None,
+                    "regions": regions,
+                    "visible": [{"name": "a1", "cls": "a", "distance_m": 1.2}],
+                    "recognised": [{"reported": "a1", "cls": "a", "distance_m": 1.2,
+                                    "correct": bool(rng.random() < 0.8)}]})  # fmt: skip
+    return out
+
+
+@pytest.fixture(scope="module")
+def fitted():
+    train, held = _records(300, 1), _records(120, 2)
+    return fit_sensing_model(train, held, {"camera": CAMERA, "regions": [3, 3],
+                                           "source": "synthetic"}), train  # fmt: skip
+
+
+def test_rates_recover_the_sensor_by_state_and_distance(fitted):
+    doc, _ = fitted
+    ops = doc["sp"]["operators"]
+    assert ops["colour"]["rates"]["distractor"][3] == pytest.approx(0.8, abs=0.12)
+    assert ops["features"]["rates"]["distractor"][3] < 0.15
+    near, far = ops["features"]["rates"]["target"][2], ops["features"]["rates"]["target"][-1]
+    assert near > 0.75 and far < 0.35
+    assert ops["features"]["level"] == "instance" and ops["colour"]["level"] == "class"
+    # the document is a valid version-2 sensing model
+    model = parse_sensing_model(json.loads(json.dumps(doc)))
+    assert model.recogniser is not None and model.recogniser.rates(1.2)[2] > 0.6
+
+
+def test_pipeline_replay_and_heldout_check(fitted):
+    """Replayed through the SP, near targets are found in their region (feature matching tells
+    them from siblings there); the held-out check compares the fitted curve with replays."""
+    doc, train = fitted
+    model = parse_sensing_model(json.loads(json.dumps(doc)))
+    cfg = SPConfig.from_sensing(model.sp)
+    p_state = np.asarray(doc["fit"]["clutter_prior"])
+    near = [r for r in train if r["target_region"] >= 0 and r["target_distance_m"] < 2.3]
+    right = sum(replay(r, cfg, p_state)[0] == r["target_region"] for r in near)
+    # the ceiling is about 0.85 x 0.9: colour misses 15% of targets and then nothing looks again
+    assert len(near) > 40 and right / len(near) > 0.7
+    near_sib = [r for r in train if r["target_region"] < 0
+                and all(g["distance_m"] < 2.3 for g in r["regions"] if g["state"] == "distractor")
+                and any(g["state"] == "distractor" for g in r["regions"])]  # fmt: skip
+    sib = sum(replay(r, cfg, p_state)[0] is not None for r in near_sib)
+    assert near_sib and sib / len(near_sib) < 0.15
+    held = doc["heldout"]
+    assert held["views"] == 120 and held["detection_mean_abs_error"] < 0.25
+    assert held["operators"]["colour"]["distractor"]["observed"] > 0.6
+
+
+def test_replay_never_repeats_a_pair(fitted):
+    doc, train = fitted
+    model = parse_sensing_model(json.loads(json.dumps(doc)))
+    cfg = SPConfig.from_sensing(model.sp)
+    p_state = np.tile([0.2, 0.3, 0.5], (9, 1))
+    region, conf, steps = replay(train[0], cfg, p_state)
+    assert steps <= 27 and 0.0 <= conf <= 1.0
+
+
+def test_plot_is_written(fitted, tmp_path):
+    doc, train = fitted
+    png = tmp_path / "cal.png"
+    write_plots(doc, train, png)
+    assert png.stat().st_size > 10_000
