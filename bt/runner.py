@@ -135,7 +135,9 @@ def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.G
     if sim == "bullet":
         from robot.bullet.backend import BulletBackend
 
-        return BulletBackend(world, gui=gui)
+        rec = sensing.recogniser
+        conf = None if rec is None else (lambda d: float(rec.rates(d)[2]))
+        return BulletBackend(world, gui=gui, confidence=conf)
     raise AspPomdpError(f"--sim: unknown simulator {sim!r} (bullet, grid)")
 
 

@@ -9,6 +9,7 @@ later navigations of the same backend.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +19,7 @@ from robot.backend import Pose2D
 from robot.bullet.camera import CameraConfig, render
 from robot.bullet.navigation import BulletNavigation, NavConfig, wrap_angle
 from robot.bullet.robot import DiffDriveRobot
-from robot.bullet.scene import BulletScene, SceneConfig
+from robot.bullet.scene import BulletScene, SceneConfig, default_confidence
 from robot.bullet.studio import appearance_model, instance_model
 from robot.bullet.world import BulletWorld, PhysicsConfig
 from robot.floorplan import FloorPlan
@@ -52,8 +53,11 @@ class BulletBackend:
         physics: PhysicsConfig | None = None,
         scene: SceneConfig | None = None,
         turn: TurnConfig | None = None,
+        confidence: Callable[[float], float] | None = None,
     ) -> None:
         self.world = world
+        # the recogniser's confidence at a distance (calibrated precision, from bt)
+        self.confidence = confidence or default_confidence
         self.floorplan: FloorPlan = world.floorplan
         self.camera = camera or CameraConfig()
         self.nav_config = nav or NavConfig()
@@ -113,6 +117,7 @@ class BulletBackend:
             self.model,
             self.scene_config,
             instance_models=self.instance,
+            confidence=self.confidence,
         )
 
     def observe(self, look_at: Cell) -> BulletScene:

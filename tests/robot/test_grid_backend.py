@@ -56,9 +56,9 @@ def test_closed_door_blocks_and_names_the_room(office_backend):
     assert again.state == "unreachable"
 
 
-def test_operator_rates_are_sampled_from_the_calibrated_model(office_backend):
-    """On the target's region the colour operator fires at about fpr + (tpr - fpr)·v; elsewhere
-    at about fpr."""
+def test_operator_answers_follow_the_region_state_and_repeat_within_a_view(office_backend):
+    """Over fresh views, an operator on the target's region fires at its calibrated rate for the
+    region's state and distance; asked again on one view it gives the same answer."""
     backend, sensing = office_backend
     target = backend.target_cell
     assert target is not None
@@ -66,14 +66,36 @@ def test_operator_rates_are_sampled_from_the_calibrated_model(office_backend):
     scene = backend.observe(target)
     region = int(scene.region_of_cells(np.array([target]))[0])
     assert region >= 0
-    hits = sum(scene.apply("colour", region, "printer").detected for _ in range(2000))
+    state, d = scene.region_states("printer")[region]
+    assert state == "target"
+    first = scene.apply("colour", region, "printer")
+    assert all(scene.apply("colour", region, "printer") == first for _ in range(20))
+    hits = sum(backend.observe(target).apply("colour", region, "printer").detected
+               for _ in range(2000))  # fmt: skip
     colour = next(o for o in sensing.sp.operators if o.name == "colour")
-    v = scene._target_region()[1]
-    expected = colour.fpr + (colour.tpr - colour.fpr) * v
-    assert abs(hits / 2000 - expected) < 0.04
-    other = (region + 1) % 9
-    false_hits = sum(scene.apply("colour", other, "printer").detected for _ in range(2000))
-    assert false_hits / 2000 < colour.fpr + 0.01
+    assert abs(hits / 2000 - float(colour.p_positive("target", d))) < 0.04
+
+
+def test_region_states_name_distractors_and_other_objects(office_backend):
+    """A region holding only a same-class object is a distractor region for that class and an
+    'other' region for another class; an object-free region is empty."""
+    backend, _ = office_backend
+    world = backend.world
+    _drive(backend.navigate((2, 9)))
+    scene = backend.observe((4, 10))
+    cells = np.array([o.cell for o in world.objects])
+    regions = scene.region_of_cells(cells)
+    seen = [(o, int(r)) for o, r in zip(world.objects, regions) if r >= 0]
+    assert seen
+    obj, r = next((o, r) for o, r in seen if o.name != world.target.name)
+    same_class = {o.cls for o, rr in seen if rr == r and o.name != world.target.name}
+    if world.target.name not in {o.name for o, rr in seen if rr == r}:
+        assert scene.region_states(obj.cls)[r][0] == "distractor"
+        other_cls = next(c for c in ("laptop", "router", "phone", "camera") if c not in same_class)
+        assert scene.region_states(other_cls)[r][0] == "other"
+    occupied = {rr for _, rr in seen}
+    empty = [k for k in range(9) if k not in occupied]
+    assert all(scene.region_states(obj.cls)[k][0] == "empty" for k in empty)
 
 
 def test_seen_objects_are_in_view_and_not_the_target(office_backend):
