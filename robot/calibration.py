@@ -339,6 +339,8 @@ def record_view(
         if o.name != view.target and n >= min_px:
             visible.append({"name": o.name, "cls": o.cls, "distance_m": _r(d), "px": n})
     recogniser, recognised = _recognised(scene, rig, px_by_name, foot, heading)
+    # As seen_objects() does: a report of the target's own name is not told to the KB.
+    recognised = [r for r in recognised if r["reported"] != view.target]
     t3 = time.perf_counter()
 
     seen = np.flatnonzero(cell_region >= 0)

@@ -111,6 +111,7 @@ def test_cells_and_visible_objects(records):
     names = {v["name"] for v in rec["visible"]}
     assert "printer1" not in names and names <= {o.name for o in OBJECTS}
     assert all(v["px"] >= 20 for v in rec["visible"])
+    assert all(r["reported"] != x["target"] for x in records for r in x["recognised"])
     for r in rec["recognised"]:
         assert set(r) == {"reported", "cls", "distance_m", "score", "correct", "truth"}
         assert r["correct"] == (r["truth"] == r["reported"])
