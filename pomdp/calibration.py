@@ -31,6 +31,7 @@ prior from the frequency of its states in the training views.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -155,7 +156,8 @@ def replay(
     p_state: npt.NDArray[np.float64],
     in_scene: float = SCENE_PRIOR_IN,
 ) -> tuple[int | None, float, int]:
-    """Run the SP controller on a recorded view: ``(declared region or None, confidence, steps)``."""
+    """Run the SP controller on a recorded view: ``(declared region or None, confidence,
+    steps)``."""
     regions = record["regions"]
     n_r = len(regions)
     cells = np.array([float(reg.get("n_cells") or 0) for reg in regions])
@@ -227,7 +229,7 @@ def pipeline_outcomes(
     """Replay every view: target in scene, its distance and bearing, what the SP declared."""
     out = []
     for rec in records:
-        region, conf, steps = replay(rec, cfg, p_state)
+        region, _conf, steps = replay(rec, cfg, p_state)
         t = int(rec.get("target_region", -1))
         out.append(
             {
@@ -245,7 +247,9 @@ def pipeline_outcomes(
     return out
 
 
-def _binned_rate(d: npt.ArrayLike, y: npt.ArrayLike, edges: Sequence[float]) -> list[dict[str, Any]]:
+def _binned_rate(
+    d: npt.ArrayLike, y: npt.ArrayLike, edges: Sequence[float]
+) -> list[dict[str, Any]]:
     d = np.asarray(d, dtype=np.float64)
     y = np.asarray(y, dtype=np.float64)
     b = _bins(edges, d)
@@ -345,9 +349,7 @@ def fit_sensing_model(
                 for name, f in fitted.items()
             },
         },
-        "recogniser": {
-            k: v for k, v in fit_recogniser(train).items() if k != "counts"
-        },
+        "recogniser": {k: v for k, v in fit_recogniser(train).items() if k != "counts"},
     }
     doc["fit"] = {
         "method": "operator rates by region state and distance (shrunk counts); VS curve by "
@@ -427,7 +429,9 @@ def heldout_check(
             obs = float(np.mean([z for _, z in sel]))
             pred_s = float(np.mean([op.p_positive(state, d) for d, _ in sel]))
             per_state[state] = {
-                "n": len(sel), "observed": round(obs, 4), "predicted": round(pred_s, 4)
+                "n": len(sel),
+                "observed": round(obs, 4),
+                "predicted": round(pred_s, 4),
             }
         ops_check[name] = per_state
     eps_obs = [o["detected"] for o in outcomes if not o["in_scene"]]
@@ -484,7 +488,7 @@ def write_plots(doc: Mapping[str, Any], records: Sequence[Record], png_path: Pat
            title="VS: whole SP pipeline")  # fmt: skip
     ax.legend(fontsize=7)
     edges = doc["sp"]["distance_edges_m"]
-    mids = [(a + b) / 2 for a, b in zip(edges[:-1], edges[1:])]
+    mids = [(a + b) / 2 for a, b in itertools.pairwise(edges)]
     for ax, (name, op) in zip(axes[1:], ops.items()):
         for state in REGION_STATES:
             ax.plot(mids, op["rates"][state], marker="o", label=state)
@@ -495,7 +499,7 @@ def write_plots(doc: Mapping[str, Any], records: Sequence[Record], png_path: Pat
     rec = doc.get("recogniser")
     if rec:
         e = rec["distance_edges_m"]
-        m = [(a + b) / 2 for a, b in zip(e[:-1], e[1:])]
+        m = [(a + b) / 2 for a, b in itertools.pairwise(e)]
         for key in ("correct", "confused", "precision"):
             ax.plot(m, rec[key], marker="o", label=key)
         ax.set(xlabel="distance (m)", ylim=(0, 1), title="recogniser")

@@ -101,7 +101,9 @@ class ExistenceTracker:
         self._p_absent = _clip01(new)
         return self._p_absent
 
-    def update_likelihood(self, belief: FloatArray, likelihood: FloatArray, detected: bool) -> float:
+    def update_likelihood(
+        self, belief: FloatArray, likelihood: FloatArray, detected: bool
+    ) -> float:
         """:meth:`update` with the scene's likelihood over states (1 off the scene)."""
         pa = self._p_absent
         pe = 1.0 - pa

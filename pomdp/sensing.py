@@ -48,6 +48,7 @@ negative observation from ever raising the belief of the viewed set.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from dataclasses import dataclass
@@ -305,7 +306,9 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
     recogniser = None
     if "recogniser" in root:
         rd = v.obj(root["recogniser"], "recogniser")
-        r_edges = v.edges(v.key(rd, "distance_edges_m", "recogniser"), "recogniser.distance_edges_m")
+        r_edges = v.edges(
+            v.key(rd, "distance_edges_m", "recogniser"), "recogniser.distance_edges_m"
+        )
         n = len(r_edges) - 1
         recogniser = RecogniserModel(
             r_edges,
@@ -371,7 +374,7 @@ class _Validator:
             and len(value) >= 2
             and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
             and all(math.isfinite(x) and x >= 0 for x in value)
-            and all(a < b for a, b in zip(value, value[1:]))
+            and all(a < b for a, b in itertools.pairwise(value))
         )
         if not ok:
             self.fail(where, f"expected at least two increasing distances >= 0, got {value!r}")

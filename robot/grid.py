@@ -27,7 +27,7 @@ All randomness comes from the one ``numpy.random.Generator`` passed in.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -126,7 +126,9 @@ class GridScene:
         return np.where(self._in_view[cells[:, 0], cells[:, 1]], reg, -1).astype(np.int64)
 
     def _distance_m(self, cell: Cell) -> float:
-        return math.hypot(cell[0] - self._vp[0], cell[1] - self._vp[1]) * self._b.sensing.cell_size_m
+        return (
+            math.hypot(cell[0] - self._vp[0], cell[1] - self._vp[1]) * self._b.sensing.cell_size_m
+        )
 
     def region_states(self, target_class: str) -> list[tuple[str, float]]:
         """Per region, its state for a target of ``target_class`` and the distance of what

@@ -96,7 +96,7 @@ def test_replay_never_repeats_a_pair(fitted):
     model = parse_sensing_model(json.loads(json.dumps(doc)))
     cfg = SPConfig.from_sensing(model.sp)
     p_state = np.tile([0.2, 0.3, 0.5], (9, 1))
-    region, conf, steps = replay(train[0], cfg, p_state)
+    _region, conf, steps = replay(train[0], cfg, p_state)
     assert steps <= 27 and 0.0 <= conf <= 1.0
 
 

@@ -42,7 +42,7 @@ def test_no_operator_is_repeated_on_an_emptied_region():
 def test_lookahead_values_of_terminal_actions_are_their_rewards():
     """A terminal action's value is its expected reward (it leads to 'done', worth 0)."""
     cfg = CALIBRATED
-    T, Z, R = sp_tensors(cfg)
+    T, _Z, R = sp_tensors(cfg)
     sp = SceneProcessor(cfg, _scene_prior(cfg.n_regions, 0.5, 3))
     q = sp.action_values()
     terminal = np.arange(cfg.n_apply, T.shape[0])
