@@ -6,7 +6,8 @@ kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and
 
 Time (DESIGN 6): a VS action costs 1 unit plus ``travel_cost`` per cell driven plus the cost of
 the SP operators it ran; a question costs 2 units. What one action or question teaches (objects
-seen, a closed door, an answer) is told to the KB as one batch at a new KB step (:class:`bt.knowledge.MissionKB`).
+seen, a closed door, an answer) is told to the KB as one batch at a new KB step
+(:class:`bt.knowledge.MissionKB`).
 """
 
 from __future__ import annotations
