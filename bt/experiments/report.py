@@ -82,6 +82,7 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
     }
     if exp.name == "robot-baselines":
         doc["time_ratio_vs_ours"] = _time_ratios(rows)
+        doc["trials_solved_by_both"] = _solved_by_both(rows)
     if exp.name == "merging":
         doc["share_error_le_5"] = {
             label: round(float(np.mean([_error(r) <= 5 for r in rs])), 6)
@@ -101,20 +102,30 @@ def _error(row: dict[str, Any]) -> float:
 
 
 def _time_ratios(rows: Sequence[dict[str, Any]]) -> dict[str, float | None]:
-    """Per target, mean time of a strategy over mean time of ours; averaged over targets."""
-    times: dict[tuple[str, str], list[float]] = {}
+    """Per strategy, its total time over ours on the trials that both solved (the same seed and
+    target, both successful); ``None`` when no trial was solved by both."""
+    solved: dict[str, dict[tuple[Any, Any], float]] = {}
     for r in rows:
-        times.setdefault((r["point"], r["target"]), []).append(float(r["time_units"]))
-    targets = sorted({t for _, t in times})
+        if r.get("success"):
+            solved.setdefault(r["point"], {})[(r["seed"], r["target"])] = float(r["time_units"])
+    ours = solved.get("ours", {})
     out: dict[str, float | None] = {}
-    for strategy in sorted({p for p, _ in times}):
-        ratios = [
-            np.mean(times[(strategy, t)]) / np.mean(times[("ours", t)])
-            for t in targets
-            if (strategy, t) in times and ("ours", t) in times and np.mean(times[("ours", t)]) > 0
-        ]
-        out[strategy] = round(float(np.mean(ratios)), 6) if ratios else None
+    for strategy in sorted({r["point"] for r in rows}):
+        mine = solved.get(strategy, {})
+        both = sorted(set(mine) & set(ours), key=repr)
+        den = sum(ours[k] for k in both)
+        out[strategy] = round(sum(mine[k] for k in both) / den, 6) if both and den > 0 else None
     return out
+
+
+def _solved_by_both(rows: Sequence[dict[str, Any]]) -> dict[str, int]:
+    """Per strategy, how many trials it and ours both solved (what its time ratio averages)."""
+    solved: dict[str, set[tuple[Any, Any]]] = {}
+    for r in rows:
+        if r.get("success"):
+            solved.setdefault(r["point"], set()).add((r["seed"], r["target"]))
+    ours = solved.get("ours", set())
+    return {p: len(solved.get(p, set()) & ours) for p in sorted({r["point"] for r in rows})}
 
 
 def write_csv(path: Path, rows: Sequence[dict[str, Any]]) -> None:

@@ -146,3 +146,21 @@ def test_scenario_error_survives_a_process_boundary():
 
     err = pickle.loads(pickle.dumps(ScenarioError("f.toml", "targets", "unknown object")))
     assert str(err) == "f.toml: targets: unknown object" and err.key == "targets"
+
+
+def test_time_ratios_use_trials_both_strategies_solved():
+    """A trial one strategy failed counts for neither: ratios pair solved trials by seed."""
+    from bt.experiments.report import _solved_by_both, _time_ratios
+
+    rows = [
+        {"point": "ours", "seed": 1, "target": "a", "success": True, "time_units": 10.0},
+        {"point": "ours", "seed": 2, "target": "a", "success": True, "time_units": 20.0},
+        {"point": "ours", "seed": 3, "target": "a", "success": False, "time_units": 100.0},
+        {"point": "heuristic", "seed": 1, "target": "a", "success": True, "time_units": 25.0},
+        {"point": "heuristic", "seed": 2, "target": "a", "success": False, "time_units": 100.0},
+        {"point": "heuristic", "seed": 3, "target": "a", "success": True, "time_units": 30.0},
+    ]
+    ratios = _time_ratios(rows)
+    assert ratios["ours"] == pytest.approx(1.0)
+    assert ratios["heuristic"] == pytest.approx(2.5)  # seed 1 only
+    assert _solved_by_both(rows) == {"heuristic": 1, "ours": 2}
