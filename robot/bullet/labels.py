@@ -4,11 +4,11 @@ An object's label is a ``rows x cols`` grid of black cells and cells of the mode
 colour, drawn from a generator seeded by ``crc32(name)``. Black and body colour rather than
 black and white: the colour operator's hue back-projection sees only the class's hue, and the
 shape operator's silhouette (saturated or dark pixels) has no holes where white cells would
-read as floor. Drawn from the name: any name, bundled or user class, present or made-up, has one, and it is the
-same on every machine. Every row holds both colours. The grid is written as a PNG
-(``LABEL_CELL_PX`` texels a cell) into the user cache, ``<cache>/labels``, and put on the
-model's label band (:func:`robot.bullet.models.label_band`) with ``changeVisualShape``;
-TinyRenderer shows it in ``DIRECT`` mode.
+read as floor. Drawn from the name: any name, bundled or user class, present or made-up, has
+one, and it is the same on every machine. Every row holds both colours. The grid is written as a
+PNG (``LABEL_CELL_PX`` texels a cell) into the user cache, ``<cache>/labels``, and put on the
+band round the model's label tag (:func:`robot.bullet.models.label_tag`, one size on every
+class) with ``changeVisualShape``; TinyRenderer shows it in ``DIRECT`` mode.
 """
 
 from __future__ import annotations

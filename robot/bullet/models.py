@@ -6,15 +6,19 @@ tower, a monitor on a stand, a flat keyboard, ...). Variant ``v`` of a class sca
 a few per cent and shifts the hue by a few degrees, drawn from a generator seeded by
 ``(class, v)``, so the models are the same on every machine.
 
+Models stay under about 0.33 m tall, tag included, so that from 1.2 to 2.5 m an object's tag is
+in the same image region as its body (the camera is 0.485 m high, pitched 15 degrees down).
 Footprints stay within ``MAX_FOOTPRINT_M`` square so an object standing in a cell quadrant leaves
 the cell-centre lines free for the robot (objects sit 0.25 m off the centre of a 1 m cell).
 
-Every model also carries a *label*: a band wrapped round the four vertical sides of its tallest
-body part (4 mm proud of it), mid-height, with texture coordinates that show the whole label on
-each side, read left to right from outside, so it is seen from every yaw. The band is white in
-the URDF; the instance's own black/white code pattern is a texture put on it at load time
-(:mod:`robot.bullet.labels`), so one model file serves every instance of the variant. Bands
-under 3.5 cm tall carry one code row, taller ones two.
+Every model also carries a *label tag*: a box of body colour, ``TAG_WIDTH_M`` square and
+``TAG_HEIGHT_M`` tall, of one size on every class, resting on top of whatever lies under its
+footprint (it is centred on the model's). Round its four sides runs the label band (4 mm proud),
+one face a side, with texture coordinates that show the whole two-row label on each face, read
+left to right from outside, so it is seen from every yaw and its cells are as large in the image
+for a keyboard as for a printer. The band is white in the URDF; the instance's own code pattern
+is a texture put on it at load time (:mod:`robot.bullet.labels`), so one model file serves every
+instance of the variant.
 
 A model is written as one URDF per variant (``<cls>_<v>.urdf``) with one OBJ per colour
 (``<cls>_<v>_body.obj``, ``<cls>_<v>_trim.obj``, ``<cls>_<v>_label.obj``, the last with ``vt``
@@ -40,9 +44,12 @@ MAX_FOOTPRINT_M = 0.22
 VARIANTS = 3
 TRIM_RGBA = (0.18, 0.18, 0.2, 1.0)
 LABEL_RGBA = (1.0, 1.0, 1.0, 1.0)  # the texture's colours show unchanged
+LABEL_ROWS = 2
 LABEL_COLS = 5
-LABEL_MAX_HEIGHT_M = 0.07
 LABEL_PROUD_M = 0.004
+# One tag size for every class: 2 x 5 cells of 2.8 x 4 cm, about 4 px a cell at 2 m.
+TAG_WIDTH_M = 0.14
+TAG_HEIGHT_M = 0.08
 ROLES = ("body", "trim", "label")
 
 Part = tuple[trimesh.Trimesh, str]  # mesh, "body" or "trim"
@@ -74,7 +81,7 @@ def _laptop(s: np.ndarray) -> list[Part]:
 
 
 def _desktop(s: np.ndarray) -> list[Part]:
-    d, w, h = 0.2 * s[0], 0.1 * s[1], 0.32 * s[2]
+    d, w, h = 0.2 * s[0], 0.1 * s[1], 0.24 * s[2]
     return [
         (_box((d, w, h), (0, 0, h / 2)), "body"),
         (_box((0.01, w * 0.7, h * 0.25), (d / 2, 0, h * 0.75)), "trim"),
@@ -86,9 +93,9 @@ def _monitor(s: np.ndarray) -> list[Part]:
     w, h = 0.22 * s[1], 0.15 * s[2]
     return [
         (_box((0.1, 0.12, 0.012), (0, 0, 0.006)), "trim"),
-        (_box((0.03, 0.03, 0.1), (-0.02, 0, 0.06)), "trim"),
-        (_box((0.025, w, h), (0, 0, 0.1 + h / 2)), "body"),
-        (_box((0.004, w * 0.88, h * 0.82), (0.014, 0, 0.1 + h / 2)), "trim"),
+        (_box((0.03, 0.03, 0.06), (-0.02, 0, 0.04)), "trim"),
+        (_box((0.025, w, h), (0, 0, 0.06 + h / 2)), "body"),
+        (_box((0.004, w * 0.88, h * 0.82), (0.014, 0, 0.06 + h / 2)), "trim"),
     ]
 
 
@@ -114,7 +121,6 @@ def _scanner(s: np.ndarray) -> list[Part]:
     return [
         (_box((d, w, h), (0, 0, h / 2)), "body"),
         (_box((d * 0.9, w * 0.95, 0.015), (0, 0, h + 0.0075)), "trim"),
-        (_box((0.03, w * 0.3, 0.02), (d / 2 - 0.02, 0, h + 0.025)), "body"),
     ]
 
 
@@ -128,13 +134,12 @@ def _projector(s: np.ndarray) -> list[Part]:
 
 
 def _camera(s: np.ndarray) -> list[Part]:
-    z = 0.16 * s[2]
+    z = 0.12 * s[2]
     return [
         (_cyl(0.012, z, (0, 0, z / 2)), "trim"),
         (_cyl(0.07, 0.01, (0, 0, 0.005)), "trim"),
         (_box((0.07, 0.12 * s[1], 0.08), (0, 0, z + 0.04)), "body"),
         (_cyl(0.03, 0.05, (0.06, 0, z + 0.04), axis="x"), "trim"),
-        (_box((0.03, 0.04, 0.02), (-0.01, 0, z + 0.09)), "body"),
     ]
 
 
@@ -151,7 +156,7 @@ def _phone(s: np.ndarray) -> list[Part]:
 def _router(s: np.ndarray) -> list[Part]:
     d, w, h = 0.13 * s[0], 0.2 * s[1], 0.04 * s[2]
     parts: list[Part] = [(_box((d, w, h), (0, 0, h / 2)), "body")]
-    for y in (-w * 0.4, 0.0, w * 0.4):
+    for y in (-w * 0.45, w * 0.45):  # clear of the label tag
         parts.append((_cyl(0.008, 0.16, (-d / 2 + 0.01, y, h + 0.08)), "trim"))
     return parts
 
@@ -204,19 +209,14 @@ class ObjectModel:
     box_extents_m: tuple[float, float, float]
     box_center_m: tuple[float, float, float]
     mass_kg: float
-    label_rows: int = 2
+    label_rows: int = LABEL_ROWS
     label_cols: int = LABEL_COLS
 
 
-def label_band(part: trimesh.Trimesh) -> tuple[trimesh.Trimesh, int]:
-    """A four-sided band round ``part``'s bounding box, mid-height, with per-side UVs, and
-    the number of code rows it carries. Parts under 8 cm tall get a band of 60% their height
-    (more would hide their body colour)."""
-    lo, hi = part.bounds
-    h = float(hi[2] - lo[2])
-    band = 0.6 * h if h < 0.08 else min(LABEL_MAX_HEIGHT_M, 0.5 * h)
-    zm = float(lo[2] + hi[2]) / 2
-    z0, z1 = zm - band / 2, zm + band / 2
+def label_band(lo: np.ndarray, hi: np.ndarray) -> trimesh.Trimesh:
+    """A four-sided band round the box ``lo``..``hi`` (``LABEL_PROUD_M`` proud, full height),
+    one quad a side, each with UVs spanning the whole label."""
+    z0, z1 = float(lo[2]), float(hi[2])
     x0, y0 = lo[0] - LABEL_PROUD_M, lo[1] - LABEL_PROUD_M
     x1, y1 = hi[0] + LABEL_PROUD_M, hi[1] + LABEL_PROUD_M
     corners = [(x1, y0), (x1, y1), (x0, y1), (x0, y0)]  # counter-clockwise from above
@@ -229,7 +229,22 @@ def label_band(part: trimesh.Trimesh) -> tuple[trimesh.Trimesh, int]:
         faces += [(b, b + 1, b + 2), (b, b + 2, b + 3)]
     mesh = trimesh.Trimesh(np.array(verts), np.array(faces), process=False)
     mesh.visual = trimesh.visual.TextureVisuals(uv=np.array(uv))
-    return mesh, 2 if band >= 0.035 else 1
+    return mesh
+
+
+def label_tag(parts: list[Part]) -> tuple[trimesh.Trimesh, trimesh.Trimesh]:
+    """The tag's body-colour box and its label band, centred on the origin's vertical and
+    resting on the highest part whose footprint it overlaps (so nothing hides its band)."""
+    half = TAG_WIDTH_M / 2 + LABEL_PROUD_M
+    under = [
+        m.bounds[1][2]
+        for m, _ in parts
+        if (m.bounds[:, :2].min(axis=0) < half).all()
+        and (m.bounds[:, :2].max(axis=0) > -half).all()
+    ]
+    z0 = float(max(under, default=0.0))
+    core = _box((TAG_WIDTH_M, TAG_WIDTH_M, TAG_HEIGHT_M), (0.0, 0.0, z0 + TAG_HEIGHT_M / 2))
+    return core, label_band(*core.bounds)
 
 
 def make_model(cls: str, variant: int) -> ObjectModel:
@@ -239,24 +254,24 @@ def make_model(cls: str, variant: int) -> ObjectModel:
     scale = 1.0 + (rng.uniform(-0.08, 0.08, size=3) if variant else np.zeros(3))
     hue = (style.hue_deg + (rng.uniform(-4.0, 4.0) if variant else 0.0)) % 360.0
     parts = style.build(scale)
-    tallest = max((m for m, r in parts if r == "body"), key=lambda m: m.extents[2])
-    label, rows = label_band(tallest)
+    lo, hi = trimesh.util.concatenate([m for m, _ in parts]).bounds
+    # Centre the footprint on the origin, feet on z = 0, and keep it inside the bound; the tag
+    # is added after, at its one size.
+    shift = np.array([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
+    fit = min(1.0, MAX_FOOTPRINT_M / max(hi[0] - lo[0], hi[1] - lo[1]))
+    xf = trimesh.transformations.scale_matrix(fit) @ trimesh.transformations.translation_matrix(
+        shift
+    )
+    for m, _ in parts:
+        m.apply_transform(xf)
+    core, label = label_tag(parts)
+    parts.append((core, "body"))
     meshes = {
         role: trimesh.util.concatenate([m for m, r in parts if r == role])
         for role in ("body", "trim")
         if any(r == role for _, r in parts)
     }
     meshes["label"] = label
-    allm = trimesh.util.concatenate(list(meshes.values()))
-    lo, hi = allm.bounds
-    # Centre the footprint on the origin, feet on z = 0, and keep it inside the bound.
-    shift = np.array([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
-    fit = min(1.0, MAX_FOOTPRINT_M / max(hi[0] - lo[0], hi[1] - lo[1]))
-    xf = trimesh.transformations.scale_matrix(fit) @ trimesh.transformations.translation_matrix(
-        shift
-    )
-    for m in meshes.values():
-        m.apply_transform(xf)
     lo, hi = trimesh.util.concatenate(list(meshes.values())).bounds
     r, g, b = colorsys.hsv_to_rgb(hue / 360.0, 0.85, 0.9)
     ext = tuple(float(v) for v in hi - lo)
@@ -268,7 +283,6 @@ def make_model(cls: str, variant: int) -> ObjectModel:
         box_extents_m=ext,  # type: ignore[arg-type]
         box_center_m=tuple(float(v) for v in (lo + hi) / 2),  # type: ignore[arg-type]
         mass_kg=round(float(600.0 * np.prod(ext) + 0.3), 3),
-        label_rows=rows,
     )
 
 

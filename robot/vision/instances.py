@@ -1,22 +1,25 @@
 """Instance models: what one named object looks like, learned from its own studio views.
 
 Siblings of a class share hue and silhouette; what tells them apart is the code pattern of
-their labels (black and body-colour cells). An :class:`InstanceModel` keeps, per studio view
-(yaws x reference distances), the object's grey-level crop with the mask of its body-colour and
-label pixels, and its median depth; plus the class's hue histogram, to find candidate blobs.
+their labels (black and body-colour cells on the label tag every model carries on top). An
+:class:`InstanceModel` keeps, per studio view (yaws x reference distances), the object's
+brightness (HSV value) crop over the rows of its label tag, with the mask of its body-colour and
+dark pixels there, and its median depth; plus the class's hue histogram, to find candidate blobs.
 
 Matching (:func:`match_instance`): candidate blobs are the class-colour blobs of the image;
-for each, the templates from the reference distance nearest the blob's depth are rescaled to
-that depth and slid over a window round the blob (masked ``TM_CCOEFF_NORMED`` on grey levels, so
-body brightness cancels and the layout of the black label cells decides). A blob narrower than ``min_instance_px`` pixels (about 0.2 m at 2.3 m
-for the 277 px focal length) is too small to resolve a label cell and is not matched: the
-operator then scores 0 rather than guess.
+for each, the templates from the reference distance nearest the blob's depth, and from nearer
+ones (another set of yaws), are rescaled to that depth and slid over a window round the blob
+(masked ``TM_CCOEFF_NORMED`` on HSV value, which gives black cells the same contrast on every
+hue, so body brightness cancels and the layout of the black label cells decides). A blob
+narrower than ``min_instance_px`` pixels (the 0.15 m label tag face-on at 2.6 m for the 277 px
+focal length, 3 px a cell) is too small to resolve a label cell and is not matched: the operator
+then scores 0 rather than guess.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -26,19 +29,21 @@ from robot.vision.appearance import HIST_RANGES, ForegroundConfig, View, saturat
 
 _KERNEL = np.ones((3, 3), np.uint8)
 _BRIDGE = np.ones((9, 5), np.uint8)  # joins a body split by a row of black label cells
+# Black label cells render at value 0 whatever the light; dark grey trim stays above 25.
+LABEL_BLACK_MAX = 15
 
 
 @dataclass(frozen=True)
 class InstanceConfig:
     """Matching thresholds (pixel counts for a 320x240 image)."""
 
-    foreground: ForegroundConfig = ForegroundConfig()
+    foreground: ForegroundConfig = field(default_factory=ForegroundConfig)
     backprojection_min: int = 40
     min_blob_px: int = 30
-    min_instance_px: int = 24
+    min_instance_px: int = 16
     max_blobs: int = 3
     similarity_floor: float = 0.5
-    similarity_threshold: float = 0.75
+    similarity_threshold: float = 0.78
     # The recogniser picks the best of a class's candidates, so it can accept a lower
     # similarity than the operator, which answers "is it this one?" on its own.
     recognise_threshold: float = 0.55
@@ -72,6 +77,20 @@ class Blob:
     centroid_uv: tuple[float, float]
 
 
+def _label_rows(m: npt.NDArray[np.bool_], hsv: npt.NDArray[np.uint8]) -> npt.NDArray[np.bool_]:
+    """``m`` cut to the rows of the label tag: from half a tag face above its top black cell
+    (the tag's top face) to a little below its bottom one. The body is the same on every
+    sibling, so leaving it out of the template leaves only what tells them apart."""
+    black = m & (hsv[..., 2] <= LABEL_BLACK_MAX)
+    if black.sum() < 4:
+        return m
+    ys = np.nonzero(black.any(axis=1))[0]
+    b0, b1 = int(ys.min()), int(ys.max()) + 1
+    keep = np.zeros_like(m)
+    keep[max(0, b0 - (b1 - b0) // 2) : b1 + max(2, (b1 - b0) // 6)] = True
+    return m & keep
+
+
 def fit_instance(
     name: str,
     cls: str,
@@ -86,12 +105,14 @@ def fit_instance(
     templates = []
     for view in views:
         hsv = to_hsv(view.rgb)
-        m = view.mask & (saturated_mask(hsv, fg) | (hsv[..., 2] <= fg.dark_val_max))
+        m = _label_rows(
+            view.mask & (saturated_mask(hsv, fg) | (hsv[..., 2] <= fg.dark_val_max)), hsv
+        )
         if m.sum() < 20:
             continue
         ys, xs = np.nonzero(m)
         r0, r1, c0, c1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
-        grey = cv2.cvtColor(np.ascontiguousarray(view.rgb[r0:r1, c0:c1]), cv2.COLOR_RGB2GRAY)
+        grey = np.ascontiguousarray(hsv[r0:r1, c0:c1, 2])
         depth = float(np.median(view.depth_m[m]))
         templates.append(InstanceTemplate(grey, m[r0:r1, c0:c1].astype(np.uint8) * 255, depth))
     if not templates:
@@ -117,7 +138,7 @@ def blobs_of(
 ) -> list[Blob]:
     """Blobs of ``hit`` after bridging label rows, biggest first, at most ``limit``."""
     joined = cv2.dilate(hit, _BRIDGE)
-    n, labels, stats, cents = cv2.connectedComponentsWithStats(joined, connectivity=8)
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(joined, connectivity=8)
     if n <= 1:
         return []
     own = hit.astype(bool)
@@ -130,16 +151,22 @@ def blobs_of(
         sub = (labels[y : y + h, x : x + w] == i) & own[y : y + h, x : x + w]
         d = float(np.median(depth_m[y : y + h, x : x + w][sub]))
         ys, xs = np.nonzero(sub)
-        out.append(
-            Blob((x, y, w, h), int(areas[i]), d, (float(xs.mean() + x), float(ys.mean() + y)))
+        # The box of the blob's own pixels, not of the bridged (dilated) component.
+        box = (
+            x + int(xs.min()),
+            y + int(ys.min()),
+            int(xs.max() - xs.min()) + 1,
+            int(ys.max() - ys.min()) + 1,
         )
+        out.append(Blob(box, int(areas[i]), d, (float(xs.mean() + x), float(ys.mean() + y))))
     return out
 
 
 def match_blob(
     grey: npt.NDArray[np.uint8], blob: Blob, model: InstanceModel, cfg: InstanceConfig
 ) -> float:
-    """Best masked correlation of ``model``'s templates round ``blob``; -1 when too small."""
+    """Best masked correlation of ``model``'s templates round ``blob`` in ``grey``, the image's
+    HSV value channel (the level the templates hold); -1 when too small."""
     x, y, bw, bh = blob.box
     if bw < cfg.min_instance_px:
         return -1.0
@@ -147,15 +174,19 @@ def match_blob(
     ref = min(model.distances_m, key=lambda d: abs(d - blob.depth_m))
     best = -1.0
     for t in model.templates:
-        if abs(t.depth_m - ref) > 0.3:
+        # The nearest reference distance, and nearer ones (shrunk, not blurred by enlarging):
+        # their yaws sit half a step from the nearest one's.
+        if abs(t.depth_m - ref) > 0.3 and not (blob.depth_m / 1.8 <= t.depth_m <= ref):
             continue
         k = t.depth_m / max(blob.depth_m, 0.05)
         th, tw = round(t.grey.shape[0] * k), round(t.grey.shape[1] * k)
         if th < 6 or tw < 6 or th > h_img or tw > w_img:
             continue
-        mr, mc = max(3, th // 4), max(3, tw // 4)
+        # Slide the template over every placement that covers the blob: trim (stands, posts,
+        # antennas) makes a template taller or wider than the class-colour blob.
+        mr, mc = max(3, th // 4) + max(0, th - bh), max(3, tw // 4) + max(0, tw - bw)
         r0, c0 = max(0, y - mr), max(0, x - mc)
-        r1, c1 = min(h_img, max(y + bh + mr, r0 + th)), min(w_img, max(x + bw + mc, c0 + tw))
+        r1, c1 = min(h_img, y + bh + mr), min(w_img, x + bw + mc)
         win = grey[r0:r1, c0:c1]
         if win.shape[0] < th or win.shape[1] < tw:
             continue
@@ -188,5 +219,5 @@ def match_instance(
     blobs = class_blobs(hsv, depth_m, model.hist, cfg)
     if not blobs:
         return 0.0
-    grey = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2GRAY)
+    grey = np.ascontiguousarray(hsv[..., 2])
     return similarity_score(max(match_blob(grey, b, model, cfg) for b in blobs), cfg)

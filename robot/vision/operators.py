@@ -13,8 +13,9 @@ All work on whole arrays (OpenCV and numpy), never pixel by pixel. Each returns 
   :class:`~robot.vision.instances.InstanceModel` it matches that object's own label-bearing
   templates round the class-colour blobs (:func:`robot.vision.instances.match_instance`), and
   scores 0 on blobs under ``min_instance_px`` wide, too small to resolve a label. Given a class
-  :class:`AppearanceModel` (no instance named) it falls back to the class's view templates, rescaled by the ratio of their depth to the blob's
-  depth, matched around each blob by masked normalised squared difference (colour and layout);
+  :class:`AppearanceModel` (no instance named) it falls back to the class's view templates,
+  rescaled by the ratio of their depth to the blob's depth, matched around each blob by masked
+  normalised squared difference (colour and layout);
   with similarity ``1 - sqdiff``, ``score = (sim - floor) / (2 * (threshold - floor))`` clipped.
 """
 
@@ -29,7 +30,6 @@ import numpy as np
 import numpy.typing as npt
 
 from robot.backend import OperatorResult
-from robot.vision.instances import InstanceConfig, InstanceModel, match_instance
 from robot.vision.appearance import (
     HIST_RANGES,
     AppearanceModel,
@@ -39,6 +39,7 @@ from robot.vision.appearance import (
     silhouette_features,
     to_hsv,
 )
+from robot.vision.instances import InstanceConfig, InstanceModel, match_instance
 
 OPERATORS = ("colour", "shape", "features")
 # What each operator tells apart: "class" operators fire on any object of the class (siblings

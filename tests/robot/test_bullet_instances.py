@@ -10,6 +10,7 @@ import pytest
 from robot.bullet.assets import variant_of
 from robot.bullet.backend import BulletBackend
 from robot.bullet.labels import label_code
+from robot.bullet.models import CLASS_STYLES
 from robot.bullet.scene import BulletScene
 from robot.bullet.studio import Studio, appearance_model, instance_model
 from robot.vision.operators import OPERATOR_LEVELS, RegionView, apply_operator
@@ -17,7 +18,7 @@ from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 from robot.world import PlacedObject
 from tests.robot.bullet_worlds import small_world
 
-SIBLINGS = ("printer1", "printer2", "printer3")
+CLASSES = list(CLASS_STYLES)
 
 
 @pytest.fixture(scope="module")
@@ -64,28 +65,28 @@ def test_sibling_renders_differ_in_their_label(studio):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("distance_m", [1.5, 2.0])
-def test_features_fires_on_target_and_not_on_siblings(studio, distance_m):
-    """Over siblings and poses, features fires on the named printer far more than on siblings,
-    and colour (class-level) fires on both."""
+@pytest.mark.parametrize("cls", CLASSES)
+def test_features_fires_on_target_and_not_on_siblings(studio, cls):
+    """At 1.6 m, over four same-class objects and two yaws each, features fires on the named
+    object far more than on its siblings, and colour (class-level) fires on all of them."""
+    siblings = [f"{cls}{i}" for i in range(1, 5)]
     hits, false_hits, colour = [], [], []
-    for i, target in enumerate(SIBLINGS):
+    for i, target in enumerate(siblings):
         for yaw in (0.4, 2.0):
-            _, view = shot(studio, target, "printer", distance_m, yaw + i)
-            for name in SIBLINGS:
+            _, view = shot(studio, target, cls, 1.6, yaw + i)
+            for name in siblings:
                 res = apply_operator(
-                    "features", view, appearance_model("printer"), None,
-                    instance_model(name, "printer"),
+                    "features", view, appearance_model(cls), None, instance_model(name, cls)
                 )
                 (hits if name == target else false_hits).append(res.detected)
-            colour.append(apply_operator("colour", view, appearance_model("printer")).detected)
-    assert np.mean(hits) >= 0.6
-    assert np.mean(false_hits) <= 0.25
+            colour.append(apply_operator("colour", view, appearance_model(cls)).detected)
+    assert np.mean(hits) >= 0.6 > np.mean(false_hits) + 0.4, (np.mean(hits), np.mean(false_hits))
+    assert np.mean(false_hits) <= 0.15
     assert all(colour)
 
 
 def test_features_does_not_fire_when_the_object_is_tiny(studio):
-    """At 5 m a printer is ~12 px wide, under the 24 px the label needs: score 0."""
+    """At 5 m a printer is ~12 px wide, under the 16 px the label needs: score 0."""
     _, view = shot(studio, "printer1", "printer", 5.0, 0.4)
     res = apply_operator(
         "features", view, appearance_model("printer"), None, instance_model("printer1", "printer")

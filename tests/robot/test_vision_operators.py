@@ -39,13 +39,6 @@ def test_region_boxes_tile_the_image():
     assert region_of_pixels(uv, 240, 320, (3, 3)).tolist() == [0, 8, 4, -1]
 
 
-# The keyboard's label band (60% of a 2.5 cm side) nibbles its thin silhouette at 1.5 m.
-SHAPE_XFAIL = {"keyboard"}
-# Classes whose label the instance matcher resolves at this pose; the others (thin or small
-# label bands) are a known gap of the instance-level features operator.
-INSTANCE_RESOLVED = {"printer", "desktop", "projector", "keyboard"}
-
-
 @pytest.mark.parametrize("cls", CLASSES)
 def test_each_operator_detects_its_class_at_1_5_m(studio, cls):
     """In clear view at 1.5 m (a yaw not among the model's views), every operator fires: the
@@ -60,11 +53,7 @@ def test_each_operator_detects_its_class_at_1_5_m(studio, cls):
     model = appearance_model(cls)
     for op in OPERATORS:
         instance = instance_model(name, cls) if OPERATOR_LEVELS[op] == "instance" else None
-        if op == "features" and cls not in INSTANCE_RESOLVED:
-            continue  # instance features is covered in test_bullet_instances.py
         result = apply_operator(op, view, model, None, instance)
-        if op == "shape" and cls in SHAPE_XFAIL and not result.detected:
-            pytest.xfail("keyboard silhouette broken by its label band")
         assert result.detected, (op, result)
         assert 0.5 <= result.score <= 1.0
 

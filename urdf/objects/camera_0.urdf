@@ -3,9 +3,9 @@
 <robot name="camera_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1300"/>
-      <mass value="3.685"/>
-      <inertia ixx="0.026778" ixy="0" ixz="0" iyy="0.028137" iyz="0" izz="0.013397"/>
+      <origin xyz="0.0000 0.0000 0.1400"/>
+      <mass value="4.154"/>
+      <inertia ixx="0.034722" ixy="0" ixz="0" iyy="0.035456" iyz="0" izz="0.015899"/>
     </inertial>
     <visual>
       <geometry><mesh filename="camera_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="camera_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1300"/>
-      <geometry><box size="0.1550 0.1400 0.2600"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1400"/>
+      <geometry><box size="0.1550 0.1480 0.2800"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="camera_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1251"/>
-      <mass value="3.556"/>
-      <inertia ixx="0.024344" ixy="0" ixz="0" iyy="0.025656" iyz="0" izz="0.012928"/>
+      <origin xyz="0.0000 0.0000 0.1363"/>
+      <mass value="4.052"/>
+      <inertia ixx="0.032484" ixy="0" ixz="0" iyy="0.033201" iyz="0" izz="0.015509"/>
     </inertial>
     <visual>
       <geometry><mesh filename="camera_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="camera_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1251"/>
-      <geometry><box size="0.1550 0.1400 0.2501"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1363"/>
+      <geometry><box size="0.1550 0.1480 0.2726"/></geometry>
     </collision>
   </link>
 </robot>

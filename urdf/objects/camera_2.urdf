@@ -3,9 +3,9 @@
 <robot name="camera_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1307"/>
-      <mass value="3.704"/>
-      <inertia ixx="0.027147" ixy="0" ixz="0" iyy="0.028513" iyz="0" izz="0.013466"/>
+      <origin xyz="0.0000 0.0000 0.1405"/>
+      <mass value="4.169"/>
+      <inertia ixx="0.035057" ixy="0" ixz="0" iyy="0.035794" iyz="0" izz="0.015957"/>
     </inertial>
     <visual>
       <geometry><mesh filename="camera_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="camera_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1307"/>
-      <geometry><box size="0.1550 0.1400 0.2614"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1405"/>
+      <geometry><box size="0.1550 0.1480 0.2811"/></geometry>
     </collision>
   </link>
 </robot>

@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.1600"/>
-      <mass value="4.634"/>
-      <inertia ixx="0.044048" ixy="0" ixz="0" iyy="0.056412" iyz="0" izz="0.021372"/>
+      <mass value="6.125"/>
+      <inertia ixx="0.063447" ixy="0" ixz="0" iyy="0.073717" iyz="0" izz="0.032630"/>
     </inertial>
     <visual>
       <geometry><mesh filename="desktop_0_body.obj"/></geometry>
@@ -21,7 +21,7 @@
     </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.1600"/>
-      <geometry><box size="0.2090 0.1080 0.3200"/></geometry>
+      <geometry><box size="0.2050 0.1480 0.3200"/></geometry>
     </collision>
   </link>
 </robot>

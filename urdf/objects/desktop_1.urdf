@@ -3,9 +3,9 @@
 <robot name="desktop_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1592"/>
-      <mass value="4.603"/>
-      <inertia ixx="0.042937" ixy="0" ixz="0" iyy="0.057283" iyz="0" izz="0.022459"/>
+      <origin xyz="0.0000 0.0000 0.1594"/>
+      <mass value="6.387"/>
+      <inertia ixx="0.065746" ixy="0" ixz="0" iyy="0.078698" iyz="0" izz="0.036269"/>
     </inertial>
     <visual>
       <geometry><mesh filename="desktop_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="desktop_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1592"/>
-      <geometry><box size="0.2190 0.1028 0.3184"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1594"/>
+      <geometry><box size="0.2150 0.1480 0.3188"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="desktop_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1565"/>
-      <mass value="4.752"/>
-      <inertia ixx="0.043897" ixy="0" ixz="0" iyy="0.056168" iyz="0" izz="0.022424"/>
+      <origin xyz="0.0000 0.0000 0.1574"/>
+      <mass value="6.039"/>
+      <inertia ixx="0.060903" ixy="0" ixz="0" iyy="0.071090" iyz="0" izz="0.032234"/>
     </inertial>
     <visual>
       <geometry><mesh filename="desktop_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="desktop_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1565"/>
-      <geometry><box size="0.2093 0.1132 0.3131"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1574"/>
+      <geometry><box size="0.2053 0.1480 0.3148"/></geometry>
     </collision>
   </link>
 </robot>

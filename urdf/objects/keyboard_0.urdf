@@ -3,9 +3,9 @@
 <robot name="keyboard_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0169"/>
-      <mass value="0.722"/>
-      <inertia ixx="0.002981" ixy="0" ixz="0" iyy="0.000607" iyz="0" izz="0.003450"/>
+      <origin xyz="0.0000 0.0000 0.0575"/>
+      <mass value="2.547"/>
+      <inertia ixx="0.013080" ixy="0" ixz="0" iyy="0.007456" iyz="0" izz="0.014922"/>
     </inertial>
     <visual>
       <geometry><mesh filename="keyboard_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="keyboard_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0169"/>
-      <geometry><box size="0.0946 0.2200 0.0338"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0575"/>
+      <geometry><box size="0.1480 0.2200 0.1150"/></geometry>
     </collision>
   </link>
 </robot>

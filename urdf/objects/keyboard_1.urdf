@@ -3,9 +3,9 @@
 <robot name="keyboard_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0157"/>
-      <mass value="0.677"/>
-      <inertia ixx="0.002786" ixy="0" ixz="0" iyy="0.000521" iyz="0" izz="0.003196"/>
+      <origin xyz="0.0000 0.0000 0.0562"/>
+      <mass value="2.497"/>
+      <inertia ixx="0.012703" ixy="0" ixz="0" iyy="0.007190" iyz="0" izz="0.014629"/>
     </inertial>
     <visual>
       <geometry><mesh filename="keyboard_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="keyboard_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0157"/>
-      <geometry><box size="0.0908 0.2200 0.0314"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0562"/>
+      <geometry><box size="0.1480 0.2200 0.1125"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="keyboard_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0165"/>
-      <mass value="0.709"/>
-      <inertia ixx="0.002924" ixy="0" ixz="0" iyy="0.000585" iyz="0" izz="0.003380"/>
+      <origin xyz="0.0000 0.0000 0.0571"/>
+      <mass value="2.531"/>
+      <inertia ixx="0.012959" ixy="0" ixz="0" iyy="0.007371" iyz="0" izz="0.014828"/>
     </inertial>
     <visual>
       <geometry><mesh filename="keyboard_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="keyboard_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0165"/>
-      <geometry><box size="0.0939 0.2200 0.0330"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0571"/>
+      <geometry><box size="0.1480 0.2200 0.1142"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="laptop_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0805"/>
-      <mass value="4.337"/>
-      <inertia ixx="0.026857" ixy="0" ixz="0" iyy="0.022414" iyz="0" izz="0.030542"/>
+      <origin xyz="0.0000 0.0000 0.1234"/>
+      <mass value="6.586"/>
+      <inertia ixx="0.059999" ixy="0" ixz="0" iyy="0.053863" iyz="0" izz="0.046991"/>
     </inertial>
     <visual>
       <geometry><mesh filename="laptop_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="laptop_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0805"/>
-      <geometry><box size="0.1900 0.2200 0.1610"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1234"/>
+      <geometry><box size="0.1929 0.2200 0.2468"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="laptop_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0788"/>
-      <mass value="4.359"/>
-      <inertia ixx="0.025971" ixy="0" ixz="0" iyy="0.023369" iyz="0" izz="0.031300"/>
+      <origin xyz="0.0000 0.0000 0.1188"/>
+      <mass value="6.075"/>
+      <inertia ixx="0.050482" ixy="0" ixz="0" iyy="0.047776" iyz="0" izz="0.041108"/>
     </inertial>
     <visual>
       <geometry><mesh filename="laptop_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="laptop_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0788"/>
-      <geometry><box size="0.1988 0.2160 0.1576"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1188"/>
+      <geometry><box size="0.1948 0.2080 0.2376"/></geometry>
     </collision>
   </link>
 </robot>

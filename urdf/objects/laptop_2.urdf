@@ -3,9 +3,9 @@
 <robot name="laptop_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0852"/>
-      <mass value="4.551"/>
-      <inertia ixx="0.029364" ixy="0" ixz="0" iyy="0.024559" iyz="0" izz="0.031906"/>
+      <origin xyz="0.0000 0.0000 0.1259"/>
+      <mass value="6.33"/>
+      <inertia ixx="0.057572" ixy="0" ixz="0" iyy="0.051818" iyz="0" izz="0.042495"/>
     </inertial>
     <visual>
       <geometry><mesh filename="laptop_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="laptop_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0852"/>
-      <geometry><box size="0.1890 0.2200 0.1704"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1259"/>
+      <geometry><box size="0.1866 0.2139 0.2518"/></geometry>
     </collision>
   </link>
 </robot>

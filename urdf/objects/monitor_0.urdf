@@ -3,9 +3,9 @@
 <robot name="monitor_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1206"/>
-      <mass value="3.372"/>
-      <inertia ixx="0.029952" ixy="0" ixz="0" iyy="0.018968" iyz="0" izz="0.016217"/>
+      <origin xyz="0.0000 0.0000 0.1450"/>
+      <mass value="5.965"/>
+      <inertia ixx="0.065864" ixy="0" ixz="0" iyy="0.052693" iyz="0" izz="0.034947"/>
     </inertial>
     <visual>
       <geometry><mesh filename="monitor_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="monitor_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1206"/>
-      <geometry><box size="0.0965 0.2200 0.2412"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1450"/>
+      <geometry><box size="0.1480 0.2200 0.2900"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="monitor_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1204"/>
-      <mass value="3.373"/>
-      <inertia ixx="0.029015" ixy="0" ixz="0" iyy="0.019106" iyz="0" izz="0.015530"/>
+      <origin xyz="0.0000 0.0000 0.1404"/>
+      <mass value="5.404"/>
+      <inertia ixx="0.054377" ixy="0" ixz="0" iyy="0.045367" iyz="0" izz="0.028738"/>
     </inertial>
     <visual>
       <geometry><mesh filename="monitor_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="monitor_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1204"/>
-      <geometry><box size="0.1000 0.2127 0.2408"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1404"/>
+      <geometry><box size="0.1480 0.2047 0.2808"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="monitor_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.1176"/>
-      <mass value="3.109"/>
-      <inertia ixx="0.026870" ixy="0" ixz="0" iyy="0.016452" iyz="0" izz="0.014661"/>
+      <origin xyz="0.0000 0.0000 0.1429"/>
+      <mass value="5.882"/>
+      <inertia ixx="0.063749" ixy="0" ixz="0" iyy="0.050761" iyz="0" izz="0.034461"/>
     </inertial>
     <visual>
       <geometry><mesh filename="monitor_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="monitor_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.1176"/>
-      <geometry><box size="0.0905 0.2200 0.2352"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1429"/>
+      <geometry><box size="0.1480 0.2200 0.2858"/></geometry>
     </collision>
   </link>
 </robot>

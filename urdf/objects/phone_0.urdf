@@ -3,9 +3,9 @@
 <robot name="phone_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0478"/>
-      <mass value="2.11"/>
-      <inertia ixx="0.007818" ixy="0" ixz="0" iyy="0.006566" iyz="0" izz="0.011177"/>
+      <origin xyz="0.0000 0.0000 0.0878"/>
+      <mass value="3.333"/>
+      <inertia ixx="0.017554" ixy="0" ixz="0" iyy="0.015665" iyz="0" izz="0.016109"/>
     </inertial>
     <visual>
       <geometry><mesh filename="phone_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="phone_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0478"/>
-      <geometry><box size="0.1680 0.1880 0.0955"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0878"/>
+      <geometry><box size="0.1600 0.1800 0.1755"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="phone_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0478"/>
-      <mass value="2.243"/>
-      <inertia ixx="0.008933" ixy="0" ixz="0" iyy="0.007261" iyz="0" izz="0.012784"/>
+      <origin xyz="0.0000 0.0000 0.0878"/>
+      <mass value="3.566"/>
+      <inertia ixx="0.019728" ixy="0" ixz="0" iyy="0.017185" iyz="0" izz="0.018608"/>
     </inertial>
     <visual>
       <geometry><mesh filename="phone_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="phone_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0478"/>
-      <geometry><box size="0.1724 0.1966 0.0955"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0878"/>
+      <geometry><box size="0.1644 0.1886 0.1755"/></geometry>
     </collision>
   </link>
 </robot>

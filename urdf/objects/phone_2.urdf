@@ -3,9 +3,9 @@
 <robot name="phone_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0478"/>
-      <mass value="2.212"/>
-      <inertia ixx="0.008735" ixy="0" ixz="0" iyy="0.007044" iyz="0" izz="0.012417"/>
+      <origin xyz="0.0000 0.0000 0.0878"/>
+      <mass value="3.512"/>
+      <inertia ixx="0.019317" ixy="0" ixz="0" iyy="0.016748" iyz="0" izz="0.018037"/>
     </inertial>
     <visual>
       <geometry><mesh filename="phone_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="phone_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0478"/>
-      <geometry><box size="0.1706 0.1956 0.0955"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0878"/>
+      <geometry><box size="0.1626 0.1876 0.1755"/></geometry>
     </collision>
   </link>
 </robot>

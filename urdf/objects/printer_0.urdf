@@ -3,9 +3,9 @@
 <robot name="printer_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0733"/>
-      <mass value="3.831"/>
-      <inertia ixx="0.022319" ixy="0" ixz="0" iyy="0.017485" iyz="0" izz="0.026069"/>
+      <origin xyz="0.0000 0.0000 0.1160"/>
+      <mass value="5.965"/>
+      <inertia ixx="0.050814" ixy="0" ixz="0" iyy="0.043768" iyz="0" izz="0.041072"/>
     </inertial>
     <visual>
       <geometry><mesh filename="printer_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="printer_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0733"/>
-      <geometry><box size="0.1824 0.2200 0.1467"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1160"/>
+      <geometry><box size="0.1850 0.2200 0.2320"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="printer_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0753"/>
-      <mass value="3.667"/>
-      <inertia ixx="0.021727" ixy="0" ixz="0" iyy="0.015697" iyz="0" izz="0.023550"/>
+      <origin xyz="0.0000 0.0000 0.1180"/>
+      <mass value="5.64"/>
+      <inertia ixx="0.048925" ixy="0" ixz="0" iyy="0.039988" iyz="0" izz="0.036558"/>
     </inertial>
     <visual>
       <geometry><mesh filename="printer_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="printer_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0753"/>
-      <geometry><box size="0.1693 0.2200 0.1507"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1180"/>
+      <geometry><box size="0.1714 0.2200 0.2360"/></geometry>
     </collision>
   </link>
 </robot>

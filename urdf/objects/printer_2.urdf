@@ -3,9 +3,9 @@
 <robot name="printer_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0754"/>
-      <mass value="3.762"/>
-      <inertia ixx="0.021290" ixy="0" ixz="0" iyy="0.017287" iyz="0" izz="0.024335"/>
+      <origin xyz="0.0000 0.0000 0.1154"/>
+      <mass value="5.287"/>
+      <inertia ixx="0.041894" ixy="0" ixz="0" iyy="0.037111" iyz="0" izz="0.032101"/>
     </inertial>
     <visual>
       <geometry><mesh filename="printer_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="printer_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0754"/>
-      <geometry><box size="0.1801 0.2126 0.1507"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1154"/>
+      <geometry><box size="0.1761 0.2046 0.2307"/></geometry>
     </collision>
   </link>
 </robot>

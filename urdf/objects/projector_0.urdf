@@ -3,9 +3,9 @@
 <robot name="projector_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0450"/>
-      <mass value="2.371"/>
-      <inertia ixx="0.008584" ixy="0" ixz="0" iyy="0.009823" iyz="0" izz="0.015206"/>
+      <origin xyz="0.0000 0.0000 0.0850"/>
+      <mass value="3.972"/>
+      <inertia ixx="0.020290" ixy="0" ixz="0" iyy="0.022806" iyz="0" izz="0.023964"/>
     </inertial>
     <visual>
       <geometry><mesh filename="projector_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="projector_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0450"/>
-      <geometry><box size="0.2040 0.1880 0.0900"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0850"/>
+      <geometry><box size="0.2000 0.1800 0.1700"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="projector_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0482"/>
-      <mass value="2.315"/>
-      <inertia ixx="0.007657" ixy="0" ixz="0" iyy="0.009499" iyz="0" izz="0.013572"/>
+      <origin xyz="0.0000 0.0000 0.0882"/>
+      <mass value="3.749"/>
+      <inertia ixx="0.018366" ixy="0" ixz="0" iyy="0.021707" iyz="0" izz="0.020632"/>
     </inertial>
     <visual>
       <geometry><mesh filename="projector_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="projector_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0482"/>
-      <geometry><box size="0.1999 0.1744 0.0964"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0882"/>
+      <geometry><box size="0.1959 0.1664 0.1764"/></geometry>
     </collision>
   </link>
 </robot>

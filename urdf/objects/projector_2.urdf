@@ -3,9 +3,9 @@
 <robot name="projector_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0463"/>
-      <mass value="2.355"/>
-      <inertia ixx="0.008945" ixy="0" ixz="0" iyy="0.008933" iyz="0" izz="0.014512"/>
+      <origin xyz="0.0000 0.0000 0.0863"/>
+      <mass value="3.894"/>
+      <inertia ixx="0.020698" ixy="0" ixz="0" iyy="0.021163" iyz="0" izz="0.022523"/>
     </inertial>
     <visual>
       <geometry><mesh filename="projector_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="projector_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0463"/>
-      <geometry><box size="0.1922 0.1924 0.0926"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0863"/>
+      <geometry><box size="0.1882 0.1844 0.1726"/></geometry>
     </collision>
   </link>
 </robot>

@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.1000"/>
-      <mass value="3.744"/>
-      <inertia ixx="0.025978" ixy="0" ixz="0" iyy="0.018422" iyz="0" izz="0.019440"/>
+      <mass value="3.852"/>
+      <inertia ixx="0.025680" ixy="0" ixz="0" iyy="0.019871" iyz="0" izz="0.019871"/>
     </inertial>
     <visual>
       <geometry><mesh filename="router_0_body.obj"/></geometry>
@@ -21,7 +21,7 @@
     </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.1000"/>
-      <geometry><box size="0.1380 0.2080 0.2000"/></geometry>
+      <geometry><box size="0.1480 0.2000 0.2000"/></geometry>
     </collision>
   </link>
 </robot>

@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <mass value="3.346"/>
-      <inertia ixx="0.021534" ixy="0" ixz="0" iyy="0.015951" iyz="0" izz="0.015234"/>
+      <mass value="3.585"/>
+      <inertia ixx="0.022168" ixy="0" ixz="0" iyy="0.018465" iyz="0" izz="0.016791"/>
     </inertial>
     <visual>
       <geometry><mesh filename="router_1_body.obj"/></geometry>
@@ -21,7 +21,7 @@
     </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <geometry><box size="0.1315 0.1932 0.1998"/></geometry>
+      <geometry><box size="0.1480 0.1852 0.1998"/></geometry>
     </collision>
   </link>
 </robot>

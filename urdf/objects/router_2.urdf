@@ -4,8 +4,8 @@
   <link name="base_link">
     <inertial>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <mass value="3.694"/>
-      <inertia ixx="0.023738" ixy="0" ixz="0" iyy="0.018930" iyz="0" izz="0.018075"/>
+      <mass value="3.58"/>
+      <inertia ixx="0.022104" ixy="0" ixz="0" iyy="0.018452" iyz="0" izz="0.016722"/>
     </inertial>
     <visual>
       <geometry><mesh filename="router_2_body.obj"/></geometry>
@@ -21,7 +21,7 @@
     </visual>
     <collision>
       <origin xyz="0.0000 0.0000 0.0999"/>
-      <geometry><box size="0.1468 0.1928 0.1999"/></geometry>
+      <geometry><box size="0.1480 0.1848 0.1999"/></geometry>
     </collision>
   </link>
 </robot>

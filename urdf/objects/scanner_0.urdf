@@ -3,9 +3,9 @@
 <robot name="scanner_0">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0410"/>
-      <mass value="2.055"/>
-      <inertia ixx="0.009440" ixy="0" ixz="0" iyy="0.005652" iyz="0" izz="0.012789"/>
+      <origin xyz="0.0000 0.0000 0.0725"/>
+      <mass value="3.362"/>
+      <inertia ixx="0.019451" ixy="0" ixz="0" iyy="0.013063" iyz="0" izz="0.020732"/>
     </inertial>
     <visual>
       <geometry><mesh filename="scanner_0_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="scanner_0_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0410"/>
-      <geometry><box size="0.1621 0.2200 0.0820"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0725"/>
+      <geometry><box size="0.1600 0.2200 0.1450"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="scanner_1">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0410"/>
-      <mass value="2.063"/>
-      <inertia ixx="0.009478" ixy="0" ixz="0" iyy="0.005716" iyz="0" izz="0.012880"/>
+      <origin xyz="0.0000 0.0000 0.0721"/>
+      <mass value="3.306"/>
+      <inertia ixx="0.018827" ixy="0" ixz="0" iyy="0.012724" iyz="0" izz="0.020082"/>
     </inertial>
     <visual>
       <geometry><mesh filename="scanner_1_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="scanner_1_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0410"/>
-      <geometry><box size="0.1628 0.2200 0.0820"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0721"/>
+      <geometry><box size="0.1593 0.2180 0.1443"/></geometry>
     </collision>
   </link>
 </robot>

@@ -3,9 +3,9 @@
 <robot name="scanner_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="0.0000 0.0000 0.0411"/>
-      <mass value="2.118"/>
-      <inertia ixx="0.009736" ixy="0" ixz="0" iyy="0.006144" iyz="0" izz="0.013494"/>
+      <origin xyz="0.0000 0.0000 0.0728"/>
+      <mass value="3.483"/>
+      <inertia ixx="0.020200" ixy="0" ixz="0" iyy="0.014113" iyz="0" izz="0.022010"/>
     </inertial>
     <visual>
       <geometry><mesh filename="scanner_2_body.obj"/></geometry>
@@ -20,8 +20,8 @@
       <material name="scanner_2_label"><color rgba="1.0000 1.0000 1.0000 1.0000"/></material>
     </visual>
     <collision>
-      <origin xyz="0.0000 0.0000 0.0411"/>
-      <geometry><box size="0.1675 0.2200 0.0822"/></geometry>
+      <origin xyz="0.0000 0.0000 0.0728"/>
+      <geometry><box size="0.1656 0.2200 0.1456"/></geometry>
     </collision>
   </link>
 </robot>
