@@ -186,7 +186,7 @@ class BulletScene:
         for cls in by_class:
             h = self.models(cls).hist
             hists[cls] = h / max(float(h.sum()), 1e-9)
-        grey = cv2.cvtColor(np.ascontiguousarray(self.image.rgb), cv2.COLOR_RGB2GRAY)
+        value = np.ascontiguousarray(hsv[..., 2])  # the level the instance templates hold
         icfg = self.operator_config.instance
         out = []
         for blob in blobs:
@@ -204,7 +204,7 @@ class BulletScene:
             if overlap[cls] < cfg.min_class_overlap:
                 continue
             scores = {
-                n: match_blob(grey, blob, self.instance_models(n, cls), icfg)
+                n: match_blob(value, blob, self.instance_models(n, cls), icfg)
                 for n in by_class[cls]
             }
             ranked = sorted(scores, key=lambda n: -scores[n])
