@@ -35,6 +35,8 @@ from pomdp.sp_pomdp import (
     SPAction,
     SPConfig,
     region_clutter_prior,
+    sibling_evidence,
+    sibling_probability,
     sp_to_vs_observation,
     vs_to_sp_belief,
 )
@@ -128,6 +130,11 @@ class Mission:
         self.sp: SceneProcessor | None = None
         self._region_of_state: np.ndarray | None = None
         self._distance_of_state: np.ndarray | None = None
+        self._info_value = self.sp_config.info_value
+        # log-odds evidence, per state, that a cell holds a sibling of the target (it persists:
+        # a sibling seen once explains the next look's class-level hits)
+        self._sibling_log_odds: FloatArray = np.zeros(self.grid.n_states)
+        self._sibling_p: FloatArray | None = None
         self._last_sp: tuple[SPAction, bool] | None = None
         self.observation: VSObservation | None = None
         self._answered_access: set[str] = set()
@@ -146,6 +153,7 @@ class Mission:
         self.grid = self._grid()
         self.vs = VSPomdp(self.grid, self.sensing, self.time_model)
         belief = self.grid.from_map(old_grid.to_map(old_belief))
+        self._sibling_log_odds = self.grid.from_map(old_grid.to_map(self._sibling_log_odds))
         # cells of a room that became accessible again start from an even share, so merging
         # (which only rescales rooms) can give them mass
         reopened = self.grid.from_map(~old_grid.state_mask & self.grid.state_mask) > 0
@@ -270,10 +278,22 @@ class Mission:
         self.planning_s += time.perf_counter() - t0
         self.decisions += 1
         self.action = action
+        if action is not None:
+            self._info_value = self._nat_value(action.index)
         if action is None:
             self.events.append({"step": self.kb.step, "event": "no-action"})
             self._decide_without_action()
         return action
+
+    def _nat_value(self, k: int) -> float:
+        """Time units a nat of information is worth now: the chosen look's time over its
+        expected information (clipped to [1, 50]); the SP runs an operator when what it teaches
+        beats that rate."""
+        gain = float(self.vs.info_gain(self.belief)[k])
+        t = float(self.vs.action_times(self.backend.robot_cell())[k])
+        if not np.isfinite(t) or gain <= 1e-9:
+            return 50.0
+        return float(np.clip(t / gain, 1.0, 50.0))
 
     def _decide_without_action(self) -> None:
         """No reachable viewpoint is left: judge the target absent (what is left can't be seen)."""
@@ -324,7 +344,9 @@ class Mission:
         xy = np.stack([(cells[:, 1] + 0.5) * s, (rows - cells[:, 0] - 0.5) * s], axis=1)
         self._distance_of_state = np.hypot(xy[:, 0] - pose.x, xy[:, 1] - pose.y)
         b0 = vs_to_sp_belief(self.belief, region, self.sp_config.n_regions)
-        self.sp = SceneProcessor(self.sp_config, b0, self.scene_context(region))
+        self.sp = SceneProcessor(
+            self.sp_config, b0, self.scene_context(region), info_value=self._info_value
+        )
         self._last_sp = None
 
     def scene_context(self, region: npt.NDArray[np.int64]) -> SceneContext:
@@ -340,10 +362,15 @@ class Mission:
         den = np.bincount(region[inside], w[inside], n_r)[:n_r]
         dist = np.where(den > 0, num / np.maximum(den, 1e-300), 2.0)
         same, other = self._expected_objects_per_state()
-        return SceneContext(dist, region_clutter_prior(region, same, other, n_r))
+        q = sibling_probability(same, self._sibling_log_odds)
+        self._sibling_p = q
+        return SceneContext(dist, region_clutter_prior(region, q, other, n_r))
 
     def _expected_objects_per_state(self) -> tuple[FloatArray, FloatArray]:
-        """Expected non-target objects of the target's class, and of other classes, per state."""
+        """Expected non-target objects of the target's class, and of other classes, per state:
+        those the KB places, in their rooms; the others spread over the accessible rooms (by
+        the class's ASP prior for the target's class, evenly for the rest), each room's share
+        spread evenly over its cells."""
         grid = self.grid
         n_rooms = len(grid.room_names)
         room_of_state = grid.state_room
@@ -366,8 +393,15 @@ class Mission:
             else:
                 unknown_other += 1
         spread = np.where(acc, 1.0 / max(1, int(acc.sum())), 0.0)
+        # objects of the target's class the KB does not place stand where its class tends to
+        # be: the ASP prior of the class (Postulates 1-3), over the accessible rooms
+        spread_same = spread
+        if self.prior is not None:
+            p = np.where(acc, self.prior.dirichlet[: len(acc)], 0.0)
+            if p.sum() > 0:
+                spread_same = p / p.sum()
         per_cell = 1.0 / np.maximum(cells_per_room, 1.0)
-        same_room = (known_same + unknown_same * spread) * per_cell
+        same_room = (known_same + unknown_same * spread_same) * per_cell
         other_room = (known_other + unknown_other * spread) * per_cell
         return same_room[room_of_state], other_room[room_of_state]
 
@@ -403,6 +437,10 @@ class Mission:
         if obs.region_states is not None:  # sharpened: a detection is explained by its region
             lik = np.where(obs.region_states | (self._region_of_state < 0), lik, 1e-9 * lik)
         obs = VSObservation(obs.detected, obs.confidence, obs.region_states, lik)
+        if self._sibling_p is not None:
+            self._sibling_log_odds += sibling_evidence(
+                self._region_of_state, self._sibling_p, self.sp.distractor_ratio()
+            )
         k = self.action.index
         if self.config.existence != "off":
             self.existence.observe(self.vs, self.belief, k, obs)

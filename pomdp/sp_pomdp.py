@@ -45,6 +45,8 @@ class SPConfig:
     miss: float = -5.0
     discount: float = 0.95
     max_operator_steps: int = 12  # a scene is abandoned to its best terminal action after this
+    # time units an operator's information is worth per nat (the VS level's exchange rate)
+    info_value: float = 7.0
     n_points_seed: int = 0
 
     @classmethod
@@ -139,6 +141,13 @@ def _solve_cached(cfg: SPConfig) -> AlphaPolicy:
 NON_TARGET_STATES = REGION_STATES[1:]  # distractor, other, empty
 
 
+def _h(p: npt.ArrayLike) -> FloatArray:
+    """``-p ln p`` elementwise, 0 at 0."""
+    x = np.asarray(p, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(x > 0, -x * np.log(np.where(x > 0, x, 1.0)), 0.0)
+
+
 @dataclass(frozen=True)
 class SceneContext:
     """What is known of one scene before any operator runs, region by region.
@@ -162,26 +171,76 @@ class SceneContext:
         return cls(np.full(n_regions, distance_m), np.tile(np.asarray(p_state), (n_regions, 1)))
 
 
+def sibling_probability(
+    expected_same: npt.ArrayLike, log_odds: npt.ArrayLike | None = None
+) -> FloatArray:
+    """Per state cell, the probability that it holds an object of the target's class that is not
+    the target: ``1 - exp(-λ)`` for ``λ`` expected such objects (Poisson), moved by ``log_odds``
+    of evidence gathered so far (:func:`sibling_evidence`)."""
+    lam = np.asarray(expected_same, dtype=np.float64)
+    q0 = np.clip(-np.expm1(-lam), 1e-6, 1.0 - 1e-6)
+    if log_odds is None:
+        return q0
+    z = np.log(q0) - np.log1p(-q0) + np.asarray(log_odds, dtype=np.float64)
+    return np.asarray(1.0 / (1.0 + np.exp(-z)))
+
+
 def region_clutter_prior(
     region_of_state: npt.ArrayLike,
-    expected_same: npt.ArrayLike,
+    sibling_p: npt.ArrayLike,
     expected_other: npt.ArrayLike,
     n_regions: int,
 ) -> FloatArray:
-    """``p_state`` of :class:`SceneContext` from expected object counts per state cell.
+    """``p_state`` of :class:`SceneContext` from what each state cell may hold.
 
-    ``expected_same[s]`` / ``expected_other[s]`` are the expected numbers of non-target objects
-    of the target's class / of other classes in state cell ``s`` (from what the KB places in each
-    room, spread over the room's cells). Counts are taken as Poisson: a region holds a distractor
-    with probability ``1 - exp(-λ_same)``; failing that, other objects with ``1 - exp(-λ_other)``.
+    ``sibling_p[s]`` is the probability that cell ``s`` holds an object of the target's class
+    that is not the target (:func:`sibling_probability`); ``expected_other[s]`` the expected
+    number of objects of other classes there. A region holds a distractor with probability
+    ``1 - Π (1 - sibling_p)`` over its cells; failing that, other objects with
+    ``1 - exp(-Σ λ_other)`` (Poisson counts).
     """
     reg = np.asarray(region_of_state, dtype=np.int64).ravel()
     inside = reg >= 0
-    lam_s = np.bincount(reg[inside], np.asarray(expected_same, float).ravel()[inside], n_regions)
+    q = np.clip(np.asarray(sibling_p, float).ravel()[inside], 0.0, 1.0 - 1e-12)
+    log_none = np.bincount(reg[inside], np.log1p(-q), n_regions)[:n_regions]
     lam_o = np.bincount(reg[inside], np.asarray(expected_other, float).ravel()[inside], n_regions)
-    p_d = 1.0 - np.exp(-lam_s[:n_regions])
+    p_d = -np.expm1(log_none)
     p_o = (1.0 - p_d) * (1.0 - np.exp(-lam_o[:n_regions]))
     return np.stack([p_d, p_o, 1.0 - p_d - p_o], axis=1)
+
+
+def sibling_evidence(
+    region_of_state: npt.ArrayLike, sibling_p: npt.ArrayLike, ratio: npt.ArrayLike
+) -> FloatArray:
+    """Log-odds increments per state cell from one scene's distractor likelihood ratios.
+
+    ``ratio[r]`` (:meth:`SceneProcessor.distractor_ratio`) moves the probability that region
+    ``r`` holds a sibling; the same log-odds increment is given to each of its cells, chosen (by
+    bisection) so that the region's ``1 - Π(1 - q)`` becomes its posterior. A sibling is a
+    lasting thing: what one image taught about it explains the next image's class-level hits.
+    """
+    reg = np.asarray(region_of_state, dtype=np.int64).ravel()
+    q = np.clip(np.asarray(sibling_p, dtype=np.float64).ravel(), 1e-9, 1.0 - 1e-9)
+    lr = np.asarray(ratio, dtype=np.float64)
+    out = np.zeros(reg.size)
+    logit = np.log(q) - np.log1p(-q)
+    for r in np.flatnonzero(np.abs(np.log(np.maximum(lr, 1e-300))) > 1e-12):
+        cells = np.flatnonzero(reg == r)
+        if cells.size == 0:
+            continue
+        p = -np.expm1(np.log1p(-q[cells]).sum())
+        odds = lr[r] * p / max(1.0 - p, 1e-300)
+        target = odds / (1.0 + odds)
+        lo, hi = -60.0, 60.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            qq = 1.0 / (1.0 + np.exp(-(logit[cells] + mid)))
+            if -np.expm1(np.log1p(-np.minimum(qq, 1 - 1e-15)).sum()) < target:
+                lo = mid
+            else:
+                hi = mid
+        out[cells] = 0.5 * (lo + hi)
+    return out
 
 
 class SceneProcessor:
@@ -205,7 +264,11 @@ class SceneProcessor:
     """
 
     def __init__(
-        self, cfg: SPConfig, initial_belief: npt.ArrayLike, context: SceneContext | None = None
+        self,
+        cfg: SPConfig,
+        initial_belief: npt.ArrayLike,
+        context: SceneContext | None = None,
+        info_value: float | None = None,
     ) -> None:
         b0 = np.asarray(initial_belief, dtype=np.float64)
         n_r = cfg.n_regions
@@ -216,6 +279,7 @@ class SceneProcessor:
             raise ValueError(f"scene context must describe {n_r} regions")
         self.cfg = cfg
         self.context = ctx
+        self.info_value = cfg.info_value if info_value is None else float(info_value)
         self.prior = b0 / b0.sum()
         d = ctx.distance_m
         # rates[o, r, x] for x = target, distractor, other, empty at each region's distance
@@ -280,7 +344,11 @@ class SceneProcessor:
         expectimax over its output and, after it, the best of stopping or one more unapplied
         pair (then stopping): a two-step lookahead on the exact model, so an operator is valued
         for what it can change, e.g. feature matching after colour fired on a region that may
-        hold a sibling.
+        hold a sibling. Each operator also earns its expected entropy reduction of the scene
+        belief (the paper's reward, in nats) times ``info_value`` (time units a nat is worth at
+        the VS level), less its cost: what the scene teaches the search counts, not only the
+        scene's own decision, so a scene the target is unlikely to be in is still examined
+        where its belief mass lies, and no further than the information pays for.
         """
         cfg = self.cfg
         n_r = cfg.n_regions
@@ -316,6 +384,11 @@ class SceneProcessor:
 
         others1 = max_excluding(reg, reg)[:, None] / scale1
         T1 = self._terminal(np.maximum(b1_r, others1), bn / scale1)
+        kappa = self.info_value
+        hb = _h(b)
+        H0 = float(hb.sum())
+        hr = hb[reg][:, None]
+        H1 = _h(b1_r) + (H0 - hr + (1.0 - Br) * np.log(scale1)) / scale1  # (A, Z)
         cost = np.array([o.cost_units for o in cfg.operators])[op]
         applied = np.zeros(n_a, dtype=bool)
         for o, r in self.applied:
@@ -340,14 +413,27 @@ class SceneProcessor:
             b12_r1 = np.where(same, 0.0, b1_r[:, :, None, None] / scale2)
             rest = max_excluding(r1, r2) / (s1 * scale2)
             T2 = self._terminal(np.maximum(np.maximum(b12_r2, b12_r1), rest), bn / (s1 * scale2))
-            Q2 = -cost[None, None, :] + cfg.discount * (P2 * T2).sum(axis=3)  # (A, Z, A)
+            ss = s1 * scale2
+            h2 = hb[reg][None, None, :, None]
+            b_r1 = Br[:, :, None, None]
+            b_r2 = B[reg][None, None, :, None]
+            H12 = np.where(
+                same,
+                _h(b12_r2) + (H0 - hr[:, :, None, None] + (1.0 - b_r1) * np.log(ss)) / ss,
+                _h(b12_r2)
+                + _h(b12_r1)
+                + (H0 - hr[:, :, None, None] - h2 + (1.0 - b_r1 - b_r2) * np.log(ss)) / ss,
+            )
+            gain2 = H1[:, :, None] - (P2 * H12).sum(axis=3)
+            Q2 = -cost[None, None, :] + kappa * gain2 + cfg.discount * (P2 * T2).sum(axis=3)
             Q2[:, :, applied] = -np.inf
             Q2[np.arange(n_a), :, np.arange(n_a)] = -np.inf
             V1 = np.maximum(T1, Q2.max(axis=2))
         else:
             V1 = T1
         q = np.empty(n_a + n_r + 1)
-        q[:n_a] = -cost + cfg.discount * (P1 * V1).sum(axis=1)
+        gain1 = H0 - (P1 * H1).sum(axis=1)
+        q[:n_a] = -cost + kappa * gain1 + cfg.discount * (P1 * V1).sum(axis=1)
         q[:n_a][applied] = -np.inf
         q[n_a : n_a + n_r] = B * cfg.reward_found + (1 - B) * cfg.false_alarm
         q[-1] = bn * cfg.reward_not_here + (1 - bn) * cfg.miss
@@ -393,6 +479,19 @@ class SceneProcessor:
         if self.decision is None:
             raise RuntimeError("the scene processor has not reached a terminal action")
         return self.decision
+
+    def distractor_ratio(self) -> FloatArray:
+        """Per region, the scene's likelihood ratio for 'holds a sibling' against 'holds no
+        sibling' (given the target is not there): 1 where no operator ran."""
+        p = self.context.p_state
+        ll = np.exp(self._log_l[:, 1:] - self._log_l[:, 1:].max(axis=1, keepdims=True))
+        rest = p[:, 1] + p[:, 2]
+        den = np.where(
+            rest > 0, (p[:, 1] * ll[:, 1] + p[:, 2] * ll[:, 2]) / np.maximum(rest, 1e-300), ll[:, 1]
+        )
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(den > 0, ll[:, 0] / den, 1.0)
+        return np.asarray(ratio)
 
     def cell_likelihood(
         self, region_of_cell: npt.ArrayLike, distance_m: npt.ArrayLike
