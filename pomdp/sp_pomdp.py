@@ -348,7 +348,9 @@ class SceneProcessor:
         belief (the paper's reward, in nats) times ``info_value`` (time units a nat is worth at
         the VS level), less its cost: what the scene teaches the search counts, not only the
         scene's own decision, so a scene the target is unlikely to be in is still examined
-        where its belief mass lies, and no further than the information pays for.
+        where its belief mass lies, and no further than the information pays for. The two
+        steps are not discounted: costs already charge for time, and discounting a negative
+        terminal reward would pay the controller for putting its decision off.
         """
         cfg = self.cfg
         n_r = cfg.n_regions
@@ -425,7 +427,7 @@ class SceneProcessor:
                 + (H0 - hr[:, :, None, None] - h2 + (1.0 - b_r1 - b_r2) * np.log(ss)) / ss,
             )
             gain2 = H1[:, :, None] - (P2 * H12).sum(axis=3)
-            Q2 = -cost[None, None, :] + kappa * gain2 + cfg.discount * (P2 * T2).sum(axis=3)
+            Q2 = -cost[None, None, :] + kappa * gain2 + (P2 * T2).sum(axis=3)
             Q2[:, :, applied] = -np.inf
             Q2[np.arange(n_a), :, np.arange(n_a)] = -np.inf
             V1 = np.maximum(T1, Q2.max(axis=2))
@@ -433,7 +435,7 @@ class SceneProcessor:
             V1 = T1
         q = np.empty(n_a + n_r + 1)
         gain1 = H0 - (P1 * H1).sum(axis=1)
-        q[:n_a] = -cost + kappa * gain1 + cfg.discount * (P1 * V1).sum(axis=1)
+        q[:n_a] = -cost + kappa * gain1 + (P1 * V1).sum(axis=1)
         q[:n_a][applied] = -np.inf
         q[n_a : n_a + n_r] = B * cfg.reward_found + (1 - B) * cfg.false_alarm
         q[-1] = bn * cfg.reward_not_here + (1 - bn) * cfg.miss

@@ -154,9 +154,9 @@ def _brute_q(sp, a):
             for z2 in (True, False):
                 p2 = p_z(c, a2, z2)
                 cc = child(c, a2, z2)
-                q2 += p2 * (-k * ent(cc) + cfg.discount * terminal(cc))
+                q2 += p2 * (-k * ent(cc) + terminal(cc))
             best = max(best, q2)
-        total += pz * (-k * ent(c) + cfg.discount * best)
+        total += pz * (-k * ent(c) + best)
     return total
 
 

@@ -50,18 +50,28 @@ def test_lookahead_values_of_terminal_actions_are_their_rewards():
 
 
 def test_target_in_scene_is_declared():
-    """With the target in region 2 and truthful operators, the controller declares region 2."""
+    """With the target in region 2 and operators drawn from the model's own rates (region 2
+    holds the target, the others other objects or nothing, all at 2 m, one answer per pair),
+    the controller declares region 2 whenever feature matching fired there, and hardly ever
+    declares another region. (The shipped model's feature matching fires on about half the
+    targets at 2 m: more hits than that would need evidence the sensor does not give.)"""
     cfg = CALIBRATED
     rng = np.random.default_rng(0)
-    hits = 0
-    for _ in range(40):
+    hits = fired = wrong = 0
+    for _ in range(60):
         sp = SceneProcessor(cfg, _scene_prior(cfg.n_regions, 0.3, 9))
+        answers: dict[int, bool] = {}
         while True:
             a = sp.next_action()
             if a.terminal:
                 break
             op = cfg.operators[a.index // cfg.n_regions]
-            p = op.tpr if a.region == 2 else op.fpr
-            sp.update(a, bool(rng.random() < p))
-        hits += sp.result()[0] == 2
-    assert hits >= 28
+            state = "target" if a.region == 2 else ("other" if a.region % 2 else "empty")
+            p = float(op.p_positive(state, 2.0))
+            sp.update(a, answers.setdefault(a.index, bool(rng.random() < p)))
+        region = sp.result()[0]
+        hits += region == 2
+        wrong += region not in (2, None)
+        fired += any(o == 2 and r == 2 and z for (o, r), z in sp.applied.items())
+    assert fired >= 20 and hits >= 0.85 * fired
+    assert wrong <= 5
