@@ -1,10 +1,10 @@
 """A photo studio: an empty walled hall, the robot standing still, objects put at known places.
 
-Used to fit the per-class appearance models, the per-instance models (renders of one named
-object, wearing its label, at a few reference distances and yaws) (renders of each class's models at a reference
-distance, turned through several yaws) and by calibration (objects at known distances and
-bearings). Positions are given relative to the robot: ``distance_m`` from the camera's foot
-point on the floor and ``bearing_rad`` from the camera's heading, counter-clockwise.
+Used to fit the per-class appearance models (renders of each class's models at a reference
+distance, turned through several yaws) and the per-instance models (renders of one named object,
+wearing its label, at a few reference distances and yaws). Positions are given relative to the
+robot: ``distance_m`` from the camera's foot point on the floor and ``bearing_rad`` from the
+camera's heading, counter-clockwise.
 """
 
 from __future__ import annotations
