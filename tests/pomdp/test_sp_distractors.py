@@ -168,3 +168,30 @@ def test_two_step_values_match_a_brute_force_expectimax():
     q = sp.action_values()
     for a in (2 * 9 + 4, 9 + 4, 0, 2 * 9 + 7):
         assert q[a] == pytest.approx(_brute_q(sp, a), rel=1e-9, abs=1e-9)
+
+
+def test_sibling_evidence_moves_each_region_to_its_posterior():
+    """The per-cell log-odds increments make each region's 'holds a sibling' probability its
+    Bayes posterior under the scene's ratio; regions without evidence keep theirs."""
+    from pomdp.sp_pomdp import region_clutter_prior, sibling_evidence, sibling_probability
+
+    region = np.array([0, 0, 0, 1, 1, 2, -1])
+    lam = np.array([0.1, 0.2, 0.05, 0.3, 0.0, 0.4, 0.2])
+    q = sibling_probability(lam)
+    before = region_clutter_prior(region, q, np.zeros(7), 3)[:, 0]
+    ratio = np.array([6.0, 0.2, 1.0])
+    q2 = sibling_probability(lam, sibling_evidence(region, q, ratio))
+    after = region_clutter_prior(region, q2, np.zeros(7), 3)[:, 0]
+    post = ratio * before / (ratio * before + 1 - before)
+    np.testing.assert_allclose(after, post, rtol=1e-6)
+    assert q2[6] == pytest.approx(q[6]) and q2[5] == pytest.approx(q[5])
+
+
+def test_distractor_ratio_reads_colour_without_features_as_a_sibling():
+    """Colour fired and feature matching did not: the region more likely holds a sibling."""
+    ctx = SceneContext(np.full(9, 1.8), np.tile([0.2, 0.3, 0.5], (9, 1)))
+    sp = SceneProcessor(CFG, np.r_[np.full(9, 0.5 / 9), 0.5], ctx)
+    sp.update(sp.describe(4), True)
+    sp.update(sp.describe(2 * 9 + 4), False)
+    ratio = sp.distractor_ratio()
+    assert ratio[4] > 3.0 and np.allclose(np.delete(ratio, 4), 1.0)
