@@ -14,7 +14,10 @@ Discoveries on the way:
 - *obstacle*: no progress (displacement or turn) over ``stuck_window_s`` means the robot is
   stuck; a ray fan ahead finds the cell of what stops it, the cell is marked blocked, the robot
   backs off and replans; after ``max_replans`` it gives up as ``stuck``;
-- *no path*: ``unreachable`` at once, or after a replan.
+- *no path*: when the cells remembered as blocked shut every way out, they are forgotten (the
+  "clear the costmap" recovery of ROS navigation: obstacles met once may have been passed
+  badly, not be walls) and the path is planned again; with none on the floor plan itself the
+  navigation is ``unreachable``.
 """
 
 from __future__ import annotations
@@ -109,6 +112,7 @@ class BulletNavigation:
         self.plan: FloorPlan = self.world.floorplan
         self.path_length_m = 0.0
         self.replans = 0
+        self.cleared_blocked = False  # the remembered blocked cells were forgotten to get out
         self.status: NavStatus | None = None
         self.v_cmd = 0.0
         self.backoff_until_s = -1.0
@@ -131,6 +135,12 @@ class BulletNavigation:
         start = self.plan.xy_to_cell(*self._xy())
         passable[start] = True  # wherever the robot stands, it may leave
         path = astar(passable, start, self.goal)
+        if path is None and self.blocked_cells:
+            self.blocked_cells.clear()
+            self.cleared_blocked = True
+            passable = self.believed_passable()
+            passable[start] = True
+            path = astar(passable, start, self.goal)
         if path is None:
             self._finish("unreachable", f"no path from {start} to {self.goal}")
             return

@@ -80,3 +80,14 @@ def test_cancel_stops_navigation():
         nav.cancel()
         assert nav.step().state == "stuck"
         assert nav.step().message == "cancelled"
+
+
+def test_blocked_cells_that_shut_the_robot_in_are_forgotten():
+    """Cells remembered as blocked all round the robot do not trap it: navigation forgets them
+    (a costmap-clearing recovery) and drives out, instead of reporting unreachable forever."""
+    world = small_world(start=(0, 4))
+    with BulletBackend(world) as backend:
+        backend.blocked_cells.update({(0, 3), (0, 5), (1, 3), (1, 4), (1, 5)})
+        nav, status = drive(backend, (0, 7))
+        assert nav.cleared_blocked and status.state == "arrived"
+        assert not backend.blocked_cells
