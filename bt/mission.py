@@ -138,6 +138,7 @@ class Mission:
         self._last_sp: tuple[SPAction, bool] | None = None
         self.observation: VSObservation | None = None
         self._answered_access: set[str] = set()
+        self._views_taken: list[tuple[Cell, Cell]] = []
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
@@ -152,6 +153,8 @@ class Mission:
         self.inaccessible = rooms
         self.grid = self._grid()
         self.vs = VSPomdp(self.grid, self.sensing, self.time_model)
+        for vp, cell in self._views_taken:
+            self.vs.mark_taken(vp, cell)
         belief = self.grid.from_map(old_grid.to_map(old_belief))
         self._sibling_log_odds = self.grid.from_map(old_grid.to_map(self._sibling_log_odds))
         # cells of a room that became accessible again start from an even share, so merging
@@ -335,6 +338,9 @@ class Mission:
     def start_scene(self) -> None:
         assert self.action is not None
         self.scene = self.backend.observe(self.action.target_cell)
+        view = (self.action.viewpoint_cell, self.action.target_cell)
+        self._views_taken.append(view)
+        self.vs.mark_taken(*view)
         region = self.scene.region_of_cells(self.grid.state_cells)
         self._region_of_state = region
         pose = self.backend.robot_pose()

@@ -107,6 +107,9 @@ class VSPomdp:
         self.actions: ActionSet = action_set(grid, sensing.camera, sensing.vs, view_distance_cells)
         self.epsilon = sensing.vs.false_positive
         self._h_eps = float(binary_entropy(self.epsilon))
+        # views already taken: one image gives one answer, so looking again from the same
+        # viewpoint at the same cell teaches nothing and is not offered again
+        self.taken = np.zeros(self.actions.n_actions, dtype=bool)
 
     @property
     def n_states(self) -> int:
@@ -143,8 +146,19 @@ class VSPomdp:
         return np.maximum(binary_entropy(p_d) - cond, 0.0)
 
     def action_times(self, robot_cell: Cell) -> FloatArray:
-        """Time units of every action from ``robot_cell`` (``inf`` for unreachable viewpoints)."""
-        return self.time.action_time(self.actions.travel_cells(robot_cell))
+        """Time units of every action from ``robot_cell`` (``inf`` for unreachable viewpoints
+        and for views already taken)."""
+        t = self.time.action_time(self.actions.travel_cells(robot_cell))
+        return np.where(self.taken, np.inf, t) if self.taken.any() else t
+
+    def mark_taken(self, viewpoint: Cell, target_cell: Cell) -> None:
+        """Record that the view from ``viewpoint`` at ``target_cell`` was taken."""
+        if not self.grid.state_mask[target_cell]:
+            return
+        s = self.grid.state_index(target_cell)
+        vp = np.asarray(viewpoint)
+        hit = (self.actions.target_states == s) & np.all(self.actions.viewpoints == vp, axis=1)
+        self.taken |= hit
 
     def action(self, k: int) -> VSAction:
         return self.actions.action(k)

@@ -13,7 +13,8 @@ layer builds it from ``pomdp``'s sensing model, since ``robot`` never imports ``
   class), ``other`` (else any object) or ``empty``, at the distance of the nearest such object
   (of the region's cells, when empty). Operator ``o`` on region ``r`` is positive with the
   calibrated ``p_positive(o, state, distance)``; the answer is drawn once per (operator,
-  region) of one view and repeated if asked again, as one image gives one answer.
+  region) of one view (viewpoint and look-at cell) and repeated if asked again, in this scene
+  or a later one from the same view, as one image gives one answer.
 - Non-target objects in view are named by the calibrated recogniser: at distance ``d`` an
   object is named right with ``correct(d)``, given a same-class sibling's name with
   ``confused(d)``, and the name comes with the recogniser's ``precision(d)`` as its confidence.
@@ -29,6 +30,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -112,9 +114,13 @@ class GridScene:
         self._b = backend
         self._vp = viewpoint
         self._in_view, self._p, self._regions = s.view(viewpoint, look_at)
-        self._answers: dict[tuple[str, int, str], OperatorResult] = {}
+        # one view, one image: the same view again gives the same answers and names
+        memo = backend.view_memo.setdefault((viewpoint, look_at), {})
+        self._answers: dict[tuple[str, int, str], OperatorResult] = memo.setdefault("ops", {})
         self._states: dict[str, list[tuple[str, float]]] = {}
-        self._seen = self._recognise()
+        if "seen" not in memo:
+            memo["seen"] = self._recognise()
+        self._seen: list[SeenObject] = memo["seen"]
 
     @property
     def regions_shape(self) -> tuple[int, int]:
@@ -225,6 +231,7 @@ class GridBackend:
         self._open = {d.cell: d.is_open for d in world.floorplan.doors}
         t = world.target
         self.target_cell: Cell | None = world.object(t.name).cell if t.present else None
+        self.view_memo: dict[tuple[Cell, Cell], dict[str, Any]] = {}
 
     # -- world queries used by navigation
     def door_at(self, cell: Cell) -> str | None:
