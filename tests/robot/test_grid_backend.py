@@ -57,8 +57,8 @@ def test_closed_door_blocks_and_names_the_room(office_backend):
 
 
 def test_operator_answers_follow_the_region_state_and_repeat_within_a_view(office_backend):
-    """Over fresh views, an operator on the target's region fires at its calibrated rate for the
-    region's state and distance; asked again on one view it gives the same answer."""
+    """Over fresh images, an operator on the target's region fires at its calibrated rate for
+    the region's state and distance; asked again on one view it gives the same answer."""
     backend, sensing = office_backend
     target = backend.target_cell
     assert target is not None
@@ -70,8 +70,16 @@ def test_operator_answers_follow_the_region_state_and_repeat_within_a_view(offic
     assert state == "target"
     first = scene.apply("colour", region, "printer")
     assert all(scene.apply("colour", region, "printer") == first for _ in range(20))
-    hits = sum(backend.observe(target).apply("colour", region, "printer").detected
-               for _ in range(2000))  # fmt: skip
+    # a later scene of the same view is the same image: the same answers, the same names
+    again = backend.observe(target)
+    assert again.apply("colour", region, "printer") == first
+    assert again.seen_objects() == scene.seen_objects()
+
+    def fresh():  # what other images of this geometry would answer
+        backend.view_memo.clear()
+        return backend.observe(target)
+
+    hits = sum(fresh().apply("colour", region, "printer").detected for _ in range(2000))
     colour = next(o for o in sensing.sp.operators if o.name == "colour")
     assert abs(hits / 2000 - float(colour.p_positive("target", d))) < 0.04
 
