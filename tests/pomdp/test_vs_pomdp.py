@@ -86,3 +86,18 @@ def test_time_model_and_entropy():
     times = vs.action_times((0, 0))
     assert times.min() >= 1.0 and np.all(np.isfinite(times))
     assert VSPomdp.reward(g.uniform_belief(), vs.update(g.uniform_belief(), 0, True)[0]) > 0
+
+
+def test_a_view_taken_is_not_offered_again():
+    """After a look from a viewpoint at a cell, that action's time is infinite (its image is
+    known), other views of the cell stay available."""
+    g = office()
+    vs = VSPomdp(g, PARAMETRIC)
+    a = vs.action(10)
+    same_cell = vs.actions.actions_for_target(a.target_state)
+    before = vs.action_times(a.viewpoint_cell)
+    vs.mark_taken(a.viewpoint_cell, a.target_cell)
+    after = vs.action_times(a.viewpoint_cell)
+    assert np.isinf(after[10]) and np.isfinite(before[10])
+    others = [k for k in same_cell if k != 10 and np.isfinite(before[k])]
+    assert others and np.isfinite(after[others]).all()
