@@ -55,16 +55,34 @@ def run(args: argparse.Namespace) -> int:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     out = Path(args.out) if args.out else Path("runs") / "experiments" / f"{exp.name}-{stamp}"
     t0 = time.perf_counter()
+    tty = sys.stderr.isatty()
+    done = [0]
+    step = max(1, len(specs) // 20)
+
+    def log_line(_row: object) -> None:
+        # without a terminal (a log file, CI) the bar is off: a plain line every 5%
+        done[0] += 1
+        if done[0] % step == 0 or done[0] == len(specs):
+            elapsed = time.perf_counter() - t0
+            print(f"{exp.name}: {done[0]}/{len(specs)} trials, {elapsed:.0f} s", file=sys.stderr,
+                  flush=True)  # fmt: skip
+
     with Progress(
         "[progress.description]{task.description}",
         BarColumn(),
         MofNCompleteColumn(),
         TimeRemainingColumn(),
         transient=args.json,
-        disable=not sys.stderr.isatty() and args.json,
+        disable=not tty,
     ) as progress:
         task = progress.add_task(exp.name, total=len(specs))
-        rows = execute(specs, args.jobs, args.executor, lambda _row: progress.advance(task))
+
+        def advance(row: object) -> None:
+            progress.advance(task)
+            if not tty:
+                log_line(row)
+
+        rows = execute(specs, args.jobs, args.executor, advance)
     summary = summarise(exp, rows)
     summary.update(
         {
