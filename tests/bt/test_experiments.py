@@ -164,3 +164,27 @@ def test_time_ratios_use_trials_both_strategies_solved():
     assert ratios["ours"] == pytest.approx(1.0)
     assert ratios["heuristic"] == pytest.approx(2.5)  # seed 1 only
     assert _solved_by_both(rows) == {"heuristic": 1, "ours": 2}
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    reason="measured false: the paper's robot baselines took ~1.6x (POMDP only) and ~2.4x "
+    "(heuristic) our time; here, over trials both solved, PyBullet 30 trials a target gave "
+    "1.31x and 1.09x (benchmarks/results/robot-baselines-30), the grid 12 a target 1.36x and "
+    "0.90x: greedy looks at the likeliest cell from its nearest viewpoint are about as fast as "
+    "information gain per unit time with the binary D/not-D channel",
+    strict=False,
+)
+def test_baselines_take_longer_than_ours_by_the_papers_factors():
+    """robot-baselines' claim, on the grid backend (the same sensor model as PyBullet)."""
+    from dataclasses import replace as dc_replace
+
+    from bt.experiments.definitions import EXPERIMENTS
+    from bt.experiments.report import _time_ratios
+    from bt.experiments.trials import run_trial
+
+    specs = EXPERIMENTS["robot-baselines"].specs(4, 0, None, None)
+    rows = [run_trial(dc_replace(s, sim="grid")) for s in specs]
+    ratios = _time_ratios(rows)
+    assert ratios["pomdp-only"] is not None and ratios["pomdp-only"] >= 1.4
+    assert ratios["heuristic"] is not None and ratios["heuristic"] >= 1.8
