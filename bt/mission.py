@@ -63,7 +63,9 @@ class MissionConfig:
     human_presence_prob: float = 0.5
     human_rates: HumanRates = field(default_factory=HumanRates)
     human_confidence: float = 0.7  # confidence of a human's answer told to the KB
-    sharpen: bool = False  # let the SP region sharpen the VS observation (DESIGN 6 option)
+    # let the SP region sharpen the binary VS observation (DESIGN 6 option); the mission updates
+    # with the scene's likelihood, which is region-resolved already
+    sharpen: bool = False
     max_steps: int = 400  # a safety net when there is no time limit
     # every ``knowledge_additions_every`` actions the KB is told the rooms of
     # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4)
@@ -439,9 +441,9 @@ class Mission:
         region, conf = self.sp.result()
         obs = sp_to_vs_observation(region, conf, self._region_of_state, self.config.sharpen)
         assert self._region_of_state is not None and self._distance_of_state is not None
+        # the scene's evidence, region by region: it localizes by itself, so ``sharpen`` (an
+        # option of the paper's binary observation) adds nothing to it
         lik = self.sp.cell_likelihood(self._region_of_state, self._distance_of_state)
-        if obs.region_states is not None:  # sharpened: a detection is explained by its region
-            lik = np.where(obs.region_states | (self._region_of_state < 0), lik, 1e-9 * lik)
         obs = VSObservation(obs.detected, obs.confidence, obs.region_states, lik)
         if self._sibling_p is not None:
             self._sibling_log_odds += sibling_evidence(
