@@ -105,3 +105,25 @@ def test_termination_thresholds():
     assert termination(grid.uniform_belief(), 0.5, absent_threshold=0.4).outcome == "absent"
     with pytest.raises(ValueError):
         ExistenceTracker(0.5, 0.1, mode="bogus")  # type: ignore[arg-type]
+
+
+def test_likelihood_update_is_bayes_over_cells_and_absent():
+    """Exact mode with a scene likelihood (1 off the scene): p(¬E) is Bayes with the absent
+    state explained like a cell off the scene; the paper's mode grows p(¬E) by the mass a
+    negative scene moved out of view, and shrinks it after a positive one."""
+    rng = np.random.default_rng(4)
+    b = rng.dirichlet(np.ones(30))
+    lik = np.ones(30)
+    lik[:8] = 0.1  # examined regions came out negative
+    lik[8:10] = 20.0  # one region looks like the target
+    t = ExistenceTracker(0.2, 0.01, "exact")
+    pa = t.update_likelihood(b, lik, detected=True)
+    joint_absent = 0.2 * 1.0
+    joint_present = 0.8 * float(lik @ b)
+    assert pa == pytest.approx(joint_absent / (joint_absent + joint_present))
+    neg = np.where(np.arange(30) < 10, 0.05, 1.0)
+    paper = ExistenceTracker(0.2, 0.01, "paper")
+    after = paper.update_likelihood(b, neg, detected=False)
+    post = neg * b / float(neg @ b)
+    assert after == pytest.approx(0.2 + 0.8 * (b[:10].sum() - post[:10].sum()))
+    assert ExistenceTracker(0.2, 0.01, "paper").update_likelihood(b, lik, True) < 0.2
