@@ -132,6 +132,7 @@ class Mission:
         self.sp: SceneProcessor | None = None
         self._region_of_state: np.ndarray | None = None
         self._distance_of_state: np.ndarray | None = None
+        self._bearing_of_state: np.ndarray | None = None
         self._info_value = self.sp_config.info_value
         # log-odds evidence, per state, that a cell holds a sibling of the target (it persists:
         # a sibling seen once explains the next look's class-level hits)
@@ -351,6 +352,8 @@ class Mission:
         rows = self.plan.shape[0]
         xy = np.stack([(cells[:, 1] + 0.5) * s, (rows - cells[:, 0] - 0.5) * s], axis=1)
         self._distance_of_state = np.hypot(xy[:, 0] - pose.x, xy[:, 1] - pose.y)
+        angle = np.arctan2(xy[:, 1] - pose.y, xy[:, 0] - pose.x) - pose.yaw
+        self._bearing_of_state = np.degrees(np.abs(np.angle(np.exp(1j * angle))))
         b0 = vs_to_sp_belief(self.belief, region, self.sp_config.n_regions)
         self.sp = SceneProcessor(
             self.sp_config, b0, self.scene_context(region), info_value=self._info_value
@@ -358,9 +361,9 @@ class Mission:
         self._last_sp = None
 
     def scene_context(self, region: npt.NDArray[np.int64]) -> SceneContext:
-        """What the SP knows of the scene: each region's distance (belief-weighted over its
-        cells) and its clutter prior, from where the KB places the other objects (objects it
-        does not place are spread over the accessible rooms' cells)."""
+        """What the SP knows of the scene: each region's distance and bearing (belief-weighted
+        over its cells) and its clutter prior, from where the KB places the other objects
+        (objects it does not place are spread over the accessible rooms' cells)."""
         assert self._distance_of_state is not None
         n_r = self.sp_config.n_regions
         inside = region >= 0
@@ -369,10 +372,13 @@ class Mission:
         num = np.bincount(region[inside], (w * d)[inside], n_r)[:n_r]
         den = np.bincount(region[inside], w[inside], n_r)[:n_r]
         dist = np.where(den > 0, num / np.maximum(den, 1e-300), 2.0)
+        assert self._bearing_of_state is not None
+        num_b = np.bincount(region[inside], (w * self._bearing_of_state)[inside], n_r)[:n_r]
+        bearing = np.where(den > 0, num_b / np.maximum(den, 1e-300), 0.0)
         same, other = self._expected_objects_per_state()
         q = sibling_probability(same, self._sibling_log_odds)
         self._sibling_p = q
-        return SceneContext(dist, region_clutter_prior(region, q, other, n_r))
+        return SceneContext(dist, region_clutter_prior(region, q, other, n_r), bearing)
 
     def _expected_objects_per_state(self) -> tuple[FloatArray, FloatArray]:
         """Expected non-target objects of the target's class, and of other classes, per state:
@@ -443,7 +449,9 @@ class Mission:
         assert self._region_of_state is not None and self._distance_of_state is not None
         # the scene's evidence, region by region: it localizes by itself, so ``sharpen`` (an
         # option of the paper's binary observation) adds nothing to it
-        lik = self.sp.cell_likelihood(self._region_of_state, self._distance_of_state)
+        lik = self.sp.cell_likelihood(
+            self._region_of_state, self._distance_of_state, self._bearing_of_state
+        )
         obs = VSObservation(obs.detected, obs.confidence, obs.region_states, lik)
         if self._sibling_p is not None:
             self._sibling_log_odds += sibling_evidence(

@@ -115,8 +115,8 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
 
     ops = {o.name: o for o in sensing.sp.operators}
 
-    def p_positive(operator: str, state: str, distance_m: float) -> float:
-        return float(ops[operator].p_positive(state, distance_m))
+    def p_positive(operator: str, state: str, distance_m: float, bearing_deg: float) -> float:
+        return float(ops[operator].p_positive(state, distance_m, bearing_deg))
 
     rec = sensing.recogniser
     return GridSensing(

@@ -8,9 +8,11 @@ in view. This module is pure: plain records in, a sensing-model document out.
 
 What is fitted, and how:
 
-- **Operator rates** by region state and distance bin (``distance_edges_m``): the rate of
-  positive outputs, shrunk toward the state's pooled rate with ``SHRINK`` pseudo-counts (sparse
-  bins borrow from their state) and kept off 0 and 1 by half a count. ``tpr`` / ``fpr`` summarise
+- **Operator rates** by region state, distance bin (``distance_edges_m``) and bin of absolute
+  bearing from the camera axis (``bearing_edges_deg``: objects near the image's edge are cut by
+  it): the rate of positive outputs, shrunk with ``SHRINK`` pseudo-counts toward the state's
+  rate at that distance, itself shrunk toward the state's pooled rate (sparse bins borrow from
+  their neighbours' evidence), and kept off 0 and 1 by half a count. ``tpr`` / ``fpr`` summarise
   them (target regions / every other region, as calibration met them).
 - **The VS detection model of the whole SP pipeline**: each view's recorded outputs are replayed
   through :class:`pomdp.sp_pomdp.SceneProcessor` with the fitted rates, exactly as a mission runs
@@ -51,6 +53,7 @@ from pomdp.sensing import (
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 
 DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
+BEARING_EDGES_DEG = (0.0, 10.0, 20.0, 180.0)
 RECOGNISER_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
 SHRINK = 4.0
 SCENE_PRIOR_IN = 0.5
@@ -65,14 +68,34 @@ def _bins(edges: Sequence[float], d: npt.ArrayLike) -> npt.NDArray[np.int64]:
     return np.clip(np.searchsorted(np.asarray(edges), x, side="right") - 1, 0, len(edges) - 2)
 
 
-def _region_rows(records: Sequence[Record]) -> list[tuple[str, float, dict[str, bool]]]:
+def _region_bearings(rec: Record) -> list[float]:
+    """Per region, the absolute bearing of what it holds: the target's own for its region,
+    else the mean over the region's state cells (0 when none is recorded)."""
+    n_r = len(rec["regions"])
+    sums = np.zeros(n_r)
+    counts = np.zeros(n_r)
+    for cell in rec.get("cells", []):
+        r = int(cell[2])
+        if 0 <= r < n_r:
+            sums[r] += abs(float(cell[4]))
+            counts[r] += 1
+    out = [float(sums[r] / counts[r]) if counts[r] else 0.0 for r in range(n_r)]
+    t = int(rec.get("target_region", -1))
+    if t >= 0 and rec.get("target_bearing_deg") is not None:
+        out[t] = abs(float(rec["target_bearing_deg"]))
+    return out
+
+
+def _region_rows(records: Sequence[Record]) -> list[tuple[str, float, float, dict[str, bool]]]:
+    """``(state, distance, |bearing|, ops)`` of every recorded region."""
     rows = []
     for rec in records:
-        for reg in rec["regions"]:
+        bearings = _region_bearings(rec)
+        for reg, th in zip(rec["regions"], bearings):
             d = reg.get("distance_m")
             if d is None:
                 d = reg.get("cells_distance_m")
-            rows.append((reg["state"], float(d) if d is not None else math.nan, reg["ops"]))
+            rows.append((reg["state"], float(d) if d is not None else math.nan, th, reg["ops"]))
     return rows
 
 
@@ -84,27 +107,35 @@ def operator_names(records: Sequence[Record]) -> list[str]:
 
 
 def fit_rates(
-    records: Sequence[Record], edges: Sequence[float] = DISTANCE_EDGES_M
+    records: Sequence[Record],
+    edges: Sequence[float] = DISTANCE_EDGES_M,
+    bearing_edges: Sequence[float] = BEARING_EDGES_DEG,
 ) -> dict[str, dict[str, Any]]:
-    """Per operator: rates by state and bin, counts, and the tpr / fpr summaries."""
+    """Per operator: rates by state, bearing bin and distance bin, counts, and the tpr / fpr
+    summaries. Each (bearing, distance) cell is shrunk toward its state's rate at that distance
+    (over all bearings), which is shrunk toward the state's pooled rate."""
     rows = _region_rows(records)
-    n_bins = len(edges) - 1
+    n_d = len(edges) - 1
+    n_b = len(bearing_edges) - 1
     out: dict[str, dict[str, Any]] = {}
     for op in operator_names(records):
         rates, counts = {}, {}
         pos_t = n_t = pos_o = n_o = 0
         for state in REGION_STATES:
-            sel = [(d, ops[op]) for st, d, ops in rows if st == state and op in ops]
-            n = np.zeros(n_bins)
-            k = np.zeros(n_bins)
+            sel = [(d, th, ops[op]) for st, d, th, ops in rows if st == state and op in ops]
+            n = np.zeros((n_b, n_d))
+            k = np.zeros((n_b, n_d))
             if sel:
-                b = _bins(edges, [d for d, _ in sel])
-                np.add.at(n, b, 1)
-                np.add.at(k, b, [float(z) for _, z in sel])
+                bd = _bins(edges, [d for d, _, _ in sel])
+                bb = _bins(bearing_edges, [th for _, th, _ in sel])
+                np.add.at(n, (bb, bd), 1)
+                np.add.at(k, (bb, bd), [float(z) for _, _, z in sel])
             pooled = (k.sum() + 0.5) / (n.sum() + 1.0)
-            r = (k + SHRINK * pooled) / (n + SHRINK)
-            rates[state] = [round(float(v), 4) for v in np.clip(r, 0.5 / (n + 1.0 + SHRINK), 1.0)]
-            counts[state] = [int(v) for v in n]
+            by_d = (k.sum(axis=0) + SHRINK * pooled) / (n.sum(axis=0) + SHRINK)
+            r = (k + SHRINK * by_d[None, :]) / (n + SHRINK)
+            r = np.clip(r, 0.5 / (n + 1.0 + SHRINK), 1.0 - 0.5 / (n + 1.0 + SHRINK))
+            rates[state] = [[round(float(v), 4) for v in row] for row in r]
+            counts[state] = [[int(v) for v in row] for row in n]
             if state == "target":
                 pos_t, n_t = int(k.sum()), int(n.sum())
             else:
@@ -132,7 +163,11 @@ def _operators(fitted: Mapping[str, Mapping[str, Any]], edges: Sequence[float]) 
             str(f["level"]),
             RateTable(
                 tuple(float(e) for e in edges),
-                tuple(tuple(float(v) for v in f["rates"][s]) for s in REGION_STATES),
+                tuple(
+                    tuple(tuple(float(v) for v in row) for row in f["rates"][s])
+                    for s in REGION_STATES
+                ),
+                tuple(float(e) for e in BEARING_EDGES_DEG),
             ),
         )
         for name, f in fitted.items()
@@ -170,7 +205,7 @@ def replay(
             for reg in regions
         ]
     )
-    sp = SceneProcessor(cfg, b0, SceneContext(dist, p_state))
+    sp = SceneProcessor(cfg, b0, SceneContext(dist, p_state, np.array(_region_bearings(record))))
     while True:
         a = sp.next_action()
         if a.terminal:
@@ -344,6 +379,7 @@ def fit_sensing_model(
         "sp": {
             "regions": list(regions),
             "distance_edges_m": list(DISTANCE_EDGES_M),
+            "bearing_edges_deg": list(BEARING_EDGES_DEG),
             "operators": {
                 name: {k: f[k] for k in ("tpr", "fpr", "cost_units", "level", "rates")}
                 for name, f in fitted.items()
@@ -423,11 +459,11 @@ def heldout_check(
     for name, op in models.items():
         per_state = {}
         for state in REGION_STATES:
-            sel = [(d, ops[name]) for st, d, ops in rows if st == state and name in ops]
+            sel = [(d, th, ops[name]) for st, d, th, ops in rows if st == state and name in ops]
             if not sel:
                 continue
-            obs = float(np.mean([z for _, z in sel]))
-            pred_s = float(np.mean([op.p_positive(state, d) for d, _ in sel]))
+            obs = float(np.mean([z for _, _, z in sel]))
+            pred_s = float(np.mean([op.p_positive(state, d, th) for d, th, _ in sel]))
             per_state[state] = {
                 "n": len(sel),
                 "observed": round(obs, 4),
@@ -491,7 +527,11 @@ def write_plots(doc: Mapping[str, Any], records: Sequence[Record], png_path: Pat
     mids = [(a + b) / 2 for a, b in itertools.pairwise(edges)]
     for ax, (name, op) in zip(axes[1:], ops.items()):
         for state in REGION_STATES:
-            ax.plot(mids, op["rates"][state], marker="o", label=state)
+            rows = op["rates"][state]
+            (line,) = ax.plot(mids, rows[0], marker="o", label=f"{state}, axis")
+            if len(rows) > 1:
+                ax.plot(mids, rows[-1], marker="x", ls="--", color=line.get_color(),
+                        label=f"{state}, edge")  # fmt: skip
         ax.set(xlabel="distance (m)", ylabel="p(positive)", ylim=(0, 1),
                title=f"{name} ({op['level']})")  # fmt: skip
         ax.legend(fontsize=7)

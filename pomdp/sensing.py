@@ -7,10 +7,10 @@ Schema (versions 1 and 2; extra keys such as ``samples`` or ``fit`` are allowed 
                 "height_m"?, "pitch_deg"?, "object_height_m"?},
      "vs": {"p_max", "mu_m", "sigma_m", "sigma_bearing_deg", "false_positive"},
      "sp": {"regions": [rows, cols],
-            "distance_edges_m"?: [e0, e1, ..., en],
+            "distance_edges_m"?: [e0, e1, ..., en], "bearing_edges_deg"?: [b0, ..., bm],
             "operators": {name: {"tpr", "fpr", "cost_units", "level"?,
-                                 "rates"?: {"target": [n], "distractor": [n],
-                                            "other": [n], "empty": [n]}}, ...}},
+                                 "rates"?: {"target": [n] or [m][n], "distractor": ...,
+                                            "other": ..., "empty": ...}}, ...}},
      "recogniser"?: {"distance_edges_m": [...], "correct": [n], "confused": [n],
                      "precision": [n]}}
 
@@ -21,8 +21,10 @@ any object of the target's class, so its ``fpr`` should count same-class distrac
 **Context-dependent rates** (version 2, DESIGN 6): an operator's probability of a positive
 output on one image region depends on what the region holds, its *region state*: the target
 (``target``), only an object of the target's class that is not the target (``distractor``),
-only objects of other classes (``other``) or nothing (``empty``), and on the distance of that
-object (bins ``distance_edges_m``; the last bin extends to infinity, the first down to zero).
+only objects of other classes (``other``) or nothing (``empty``), on the distance of that
+object (bins ``distance_edges_m``; the last bin extends to infinity, the first down to zero)
+and, with ``bearing_edges_deg``, on its absolute bearing from the camera axis (each state's
+rates are then one row of distance bins per bearing bin).
 ``tpr`` and ``fpr`` stay as summaries (the target rate, and the rate pooled over the other
 states as calibration met them); a version-1 operator without ``rates`` reads as ``tpr`` on the
 target, ``tpr`` on a distractor for a class-level operator (``fpr`` for an instance-level one),
@@ -142,14 +144,21 @@ def _bin(edges: tuple[float, ...], distance_m: npt.ArrayLike) -> npt.NDArray[np.
 
 @dataclass(frozen=True)
 class RateTable:
-    """An operator's positive rate by region state (:data:`REGION_STATES`) and distance bin."""
+    """An operator's positive rate by region state (:data:`REGION_STATES`), distance bin and,
+    optionally, bin of the absolute bearing from the camera axis (objects near the image's
+    edge are cut by it and seen obliquely)."""
 
     edges_m: tuple[float, ...]
-    rates: tuple[tuple[float, ...], ...]  # rates[state index][bin]
+    rates: tuple[tuple[tuple[float, ...], ...], ...]  # rates[state][bearing bin][distance bin]
+    bearing_edges_deg: tuple[float, ...] = (0.0, 180.0)
 
-    def rate(self, state: str, distance_m: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        row = np.asarray(self.rates[REGION_STATES.index(state)])
-        return row[_bin(self.edges_m, distance_m)]
+    def rate(
+        self, state: str, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0
+    ) -> npt.NDArray[np.float64]:
+        table = np.asarray(self.rates[REGION_STATES.index(state)])
+        d = np.asarray(distance_m, dtype=np.float64)
+        b = np.broadcast_to(np.abs(np.asarray(bearing_deg, dtype=np.float64)), d.shape)
+        return np.asarray(table[_bin(self.bearing_edges_deg, b), _bin(self.edges_m, d)])
 
 
 @dataclass(frozen=True)
@@ -167,11 +176,13 @@ class OperatorModel:
     level: str = "class"  # "class" or "instance": see the module docstring
     rates: RateTable | None = None
 
-    def p_positive(self, state: str, distance_m: npt.ArrayLike) -> npt.NDArray[np.float64]:
-        """p(positive | region state, distance of what it holds), vectorized over distances."""
+    def p_positive(
+        self, state: str, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0
+    ) -> npt.NDArray[np.float64]:
+        """p(positive | region state, distance and bearing of what it holds), vectorized."""
         d = np.asarray(distance_m, dtype=np.float64)
         if self.rates is not None:
-            return self.rates.rate(state, d)
+            return self.rates.rate(state, d, bearing_deg)
         if state == "target" or (state == "distractor" and self.level == "class"):
             return np.full(d.shape, self.tpr)
         return np.full(d.shape, self.fpr)
@@ -275,6 +286,9 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
     edges: tuple[float, ...] | None = None
     if "distance_edges_m" in spd:
         edges = v.edges(spd["distance_edges_m"], "sp.distance_edges_m")
+    b_edges: tuple[float, ...] | None = None
+    if "bearing_edges_deg" in spd:
+        b_edges = v.edges(spd["bearing_edges_deg"], "sp.bearing_edges_deg")
     ops_doc = v.obj(v.key(spd, "operators", "sp"), "sp.operators")
     if not ops_doc:
         v.fail("sp.operators", "at least one operator is needed")
@@ -294,13 +308,20 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
                 v.fail(f"{where}.rates", "needs sp.distance_edges_m")
             assert edges is not None
             rd = v.obj(od["rates"], f"{where}.rates")
-            table = RateTable(
-                edges,
-                tuple(
-                    v.probs(v.key(rd, st, f"{where}.rates"), f"{where}.rates.{st}", len(edges) - 1)
-                    for st in REGION_STATES
-                ),
-            )
+            n_d = len(edges) - 1
+            per_state = []
+            for st in REGION_STATES:
+                key, raw = f"{where}.rates.{st}", v.key(rd, st, f"{where}.rates")
+                if b_edges is None:
+                    per_state.append((v.probs(raw, key, n_d),))
+                    continue
+                n_b = len(b_edges) - 1
+                if not isinstance(raw, list) or len(raw) != n_b:
+                    v.fail(key, f"expected {n_b} rows (bearing bins) of {n_d} probabilities")
+                per_state.append(
+                    tuple(v.probs(row, f"{key}[{i}]", n_d) for i, row in enumerate(raw))
+                )
+            table = RateTable(edges, tuple(per_state), b_edges or (0.0, 180.0))
         ops.append(OperatorModel(str(name), tpr, fpr, cost, level, table))
     sp = SPSensing((int(regions[0]), int(regions[1])), tuple(ops))
     recogniser = None

@@ -155,11 +155,13 @@ class SceneContext:
     ``distance_m[r]``: the distance of what region ``r`` would hold (the belief-weighted mean
     distance of its cells); ``p_state[r]``: the prior over the region's non-target states
     (:data:`NON_TARGET_STATES`: a same-class distractor, only other objects, nothing), given that
-    the target is not there; rows sum to one.
+    the target is not there; rows sum to one. ``bearing_deg[r]``: the absolute bearing of the
+    region's cells from the camera axis (belief-weighted; zeros if not given).
     """
 
     distance_m: FloatArray
     p_state: FloatArray
+    bearing_deg: FloatArray | None = None
 
     @classmethod
     def uninformed(
@@ -282,9 +284,10 @@ class SceneProcessor:
         self.info_value = cfg.info_value if info_value is None else float(info_value)
         self.prior = b0 / b0.sum()
         d = ctx.distance_m
-        # rates[o, r, x] for x = target, distractor, other, empty at each region's distance
+        bearing = np.zeros(n_r) if ctx.bearing_deg is None else np.abs(ctx.bearing_deg)
+        # rates[o, r, x] for x = target, distractor, other, empty at each region's place
         self._rates = np.array(
-            [[op.p_positive(x, d) for x in REGION_STATES] for op in cfg.operators]
+            [[op.p_positive(x, d, bearing) for x in REGION_STATES] for op in cfg.operators]
         ).transpose(0, 2, 1)
         self._log_p = np.log(np.clip(ctx.p_state, 1e-12, 1.0))
         self._log_l = np.zeros((n_r, 4))  # log L_r(x), x over REGION_STATES
@@ -496,18 +499,23 @@ class SceneProcessor:
         return np.asarray(ratio)
 
     def cell_likelihood(
-        self, region_of_cell: npt.ArrayLike, distance_m: npt.ArrayLike
+        self,
+        region_of_cell: npt.ArrayLike,
+        distance_m: npt.ArrayLike,
+        bearing_deg: npt.ArrayLike | None = None,
     ) -> FloatArray:
         """The scene's evidence as a likelihood over VS cells, up to a constant.
 
         A cell outside the scene gets 1 (the evidence as if the target were not in the scene);
-        a cell of region ``r`` at distance ``d`` gets ``L_r(target; d) / M_r``: the operators'
-        outputs on ``r`` if the target stood in that cell, over the same outputs explained by the
-        region's other states. No operator on ``r`` leaves its cells at 1: an unexamined region
-        teaches nothing, so a 'not here' after little evidence is a weak negative.
+        a cell of region ``r`` at distance ``d`` (and its bearing) gets ``L_r(target; d) / M_r``:
+        the operators' outputs on ``r`` if the target stood in that cell, over the same outputs
+        explained by the region's other states. No operator on ``r`` leaves its cells at 1: an
+        unexamined region teaches nothing, so a 'not here' after little evidence is a weak
+        negative.
         """
         reg = np.asarray(region_of_cell, dtype=np.int64).ravel()
         d = np.asarray(distance_m, dtype=np.float64).ravel()
+        th = np.zeros(reg.size) if bearing_deg is None else np.asarray(bearing_deg, float).ravel()
         out = np.ones(reg.size)
         n_r = self.cfg.n_regions
         lm = self._log_p + self._log_l[:, 1:]
@@ -521,7 +529,7 @@ class SceneProcessor:
             for (o, rr), z in self.applied.items():
                 if rr != r:
                     continue
-                pt = self.cfg.operators[o].p_positive("target", d[cells])
+                pt = self.cfg.operators[o].p_positive("target", d[cells], th[cells])
                 with np.errstate(divide="ignore"):
                     log_t += np.log(pt if z else 1.0 - pt)
             out[cells] = np.exp(np.clip(log_t - log_m[r], -700.0, 700.0))

@@ -10,11 +10,11 @@ layer builds it from ``pomdp``'s sensing model, since ``robot`` never imports ``
 - Operators sample the same context-dependent model the SP-POMDP reasons with (DESIGN 6): the
   backend knows which objects stand in the cells of each region, so a region's *state* is
   ``target`` (the target's cell projects there), ``distractor`` (else an object of the target's
-  class), ``other`` (else any object) or ``empty``, at the distance of the nearest such object
-  (of the region's cells, when empty). Operator ``o`` on region ``r`` is positive with the
-  calibrated ``p_positive(o, state, distance)``; the answer is drawn once per (operator,
-  region) of one view (viewpoint and look-at cell) and repeated if asked again, in this scene
-  or a later one from the same view, as one image gives one answer.
+  class), ``other`` (else any object) or ``empty``, at the distance and bearing of the nearest
+  such object (the mean of the region's cells, when empty). Operator ``o`` on region ``r`` is
+  positive with the calibrated ``p_positive(o, state, distance, bearing)``; the answer is drawn
+  once per (operator, region) of one view (viewpoint and look-at cell) and repeated if asked
+  again, in this scene or a later one from the same view, as one image gives one answer.
 - Non-target objects in view are named by the calibrated recogniser: at distance ``d`` an
   object is named right with ``correct(d)``, given a same-class sibling's name with
   ``confused(d)``, and the name comes with the recogniser's ``precision(d)`` as its confidence.
@@ -52,12 +52,13 @@ class GridSensing:
     ``view(viewpoint, look_at)`` returns ``(in_view, p_detect, region)``: HxW arrays of the
     viewed set Λ, of p(D | target in cell) and of the image region of each cell (-1 outside
     Λ) for a camera at ``viewpoint`` facing ``look_at``.
-    ``p_positive(operator, region_state, distance_m)`` is the operator's positive rate;
+    ``p_positive(operator, region_state, distance_m, bearing_deg)`` is the operator's positive
+    rate;
     ``recogniser(distance_m)`` gives ``(correct, confused, precision)`` or is ``None``.
     """
 
     view: ViewFn
-    p_positive: Callable[[str, str, float], float]
+    p_positive: Callable[[str, str, float, float], float]
     cell_size_m: float = 1.0
     regions_shape: tuple[int, int] = (3, 3)
     recogniser: Callable[[float], tuple[float, float, float]] | None = None
@@ -113,6 +114,7 @@ class GridScene:
         s = backend.sensing
         self._b = backend
         self._vp = viewpoint
+        self._heading = math.atan2(-(look_at[0] - viewpoint[0]), look_at[1] - viewpoint[1])
         self._in_view, self._p, self._regions = s.view(viewpoint, look_at)
         # one view, one image: the same view again gives the same answers and names
         memo = backend.view_memo.setdefault((viewpoint, look_at), {})
@@ -136,14 +138,21 @@ class GridScene:
             math.hypot(cell[0] - self._vp[0], cell[1] - self._vp[1]) * self._b.sensing.cell_size_m
         )
 
-    def region_states(self, target_class: str) -> list[tuple[str, float]]:
-        """Per region, its state for a target of ``target_class`` and the distance of what
-        decides it (module docstring)."""
+    def _bearing_deg(self, cell: Cell) -> float:
+        """Absolute bearing of ``cell`` from the camera axis, degrees."""
+        if cell == self._vp:
+            return 0.0
+        a = math.atan2(-(cell[0] - self._vp[0]), cell[1] - self._vp[1]) - self._heading
+        return abs(math.degrees(math.atan2(math.sin(a), math.cos(a))))
+
+    def region_states(self, target_class: str) -> list[tuple[str, float, float]]:
+        """Per region, its state for a target of ``target_class`` and the distance and bearing
+        of what decides it (module docstring)."""
         if target_class in self._states:
             return self._states[target_class]
         n = self.regions_shape[0] * self.regions_shape[1]
         rank = {"target": 0, "distractor": 1, "other": 2}
-        best: list[tuple[int, float]] = [(3, math.inf)] * n
+        best: list[tuple[int, float, float]] = [(3, math.inf, 0.0)] * n
         target = self._b.world.target
         for o in self._b.world.objects:
             if not self._in_view[o.cell]:
@@ -155,21 +164,18 @@ class GridScene:
                 kind = "distractor"
             else:
                 kind = "other"
-            key = (rank[kind], self._distance_m(o.cell))
+            key = (rank[kind], self._distance_m(o.cell), self._bearing_deg(o.cell))
             best[r] = min(best[r], key)
         cells = np.argwhere(self._in_view)
         regs = self._regions[cells[:, 0], cells[:, 1]]
         names = ("target", "distractor", "other", "empty")
         out = []
-        for r, (k, d) in enumerate(best):
+        for r, (k, d, th) in enumerate(best):
             if k == 3:
-                mine = cells[regs == r]
-                d = (
-                    float(np.mean([self._distance_m((int(a), int(b))) for a, b in mine]))
-                    if len(mine)
-                    else 2.0
-                )
-            out.append((names[k], d))
+                mine = [(int(a), int(b)) for a, b in cells[regs == r]]
+                d = float(np.mean([self._distance_m(c) for c in mine])) if mine else 2.0
+                th = float(np.mean([self._bearing_deg(c) for c in mine])) if mine else 0.0
+            out.append((names[k], d, th))
         self._states[target_class] = out
         return out
 
@@ -179,8 +185,8 @@ class GridScene:
         key = (operator, region, target_class)
         if key in self._answers:
             return self._answers[key]
-        state, d = self.region_states(target_class)[region]
-        p = float(self._b.sensing.p_positive(operator, state, d))
+        state, d, th = self.region_states(target_class)[region]
+        p = float(self._b.sensing.p_positive(operator, state, d, th))
         detected = bool(self._b.rng.random() < p)
         score = float(np.clip(p if detected else 1.0 - p, 0.0, 1.0))
         self._answers[key] = OperatorResult(detected, score)

@@ -19,10 +19,10 @@ TRUE = {  # operator -> state -> rate (distance-free except features, which fade
 CAMERA = {"horizontal_fov_deg": 60.0, "range_m": 4.0, "width_px": 320, "height_px": 240}
 
 
-def _rate(op, state, d):
+def _rate(op, state, d, bearing=0.0):
     r = TRUE[op][state]
-    if op == "features" and state == "target" and d > 2.5:
-        r = 0.1
+    if op == "features" and state == "target" and (d > 2.5 or abs(bearing) > 20.0):
+        r = 0.1  # the tag is too small far away, and cut at the image's edge
     return r
 
 
@@ -31,17 +31,19 @@ def _records(n, seed):
     out = []
     for v in range(n):
         t = int(rng.integers(9)) if rng.random() < 0.6 else -1
+        tb = float(rng.uniform(-30, 30))
         regions = []
         for r in range(9):
             d = float(rng.uniform(0.8, 4.0))
             state = "target" if r == t else str(rng.choice(["distractor", "other", "empty"],
                                                            p=[0.2, 0.3, 0.5]))  # fmt: skip
-            ops = {op: bool(rng.random() < _rate(op, state, d)) for op in TRUE}
+            th = tb if r == t else 0.0
+            ops = {op: bool(rng.random() < _rate(op, state, d, th)) for op in TRUE}
             regions.append({"state": state, "distance_m": d, "n_cells": 3,
                             "cells_distance_m": d, "ops": ops})  # fmt: skip
         td = regions[t]["distance_m"] if t >= 0 else None
         out.append({"world_seed": seed, "view": v, "target_region": t, "target_distance_m": td,
-                    "target_bearing_deg": float(rng.uniform(-25, 25)) if t >= 0 else None,
+                    "target_bearing_deg": tb if t >= 0 else None,
                     "regions": regions,
                     "visible": [{"name": "a1", "cls": "a", "distance_m": 1.2}],
                     "recognised": [{"reported": "a1", "cls": "a", "distance_m": 1.2,
@@ -59,10 +61,11 @@ def fitted():
 def test_rates_recover_the_sensor_by_state_and_distance(fitted):
     doc, _ = fitted
     ops = doc["sp"]["operators"]
-    assert ops["colour"]["rates"]["distractor"][3] == pytest.approx(0.8, abs=0.12)
-    assert ops["features"]["rates"]["distractor"][3] < 0.15
-    near, far = ops["features"]["rates"]["target"][2], ops["features"]["rates"]["target"][-1]
-    assert near > 0.75 and far < 0.35
+    assert ops["colour"]["rates"]["distractor"][0][3] == pytest.approx(0.8, abs=0.12)
+    assert ops["features"]["rates"]["distractor"][0][3] < 0.15
+    target = ops["features"]["rates"]["target"]  # [bearing bin][distance bin]
+    near, far, edge = target[0][2], target[0][-1], target[-1][2]
+    assert near > 0.7 and far < 0.35 and edge < 0.4
     assert ops["features"]["level"] == "instance" and ops["colour"]["level"] == "class"
     # the document is a valid version-2 sensing model
     model = parse_sensing_model(json.loads(json.dumps(doc)))
@@ -76,10 +79,11 @@ def test_pipeline_replay_and_heldout_check(fitted):
     model = parse_sensing_model(json.loads(json.dumps(doc)))
     cfg = SPConfig.from_sensing(model.sp)
     p_state = np.asarray(doc["fit"]["clutter_prior"])
-    near = [r for r in train if r["target_region"] >= 0 and r["target_distance_m"] < 2.3]
+    near = [r for r in train if r["target_region"] >= 0 and r["target_distance_m"] < 2.3
+            and abs(r["target_bearing_deg"]) < 20.0]  # fmt: skip
     right = sum(replay(r, cfg, p_state)[0] == r["target_region"] for r in near)
     # the ceiling is about 0.85 x 0.9: colour misses 15% of targets and then nothing looks again
-    assert len(near) > 40 and right / len(near) > 0.7
+    assert len(near) > 30 and right / len(near) > 0.7
     near_sib = [r for r in train if r["target_region"] < 0
                 and all(g["distance_m"] < 2.3 for g in r["regions"] if g["state"] == "distractor")
                 and any(g["state"] == "distractor" for g in r["regions"])]  # fmt: skip

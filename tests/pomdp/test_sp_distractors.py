@@ -15,7 +15,7 @@ EDGES = (0.0, 2.5, 4.0)
 
 
 def _op(name, level, cost, rates):
-    table = RateTable(EDGES, tuple(tuple(rates[s]) for s in REGION_STATES))
+    table = RateTable(EDGES, tuple((tuple(rates[s]),) for s in REGION_STATES))
     return OperatorModel(name, rates["target"][0], rates["empty"][0], cost, level, table)
 
 

@@ -66,7 +66,7 @@ def test_operator_answers_follow_the_region_state_and_repeat_within_a_view(offic
     scene = backend.observe(target)
     region = int(scene.region_of_cells(np.array([target]))[0])
     assert region >= 0
-    state, d = scene.region_states("printer")[region]
+    state, d, th = scene.region_states("printer")[region]
     assert state == "target"
     first = scene.apply("colour", region, "printer")
     assert all(scene.apply("colour", region, "printer") == first for _ in range(20))
@@ -81,7 +81,7 @@ def test_operator_answers_follow_the_region_state_and_repeat_within_a_view(offic
 
     hits = sum(fresh().apply("colour", region, "printer").detected for _ in range(2000))
     colour = next(o for o in sensing.sp.operators if o.name == "colour")
-    assert abs(hits / 2000 - float(colour.p_positive("target", d))) < 0.04
+    assert abs(hits / 2000 - float(colour.p_positive("target", d, th))) < 0.04
 
 
 def test_region_states_name_distractors_and_other_objects(office_backend):
