@@ -30,10 +30,9 @@ def test_grid_mission_localizes_target(name):
 
 @pytest.mark.xfail(
     reason="measured false with the calibrated sensor (instance-level feature matching fires on "
-    "1-5% of sibling regions): on the grid, an absent printer ends 'absent' in 9 of seeds 0-11 "
-    "(limit 400); 3 claim a cell after 18-167 units, 2 of them near a sibling printer, with the "
-    "bearing-blind model as with this one; seed 7 claims a cell by printer2 and printer5 at 110 "
-    "units",
+    "1-5% of sibling regions): on the grid with limit 400, an absent printer ends 'absent' in 9 "
+    "of seeds 0-11; seeds 3, 5 and 7 claim a cell after 107-111 units, seed 7's by printer2 and "
+    "printer5 (the bearing-blind model: seeds 5, 8, 10, two of them at siblings)",
     strict=False,
 )
 def test_absent_target_ends_absent_early():
