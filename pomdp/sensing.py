@@ -309,7 +309,7 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
             assert edges is not None
             rd = v.obj(od["rates"], f"{where}.rates")
             n_d = len(edges) - 1
-            per_state = []
+            per_state: list[tuple[tuple[float, ...], ...]] = []
             for st in REGION_STATES:
                 key, raw = f"{where}.rates.{st}", v.key(rd, st, f"{where}.rates")
                 if b_edges is None:
