@@ -171,8 +171,9 @@ def test_time_ratios_use_trials_both_strategies_solved():
     reason="measured false: the paper's robot baselines took ~1.6x (POMDP only) and ~2.4x "
     "(heuristic) our time; here, over trials both solved, PyBullet 30 trials a target gave "
     "1.27x and 1.15x (benchmarks/results/robot-baselines-30), the grid 12 a target 1.36x and "
-    "0.90x (bearing-blind model): greedy looks at the likeliest cell from its nearest viewpoint are about as fast as "
-    "information gain per unit time with the binary D/not-D channel",
+    "0.90x (bearing-blind model): greedy looks at the likeliest cell from its nearest "
+    "viewpoint are about as fast as information gain per unit time with the binary D/not-D "
+    "channel",
     strict=False,
 )
 def test_baselines_take_longer_than_ours_by_the_papers_factors():
