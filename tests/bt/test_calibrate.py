@@ -3,10 +3,7 @@ seed, split by world, written as JSON + PNG + records, and the command's user er
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
-import types
 from collections import Counter
 
 import numpy as np
@@ -28,8 +25,6 @@ from pomdp.vs_pomdp import VSPomdp
 from robot.calibration import without_timing
 from robot.generator import build_world
 from robot.scenario import load_scenario
-
-HAVE_FITTER = importlib.util.find_spec("pomdp.calibration") is not None
 
 
 def _office(seed: int):
@@ -99,29 +94,8 @@ def test_collect_records_is_deterministic_per_seed():
     json.dumps(a)
 
 
-@pytest.fixture
-def stub_fitter(monkeypatch):
-    """A stand-in ``pomdp.calibration`` when the real one is not installed yet."""
-    if HAVE_FITTER:
-        return None
-    mod = types.ModuleType("pomdp.calibration")
-    seen = {}
-
-    def fit_sensing_model(train, heldout, meta):
-        seen.update(train=train, heldout=heldout, meta=meta)
-        return {"version": 2, "source": meta["source"], "camera": meta["camera"]}
-
-    def write_plots(doc, records, png_path):
-        png_path.write_bytes(b"\x89PNG stub")
-
-    mod.fit_sensing_model = fit_sensing_model  # type: ignore[attr-defined]
-    mod.write_plots = write_plots  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "pomdp.calibration", mod)
-    return seen
-
-
 @pytest.mark.slow
-def test_cli_writes_json_png_records_and_refits(tmp_path, capsys, stub_fitter):
+def test_cli_writes_json_png_records_and_refits(tmp_path, capsys):
     """``calibrate --json`` writes the model, its PNG and its records; the same seed gives the
     same JSON; ``--records`` refits to the same document without rendering."""
     a, b, c = tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json"
@@ -134,9 +108,9 @@ def test_cli_writes_json_png_records_and_refits(tmp_path, capsys, stub_fitter):
     assert a.with_suffix(".png").is_file()
     recs, meta = read_records(a.with_suffix(".records.jsonl"))
     assert len(recs) == 60 and meta["worlds"] == 2 and meta["seed"] == 1
-    if stub_fitter is not None:
-        assert stub_fitter["meta"]["heldout_worlds"] == [1]
-        assert all("timing" not in r for r in stub_fitter["train"] + stub_fitter["heldout"])
+    doc = json.loads(a.read_text())
+    assert doc["fit"]["heldout_worlds"] == [1] and doc["heldout"]["views"] == 30
+    assert "timing" not in json.dumps(doc)
     assert main([*args, "--out", str(b), "--no-plot"]) == 0
     assert a.read_bytes() == b.read_bytes()
     rec = str(a.with_suffix(".records.jsonl"))
