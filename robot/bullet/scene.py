@@ -14,8 +14,9 @@ candidate class whose hue-saturation histogram it best intersects (at least
 instance matcher, if its similarity reaches ``recognise_threshold`` and beats the runner-up by
 ``recognise_margin``. Its cell is the blob's pixel centroid back-projected at
 its median depth. ``seen_objects`` reports the recognised non-targets with
-``confidence(distance_m)``; the default, :func:`default_confidence`, is a placeholder until
-calibration supplies measured precision per distance bin.
+``confidence(distance_m)``: missions pass the calibrated recogniser's precision at that
+distance (``bt.runner.make_backend``); :func:`default_confidence` serves a scene built without
+a sensing model (a fixed fall-off beyond 2 m).
 """
 
 from __future__ import annotations
@@ -41,7 +42,8 @@ _KERNEL = np.ones((3, 3), np.uint8)
 
 
 def default_confidence(distance_m: float) -> float:
-    """Placeholder recogniser confidence: 0.9 up to 2 m, then ``0.9 exp(-(d - 2) / 2)``."""
+    """Recogniser confidence without a calibrated model: 0.9 up to 2 m, then
+    ``0.9 exp(-(d - 2) / 2)``."""
     return 0.9 * math.exp(-max(0.0, distance_m - 2.0) / 2.0)
 
 
