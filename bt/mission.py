@@ -44,7 +44,7 @@ from pomdp.visibility import VSAction
 from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
 from reasoning.priors import Prior
 from robot.backend import Backend, Navigation, NavStatus, Scene
-from robot.floorplan import FloorPlan
+from robot.floorplan import FloorPlan, range_bearing
 from robot.world import World
 
 
@@ -347,13 +347,10 @@ class Mission:
         region = self.scene.region_of_cells(self.grid.state_cells)
         self._region_of_state = region
         pose = self.backend.robot_pose()
-        cells = self.grid.state_cells
-        s = self.plan.cell_size_m
-        rows = self.plan.shape[0]
-        xy = np.stack([(cells[:, 1] + 0.5) * s, (rows - cells[:, 0] - 0.5) * s], axis=1)
-        self._distance_of_state = np.hypot(xy[:, 0] - pose.x, xy[:, 1] - pose.y)
-        angle = np.arctan2(xy[:, 1] - pose.y, xy[:, 0] - pose.x) - pose.yaw
-        self._bearing_of_state = np.degrees(np.abs(np.angle(np.exp(1j * angle))))
+        dist, bearing = range_bearing(
+            (pose.x, pose.y), pose.yaw, self.plan.cell_centers_xy(self.grid.state_cells)
+        )
+        self._distance_of_state, self._bearing_of_state = dist, np.abs(bearing)
         b0 = vs_to_sp_belief(self.belief, region, self.sp_config.n_regions)
         self.sp = SceneProcessor(
             self.sp_config, b0, self.scene_context(region), info_value=self._info_value

@@ -122,7 +122,6 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
     return GridSensing(
         view=view,
         p_positive=p_positive,
-        cell_size_m=plan.cell_size_m,
         regions_shape=regions,
         recogniser=None if rec is None else rec.rates,
     )

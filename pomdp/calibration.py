@@ -43,13 +43,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
 
-from pomdp.sensing import (
-    REGION_STATES,
-    CameraModel,
-    OperatorModel,
-    RateTable,
-    SPSensing,
-)
+from pomdp.sensing import REGION_STATES, CameraModel, parse_sp_section
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 
 DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
@@ -150,28 +144,6 @@ def fit_rates(
             "counts": counts,
         }
     return out
-
-
-def _operators(fitted: Mapping[str, Mapping[str, Any]], edges: Sequence[float]) -> tuple[
-        OperatorModel, ...]:  # fmt: skip
-    return tuple(
-        OperatorModel(
-            name,
-            float(f["tpr"]),
-            float(f["fpr"]),
-            float(f["cost_units"]),
-            str(f["level"]),
-            RateTable(
-                tuple(float(e) for e in edges),
-                tuple(
-                    tuple(tuple(float(v) for v in row) for row in f["rates"][s])
-                    for s in REGION_STATES
-                ),
-                tuple(float(e) for e in BEARING_EDGES_DEG),
-            ),
-        )
-        for name, f in fitted.items()
-    )
 
 
 def clutter_prior(records: Sequence[Record]) -> npt.NDArray[np.float64]:
@@ -334,10 +306,6 @@ def fit_recogniser(
     }
 
 
-def _sp_config(operators: tuple[OperatorModel, ...], regions: tuple[int, int]) -> SPConfig:
-    return SPConfig.from_sensing(SPSensing(regions, operators))
-
-
 def fit_sensing_model(
     train: Sequence[Record], heldout: Sequence[Record], meta: Mapping[str, Any]
 ) -> dict[str, Any]:
@@ -351,8 +319,17 @@ def fit_sensing_model(
     regions = tuple(int(x) for x in meta.get("regions", (3, 3)))
     assert len(regions) == 2
     fitted = fit_rates(train)
-    ops = _operators(fitted, DISTANCE_EDGES_M)
-    cfg = _sp_config(ops, (regions[0], regions[1]))
+    sp_doc = {
+        "regions": list(regions),
+        "distance_edges_m": list(DISTANCE_EDGES_M),
+        "bearing_edges_deg": list(BEARING_EDGES_DEG),
+        "operators": {
+            name: {k: f[k] for k in ("tpr", "fpr", "cost_units", "level", "rates")}
+            for name, f in fitted.items()
+        },
+    }
+    cfg = SPConfig.from_sensing(parse_sp_section(sp_doc, "fitted sensing model"))
+    recogniser = fit_recogniser(train)
     p_state = clutter_prior(train)
     outcomes = pipeline_outcomes(train, cfg, p_state)
     inv = [o for o in outcomes if o["in_scene"] and o["distance_m"] is not None]
@@ -376,16 +353,8 @@ def fit_sensing_model(
             "sigma_bearing_deg": vs["sigma_bearing_deg"],
             "false_positive": round(eps, 4),
         },
-        "sp": {
-            "regions": list(regions),
-            "distance_edges_m": list(DISTANCE_EDGES_M),
-            "bearing_edges_deg": list(BEARING_EDGES_DEG),
-            "operators": {
-                name: {k: f[k] for k in ("tpr", "fpr", "cost_units", "level", "rates")}
-                for name, f in fitted.items()
-            },
-        },
-        "recogniser": {k: v for k, v in fit_recogniser(train).items() if k != "counts"},
+        "sp": sp_doc,
+        "recogniser": {k: v for k, v in recogniser.items() if k != "counts"},
     }
     doc["fit"] = {
         "method": "operator rates by region state and distance (shrunk counts); VS curve by "
@@ -396,7 +365,7 @@ def fit_sensing_model(
         "pipeline": _pipeline_summary(outcomes),
         "detection_by_distance": _binned_rate(d, det, DISTANCE_EDGES_M),
         "operator_counts": {name: f["counts"] for name, f in fitted.items()},
-        "recogniser_counts": fit_recogniser(train)["counts"],
+        "recogniser_counts": recogniser["counts"],
         "clutter_prior": [[round(float(v), 4) for v in row] for row in p_state],
         **{k: v for k, v in meta.items() if k not in ("camera", "regions", "source")},
     }

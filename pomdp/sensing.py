@@ -54,6 +54,7 @@ import itertools
 import json
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -152,13 +153,22 @@ class RateTable:
     rates: tuple[tuple[tuple[float, ...], ...], ...]  # rates[state][bearing bin][distance bin]
     bearing_edges_deg: tuple[float, ...] = (0.0, 180.0)
 
+    @cached_property
+    def _table(self) -> npt.NDArray[np.float64]:
+        return np.asarray(self.rates, dtype=np.float64)  # (state, bearing bin, distance bin)
+
+    def rates_by_state(
+        self, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0
+    ) -> npt.NDArray[np.float64]:
+        """Rates of every state (rows, in :data:`REGION_STATES` order) at each place."""
+        d = np.asarray(distance_m, dtype=np.float64)
+        b = np.broadcast_to(np.abs(np.asarray(bearing_deg, dtype=np.float64)), d.shape)
+        return self._table[:, _bin(self.bearing_edges_deg, b), _bin(self.edges_m, d)]
+
     def rate(
         self, state: str, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0
     ) -> npt.NDArray[np.float64]:
-        table = np.asarray(self.rates[REGION_STATES.index(state)])
-        d = np.asarray(distance_m, dtype=np.float64)
-        b = np.broadcast_to(np.abs(np.asarray(bearing_deg, dtype=np.float64)), d.shape)
-        return np.asarray(table[_bin(self.bearing_edges_deg, b), _bin(self.edges_m, d)])
+        return self.rates_by_state(distance_m, bearing_deg)[REGION_STATES.index(state)]
 
 
 @dataclass(frozen=True)
@@ -186,6 +196,15 @@ class OperatorModel:
         if state == "target" or (state == "distractor" and self.level == "class"):
             return np.full(d.shape, self.tpr)
         return np.full(d.shape, self.fpr)
+
+    def p_positive_states(
+        self, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0
+    ) -> npt.NDArray[np.float64]:
+        """:meth:`p_positive` of every state at once: shape ``(n, 4)``, columns in
+        :data:`REGION_STATES` order."""
+        if self.rates is not None:
+            return self.rates.rates_by_state(distance_m, bearing_deg).T
+        return np.stack([self.p_positive(x, distance_m) for x in REGION_STATES], axis=-1)
 
 
 @dataclass(frozen=True)
@@ -275,7 +294,32 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
         sigma_bearing_deg=v.num(vsd, "sigma_bearing_deg", "vs", lo=0.0, open_lo=True),
         false_positive=v.num(vsd, "false_positive", "vs", lo=0.0, hi=1.0),
     )
-    spd = v.obj(v.key(root, "sp", ""), "sp")
+    sp = _parse_sp(v, v.key(root, "sp", ""))
+    recogniser = None
+    if "recogniser" in root:
+        rd = v.obj(root["recogniser"], "recogniser")
+        r_edges = v.edges(
+            v.key(rd, "distance_edges_m", "recogniser"), "recogniser.distance_edges_m"
+        )
+        n = len(r_edges) - 1
+        recogniser = RecogniserModel(
+            r_edges,
+            *(
+                v.probs(v.key(rd, k, "recogniser"), f"recogniser.{k}", n)
+                for k in ("correct", "confused", "precision")
+            ),
+        )
+    return SensingModel(camera, vs, sp, source, label, recogniser)
+
+
+def parse_sp_section(doc: Any, label: str = "<sensing model>") -> SPSensing:
+    """Validate the ``sp`` section of a sensing-model document on its own (as the fitter
+    builds it); errors name ``label`` and the key, as :func:`parse_sensing_model`'s do."""
+    return _parse_sp(_Validator(label), doc)
+
+
+def _parse_sp(v: _Validator, doc: Any) -> SPSensing:
+    spd = v.obj(doc, "sp")
     regions = v.key(spd, "regions", "sp")
     if (
         not isinstance(regions, list)
@@ -323,22 +367,7 @@ def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingMode
                 )
             table = RateTable(edges, tuple(per_state), b_edges or (0.0, 180.0))
         ops.append(OperatorModel(str(name), tpr, fpr, cost, level, table))
-    sp = SPSensing((int(regions[0]), int(regions[1])), tuple(ops))
-    recogniser = None
-    if "recogniser" in root:
-        rd = v.obj(root["recogniser"], "recogniser")
-        r_edges = v.edges(
-            v.key(rd, "distance_edges_m", "recogniser"), "recogniser.distance_edges_m"
-        )
-        n = len(r_edges) - 1
-        recogniser = RecogniserModel(
-            r_edges,
-            *(
-                v.probs(v.key(rd, k, "recogniser"), f"recogniser.{k}", n)
-                for k in ("correct", "confused", "precision")
-            ),
-        )
-    return SensingModel(camera, vs, sp, source, label, recogniser)
+    return SPSensing((int(regions[0]), int(regions[1])), tuple(ops))
 
 
 class _Validator:

@@ -224,24 +224,27 @@ def sibling_evidence(
     reg = np.asarray(region_of_state, dtype=np.int64).ravel()
     q = np.clip(np.asarray(sibling_p, dtype=np.float64).ravel(), 1e-9, 1.0 - 1e-9)
     lr = np.asarray(ratio, dtype=np.float64)
+    moved = np.abs(np.log(np.maximum(lr, 1e-300))) > 1e-12
+    cells = np.flatnonzero((reg >= 0) & moved[np.maximum(reg, 0)])
     out = np.zeros(reg.size)
-    logit = np.log(q) - np.log1p(-q)
-    for r in np.flatnonzero(np.abs(np.log(np.maximum(lr, 1e-300))) > 1e-12):
-        cells = np.flatnonzero(reg == r)
-        if cells.size == 0:
-            continue
-        p = -np.expm1(np.log1p(-q[cells]).sum())
-        odds = lr[r] * p / max(1.0 - p, 1e-300)
-        target = odds / (1.0 + odds)
-        lo, hi = -60.0, 60.0
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            qq = 1.0 / (1.0 + np.exp(-(logit[cells] + mid)))
-            if -np.expm1(np.log1p(-np.minimum(qq, 1 - 1e-15)).sum()) < target:
-                lo = mid
-            else:
-                hi = mid
-        out[cells] = 0.5 * (lo + hi)
+    if cells.size == 0:
+        return out
+    n_r = lr.size
+    r_of = reg[cells]
+    logit = np.log(q[cells]) - np.log1p(-q[cells])
+    p = -np.expm1(np.bincount(r_of, np.log1p(-q[cells]), n_r))
+    odds = lr * p / np.maximum(1.0 - p, 1e-300)
+    target = odds / (1.0 + odds)
+    # one bisection per region, run side by side: the increment whose 1 - Π(1 - q) hits target
+    lo, hi = np.full(n_r, -60.0), np.full(n_r, 60.0)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        qq = 1.0 / (1.0 + np.exp(-(logit + mid[r_of])))
+        got = -np.expm1(np.bincount(r_of, np.log1p(-np.minimum(qq, 1 - 1e-15)), n_r))
+        low = got < target
+        lo = np.where(low, mid, lo)
+        hi = np.where(low, hi, mid)
+    out[cells] = 0.5 * (lo + hi)[r_of]
     return out
 
 
@@ -286,9 +289,7 @@ class SceneProcessor:
         d = ctx.distance_m
         bearing = np.zeros(n_r) if ctx.bearing_deg is None else np.abs(ctx.bearing_deg)
         # rates[o, r, x] for x = target, distractor, other, empty at each region's place
-        self._rates = np.array(
-            [[op.p_positive(x, d, bearing) for x in REGION_STATES] for op in cfg.operators]
-        ).transpose(0, 2, 1)
+        self._rates = np.array([op.p_positive_states(d, bearing) for op in cfg.operators])
         self._log_p = np.log(np.clip(ctx.p_state, 1e-12, 1.0))
         self._log_l = np.zeros((n_r, 4))  # log L_r(x), x over REGION_STATES
         self.applied: dict[tuple[int, int], bool] = {}  # (operator index, region) -> output
@@ -312,7 +313,7 @@ class SceneProcessor:
         logs -= logs.max()
         marg = np.exp(logs)
         self._marginal = marg / marg.sum()
-        self._log_ratio = log_ratio
+        self._log_m = log_m  # log M_r: the evidence of region r under its non-target states
 
     @property
     def belief(self) -> FloatArray:
@@ -516,23 +517,15 @@ class SceneProcessor:
         reg = np.asarray(region_of_cell, dtype=np.int64).ravel()
         d = np.asarray(distance_m, dtype=np.float64).ravel()
         th = np.zeros(reg.size) if bearing_deg is None else np.asarray(bearing_deg, float).ravel()
+        log_t = np.zeros(reg.size)  # log L_r(target at each cell's distance and bearing)
+        for (o, r), z in self.applied.items():
+            cells = reg == r
+            pt = self.cfg.operators[o].p_positive("target", d[cells], th[cells])
+            with np.errstate(divide="ignore"):
+                log_t[cells] += np.log(pt if z else 1.0 - pt)
         out = np.ones(reg.size)
-        n_r = self.cfg.n_regions
-        lm = self._log_p + self._log_l[:, 1:]
-        top = lm.max(axis=1, keepdims=True)
-        log_m = top[:, 0] + np.log(np.exp(lm - top).sum(axis=1))
-        for r in range(n_r):
-            cells = np.flatnonzero(reg == r)
-            if cells.size == 0:
-                continue
-            log_t = np.zeros(cells.size)
-            for (o, rr), z in self.applied.items():
-                if rr != r:
-                    continue
-                pt = self.cfg.operators[o].p_positive("target", d[cells], th[cells])
-                with np.errstate(divide="ignore"):
-                    log_t += np.log(pt if z else 1.0 - pt)
-            out[cells] = np.exp(np.clip(log_t - log_m[r], -700.0, 700.0))
+        inside = reg >= 0
+        out[inside] = np.exp(np.clip(log_t[inside] - self._log_m[reg[inside]], -700.0, 700.0))
         return out
 
 

@@ -43,6 +43,7 @@ from asppomdp.grid import Cell
 from robot.bullet.backend import BulletBackend
 from robot.bullet.camera import CameraConfig, Transform
 from robot.bullet.scene import BulletScene
+from robot.floorplan import range_bearing
 from robot.vision.operators import OPERATORS
 from robot.world import PlacedObject, World
 
@@ -74,29 +75,10 @@ def _mean_or_none(x: npt.NDArray[np.float64]) -> float | None:
     return _r(float(x.mean())) if x.size else None
 
 
-def cell_centres_xy(floorplan_rows: int, cell_size_m: float, cells: npt.ArrayLike) -> np.ndarray:
-    """Map-frame ``(x, y)`` of the centres of ``(row, col)`` cells (vectorized)."""
-    c = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
-    return np.stack(
-        [(c[:, 1] + 0.5) * cell_size_m, (floorplan_rows - c[:, 0] - 0.5) * cell_size_m], 1
-    )
-
-
 def foot_and_heading(world_from_camera: Transform) -> tuple[npt.NDArray[np.float64], float]:
     """The camera's foot point on the floor ``(x, y)`` and its heading (rad, REP 103)."""
     fwd = world_from_camera.rotation[:, 0]
     return world_from_camera.position[:2].copy(), math.atan2(float(fwd[1]), float(fwd[0]))
-
-
-def range_bearing(
-    foot_xy: npt.NDArray[np.float64], heading_rad: float, points_xy: npt.NDArray[np.float64]
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """Distance (m) and bearing (deg, counter-clockwise from the heading, in (-180, 180])."""
-    d = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2) - foot_xy
-    dist = np.hypot(d[:, 0], d[:, 1])
-    bearing = np.arctan2(d[:, 1], d[:, 0]) - heading_rad
-    bearing = (bearing + np.pi) % (2 * np.pi) - np.pi
-    return dist, np.degrees(bearing)
 
 
 class CalibrationRig:
@@ -241,8 +223,6 @@ def _recognised(
     recognise = getattr(scene, "recognise", None)
     source = "recognise" if callable(recognise) else "seen_objects"
     blobs = recognise() if callable(recognise) else scene.seen_objects()
-    rows = rig.floorplan.shape[0]
-    s = rig.floorplan.cell_size_m
     out = []
     for blob in blobs:
         name = str(_field(blob, "name", 0))
@@ -253,7 +233,7 @@ def _recognised(
         if dist is None or source == "seen_objects":
             dist = None
             if cell is not None:
-                d, _ = range_bearing(foot, heading, cell_centres_xy(rows, s, [cell]))
+                d, _ = range_bearing(foot, heading, rig.floorplan.cell_centers_xy([cell]))
                 dist = float(d[0])
         truth = _blob_truth(blob, scene, rig, px_by_name, name, cell)
         out.append(
@@ -274,7 +254,6 @@ def record_view(
 ) -> dict[str, Any]:
     """Render one view and record every operator on every region with the truth beside it."""
     world, plan = rig.world, rig.floorplan
-    rows, s = plan.shape[0], plan.cell_size_m
     t0 = time.perf_counter()
     wfc = rig.place_camera(view.viewpoint, view.look_at)
     scene = rig.capture(view.target)
@@ -285,19 +264,19 @@ def record_view(
     objects = list(world.objects)
     obj_cells = np.array([o.cell for o in objects], dtype=np.int64).reshape(-1, 2)
     obj_region = scene.region_of_cells(obj_cells) if objects else np.zeros(0, np.int64)
-    obj_dist, _ = range_bearing(foot, heading, cell_centres_xy(rows, s, obj_cells))
+    obj_dist, _ = range_bearing(foot, heading, plan.cell_centers_xy(obj_cells))
 
     target_obj = next((o for o in objects if o.name == view.target), None)
     target_region, t_dist, t_bear = -1, None, None
     if target_obj is not None:
         target_region = int(scene.region_of_cells(np.array([target_obj.cell]))[0])
         if target_region >= 0:
-            d, bb = range_bearing(foot, heading, cell_centres_xy(rows, s, [target_obj.cell]))
+            d, bb = range_bearing(foot, heading, plan.cell_centers_xy([target_obj.cell]))
             t_dist, t_bear = _r(d[0]), _r(bb[0])
 
     cells = np.asarray(view.state_cells, dtype=np.int64).reshape(-1, 2)
     cell_region = scene.region_of_cells(cells) if len(cells) else np.zeros(0, np.int64)
-    cell_dist, cell_bear = range_bearing(foot, heading, cell_centres_xy(rows, s, cells))
+    cell_dist, cell_bear = range_bearing(foot, heading, plan.cell_centers_xy(cells))
 
     states, dists = _label_regions(
         n_regions, obj_region, obj_dist, objects, view.target, view.target_class

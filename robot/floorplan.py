@@ -151,9 +151,28 @@ class FloorPlan:
         s = self.cell_size_m
         return ((cell[1] + 0.5) * s, (self.shape[0] - cell[0] - 0.5) * s)
 
+    def cell_centers_xy(self, cells: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Centres of ``(row, col)`` cells in the ``map`` frame, ``(n, 2)`` metres (vectorized
+        :meth:`cell_center_xy`)."""
+        c = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
+        s = self.cell_size_m
+        return np.stack([(c[:, 1] + 0.5) * s, (self.shape[0] - c[:, 0] - 0.5) * s], axis=1)
+
     def xy_to_cell(self, x: float, y: float) -> Cell:
         """The cell holding point ``(x, y)`` of the ``map`` frame (clipped to the grid)."""
         s = self.cell_size_m
         r = int(np.clip(self.shape[0] - 1 - np.floor(y / s), 0, self.shape[0] - 1))
         c = int(np.clip(np.floor(x / s), 0, self.shape[1] - 1))
         return (r, c)
+
+
+def range_bearing(
+    origin_xy: npt.ArrayLike, heading_rad: float, points_xy: npt.ArrayLike
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Distance (m) and bearing (deg, counter-clockwise from ``heading_rad``, in [-180, 180))
+    of map-frame points seen from ``origin_xy``."""
+    d = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2) - np.asarray(origin_xy, float)
+    dist = np.hypot(d[:, 0], d[:, 1])
+    bearing = np.arctan2(d[:, 1], d[:, 0]) - heading_rad
+    bearing = (bearing + np.pi) % (2 * np.pi) - np.pi
+    return dist, np.degrees(bearing)

@@ -37,6 +37,7 @@ import numpy.typing as npt
 
 from asppomdp.grid import Cell, astar
 from robot.backend import NavStatus, OperatorResult, Pose2D, SeenObject
+from robot.floorplan import range_bearing
 from robot.world import World
 
 ViewFn = Callable[
@@ -59,7 +60,6 @@ class GridSensing:
 
     view: ViewFn
     p_positive: Callable[[str, str, float, float], float]
-    cell_size_m: float = 1.0
     regions_shape: tuple[int, int] = (3, 3)
     recogniser: Callable[[float], tuple[float, float, float]] | None = None
 
@@ -119,7 +119,7 @@ class GridScene:
         # one view, one image: the same view again gives the same answers and names
         memo = backend.view_memo.setdefault((viewpoint, look_at), {})
         self._answers: dict[tuple[str, int, str], OperatorResult] = memo.setdefault("ops", {})
-        self._states: dict[str, list[tuple[str, float]]] = {}
+        self._states: dict[str, list[tuple[str, float, float]]] = {}
         if "seen" not in memo:
             memo["seen"] = self._recognise()
         self._seen: list[SeenObject] = memo["seen"]
@@ -133,17 +133,15 @@ class GridScene:
         reg = self._regions[cells[:, 0], cells[:, 1]]
         return np.where(self._in_view[cells[:, 0], cells[:, 1]], reg, -1).astype(np.int64)
 
-    def _distance_m(self, cell: Cell) -> float:
-        return (
-            math.hypot(cell[0] - self._vp[0], cell[1] - self._vp[1]) * self._b.sensing.cell_size_m
+    def _place(
+        self, cells: npt.ArrayLike
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Distance (m) and absolute bearing (deg) of cells from the camera (0 at its foot)."""
+        plan = self._b.floorplan
+        dist, bearing = range_bearing(
+            plan.cell_center_xy(self._vp), self._heading, plan.cell_centers_xy(cells)
         )
-
-    def _bearing_deg(self, cell: Cell) -> float:
-        """Absolute bearing of ``cell`` from the camera axis, degrees."""
-        if cell == self._vp:
-            return 0.0
-        a = math.atan2(-(cell[0] - self._vp[0]), cell[1] - self._vp[1]) - self._heading
-        return abs(math.degrees(math.atan2(math.sin(a), math.cos(a))))
+        return dist, np.where(dist > 0, np.abs(bearing), 0.0)
 
     def region_states(self, target_class: str) -> list[tuple[str, float, float]]:
         """Per region, its state for a target of ``target_class`` and the distance and bearing
@@ -154,27 +152,27 @@ class GridScene:
         rank = {"target": 0, "distractor": 1, "other": 2}
         best: list[tuple[int, float, float]] = [(3, math.inf, 0.0)] * n
         target = self._b.world.target
-        for o in self._b.world.objects:
-            if not self._in_view[o.cell]:
-                continue
-            r = int(self._regions[o.cell])
+        seen = [o for o in self._b.world.objects if self._in_view[o.cell]]
+        dist, bearing = self._place([o.cell for o in seen])
+        for o, d, th in zip(seen, dist, bearing):
             if o.name == target.name:
                 kind = "target"
             elif o.cls == target_class:
                 kind = "distractor"
             else:
                 kind = "other"
-            key = (rank[kind], self._distance_m(o.cell), self._bearing_deg(o.cell))
-            best[r] = min(best[r], key)
+            r = int(self._regions[o.cell])
+            best[r] = min(best[r], (rank[kind], float(d), float(th)))
         cells = np.argwhere(self._in_view)
         regs = self._regions[cells[:, 0], cells[:, 1]]
+        cell_dist, cell_bearing = self._place(cells)
         names = ("target", "distractor", "other", "empty")
         out = []
         for r, (k, d, th) in enumerate(best):
-            if k == 3:
-                mine = [(int(a), int(b)) for a, b in cells[regs == r]]
-                d = float(np.mean([self._distance_m(c) for c in mine])) if mine else 2.0
-                th = float(np.mean([self._bearing_deg(c) for c in mine])) if mine else 0.0
+            if k == 3:  # nothing decides it: the region's cells do, on average
+                mine = regs == r
+                d = float(cell_dist[mine].mean()) if mine.any() else 2.0
+                th = float(cell_bearing[mine].mean()) if mine.any() else 0.0
             out.append((names[k], d, th))
         self._states[target_class] = out
         return out
@@ -196,15 +194,15 @@ class GridScene:
         world = self._b.world
         rec = self._b.sensing.recogniser
         out = []
-        for o in world.objects:
-            if o.name == world.target.name or not self._in_view[o.cell]:
-                continue
+        seen = [o for o in world.objects if o.name != world.target.name and self._in_view[o.cell]]
+        dist, _ = self._place([o.cell for o in seen])
+        for o, d in zip(seen, dist):
             if rec is None:
                 p = float(self._p[o.cell])
                 if self._b.rng.random() < p:
                     out.append(SeenObject(o.name, o.cls, o.cell, p))
                 continue
-            correct, confused, precision = rec(self._distance_m(o.cell))
+            correct, confused, precision = rec(float(d))
             u = self._b.rng.random()
             if u < correct:
                 out.append(SeenObject(o.name, o.cls, o.cell, precision))

@@ -33,7 +33,13 @@ from asppomdp.grid import Cell
 from robot.backend import OperatorResult, SeenObject
 from robot.bullet.camera import CameraImage, project_points
 from robot.floorplan import FloorPlan
-from robot.vision.appearance import HIST_BINS, HIST_RANGES, AppearanceModel, saturated_mask
+from robot.vision.appearance import (
+    HIST_BINS,
+    HIST_RANGES,
+    AppearanceModel,
+    saturated_mask,
+    to_hsv,
+)
 from robot.vision.instances import InstanceModel, blobs_of, match_blob, similarity_score
 from robot.vision.operators import OPERATOR_LEVELS, OperatorConfig, RegionView, apply_operator
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
@@ -100,16 +106,8 @@ class BulletScene:
         cells = np.atleast_2d(np.asarray(cells, dtype=np.int64))
         if cells.size == 0:
             return np.zeros(0, dtype=np.int64)
-        s = self.floorplan.cell_size_m
-        rows = self.floorplan.shape[0]
-        pts = np.stack(
-            [
-                (cells[:, 1] + 0.5) * s,
-                (rows - cells[:, 0] - 0.5) * s,
-                np.full(len(cells), self.config.object_height_m),
-            ],
-            axis=1,
-        )
+        xy = self.floorplan.cell_centers_xy(cells)
+        pts = np.column_stack([xy, np.full(len(cells), self.config.object_height_m)])
         cam = self.image.config
         uv, depth = project_points(pts, self.image.world_from_camera, cam)
         h, w = self.image.rgb.shape[:2]
@@ -120,7 +118,7 @@ class BulletScene:
         ui = np.clip(np.nan_to_num(uv[:, 0]).astype(np.int64), 0, w - 1)
         vi = np.clip(np.nan_to_num(uv[:, 1]).astype(np.int64), 0, h - 1)
         rendered = self.image.depth_m[vi, ui]
-        visible = rendered >= depth - self.config.occlusion_slack_cells * s
+        visible = rendered >= depth - self.config.occlusion_slack_cells * self.floorplan.cell_size_m
         return np.where(ok & visible, region, -1)
 
     def _view(self, region: int) -> RegionView:
@@ -173,9 +171,7 @@ class BulletScene:
         if self.instance_models is None or not self.candidates:
             return []
         cfg = self.config
-        if not hasattr(self, "_hsv"):
-            self._hsv = cv2.cvtColor(np.ascontiguousarray(self.image.rgb), cv2.COLOR_RGB2HSV)
-        hsv = self._hsv
+        hsv = to_hsv(self.image.rgb)
         sat = saturated_mask(hsv, self.operator_config.foreground).astype(np.uint8)
         sat = cv2.morphologyEx(sat, cv2.MORPH_OPEN, _KERNEL)
         blobs = blobs_of(sat, self.image.depth_m, cfg.min_seen_px, cfg.max_recognise_blobs)

@@ -71,6 +71,19 @@ def foreground_mask(hsv: npt.NDArray[np.uint8], cfg: ForegroundConfig) -> npt.ND
     return saturated_mask(hsv, cfg) | (hsv[..., 2] <= cfg.dark_val_max)
 
 
+def colour_hits(
+    hsv: npt.NDArray[np.uint8],
+    hist: npt.NDArray[np.float32],
+    backprojection_min: int,
+    fg: ForegroundConfig,
+) -> npt.NDArray[np.uint8]:
+    """Pixels of a class's colour: ``hist`` back-projected to at least ``backprojection_min``
+    on saturated pixels, opened by a 3x3 kernel (one-pixel specks go)."""
+    prob = cv2.calcBackProject([hsv], [0, 1], hist, HIST_RANGES, 1)
+    hit = ((prob >= backprojection_min) & saturated_mask(hsv, fg)).astype(np.uint8)
+    return cv2.morphologyEx(hit, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+
+
 def silhouette_features(mask: npt.NDArray[np.uint8]) -> npt.NDArray[np.float64]:
     """Log Hu moment 1, log aspect ratio (height / width), extent and solidity of a blob.
 

@@ -25,9 +25,8 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from robot.vision.appearance import HIST_RANGES, ForegroundConfig, View, saturated_mask, to_hsv
+from robot.vision.appearance import ForegroundConfig, View, colour_hits, foreground_mask, to_hsv
 
-_KERNEL = np.ones((3, 3), np.uint8)
 _BRIDGE = np.ones((9, 5), np.uint8)  # joins a body split by a row of black label cells
 # Black label cells render at value 0 whatever the light; dark grey trim stays above 25.
 LABEL_BLACK_MAX = 15
@@ -105,9 +104,7 @@ def fit_instance(
     templates = []
     for view in views:
         hsv = to_hsv(view.rgb)
-        m = _label_rows(
-            view.mask & (saturated_mask(hsv, fg) | (hsv[..., 2] <= fg.dark_val_max)), hsv
-        )
+        m = _label_rows(view.mask & foreground_mask(hsv, fg), hsv)
         if m.sum() < 20:
             continue
         ys, xs = np.nonzero(m)
@@ -127,9 +124,7 @@ def class_blobs(
     cfg: InstanceConfig,
 ) -> list[Blob]:
     """The largest blobs of pixels matching ``hist`` (back-projection), biggest first."""
-    prob = cv2.calcBackProject([hsv], [0, 1], hist, HIST_RANGES, 1)
-    hit = ((prob >= cfg.backprojection_min) & saturated_mask(hsv, cfg.foreground)).astype(np.uint8)
-    hit = cv2.morphologyEx(hit, cv2.MORPH_OPEN, _KERNEL)
+    hit = colour_hits(hsv, hist, cfg.backprojection_min, cfg.foreground)
     return blobs_of(hit, depth_m, cfg.min_blob_px, cfg.max_blobs)
 
 

@@ -31,11 +31,10 @@ import numpy.typing as npt
 
 from robot.backend import OperatorResult
 from robot.vision.appearance import (
-    HIST_RANGES,
     AppearanceModel,
     ForegroundConfig,
+    colour_hits,
     foreground_mask,
-    saturated_mask,
     silhouette_features,
     to_hsv,
 )
@@ -96,10 +95,8 @@ def _foreground(view: RegionView, cfg: OperatorConfig) -> npt.NDArray[np.uint8]:
 
 def detect_colour(view: RegionView, model: AppearanceModel, cfg: OperatorConfig) -> OperatorResult:
     """Colour: histogram back-projection, largest matching blob."""
-    prob = cv2.calcBackProject([view.hsv], [0, 1], model.hist, HIST_RANGES, 1)
-    hit = (prob >= cfg.backprojection_min) & saturated_mask(view.hsv, cfg.foreground)
-    hit_u8 = cv2.morphologyEx(hit.astype(np.uint8), cv2.MORPH_OPEN, _KERNEL)
-    _, blobs = _components(hit_u8, 1, 1)
+    hit = colour_hits(view.hsv, model.hist, cfg.backprojection_min, cfg.foreground)
+    _, blobs = _components(hit, 1, 1)
     if not blobs:
         return NOTHING
     score = min(1.0, blobs[0][4] / (2.0 * cfg.min_blob_px))

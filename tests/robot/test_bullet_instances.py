@@ -12,20 +12,13 @@ from robot.bullet.backend import BulletBackend
 from robot.bullet.labels import label_code
 from robot.bullet.models import CLASS_STYLES
 from robot.bullet.scene import BulletScene
-from robot.bullet.studio import Studio, appearance_model, instance_model
+from robot.bullet.studio import appearance_model, instance_model
 from robot.vision.operators import OPERATOR_LEVELS, RegionView, apply_operator
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 from robot.world import PlacedObject
 from tests.robot.bullet_worlds import small_world
 
 CLASSES = list(CLASS_STYLES)
-
-
-@pytest.fixture(scope="module")
-def studio():
-    s = Studio()
-    yield s
-    s.close()
 
 
 def shot(studio, name: str, cls: str, distance_m: float, yaw: float):

@@ -8,18 +8,11 @@ import numpy as np
 import pytest
 
 from robot.bullet.models import CLASS_STYLES
-from robot.bullet.studio import Studio, appearance_model, instance_model
+from robot.bullet.studio import appearance_model, instance_model
 from robot.vision.operators import OPERATOR_LEVELS, OPERATORS, RegionView, apply_operator
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 
 CLASSES = list(CLASS_STYLES)
-
-
-@pytest.fixture(scope="module")
-def studio():
-    s = Studio()
-    yield s
-    s.close()
 
 
 def region_view(img, region: int) -> RegionView:
