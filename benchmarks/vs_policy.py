@@ -5,6 +5,11 @@ distance field from a new cell is part of most decisions); the first decision on
 builds its action set, which is reported apart as ``build_ms``. Targets: decision <= 2 ms on
 15x15 and <= 50 ms on 50x50; update <= 100 us on 15x15.
 
+``sp``: the scene-processing controller's decision (``SceneProcessor.next_action``) in scenes
+like a mission's (the shipped sensing model's operators and regions; a random initial belief,
+distances, bearings and clutter priors per scene; each operator's output drawn from its
+calibrated rate for a target in the belief's most likely region). Target: <= 0.3 ms.
+
     python benchmarks/vs_policy.py --json
 """
 
@@ -21,6 +26,7 @@ import numpy as np
 from pomdp.grid_model import SearchGrid
 from pomdp.policies import make_policy
 from pomdp.sensing import load_sensing_model
+from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 from pomdp.vs_pomdp import VSPomdp
 from robot.floorplan import FloorPlan
 
@@ -125,21 +131,58 @@ def bench(grid, name: str, trials: int, seed: int) -> dict[str, float]:
     }
 
 
+def bench_sp(scenes: int, seed: int) -> dict[str, float]:
+    """SP decision times over ``scenes`` scenes (see the module docstring)."""
+    rng = np.random.default_rng(seed)
+    cfg = SPConfig.from_sensing(load_sensing_model().sp)
+    n_r = cfg.n_regions
+    times: list[float] = []
+    for _ in range(scenes):
+        b0 = rng.dirichlet(np.ones(n_r + 1))
+        ctx = SceneContext(
+            rng.uniform(0.8, 4.0, n_r), rng.dirichlet(np.ones(3), n_r), rng.uniform(0, 30, n_r)
+        )
+        sp = SceneProcessor(cfg, b0, ctx, info_value=float(rng.uniform(1.0, 50.0)))
+        truth = int(np.argmax(b0))
+        while True:
+            t0 = time.perf_counter()
+            act = sp.next_action()
+            times.append(time.perf_counter() - t0)
+            if act.terminal:
+                break
+            assert act.operator is not None and act.region is not None
+            op = cfg.operators[act.index // n_r]
+            state = "target" if act.region == truth else "empty"
+            p = float(op.p_positive(state, ctx.distance_m[act.region], ctx.bearing_deg[act.region]))
+            sp.update(act, bool(rng.random() < p))
+    t = np.array(times)
+    return {
+        "decision_ms": round(float(t.mean() * 1e3), 4),
+        "decision_ms_p95": round(float(np.percentile(t, 95) * 1e3), 4),
+        "decisions": int(t.size),
+        "scenes": scenes,
+        "regions": n_r,
+        "operators": len(cfg.operators),
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON document on stdout")
     ap.add_argument("--trials", type=int, default=20, help="simulated searches per grid")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--sp-scenes", type=int, default=300, help="scenes for the SP decision time")
     args = ap.parse_args(argv)
     out = {
         "grid15": bench(office_grid(), "grid15", args.trials, args.seed),
         "grid50": bench(grid_50(), "grid50", args.trials, args.seed),
+        "sp": bench_sp(args.sp_scenes, args.seed),
     }
     if args.json:
         print(json.dumps(out, indent=2))
     else:
         for k, v in out.items():
-            print(f"{k}: decision {v['decision_ms']} ms, update {v['update_us']} us")
+            print(f"{k}: decision {v['decision_ms']} ms, update {v.get('update_us', '-')} us")
     return 0
 
 

@@ -26,6 +26,7 @@ from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
+from scipy.special import entr
 
 from pomdp.grid_model import FloatArray
 from pomdp.pbvi import AlphaPolicy, solve_pbvi
@@ -142,10 +143,8 @@ NON_TARGET_STATES = REGION_STATES[1:]  # distractor, other, empty
 
 
 def _h(p: npt.ArrayLike) -> FloatArray:
-    """``-p ln p`` elementwise, 0 at 0."""
-    x = np.asarray(p, dtype=np.float64)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(x > 0, -x * np.log(np.where(x > 0, x, 1.0)), 0.0)
+    """``-p ln p`` elementwise, 0 at 0 (and below: rounding)."""
+    return np.asarray(entr(np.maximum(p, 0.0)), dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -290,6 +289,7 @@ class SceneProcessor:
         bearing = np.zeros(n_r) if ctx.bearing_deg is None else np.abs(ctx.bearing_deg)
         # rates[o, r, x] for x = target, distractor, other, empty at each region's place
         self._rates = np.array([op.p_positive_states(d, bearing) for op in cfg.operators])
+        self._prepare()
         self._log_p = np.log(np.clip(ctx.p_state, 1e-12, 1.0))
         self._log_l = np.zeros((n_r, 4))  # log L_r(x), x over REGION_STATES
         self.applied: dict[tuple[int, int], bool] = {}  # (operator index, region) -> output
@@ -341,6 +341,32 @@ class SceneProcessor:
         not_here = none * (cfg.reward_not_here - cfg.miss) + cfg.miss
         return np.maximum(declare, not_here)
 
+    def _prepare(self) -> None:
+        """What the controller's lookahead needs of the scene and not of the belief: per apply
+        action ``a = o * n_r + r``, its region, p(z | state) and cost."""
+        cfg = self.cfg
+        n_r, n_o = cfg.n_regions, len(cfg.operators)
+        self._reg = np.tile(np.arange(n_r), n_o)
+        rt = self._rates[np.repeat(np.arange(n_o), n_r), self._reg]  # (A, 4)
+        zs = np.stack([rt, 1.0 - rt], axis=1)  # (A, Z, 4): p(z | state)
+        self._PT = np.ascontiguousarray(zs[:, :, 0])
+        self._RX = np.ascontiguousarray(zs[:, :, 1:])  # (A, Z, 3)
+        self._cost = np.repeat([o.cost_units for o in cfg.operators], n_r).astype(float)
+
+    def _max_excluding(self, B: FloatArray) -> FloatArray:
+        """``M[r1, r2]``: the largest region belief outside regions ``r1`` and ``r2``."""
+        n_r = B.size
+        order = np.argsort(-B)
+        top = np.append(B[order[:3]], [0.0, 0.0])
+        M = np.full((n_r, n_r), top[0])
+        if n_r < 2:
+            return np.zeros((n_r, n_r))
+        i0, i1 = int(order[0]), int(order[1])
+        M[i0, :] = top[1]
+        M[:, i0] = top[1]
+        M[i0, i1] = M[i1, i0] = top[2]
+        return M
+
     def action_values(self) -> FloatArray:
         """Q of every action at the current belief (``-inf`` for pairs already applied).
 
@@ -355,94 +381,80 @@ class SceneProcessor:
         where its belief mass lies, and no further than the information pays for. The two
         steps are not discounted: costs already charge for time, and discounting a negative
         terminal reward would pay the controller for putting its decision off.
+
+        Only unapplied pairs are expanded (an applied one is worth ``-inf`` and a repeat tells
+        nothing), over arrays ``(first action, its output, second action, its output)``.
         """
         cfg = self.cfg
         n_r = cfg.n_regions
-        n_o = len(cfg.operators)
-        n_a = n_o * n_r
+        n_a = cfg.n_apply
         b = self._marginal
         B, bn = b[:n_r], b[n_r]
-        reg = np.tile(np.arange(n_r), n_o)  # region of apply action a = o * n_r + r
-        op = np.repeat(np.arange(n_o), n_r)
-        rt = self._rates[op, reg]  # (A, 4): rates of each state
-        zs = np.stack([rt, 1.0 - rt], axis=1)  # (A, Z, 4): p(z | state)
-        PT = zs[:, :, 0]
-        RX = zs[:, :, 1:]  # (A, Z, 3)
-        S = np.maximum(np.einsum("azx,ax->az", RX, self._w[reg]), 1e-12)
-        F1 = PT / S
+        q = np.full(n_a + n_r + 1, -np.inf)
+        q[n_a : n_a + n_r] = B * cfg.reward_found + (1 - B) * cfg.false_alarm
+        q[-1] = bn * cfg.reward_not_here + (1 - bn) * cfg.miss
+        applied = np.zeros(n_a, dtype=bool)
+        for o, r in self.applied:
+            applied[o * n_r + r] = True
+        u = np.flatnonzero(~applied)
+        if u.size == 0:
+            return q
+        reg = self._reg[u]
+        PT, RX, cost = self._PT[u], self._RX[u], self._cost[u]
+        w = self._w[reg]  # (U, 3)
+        S = np.maximum(np.einsum("azx,ax->az", RX, w), 1e-12)  # p(z | target not in r)
         Br = B[reg][:, None]
+        F1 = PT / S
         scale1 = 1.0 + Br * (F1 - 1.0)
         P1 = Br * PT + (1.0 - Br) * S
-        W1 = self._w[reg][:, None, :] * RX / S[:, :, None]  # (A, Z, 3)
         b1_r = Br * F1 / scale1
-        # largest other region belief, excluding up to two regions: top-3 of B
-        order = np.argsort(-B)[:3]
-        top = B[order]
-
-        def max_excluding(r1: npt.NDArray[np.int64], r2: npt.NDArray[np.int64]) -> FloatArray:
-            out = np.zeros(np.broadcast(r1, r2).shape)
-            done = np.zeros(out.shape, dtype=bool)
-            for idx, val in zip(order, top):
-                take = ~done & (r1 != idx) & (r2 != idx)
-                out = np.where(take, val, out)
-                done |= take
-            return out
-
-        others1 = max_excluding(reg, reg)[:, None] / scale1
+        M = self._max_excluding(B)
+        others1 = M[reg, reg][:, None] / scale1
         T1 = self._terminal(np.maximum(b1_r, others1), bn / scale1)
         kappa = self.info_value
         hb = _h(b)
         H0 = float(hb.sum())
         hr = hb[reg][:, None]
-        H1 = _h(b1_r) + (H0 - hr + (1.0 - Br) * np.log(scale1)) / scale1  # (A, Z)
-        cost = np.array([o.cost_units for o in cfg.operators])[op]
-        applied = np.zeros(n_a, dtype=bool)
-        for o, r in self.applied:
-            applied[o * n_r + r] = True
-        if self.steps + 1 < cfg.max_operator_steps:
-            r1 = reg[:, None, None, None]
-            r2 = reg[None, None, :, None]
-            same = r1 == r2
-            PT2 = PT[None, None, :, :]
+        log1 = np.log(scale1)
+        H1 = _h(b1_r) + (H0 - hr + (1.0 - Br) * log1) / scale1  # (U, Z)
+        if self.steps + 1 < cfg.max_operator_steps and u.size > 1:
+            same = reg[:, None] == reg[None, :]  # (U, U)
+            W1 = w[:, None, :] * RX / S[:, :, None]  # (U, Z, 3): region state after z
+            # p(z2 | target not in r2) after (a, z1): updated where a's region is r2's
             S2 = np.where(
-                same,
+                same[:, None, :, None],
                 np.einsum("aex,bzx->aebz", W1, RX),
                 S[None, None, :, :],
             )
             S2 = np.maximum(S2, 1e-12)
             s1 = scale1[:, :, None, None]
-            B2 = np.where(same, b1_r[:, :, None, None], B[reg][None, None, :, None] / s1)
+            B2 = np.where(
+                same[:, None, :, None], b1_r[:, :, None, None], B[reg][None, None, :, None] / s1
+            )
+            PT2 = PT[None, None, :, :]
             F2 = PT2 / S2
             scale2 = 1.0 + B2 * (F2 - 1.0)
             P2 = B2 * PT2 + (1.0 - B2) * S2
-            b12_r2 = B2 * F2 / scale2
-            b12_r1 = np.where(same, 0.0, b1_r[:, :, None, None] / scale2)
-            rest = max_excluding(r1, r2) / (s1 * scale2)
-            T2 = self._terminal(np.maximum(np.maximum(b12_r2, b12_r1), rest), bn / (s1 * scale2))
             ss = s1 * scale2
-            h2 = hb[reg][None, None, :, None]
+            b12_r2 = B2 * F2 / scale2
+            b12_r1 = np.where(same[:, None, :, None], 0.0, b1_r[:, :, None, None] / scale2)
+            rest = M[reg[:, None], reg[None, :]][:, None, :, None] / ss
+            T2 = self._terminal(np.maximum(np.maximum(b12_r2, b12_r1), rest), bn / ss)
             b_r1 = Br[:, :, None, None]
             b_r2 = B[reg][None, None, :, None]
-            H12 = np.where(
-                same,
-                _h(b12_r2) + (H0 - hr[:, :, None, None] + (1.0 - b_r1) * np.log(ss)) / ss,
-                _h(b12_r2)
-                + _h(b12_r1)
-                + (H0 - hr[:, :, None, None] - h2 + (1.0 - b_r1 - b_r2) * np.log(ss)) / ss,
-            )
+            hr1 = hr[:, :, None, None]
+            h2 = np.where(same[:, None, :, None], 0.0, hb[reg][None, None, :, None])
+            mass = np.where(same[:, None, :, None], 1.0 - b_r1, 1.0 - b_r1 - b_r2)
+            H12 = _h(b12_r2) + _h(b12_r1) + (H0 - hr1 - h2 + mass * np.log(ss)) / ss
             gain2 = H1[:, :, None] - (P2 * H12).sum(axis=3)
             Q2 = -cost[None, None, :] + kappa * gain2 + (P2 * T2).sum(axis=3)
-            Q2[:, :, applied] = -np.inf
-            Q2[np.arange(n_a), :, np.arange(n_a)] = -np.inf
+            idx = np.arange(u.size)
+            Q2[idx, :, idx] = -np.inf  # the same pair again
             V1 = np.maximum(T1, Q2.max(axis=2))
         else:
             V1 = T1
-        q = np.empty(n_a + n_r + 1)
         gain1 = H0 - (P1 * H1).sum(axis=1)
-        q[:n_a] = -cost + kappa * gain1 + (P1 * V1).sum(axis=1)
-        q[:n_a][applied] = -np.inf
-        q[n_a : n_a + n_r] = B * cfg.reward_found + (1 - B) * cfg.false_alarm
-        q[-1] = bn * cfg.reward_not_here + (1 - bn) * cfg.miss
+        q[u] = -cost + kappa * gain1 + (P1 * V1).sum(axis=1)
         return q
 
     def next_action(self) -> SPAction:

@@ -50,7 +50,7 @@ from asppomdp.errors import KBError
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, utc_now
-from reasoning.kbprogram import INTERNAL_PREDICATES, KBProgram, Statics, StepAtom
+from reasoning.kbprogram import INTERNAL_PREDICATES, KINDS, Kind, KBProgram, Statics, StepAtom
 
 #: Where ``told_*`` externals of a fluent live: (fluent, negated) -> external's name.
 _EXTERNAL = {
@@ -158,7 +158,8 @@ class KnowledgeBase:
         self._conflicts: list[Conflict] = []
         self._revisions = 0
         self._model: list[clingo.Symbol] | None = None
-        self._step_truth: dict[int, set[StepAtom]] = {}
+        # step -> kind -> the arguments of the fluent literals of that kind holding there
+        self._step_truth: dict[int, dict[Kind, set[tuple[str, ...]]]] = {}
         # told atom -> its ``told_*`` external: building one validates the atom again
         # (check_atom), which made every solve's assumptions cost ~1 ms at 30 told facts.
         self._externals: dict[clingo.Symbol, clingo.Symbol] = {}
@@ -334,6 +335,8 @@ class KnowledgeBase:
 
     def advance(self, step: int) -> None:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
+        if step <= self._program.horizon:
+            return  # nothing is ground: what was read still holds
         self._program.ground_to(step)
         self._changed()
 
@@ -377,13 +380,16 @@ class KnowledgeBase:
         at = self.current_step if step is None else step
         if at > self.current_step:
             self.advance(at)
-        truth = self._step_truth.get(at)
-        if truth is None:
-            found = self._program.true_step_atoms(at, self._assumptions(), self._cautious)
+        kind = (name, positive)
+        truth = self._step_truth.setdefault(at, {})
+        if kind not in truth:
+            # a kind not read with the last tell: read every missing kind in one solve
+            kinds = KINDS - truth.keys()
+            found = self._program.true_step_atoms(at, self._assumptions(), self._cautious, kinds)
             if found is None:  # _resolve keeps the told facts satisfiable
                 raise KBError("the KB has no answer set")
-            truth = self._step_truth[at] = found
-        return sorted(args for n, args, pos in truth if n == name and pos == positive)
+            truth.update(_by_kind(found, kinds))
+        return sorted(truth[kind])
 
     def known_locations(self, step: int | None = None) -> dict[str, str]:
         """Object -> room for every ``holds(in(O,R),step)`` (the priors' known objects)."""
@@ -504,7 +510,7 @@ class KnowledgeBase:
         # horizon's fluents from it (the step queries usually ask about) instead of solving again.
         read = None if self._cautious else self.current_step
         while True:
-            core, truth = self._program.check(self._assumptions(), read)
+            core, truth = self._program.check(self._assumptions(), read, READ_TOGETHER)
             if core is None:
                 break
             in_core = [
@@ -532,7 +538,7 @@ class KnowledgeBase:
         if conflicts:
             self._changed()
         if read is not None and truth is not None:
-            self._step_truth[read] = truth
+            self._step_truth[read] = _by_kind(truth, READ_TOGETHER)
         return conflicts
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:
@@ -551,6 +557,19 @@ class KnowledgeBase:
             for c in conflicts:
                 kept = tuple(ids[k.seq] for k in c.kept)
                 self._journal.add_conflict(c.step, kept, ids[c.retracted.seq], c.reason, now)
+
+
+#: The kinds of fluent literal a prior and a mission read at every step (known locations, known
+#: absences, closed rooms), read from the model of a tell's conflict check; the other kinds are
+#: read when first asked for, in one more solve.
+READ_TOGETHER: frozenset[Kind] = frozenset({("in", True), ("exists", False), ("accessible", False)})
+
+
+def _by_kind(found: set[StepAtom], kinds: Iterable[Kind]) -> dict[Kind, set[tuple[str, ...]]]:
+    out: dict[Kind, set[tuple[str, ...]]] = {k: set() for k in kinds}
+    for name, args, pos in found:
+        out[(name, pos)].add(args)
+    return out
 
 
 def _step_of(s: clingo.Symbol, default: int) -> int:

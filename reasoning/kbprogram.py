@@ -48,6 +48,11 @@ _CLINGO_ARGS = ["--warn=none", "--eq=0"]
 Part = tuple[str, Sequence[clingo.Symbol]]
 #: One fluent literal at a step: (fluent name, its arguments, positive?) for ``[-]holds(F, I)``.
 StepAtom = tuple[str, tuple[str, ...], bool]
+#: A kind of fluent literal: (fluent name, positive?); a read asks for some kinds only.
+Kind = tuple[str, bool]
+KINDS: frozenset[Kind] = frozenset(
+    (name, pos) for name in ("in", "exists", "accessible") for pos in (True, False)
+)
 
 
 @dataclass(frozen=True)
@@ -140,9 +145,9 @@ class KBProgram:
         self.tellable_classes: frozenset[str] = frozenset()
         self._messages: list[str] = []
         self._literals: dict[clingo.Symbol, int] = {}
-        self._step_symbols: dict[int, list[tuple[StepAtom, clingo.Symbol]]] = {}
+        self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         self._cautious_mode: bool | None = None  # the solve configuration set last
-        self._fluents: list[tuple[StepAtom, clingo.Symbol]] | None = None
+        self._fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._ctl = self._new_control()
 
     def _new_control(self) -> clingo.Control:
@@ -256,10 +261,10 @@ class KBProgram:
         """Free (``None``: assumed true at solves), or fix a told external's truth value."""
         self._ctl.assign_external(sym, value)  # None is free (TruthValue.Free would read as True)
 
-    def _fluent_symbols(self) -> list[tuple[StepAtom, clingo.Symbol]]:
-        """Every fluent that can hold at some step, built once per program: ``in/2`` of the
-        objects that can have in-atoms (named by a told external, or of a class below one),
-        ``exists/2`` of every class, ``accessible/1`` of every room."""
+    def _fluent_symbols(self) -> dict[Kind, list[tuple[StepAtom, clingo.Symbol]]]:
+        """Every fluent that can hold at some step, by kind, built once per program: ``in/2`` of
+        the objects that can have in-atoms (named by a told external, or of a class below
+        one), ``exists/2`` of every class, ``accessible/1`` of every room."""
         if self._fluents is None:
             st, F = self.statics, clingo.Function
             below = {c for c in st.classes if self._has_tellable_ancestor(c)}
@@ -271,11 +276,12 @@ class KBProgram:
             ]
             names += [("exists", (c, r)) for c in st.classes for r in st.rooms]
             names += [("accessible", (r,)) for r in st.rooms]
-            self._fluents = [
-                ((n, args, pos), F(n, [F(a) for a in args]))
-                for n, args in names
-                for pos in (True, False)
-            ]
+            fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {k: [] for k in KINDS}
+            for n, args in names:
+                fluent = F(n, [F(a) for a in args])
+                for pos in (True, False):
+                    fluents[(n, pos)].append(((n, args, pos), fluent))
+            self._fluents = fluents
         return self._fluents
 
     def _has_tellable_ancestor(self, cls: str) -> bool:
@@ -287,25 +293,33 @@ class KBProgram:
             node = parent.get(node)
         return False
 
-    def step_symbols(self, step: int) -> list[tuple[StepAtom, clingo.Symbol]]:
-        """The ``holds``/``-holds`` atoms that can be true at ``step``, as symbols; built once
-        per step (they depend on the fluents only, not on what is ground)."""
-        cached = self._step_symbols.get(step)
+    def step_symbols(self, step: int, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
+        """The ``holds``/``-holds`` atoms of ``kind`` that can be true at ``step``, as symbols;
+        built once per step and kind (they depend on the fluents only, not on what is ground)."""
+        cached = self._step_symbols.get((step, kind))
         if cached is None:
             F, number = clingo.Function, clingo.Number(step)
-            cached = [(key, F("holds", [fl, number], key[2])) for key, fl in self._fluent_symbols()]
-            self._step_symbols[step] = cached
+            cached = [
+                (key, F("holds", [fl, number], kind[1]))
+                for key, fl in self._fluent_symbols()[kind]
+            ]
+            self._step_symbols[(step, kind)] = cached
         return cached
 
-    def _reader(self, step: int, found: list[set[StepAtom]]) -> Callable[[clingo.Model], None]:
-        """An ``on_model`` that keeps in ``found`` what of ``step`` holds in the last model.
+    def _reader(
+        self, step: int, kinds: Iterable[Kind], found: list[set[StepAtom]]
+    ) -> Callable[[clingo.Model], None]:
+        """An ``on_model`` that keeps in ``found`` what of ``kinds`` holds at ``step`` in the
+        last model.
 
         ``Model.contains`` per candidate symbol (one C call each, absent atoms simply false)
         instead of looking up each atom's literal in ``symbolic_atoms`` first (three C calls
-        and a wrapper object each): reading a new step costs ~0.35 ms, not ~1.6 ms, at
-        420 candidates. Only the needed step is read: ``model.symbols(atoms=True)`` would turn
-        every atom of every step into a Python object."""
-        candidates = self.step_symbols(step)
+        and a wrapper object each). Only the needed step and kinds are read: building a
+        candidate symbol costs about as much as testing it, a step's symbols are new with
+        every tell, and the mission reads three of the six kinds (a third of the candidates).
+        ``model.symbols(atoms=True)`` would turn every atom of every step into a Python
+        object."""
+        candidates = [c for kind in sorted(kinds) for c in self.step_symbols(step, kind)]
 
         def on_model(model: clingo.Model) -> None:
             contains = model.contains
@@ -314,12 +328,12 @@ class KBProgram:
         return on_model
 
     def true_step_atoms(
-        self, step: int, assumptions: Sequence[int], cautious: bool
+        self, step: int, assumptions: Sequence[int], cautious: bool, kinds: Iterable[Kind] = KINDS
     ) -> set[StepAtom] | None:
-        """The ``holds``/``-holds`` atoms of the answer set at ``step`` (None if there is none);
-        ``cautious``: of the atoms true in every answer set."""
+        """The ``holds``/``-holds`` atoms of ``kinds`` of the answer set at ``step`` (None if
+        there is none); ``cautious``: of the atoms true in every answer set."""
         found: list[set[StepAtom]] = []
-        on_model = self._reader(step, found)
+        on_model = self._reader(step, kinds, found)
         self._configure(cautious)
         result = self._ctl.solve(assumptions=list(assumptions), on_model=on_model)
         return found[0] if result.satisfiable and found else None
@@ -337,11 +351,11 @@ class KBProgram:
         return self.check(assumptions)[0]
 
     def check(
-        self, assumptions: Sequence[int], read: int | None = None
+        self, assumptions: Sequence[int], read: int | None = None, kinds: Iterable[Kind] = KINDS
     ) -> tuple[set[int] | None, set[StepAtom] | None]:
-        """Solve for one model: (None, what holds at step ``read`` in it) if there is an answer
-        set under ``assumptions`` (None for the second item without ``read``), else (an unsat
-        core, None).
+        """Solve for one model: (None, what of ``kinds`` holds at step ``read`` in it) if there
+        is an answer set under ``assumptions`` (None for the second item without ``read``),
+        else (an unsat core, None).
 
         For a program with one answer set that model is the answer set, so the KB's conflict
         check after a tell also answers the next query about ``read``, and saves a solve: at
@@ -351,7 +365,7 @@ class KBProgram:
         self._configure(cautious=False)
         cores: list[Sequence[int]] = []
         found: list[set[StepAtom]] = []
-        on_model = self._reader(read, found) if read is not None else None
+        on_model = self._reader(read, kinds, found) if read is not None else None
         result = self._ctl.solve(
             assumptions=list(assumptions), on_core=cores.append, on_model=on_model
         )

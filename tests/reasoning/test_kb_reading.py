@@ -36,17 +36,23 @@ class SolveSpy:
 
 
 def test_tell_then_read_at_the_horizon_solves_once(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Without rule files the tell's conflict check is the only solve: its model is the answer
-    set, and the horizon's fluents are read from it."""
+    """Without rule files the tell's conflict check is the only solve a prior needs: its model
+    is the answer set, and the horizon's locations, absences and closed rooms are read from
+    it. Another kind of fluent, or another step, costs one more solve."""
     kb = KnowledgeBase(ROOMS, OBJECTS, HIERARCHY, steps=3, tellable=["printer1"])
     kb.tell(holds_in("printer1", "lab", 1))
     spy = SolveSpy(kb, monkeypatch)
     kb.tell(holds_in("printer1", "office", 4))  # a new step
     assert kb.known_locations(4) == {"printer1": "office"}
-    assert kb.known_present(4) == {("printer", "office"), ("electronics", "office")}
+    assert kb.known_absent(4) == set()
+    assert kb.inaccessible_rooms(4) == set()
     assert spy.calls == 1
-    assert kb.known_locations(3) == {"printer1": "lab"}  # another step: one more solve
+    assert kb.known_present(4) == {("printer", "office"), ("electronics", "office")}
     assert spy.calls == 2
+    assert kb.accessible_rooms(4) == set() and kb.known_present(4)  # read along: no solve
+    assert spy.calls == 2
+    assert kb.known_locations(3) == {"printer1": "lab"}  # another step: one more solve
+    assert spy.calls == 3
 
 
 def test_horizon_read_after_a_conflict_is_the_resolved_answer_set() -> None:
@@ -66,9 +72,13 @@ def test_reads_match_a_fresh_solve() -> None:
     kb.tell(holds_in("printer2", "office", 4))
     recorded = dict(kb._step_truth)
     assert set(recorded) == {4}
+    assert set(recorded[4]) == {("in", True), ("exists", False), ("accessible", False)}
+    assert recorded[4][("in", True)] == {("printer1", "lab"), ("printer2", "office")}
+    assert ("printer", "kitchen") in recorded[4][("exists", False)]
     kb._changed()
-    assert kb._fluents_at(4, "in", True) == sorted(a for n, a, p in recorded[4] if n == "in" and p)
-    assert kb._step_truth[4] == recorded[4]
+    assert kb._fluents_at(4, "in", True) == sorted(recorded[4][("in", True)])
+    fresh = kb._step_truth[4]
+    assert {k: fresh[k] for k in recorded[4]} == recorded[4]
 
 
 @pytest.fixture
