@@ -50,7 +50,7 @@ from asppomdp.errors import KBError
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, utc_now
-from reasoning.kbprogram import INTERNAL_PREDICATES, KINDS, Kind, KBProgram, Statics, StepAtom
+from reasoning.kbprogram import INTERNAL_PREDICATES, KINDS, KBProgram, Kind, Statics, StepAtom
 
 #: Where ``told_*`` externals of a fluent live: (fluent, negated) -> external's name.
 _EXTERNAL = {

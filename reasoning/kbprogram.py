@@ -300,8 +300,7 @@ class KBProgram:
         if cached is None:
             F, number = clingo.Function, clingo.Number(step)
             cached = [
-                (key, F("holds", [fl, number], kind[1]))
-                for key, fl in self._fluent_symbols()[kind]
+                (key, F("holds", [fl, number], kind[1])) for key, fl in self._fluent_symbols()[kind]
             ]
             self._step_symbols[(step, kind)] = cached
         return cached
