@@ -92,6 +92,11 @@ class Statics:
         )
 
     @cached_property
+    def parent(self) -> dict[str, str]:
+        """Class -> its parent class (the root has none)."""
+        return dict(self.subclasses)
+
+    @cached_property
     def room_names(self) -> frozenset[str]:
         return frozenset(self.rooms)
 
@@ -148,6 +153,7 @@ class KBProgram:
         self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         self._cautious_mode: bool | None = None  # the solve configuration set last
         self._fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._fluent_made: dict[tuple[str, tuple[str, ...]], clingo.Symbol] = {}
         self._ctl = self._new_control()
 
     def _new_control(self) -> clingo.Control:
@@ -277,15 +283,18 @@ class KBProgram:
             names += [("exists", (c, r)) for c in st.classes for r in st.rooms]
             names += [("accessible", (r,)) for r in st.rooms]
             fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {k: [] for k in KINDS}
+            made = self._fluent_made  # a fluent's symbol never changes: built once per KB
             for n, args in names:
-                fluent = F(n, [F(a) for a in args])
+                fluent = made.get((n, args))
+                if fluent is None:
+                    fluent = made[(n, args)] = F(n, [F(a) for a in args])
                 for pos in (True, False):
                     fluents[(n, pos)].append(((n, args, pos), fluent))
             self._fluents = fluents
         return self._fluents
 
     def _has_tellable_ancestor(self, cls: str) -> bool:
-        parent = dict(self.statics.subclasses)
+        parent = self.statics.parent
         node: str | None = cls
         while node is not None:
             if node in self._named_classes:
