@@ -71,6 +71,10 @@ class MissionConfig:
     # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4)
     knowledge_additions_every: int = 0
     knowledge_additions_count: int = 2
+    # a "where" question already answered is not asked again until the belief over rooms has
+    # moved this far (total variation) from what it was once the answer was taken in; None asks
+    # whenever the entropy trigger fires (the paper's rule)
+    reask_tv: float | None = 0.3
 
 
 class Mission:
@@ -123,6 +127,10 @@ class Mission:
         self.events: list[dict[str, Any]] = []
         self.last_human_reason = ""
         self.question: Question | None = None
+        # the room belief once the last "where" answer was taken in (None: none heard yet), and
+        # whether the next merge is that answer's
+        self._heard_rooms: FloatArray | None = None
+        self._heard_pending = False
         self.answer: Any = None
         self.action: VSAction | None = None
         self.nav: Navigation | None = None
@@ -211,6 +219,8 @@ class Mission:
         else:
             self.belief = self.merger.remerge(self.belief, room_prior, self.prior.alpha0)
         self._reprior_absent(self.prior.p_absent)
+        if self._heard_pending:
+            self._heard_rooms, self._heard_pending = self.room_belief(), False
 
     def _reprior_absent(self, new_prior: float) -> None:
         """Swap the prior part of p(¬E), keeping the evidence gathered since (as an odds ratio)."""
@@ -225,14 +235,34 @@ class Mission:
         self._absent_prior = new_prior
 
     # ------------------------------------------------------------------ human feedback
+    def room_belief(self) -> FloatArray:
+        """The belief's mass in each room of the plan (``grid.room_names`` order)."""
+        return self.grid.room_probs(self.belief)
+
+    def belief_moved(self) -> float | None:
+        """Total variation between the room belief now and once the last "where" answer was
+        taken in (None if no such answer was heard)."""
+        if self._heard_rooms is None or self._heard_pending:
+            return None
+        return 0.5 * float(np.abs(self.room_belief() - self._heard_rooms).sum())
+
     def need_human(self) -> bool:
+        """The entropy trigger (DESIGN 6), with the re-ask rule: once a "where" question was
+        answered, the human is asked again only when the room belief has moved by more than
+        ``reask_tv`` since, or to confirm a room found closed (asked once per room)."""
         present = bool(self.rng.random() < self.config.human_presence_prob)
         h = normalized_entropy(self.belief)
         need = present and h > self.config.entropy_threshold
-        self.last_human_reason = (
+        reason = (
             f"human {'near' if present else 'away'}, H/lnN={h:.2f} "
             f"(threshold {self.config.entropy_threshold:.2f})"
         )
+        tv, limit = self.belief_moved(), self.config.reask_tv
+        if need and limit is not None and tv is not None and tv <= limit:
+            if not self.kb.closed_rooms_seen - self._answered_access:
+                need = False
+                reason += f", answered and belief moved {tv:.2f} <= {limit:.2f}"
+        self.last_human_reason = reason
         return need
 
     def ask_human(self) -> tuple[Question, Any]:
@@ -252,18 +282,28 @@ class Mission:
         self.human_queries += 1
         self.kb.advance()
         conf = self.config.human_confidence
+        told = False
         if not a.unknown:
             if q.kind == "where" and a.room is not None:
-                self.kb.tell_location(self.target.name, a.room, "human", conf)
+                # an answer the KB already holds is the same source heard again: no new fact,
+                # and no revision (a re-merge would pull the belief back toward the prior)
+                told = self.kb.tell_location(self.target.name, a.room, "human", conf)
             elif q.kind == "accessible" and q.room is not None and a.accessible is not None:
                 self.kb.tell_accessible(q.room, a.accessible, "human", conf)
                 self._answered_access.add(q.room)
-            self.kb_dirty = True
+                told = True
+            self.kb_dirty = self.kb_dirty or told
+        if q.kind == "where":
+            # the belief to compare with is the one once this answer is merged (now, when it
+            # tells the KB nothing new)
+            self._heard_pending = told
+            if not told:
+                self._heard_rooms = self.room_belief()
         self.question, self.answer = q, a
         self.events.append(
             {"step": self.kb.step, "event": "question", "kind": q.kind, "room": q.room,
              "unknown": a.unknown, "answer_room": a.room, "accessible": a.accessible,
-             "correct": a.correct}
+             "correct": a.correct, "repeat": not a.unknown and not told}
         )  # fmt: skip
         return q, a
 

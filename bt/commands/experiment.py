@@ -2,6 +2,11 @@
 
 Writes ``trials.csv`` (one row per trial), ``summary.json`` and ``NAME.png`` into ``--out``
 (default ``runs/experiments/NAME-<timestamp>/``), with a progress bar on stderr.
+
+``asppomdp experiment all`` runs the six in one pool, with one progress bar: each
+experiment's files go to ``OUT/NAME/``, and ``OUT/index.json`` and ``OUT/index.md`` list
+them with their headline figures and the wall time. ``--trials`` sets the trials per point of
+the grid experiments; ``--robot-trials`` those of robot-baselines (30 a target by default).
 """
 
 from __future__ import annotations
@@ -20,9 +25,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     from bt.experiments import EXPERIMENTS
 
     p = sub.add_parser("experiment", help="rerun one of the paper's experiments")
-    p.add_argument("name", choices=sorted(EXPERIMENTS), help="which experiment")
+    p.add_argument("name", choices=[*sorted(EXPERIMENTS), "all"], help="which experiment")
     p.add_argument("--trials", type=int, help="trials per point (default: 5000; 30 a target "
                    "for robot-baselines)")  # fmt: skip
+    p.add_argument("--robot-trials", type=int, help="with 'all': trials a target of "
+                   "robot-baselines (default 30)")  # fmt: skip
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
     p.add_argument("--executor", choices=("local", "ray"), default="local")
     p.add_argument("--seed", type=int, default=0, help="seed of the first trial")
@@ -33,38 +40,54 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _count(value: int | None, default: int, flag: str) -> int:
+    from asppomdp.errors import AspPomdpError
+
+    n = default if value is None else value
+    if n < 1:
+        raise AspPomdpError(f"{flag}: {n} is not a positive number of trials")
+    return n
+
+
 def run(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     from asppomdp.errors import AspPomdpError
     from bt.experiments import EXPERIMENTS
-    from bt.experiments.report import plot, summarise, write_csv
     from bt.experiments.trials import execute
     from robot.scenario import load_scenario
 
-    exp = EXPERIMENTS[args.name]
-    trials = exp.default_trials if args.trials is None else args.trials
-    if trials < 1:
-        raise AspPomdpError(f"--trials: {trials} is not a positive number of trials")
+    names = sorted(EXPERIMENTS) if args.name == "all" else [args.name]
     if args.jobs < 1:
         raise AspPomdpError(f"--jobs: {args.jobs} is not a positive number of workers")
-    scenario = args.scenario or exp.scenario
-    load_scenario(scenario)  # refuse a bad scenario before anything runs
+    if args.robot_trials is not None and args.name != "all":
+        raise AspPomdpError("--robot-trials: only with 'experiment all' (use --trials)")
     targets = tuple(t.strip() for t in args.targets.split(",")) if args.targets else None
-    specs = exp.specs(trials, args.seed, scenario if args.scenario else None, targets)
+    plan = []  # (experiment, trials per point, specs)
+    for name in names:
+        exp = EXPERIMENTS[name]
+        if args.name == "all" and exp.sim == "bullet":
+            trials = _count(args.robot_trials, exp.default_trials, "--robot-trials")
+        else:
+            trials = _count(args.trials, exp.default_trials, "--trials")
+        load_scenario(args.scenario or exp.scenario)  # refuse a bad scenario before any trial
+        specs = exp.specs(trials, args.seed, args.scenario, targets)
+        plan.append((exp, trials, specs))
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    out = Path(args.out) if args.out else Path("runs") / "experiments" / f"{exp.name}-{stamp}"
+    label = "all" if args.name == "all" else names[0]
+    out = Path(args.out) if args.out else Path("runs") / "experiments" / f"{label}-{stamp}"
+    all_specs = [spec for _, _, specs in plan for spec in specs]
     t0 = time.perf_counter()
     tty = sys.stderr.isatty()
     done = [0]
-    step = max(1, len(specs) // 20)
+    step = max(1, len(all_specs) // 20)
 
-    def log_line(_row: object) -> None:
+    def log_line() -> None:
         # without a terminal (a log file, CI) the bar is off: a plain line every 5%
         done[0] += 1
-        if done[0] % step == 0 or done[0] == len(specs):
+        if done[0] % step == 0 or done[0] == len(all_specs):
             elapsed = time.perf_counter() - t0
-            print(f"{exp.name}: {done[0]}/{len(specs)} trials, {elapsed:.0f} s", file=sys.stderr,
+            print(f"{label}: {done[0]}/{len(all_specs)} trials, {elapsed:.0f} s", file=sys.stderr,
                   flush=True)  # fmt: skip
 
     with Progress(
@@ -75,25 +98,61 @@ def run(args: argparse.Namespace) -> int:
         transient=args.json,
         disable=not tty,
     ) as progress:
-        task = progress.add_task(exp.name, total=len(specs))
+        task = progress.add_task(label, total=len(all_specs))
 
-        def advance(row: object) -> None:
+        def advance(_row: object) -> None:
             progress.advance(task)
             if not tty:
-                log_line(row)
+                log_line()
 
-        rows = execute(specs, args.jobs, args.executor, advance)
+        rows = execute(all_specs, args.jobs, args.executor, advance)
+    wall = round(time.perf_counter() - t0, 3)
+    by_name: dict[str, list[dict]] = {name: [] for name in names}
+    for row in rows:
+        by_name[row["experiment"]].append(row)
+    meta = {"seed0": args.seed, "executor": args.executor, "jobs": args.jobs}
+    if args.name != "all":
+        exp, trials, _ = plan[0]
+        summary = _write(exp, by_name[exp.name], out, trials, args.scenario, meta, wall)
+        if args.json:
+            print_json(summary)
+        else:
+            _print(summary)
+        return 0
+    summaries = [
+        _write(exp, by_name[exp.name], out / exp.name, trials, args.scenario, meta, None)
+        for exp, trials, _ in plan
+    ]
+    index = _index(summaries, wall, meta, out)
+    if args.json:
+        print_json(index)
+    else:
+        for summary in summaries:
+            _print(summary)
+        print(f"all: {len(all_specs)} trials in {wall:.0f} s; index: {index['files']['md']}")
+    return 0
+
+
+def _write(
+    exp: object,
+    rows: list[dict],
+    out: Path,
+    trials: int,
+    scenario: str | None,
+    meta: dict,
+    wall: float | None,
+) -> dict:
+    """One experiment's summary, CSV and PNG in ``out``; the summary document."""
+    from bt.experiments import Experiment
+    from bt.experiments.report import plot, summarise, write_csv
+
+    assert isinstance(exp, Experiment)
     summary = summarise(exp, rows)
-    summary.update(
-        {
-            "trials_per_point": trials,
-            "seed0": args.seed,
-            "scenario": scenario,
-            "executor": args.executor,
-            "jobs": args.jobs,
-            "wall_s": round(time.perf_counter() - t0, 3),
-        }
-    )
+    summary.update({"trials_per_point": trials, "scenario": scenario or exp.scenario, **meta})
+    if wall is not None:
+        summary["wall_s"] = wall
+    else:  # run in a shared pool: the trials' own time, summed over workers
+        summary["trial_wall_s_sum"] = round(sum(float(r.get("wall_s") or 0.0) for r in rows), 3)
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "trials.csv", rows)
     png = plot(exp, rows, summary, out / f"{exp.name}.png")
@@ -103,11 +162,49 @@ def run(args: argparse.Namespace) -> int:
         "plot": str(png),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    if args.json:
-        print_json(summary)
-    else:
-        _print(summary)
-    return 0
+    return summary
+
+
+#: The summary keys an index shows beside each experiment's points, when it has them.
+_HEADLINES = ("time_ratio_vs_ours", "share_error_le_5", "share_done_within_75")
+
+
+def _index(summaries: list[dict], wall: float, meta: dict, out: Path) -> dict:
+    """``index.json`` and ``index.md`` for ``experiment all``: every experiment's points, its
+    headline figures and files, and the whole run's wall time."""
+    entries = []
+    for s in summaries:
+        entry = {
+            "experiment": s["experiment"],
+            "paper": s["paper"],
+            "trials_per_point": s["trials_per_point"],
+            "points": s["points"],
+            "files": s["files"],
+        }
+        entry.update({k: s[k] for k in _HEADLINES if k in s})
+        entries.append(entry)
+    doc = {"experiments": entries, "wall_s": wall, **meta}
+    lines = [f"# asppomdp experiment all: {len(entries)} experiments in {wall:.0f} s", ""]
+    for e in entries:
+        lines += [f"## {e['experiment']}", "", f"Paper: {e['paper']}. "
+                  f"{e['trials_per_point']} trials a point.", ""]  # fmt: skip
+        first = next(iter(e["points"].values()))
+        cols = ["top1", "top2"] if "top1" in first else ["success", "time_units_mean", "spl_mean"]
+        lines.append("| point | trials | " + " | ".join(cols) + " |")
+        lines.append("| --- " * (len(cols) + 2) + "|")
+        for label, p in e["points"].items():
+            vals = [f"{p[c]:.3f}" if p.get(c) is not None else "-" for c in cols]
+            lines.append(f"| {label} | {p['trials']} | " + " | ".join(vals) + " |")
+        for k in _HEADLINES:
+            if k in e:
+                lines.append(f"\n{k}: `{json.dumps(e[k])}`")
+        plot = Path(e["files"]["plot"]).relative_to(out)
+        lines += ["", f"![{e['experiment']}]({plot.as_posix()})", ""]
+    out.mkdir(parents=True, exist_ok=True)
+    doc["files"] = {"json": str(out / "index.json"), "md": str(out / "index.md")}
+    (out / "index.json").write_text(json.dumps(doc, indent=2) + "\n")
+    (out / "index.md").write_text("\n".join(lines) + "\n")
+    return doc
 
 
 def _print(summary: dict) -> None:

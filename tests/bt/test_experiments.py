@@ -189,3 +189,36 @@ def test_baselines_take_longer_than_ours_by_the_papers_factors():
     ratios = _time_ratios(rows)
     assert ratios["pomdp-only"] is not None and ratios["pomdp-only"] >= 1.4
     assert ratios["heuristic"] is not None and ratios["heuristic"] >= 1.8
+
+
+@pytest.mark.slow
+def test_experiment_all_runs_the_six_with_an_index(tmp_path, capsys):
+    """``experiment all`` runs every experiment in one pool and indexes their outputs."""
+    out = tmp_path / "all"
+    code = main(
+        ["experiment", "all", "--trials", "1", "--robot-trials", "1", "--jobs", "2",
+         "--scenario", TWO_ROOMS, "--targets", "monitor1", "--out", str(out), "--json"]
+    )  # fmt: skip
+    assert code == 0
+    index = json.loads(capsys.readouterr().out)
+    names = [e["experiment"] for e in index["experiments"]]
+    assert names == sorted(EXPERIMENTS)
+    assert index["wall_s"] > 0
+    assert json.loads((out / "index.json").read_text())["wall_s"] == index["wall_s"]
+    md = (out / "index.md").read_text()
+    for e in index["experiments"]:
+        folder = out / e["experiment"]
+        summary = json.loads((folder / "summary.json").read_text())
+        assert summary["experiment"] == e["experiment"]
+        assert (folder / f"{e['experiment']}.png").read_bytes()[:4] == b"\x89PNG"
+        assert f"({e['experiment']}/{e['experiment']}.png)" in md
+        assert all(p["trials"] >= 1 for p in e["points"].values())
+    robot = next(e for e in index["experiments"] if e["experiment"] == "robot-baselines")
+    assert set(robot["time_ratio_vs_ours"]) == {"ours", "pomdp-only", "heuristic"}
+
+
+def test_robot_trials_is_only_for_all(capsys, tmp_path):
+    code = main(["experiment", "h1-asp", "--robot-trials", "2", "--out", str(tmp_path / "x")])
+    assert code == 2
+    assert "--robot-trials" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()

@@ -29,18 +29,19 @@ def test_grid_mission_localizes_target(name):
 
 
 @pytest.mark.xfail(
-    reason="measured false with the calibrated sensor (instance-level feature matching fires on "
-    "1-5% of sibling regions): on the grid with limit 400, an absent printer ends 'absent' in 9 "
-    "of seeds 0-11; seeds 3, 5 and 7 claim a cell after 107-111 units, seed 7's by printer2 and "
-    "printer5 (the bearing-blind model: seeds 5, 8, 10, two of them at siblings)",
-    strict=False,
+    reason="measured false with the calibrated sensor: on the grid with limit 400, an absent "
+    "printer (printer6) ends 'absent' in 10 of seeds 0-11, within 66-132 units; seeds 8 and 9 "
+    "claim a cell after 45 and 30 units, seed 8 an empty one, seed 9 one holding a monitor and "
+    "a camera (false positives of the calibrated operators, not siblings)",
+    strict=True,
 )
 def test_absent_target_ends_absent_early():
-    """An absent target ends `absent` well before the time limit."""
-    doc, _ = _run("office", target="absent:printer", time_limit_units=400)
-    assert doc["outcome"] == "absent", doc
-    assert doc["true_cell"] is None
-    assert doc["time_units"] < 200
+    """An absent target ends `absent` well before the time limit, on every seed."""
+    for seed in range(12):
+        doc, _ = _run("office", seed=seed, target="absent:printer", time_limit_units=400)
+        assert doc["outcome"] == "absent", (seed, doc)
+        assert doc["true_cell"] is None
+        assert doc["time_units"] < 200, (seed, doc)
 
 
 def test_outcome_has_design_keys():

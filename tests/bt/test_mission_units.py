@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from bt.runner import RunOptions, build_run, run_mission
+from pomdp.human import HumanRates, SimulatedHuman
 from robot.scenario import load_scenario
 
 
@@ -51,3 +54,69 @@ def test_found_target_is_told_to_the_kb():
     assert doc["outcome"] == "found"
     room = run.world.object(doc["target"]).room
     assert run.mission.kb.kb.known_locations().get(doc["target"]) == room
+
+
+def _asking_mission(reask_tv):
+    """A mission whose human is always near and always right, asked whenever H > 0."""
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=4))
+    m = run.mission
+    m.config = replace(m.config, entropy_threshold=0.0, human_presence_prob=1.0, reask_tv=reask_tv)
+    m.human = SimulatedHuman(HumanRates(1.0, 0.0, 0.0), m.rng, m.plan.rooms)
+    m.query_kb()
+    m.generate_prior()
+    m.merge_prior()
+    return m
+
+
+def _refresh(m):
+    if m.kb_dirty:
+        m.query_kb()
+        m.generate_prior()
+        m.merge_prior()
+
+
+def _move_belief_out_of(m, room):
+    """What searching ``room`` in vain does to the belief: its cells lose their mass."""
+    k = m.grid.room_names.index(room)
+    b = m.belief.copy()
+    b[m.grid.state_room == k] *= 0.05
+    m.belief = b / b.sum()
+
+
+def test_a_human_with_the_same_answer_is_not_asked_again_until_the_belief_moves():
+    """Asked once, the human is not asked again while the room belief stays where the answer
+    left it; once searching the answered room in vain has moved it, the human is asked again,
+    and the same answer again tells the KB nothing new and leaves the belief as it was."""
+    m = _asking_mission(reask_tv=0.3)
+    room = m.world.object(m.target.name).room
+    assert m.need_human()
+    revisions = m.kb.revisions
+    q, a = m.ask_human()
+    assert q.kind == "where" and a.room == room
+    _refresh(m)
+    assert m.kb.revisions == revisions + 1  # the first answer is a revision
+    assert m.belief_moved() == pytest.approx(0.0)
+    for _ in range(5):  # nothing has changed: no question, however high the entropy
+        assert not m.need_human()
+        assert "answered" in m.last_human_reason
+    _move_belief_out_of(m, room)
+    assert m.belief_moved() > 0.3
+    assert m.need_human()
+    before = m.belief.copy()
+    q, a = m.ask_human()
+    assert a.room == room
+    assert m.events[-1]["repeat"] is True
+    assert not m.kb_dirty  # a source already heard: no fact, no re-merge
+    _refresh(m)
+    assert m.kb.revisions == revisions + 1
+    np.testing.assert_array_equal(m.belief, before)
+    assert not m.need_human()  # and the clock starts again from this belief
+    assert m.human_queries == 2
+
+
+def test_without_the_reask_rule_the_entropy_trigger_alone_decides():
+    """``reask_tv=None`` is the paper's rule: a high entropy asks every time."""
+    m = _asking_mission(reask_tv=None)
+    m.ask_human()
+    _refresh(m)
+    assert all(m.need_human() for _ in range(5))
