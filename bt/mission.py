@@ -26,7 +26,7 @@ from bt.knowledge import KBFacts, MissionKB
 from pomdp.existence import ExistenceTracker, termination
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.human import HumanRates, Question, SimulatedHuman, choose_question, normalized_entropy
-from pomdp.merging import BeliefMerger, Merger, make_merger
+from pomdp.merging import Merger, make_merger
 from pomdp.policies import NoActionError, Policy, make_policy
 from pomdp.sensing import SensingModel
 from pomdp.sp_pomdp import (
@@ -106,10 +106,11 @@ class Mission:
         self.vs = VSPomdp(self.grid, sensing, self.time_model)
         self.merger: Merger = make_merger(config.merge, self.grid)
         self.belief: FloatArray = self.grid.uniform_belief()
+        # the belief updated by observations alone, from uniform (DESIGN 6's merging)
+        self.evidence: FloatArray = self.grid.uniform_belief()
         self.existence = ExistenceTracker(0.0, sensing.vs.false_positive, _mode(config.existence))
         self.facts: KBFacts | None = None
         self.prior: Prior | None = None
-        self._merged_once = False
         self._absent_prior: float | None = None
         self.kb_dirty = False
         # bookkeeping for the outcome
@@ -160,34 +161,29 @@ class Mission:
         """Rebuild the search space when the set of inaccessible rooms changes."""
         if rooms == self.inaccessible:
             return
-        old_grid, old_belief = self.grid, self.belief
+        old_grid = self.grid
         self.inaccessible = rooms
         self.grid = self._grid()
         self.vs = VSPomdp(self.grid, self.sensing, self.time_model)
         for vp, cell in self._views_taken:
             self.vs.mark_taken(vp, cell)
-        belief = self.grid.from_map(old_grid.to_map(old_belief))
-        self._sibling_log_odds = self.grid.from_map(old_grid.to_map(self._sibling_log_odds))
-        # cells of a room that became accessible again start from an even share, so merging
-        # (which only rescales rooms) can give them mass
+        # cells of a room that became accessible again start from an even share, so combining
+        # with the prior (which only rescales rooms) can give them mass
         reopened = self.grid.from_map(~old_grid.state_mask & self.grid.state_mask) > 0
-        belief[reopened] = 1.0 / self.grid.n_states
-        total = float(belief.sum())
-        self.belief = belief / total if total > 0 else self.grid.uniform_belief()
-        old_merger = self.merger
+        self.evidence = self._carry_over(old_grid, self.evidence, reopened)
+        self.belief = self._carry_over(old_grid, self.belief, reopened)
+        self._sibling_log_odds = self.grid.from_map(old_grid.to_map(self._sibling_log_odds))
         self.merger = make_merger(self.config.merge, self.grid)
-        if isinstance(old_merger, BeliefMerger) and isinstance(self.merger, BeliefMerger):
-            factor = old_merger.factor
-            if factor is not None:
-                # a reopened room was never merged with a (non-zero) ASP factor: give it the
-                # mean factor, so dividing out before the next merge keeps its fresh share
-                factor = factor.copy()
-                acc = np.array(self.grid.accessible, dtype=bool)
-                fresh = acc & (factor <= 0)
-                if fresh.any() and (factor > 0).any():
-                    factor[fresh] = float(factor[factor > 0].mean())
-            self.merger.factor = factor
         self.events.append({"step": self.kb.step, "event": "rooms", "inaccessible": sorted(rooms)})
+
+    def _carry_over(
+        self, old_grid: SearchGrid, belief: FloatArray, reopened: npt.NDArray[np.bool_]
+    ) -> FloatArray:
+        """``belief`` on the old grid as a belief on the new one (reopened cells: 1/N each)."""
+        out = self.grid.from_map(old_grid.to_map(belief))
+        out[reopened] = 1.0 / self.grid.n_states
+        total = float(out.sum())
+        return out / total if total > 0 else self.grid.uniform_belief()
 
     # ------------------------------------------------------------------ KB, prior, merge
     def query_kb(self) -> KBFacts:
@@ -213,11 +209,9 @@ class Mission:
     def merge_prior(self) -> None:
         assert self.prior is not None
         room_prior = self._room_prior()
-        if not self._merged_once:
-            self.belief = self.merger.merge(self.belief, room_prior, self.prior.alpha0)
-            self._merged_once = True
-        else:
-            self.belief = self.merger.remerge(self.belief, room_prior, self.prior.alpha0)
+        # every strategy, at the start and at every revision: the evidence-only belief with the
+        # current prior (DESIGN 6), so no evidence counts twice and none is lost
+        self.belief = self.merger.combine(self.evidence, room_prior, self.prior.alpha0)
         self._reprior_absent(self.prior.p_absent)
         if self._heard_pending:
             self._heard_rooms, self._heard_pending = self.room_belief(), False
@@ -498,6 +492,7 @@ class Mission:
         if self.config.existence != "off":
             self.existence.observe(self.vs, self.belief, k, obs)
         self.belief, _ = self.vs.update(self.belief, k, obs)
+        self.evidence, _ = self.vs.update(self.evidence, k, obs)
         self.observation = obs
         self.time_units += self.time_model.action_units + self.sp.cost_units
         self.operator_units += self.sp.cost_units

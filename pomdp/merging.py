@@ -1,22 +1,27 @@
 """Merging the ASP prior over rooms into the VS belief over cells (paper section 3.5, DESIGN 6).
 
-The ASP side hands over per-room probabilities ``p(E_k|D)`` (the Dirichlet mean, summing to one
-over the rooms; inaccessible rooms are given zero here whatever they carried) and, for the
-Dirichlet-weighted baseline, ``α_0`` (the sum of the Dirichlet parameters). ``p(E_k)`` is the VS
-belief's room mass (:meth:`pomdp.grid_model.SearchGrid.room_probs`).
+Every strategy combines the same two things: the POMDP's *evidence-only* belief (the grid belief
+updated by observations alone, from uniform) and the current ASP prior over rooms, per-room
+probabilities ``p(E_k|D)`` (the Dirichlet mean, summing to one over the rooms; inaccessible rooms
+are given zero here whatever they carried) with, for the Dirichlet-weighted baseline, ``α_0``
+(the sum of the Dirichlet parameters). ``p(E_k)`` is the evidence belief's room mass
+(:meth:`pomdp.grid_model.SearchGrid.room_probs`).
 
 - ``bayesian`` (eq. ``eqn:belief_bayesian``): ``p'(E_k) ∝ p(E_k|D) · p(E_k)``; every cell of room
-  ``k`` is scaled by ``p'(E_k) / p(E_k)``, so the distribution inside a room is kept. On a KB
-  revision (:meth:`BeliefMerger.remerge`) the factor merged before is divided out first, so no
-  evidence counts twice: a room the old factor zeroed stays at zero.
+  ``k`` is scaled by ``p'(E_k) / p(E_k)``, so the distribution inside a room is kept.
 - ``none``: the POMDP belief alone.
 - ``trust``: ``w · p_asp + (1 − w) · p_pomdp`` per room, ``w = 0.5`` (the earlier work's trust
   factor), cells scaled within rooms as above.
 - ``dirichlet``: the same mix with ``w = α_0 / (α_0 + 1)``, trusting the KB more as it holds
   more evidence.
 
-The mixing baselines are not products, so they have nothing to divide out: a re-merge mixes the
-new prior into the current belief, as the earlier heuristic would have.
+The mission combines once at the start and again at every KB revision, from the evidence-only
+belief each time (:meth:`Merger.combine`); between revisions the combined belief is updated by
+the same observations as the evidence. So no evidence counts twice and none is lost, whatever the
+strategy: a mixing baseline re-mixed into a belief that already held the old prior would pull
+the room masses back toward the prior and discard the room-level negative evidence since. For
+the Bayesian product the two readings agree: the combined belief is the evidence times the
+prior's room factor, and observations commute with that factor.
 """
 
 from __future__ import annotations
@@ -75,47 +80,23 @@ def merge_weighted(
 class Merger(Protocol):
     name: str
 
-    def merge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
-    ) -> FloatArray: ...
-
-    def remerge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
-    ) -> FloatArray: ...
+    def combine(
+        self, evidence: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
+    ) -> FloatArray:
+        """The belief of the evidence-only belief ``evidence`` under ``room_prior``."""
+        ...
 
 
-class BeliefMerger:
-    """Bayesian merging that remembers the ASP factor it merged (so it can divide it out)."""
-
+class BayesianMerger:
     name = "bayesian"
 
     def __init__(self, grid: SearchGrid) -> None:
         self.grid = grid
-        self.factor: FloatArray | None = None
 
-    def merge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
+    def combine(
+        self, evidence: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
     ) -> FloatArray:
-        """Merge ``room_prior`` (a first merge, or on top of whatever was merged before)."""
-        prior = _room_prior(room_prior, self.grid)
-        out = merge_bayesian(belief, prior, self.grid)
-        self.factor = prior if self.factor is None else self.factor * prior
-        return out
-
-    def unmerge(self, belief: FloatArray) -> FloatArray:
-        """Divide the remembered factor out of ``belief`` (rooms it zeroed stay zero)."""
-        if self.factor is None:
-            return belief.copy()
-        f = self.factor
-        inv = np.divide(1.0, f, out=np.zeros_like(f), where=f > 0)
-        self.factor = None
-        return _rescale_rooms(belief, self.grid, inv * self.grid.room_probs(belief))
-
-    def remerge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
-    ) -> FloatArray:
-        """A KB revision: divide the old ASP factor out, then merge the new one."""
-        return self.merge(self.unmerge(belief), room_prior, alpha0)
+        return merge_bayesian(evidence, room_prior, self.grid)
 
 
 class NoMerger:
@@ -124,15 +105,10 @@ class NoMerger:
     def __init__(self, grid: SearchGrid) -> None:
         self.grid = grid
 
-    def merge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
+    def combine(
+        self, evidence: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
     ) -> FloatArray:
-        return belief.copy()
-
-    def remerge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
-    ) -> FloatArray:
-        return belief.copy()
+        return np.asarray(evidence, dtype=np.float64).copy()
 
 
 class WeightedMerger:
@@ -146,21 +122,16 @@ class WeightedMerger:
     def _w(self, alpha0: float) -> float:
         return self.weight if self.name == "trust" else alpha0 / (alpha0 + 1.0)
 
-    def merge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
+    def combine(
+        self, evidence: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
     ) -> FloatArray:
-        return merge_weighted(belief, room_prior, self.grid, self._w(alpha0))
-
-    def remerge(
-        self, belief: FloatArray, room_prior: npt.ArrayLike, alpha0: float = 0.0
-    ) -> FloatArray:
-        return self.merge(belief, room_prior, alpha0)
+        return merge_weighted(evidence, room_prior, self.grid, self._w(alpha0))
 
 
 def make_merger(name: str, grid: SearchGrid, trust_weight: float = 0.5) -> Merger:
     """The merger called ``name``: one of :data:`MERGER_NAMES`."""
     if name == "bayesian":
-        return BeliefMerger(grid)
+        return BayesianMerger(grid)
     if name == "none":
         return NoMerger(grid)
     if name in ("trust", "dirichlet"):

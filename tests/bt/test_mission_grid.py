@@ -30,9 +30,9 @@ def test_grid_mission_localizes_target(name):
 
 @pytest.mark.xfail(
     reason="measured false with the calibrated sensor: on the grid with limit 400, an absent "
-    "printer (printer6) ends 'absent' in 10 of seeds 0-11, within 66-132 units; seeds 8 and 9 "
-    "claim a cell after 45 and 30 units, seed 8 an empty one, seed 9 one holding a monitor and "
-    "a camera (false positives of the calibrated operators, not siblings)",
+    "printer (printer6) ends 'absent' in 9 of seeds 0-11, within 61-113 units; seeds 8, 9 and "
+    "11 claim a cell after 45, 30 and 48 units: seed 8 an empty one, 9 one holding a monitor "
+    "and a camera, 11 a router (false positives of the calibrated operators, not siblings)",
     strict=True,
 )
 def test_absent_target_ends_absent_early():

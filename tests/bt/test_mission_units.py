@@ -47,6 +47,29 @@ def test_remerge_does_not_count_the_prior_twice(mission):
     np.testing.assert_allclose(m.belief, before, atol=1e-12)
 
 
+@pytest.mark.parametrize("merge", ["bayesian", "none", "trust", "dirichlet"])
+def test_no_strategy_loses_or_recounts_evidence_at_a_revision(merge):
+    """After some searching, a revision recombines the evidence-only belief with the prior:
+    revising once or three times with the same KB gives the same belief (a mixing baseline
+    re-mixed into its own belief would drift toward the prior each time), and the room that
+    was searched in vain keeps what it lost (the evidence belief's share, combined)."""
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=7, merge=merge))
+    m = run.mission
+    while m.steps < 3:  # some search steps: looks, their observations
+        run.tree.tick()
+    assert not np.allclose(m.evidence, m.grid.uniform_belief())
+    m.merge_prior()
+    once = m.belief.copy()
+    m.merge_prior()
+    m.merge_prior()
+    np.testing.assert_allclose(m.belief, once, atol=1e-12)
+    expected = m.merger.combine(m.evidence, m._room_prior(), m.prior.alpha0)
+    np.testing.assert_allclose(once, expected, atol=1e-12)
+    if merge == "none":
+        np.testing.assert_allclose(once, m.evidence, atol=1e-12)
+    m.kb.close()
+
+
 def test_found_target_is_told_to_the_kb():
     """A mission that finds its target leaves the target's room in the KB."""
     run = build_run(load_scenario("office"), RunOptions(sim="grid"))
