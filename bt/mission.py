@@ -75,6 +75,31 @@ class MissionConfig:
     # moved this far (total variation) from what it was once the answer was taken in; None asks
     # whenever the entropy trigger fires (the paper's rule)
     reask_tv: float | None = 0.3
+    # the H3 baseline without existence tracking claims "absent" when the time limit passes
+    # without a find, as the paper's does
+    absent_at_time_limit: bool = False
+    # the KB learns no object locations during the mission (seen objects, knowledge added, the
+    # found target; a door found closed is still told, it shapes the search space)
+    fixed_kb: bool = False
+
+
+@dataclass(frozen=True)
+class RandomStreams:
+    """The independent random streams of one mission, spawned from its seed: the world (objects,
+    target, start, known objects, knowledge added later), the sensing (the grid backend's
+    operator outputs, which seen objects are recognised), the policy (its ties) and the human
+    (presence, answers). An extra draw in one leaves the others as they were, so strategies
+    compared on one seed share more than the world."""
+
+    world: np.random.Generator
+    sensing: np.random.Generator
+    policy: np.random.Generator
+    human: np.random.Generator
+
+    @classmethod
+    def from_seed(cls, seed: int) -> RandomStreams:
+        world, sensing, policy, human = np.random.SeedSequence(seed).spawn(4)
+        return cls(*(np.random.default_rng(s) for s in (world, sensing, policy, human)))
 
 
 class Mission:
@@ -87,20 +112,20 @@ class Mission:
         kb: MissionKB,
         sensing: SensingModel,
         config: MissionConfig,
-        rng: np.random.Generator,
+        streams: RandomStreams,
     ) -> None:
         self.world = world
         self.backend = backend
         self.kb = kb
         self.sensing = sensing
         self.config = config
-        self.rng = rng
+        self.streams = streams
         self.target = world.target
         self.plan = world.floorplan
         self.time_model = TimeModel(travel_cost=config.travel_cost)
-        self.policy: Policy = make_policy(config.policy, rng)
+        self.policy: Policy = make_policy(config.policy, streams.policy)
         self.sp_config = SPConfig.from_sensing(sensing.sp)
-        self.human = SimulatedHuman(config.human_rates, rng, self.plan.rooms)
+        self.human = SimulatedHuman(config.human_rates, streams.human, self.plan.rooms)
         self.inaccessible: frozenset[str] = frozenset()
         self.grid = self._grid()
         self.vs = VSPomdp(self.grid, sensing, self.time_model)
@@ -244,7 +269,7 @@ class Mission:
         """The entropy trigger (DESIGN 6), with the re-ask rule: once a "where" question was
         answered, the human is asked again only when the room belief has moved by more than
         ``reask_tv`` since, or to confirm a room found closed (asked once per room)."""
-        present = bool(self.rng.random() < self.config.human_presence_prob)
+        present = bool(self.streams.human.random() < self.config.human_presence_prob)
         h = normalized_entropy(self.belief)
         need = present and h > self.config.entropy_threshold
         reason = (
@@ -278,7 +303,7 @@ class Mission:
         conf = self.config.human_confidence
         told = False
         if not a.unknown:
-            if q.kind == "where" and a.room is not None:
+            if q.kind == "where" and a.room is not None and not self.config.fixed_kb:
                 # an answer the KB already holds is the same source heard again: no new fact,
                 # and no revision (a re-merge would pull the belief back toward the prior)
                 told = self.kb.tell_location(self.target.name, a.room, "human", conf)
@@ -498,22 +523,22 @@ class Mission:
         self.operator_units += self.sp.cost_units
         self.steps += 1
         self.kb.advance()
-        for seen in self.scene.seen_objects():
-            if self.rng.random() < seen.confidence:
+        for seen in () if self.config.fixed_kb else self.scene.seen_objects():
+            if self.streams.sensing.random() < seen.confidence:
                 room = self.plan.room_of(seen.cell)
                 if room is not None and self.kb.tell_location(
                     seen.name, room, "sensor", seen.confidence
                 ):
                     self.kb_dirty = True
         every = self.config.knowledge_additions_every
-        if every > 0 and self.steps % every == 0:
+        if every > 0 and self.steps % every == 0 and not self.config.fixed_kb:
             self._add_knowledge(self.config.knowledge_additions_count)
         self.scene = None
         return obs
 
     def _add_knowledge(self, count: int) -> None:
         """Tell the KB the true rooms of ``count`` objects it does not know yet (source
-        ``external``), drawn uniformly with the mission's generator."""
+        ``external``), drawn uniformly with the world's stream."""
         unknown = [
             o
             for o in self.world.objects
@@ -521,7 +546,9 @@ class Mission:
         ]
         if not unknown or count <= 0:
             return
-        picks = self.rng.choice(len(unknown), size=min(count, len(unknown)), replace=False)
+        picks = self.streams.world.choice(
+            len(unknown), size=min(count, len(unknown)), replace=False
+        )
         for i in sorted(int(i) for i in picks):
             o = unknown[i]
             if self.kb.tell_location(o.name, o.room, "external", 1.0):
@@ -557,7 +584,7 @@ class Mission:
             self.config.time_limit_units is not None
             and self.time_units >= self.config.time_limit_units
         ) or self.steps + self.failed_steps >= self.config.max_steps:
-            self.outcome = "timeout"
+            self.outcome = "absent" if self.config.absent_at_time_limit else "timeout"
         if self.outcome in ("timeout",) and self.belief.size:
             self.claimed_cell = self.grid.cell_of_state(int(np.argmax(self.belief)))
         return self.outcome
@@ -565,7 +592,7 @@ class Mission:
     def _tell_found(self, cell: Cell, probability: float) -> None:
         """The KB learns where the target was found (a later mission starts from it)."""
         room = self.plan.room_of(cell)
-        if room is not None:
+        if room is not None and not self.config.fixed_kb:
             self.kb.tell_location(self.target.name, room, "sensor", float(min(1.0, probability)))
 
     # ------------------------------------------------------------------ views for the tree

@@ -19,7 +19,7 @@ import py_trees
 from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
 from bt.knowledge import open_mission_kb
-from bt.mission import Mission, MissionConfig, search_grid
+from bt.mission import Mission, MissionConfig, RandomStreams, search_grid
 from bt.trace import TraceWriter
 from bt.tree import build_tree
 from pomdp.human import HumanRates
@@ -49,6 +49,11 @@ class RunOptions:
     human_presence_prob: float | None = None
     knowledge_additions_every: int | None = None
     max_ticks: int = 200_000
+    # the paper's trial protocol (DESIGN 10): a start drawn per trial; the H3 baseline claims
+    # "absent" at the time limit; the KB learns no locations during the trial
+    random_start: bool = False
+    absent_at_time_limit: bool = False
+    fixed_kb: bool = False
 
 
 def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
@@ -79,6 +84,8 @@ def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
         value = getattr(opts, key)
         if value is not None:
             overrides[key] = value
+    overrides["absent_at_time_limit"] = opts.absent_at_time_limit
+    overrides["fixed_kb"] = opts.fixed_kb
     return replace(cfg, **overrides)
 
 
@@ -154,13 +161,19 @@ class MissionRun:
 
 def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
     seed = scenario.seed if opts.seed is None else opts.seed
-    rng = np.random.default_rng(seed)
+    streams = RandomStreams.from_seed(seed)
     targets = [opts.target] if opts.target else None
-    world = build_world(scenario, rng, targets=targets, knowledge_fraction=opts.knowledge_fraction)
+    world = build_world(
+        scenario,
+        streams.world,
+        targets=targets,
+        knowledge_fraction=opts.knowledge_fraction,
+        random_start=opts.random_start,
+    )
     sensing = load_sensing_model(scenario.sensing_model)
-    backend = make_backend(opts.sim, world, sensing, rng, opts.gui)
+    backend = make_backend(opts.sim, world, sensing, streams.sensing, opts.gui)
     kb = open_mission_kb(scenario, world, opts.kb_path)
-    mission = Mission(world, backend, kb, sensing, mission_config(scenario, opts), rng)
+    mission = Mission(world, backend, kb, sensing, mission_config(scenario, opts), streams)
     tree = py_trees.trees.BehaviourTree(build_tree())
     tree.setup(mission=mission)
     return MissionRun(scenario, world, mission, tree, opts, seed)
@@ -216,9 +229,11 @@ def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, An
     else:
         success = m.outcome == "absent"
     shortest = _shortest_view_path_m(run, true_cell)
-    spl = 0.0
-    if success:
-        spl = 1.0 if shortest == 0 else shortest / max(m.path_length_m, shortest)
+    spl: float | None = None  # no path is shortest to an absent target (DESIGN 10)
+    if target.present:
+        spl = 0.0
+        if success:
+            spl = 1.0 if shortest == 0 else shortest / max(m.path_length_m, shortest)
     return {
         "scenario": run.scenario.name,
         "sim": run.options.sim,
@@ -231,7 +246,7 @@ def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, An
         "true_cell": true_cell,
         "error_cells": error,
         "success": bool(success),
-        "spl": round(spl, 6),
+        "spl": None if spl is None else round(spl, 6),
         "time_units": round(m.time_units, 6),
         "operator_units": round(m.operator_units, 6),
         "path_length_m": round(m.path_length_m, 6),

@@ -21,7 +21,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from asppomdp.errors import ScenarioError
-from asppomdp.grid import Cell
+from asppomdp.grid import Cell, distance_field
+from robot.floorplan import FloorPlan
 from robot.scenario import MAX_OBJECTS_PER_CELL, Scenario
 from robot.world import PlacedObject, Target, World
 
@@ -61,6 +62,7 @@ def build_world(
     *,
     targets: Sequence[str] | None = None,
     knowledge_fraction: float | None = None,
+    random_start: bool = False,
 ) -> World:
     """Draw the world of ``scenario``.
 
@@ -68,6 +70,10 @@ def build_world(
     ``"absent:*"`` for an absent target of a class drawn uniformly; ``[]`` draws one object)
     overrides the scenario's targets;
     ``knowledge_fraction`` overrides ``[knowledge].fraction`` (ignored when names are listed).
+    ``random_start`` draws the robot's start uniformly among the free cells (no wall, door or
+    object) it can reach from ``[robot].start`` through the open doors, as the paper's trials
+    do; it is drawn before the known objects, so every knowledge level of one seed shares the
+    world, the target and the start.
     """
     plan = scenario.floorplan
     rooms = plan.rooms
@@ -134,6 +140,10 @@ def build_world(
                 raise ScenarioError(scenario.source, "target", f"unknown object {w!r}")
             chosen.append(Target(w, by_name[w].cls, present=True))
 
+    start = scenario.robot_start
+    if random_start:
+        start = _random_start(plan, start, load, rng)
+
     target_names = {t.name for t in chosen}
     others = [p.name for p in placed if p.name not in target_names]
     if scenario.knowledge.known is not None and knowledge_fraction is None:
@@ -150,6 +160,22 @@ def build_world(
         objects=tuple(placed),
         targets=tuple(chosen),
         known=known,
-        robot_start=scenario.robot_start,
+        robot_start=start,
         seed=scenario.seed,
     )
+
+
+def _random_start(
+    plan: FloorPlan, start: Cell, load: Counter[Cell], rng: np.random.Generator
+) -> Cell:
+    """A free cell reachable from ``start`` (open doors only), drawn uniformly."""
+    reach = distance_field(plan.passable, start)
+    free = reach < float("inf")
+    free &= ~plan.door_mask
+    for cell in load:
+        free[cell] = False
+    cells = np.argwhere(free)
+    if cells.size == 0:
+        return start
+    r, c = cells[int(rng.integers(len(cells)))]
+    return (int(r), int(c))

@@ -92,13 +92,21 @@ def _h2_human(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
 
 
 def _h3_absent(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
-    common = replace(base, human_presence_prob=0.0, knowledge_fraction=0.5, time_limit_units=100.0)
+    # the KB is fixed during H3 trials; the baseline without existence tracking claims "absent"
+    # when the time limit passes without a find, as the paper's does
+    common = replace(
+        base, human_presence_prob=0.0, knowledge_fraction=0.5, time_limit_units=100.0,
+        fixed_kb=True,
+    )  # fmt: skip
     points = []
     for existence in ("paper", "exact", "off"):
         for present in (True, False):
             label = f"{existence}/{'present' if present else 'absent'}"
             target = "*" if present else "absent:*"
-            points.append((label, replace(common, existence=existence, target=target)))
+            spec = replace(
+                common, existence=existence, target=target, absent_at_time_limit=existence == "off"
+            )
+            points.append((label, spec))
     return points
 
 

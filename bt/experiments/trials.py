@@ -1,8 +1,9 @@
 """One trial of an experiment, and the executors that run many of them.
 
 A :class:`TrialSpec` is plain, picklable data; :func:`run_trial` builds the world from the
-trial's seed (one ``numpy.random.Generator`` draws the world, the target and every choice of
-the mission) and returns a flat row for the CSV.
+trial's seed (independent streams spawned from it draw the world and the robot's start, the
+sensing, the policy's ties and the human: :class:`bt.mission.RandomStreams`) and returns a flat
+row for the CSV.
 """
 
 from __future__ import annotations
@@ -35,6 +36,9 @@ class TrialSpec:
     entropy_threshold: float | None = None
     time_limit_units: float | None = None
     knowledge_additions_every: int | None = None
+    random_start: bool = True  # the paper's trials draw the robot's start (DESIGN 10)
+    absent_at_time_limit: bool = False
+    fixed_kb: bool = False
     mode: str = "mission"  # "mission", or "asp" for the ASP-only prior (no robot)
 
 
@@ -72,13 +76,18 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
     import numpy as np
 
     from bt.knowledge import world_prior
+    from bt.runner import RandomStreams
     from robot.generator import build_world
     from robot.scenario import load_scenario
 
     scenario = load_scenario(spec.scenario)
-    rng = np.random.default_rng(spec.seed)
+    # the world a mission of this seed would search (the same stream and draws)
     world = build_world(
-        scenario, rng, targets=[spec.target], knowledge_fraction=spec.knowledge_fraction
+        scenario,
+        RandomStreams.from_seed(spec.seed).world,
+        targets=[spec.target],
+        knowledge_fraction=spec.knowledge_fraction,
+        random_start=spec.random_start,
     )
     t = world.target
     _, prior = world_prior(scenario, world, None)

@@ -30,9 +30,10 @@ def test_grid_mission_localizes_target(name):
 
 @pytest.mark.xfail(
     reason="measured false with the calibrated sensor: on the grid with limit 400, an absent "
-    "printer (printer6) ends 'absent' in 9 of seeds 0-11, within 61-113 units; seeds 8, 9 and "
-    "11 claim a cell after 45, 30 and 48 units: seed 8 an empty one, 9 one holding a monitor "
-    "and a camera, 11 a router (false positives of the calibrated operators, not siblings)",
+    "printer (printer6) ends 'absent' in 7 of seeds 0-11 (28 of 0-39); seeds 1, 3, 5, 9 and 10 "
+    "claim a cell after 109, 61, 27, 33 and 15 units: 9 and 10 cells holding siblings (printer1; "
+    "printer2 and printer5), 3 and 5 cells of laptops and of desktops with a printer, 1 an empty "
+    "one (false positives of the calibrated operators)",
     strict=True,
 )
 def test_absent_target_ends_absent_early():

@@ -84,7 +84,7 @@ def _asking_mission(reask_tv):
     run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=4))
     m = run.mission
     m.config = replace(m.config, entropy_threshold=0.0, human_presence_prob=1.0, reask_tv=reask_tv)
-    m.human = SimulatedHuman(HumanRates(1.0, 0.0, 0.0), m.rng, m.plan.rooms)
+    m.human = SimulatedHuman(HumanRates(1.0, 0.0, 0.0), m.streams.human, m.plan.rooms)
     m.query_kb()
     m.generate_prior()
     m.merge_prior()
