@@ -54,6 +54,8 @@ class RunOptions:
     random_start: bool = False
     absent_at_time_limit: bool = False
     fixed_kb: bool = False
+    # the re-ask rule's total-variation bound (None: the paper's rule, ask whenever H is high)
+    reask_tv: float | None = MissionConfig.reask_tv
 
 
 def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
@@ -86,6 +88,7 @@ def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
             overrides[key] = value
     overrides["absent_at_time_limit"] = opts.absent_at_time_limit
     overrides["fixed_kb"] = opts.fixed_kb
+    overrides["reask_tv"] = opts.reask_tv
     return replace(cfg, **overrides)
 
 

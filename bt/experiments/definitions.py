@@ -84,9 +84,11 @@ def _merging(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
 
 
 def _h2_human(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    # the paper's asking rule: whenever a human is near and the entropy is above the threshold
+    # (the re-ask rule would hide what the threshold costs)
     common = replace(
         base, human_presence_prob=0.5, existence="off", knowledge_fraction=0.2,
-        time_limit_units=100.0,
+        time_limit_units=100.0, reask_tv=None,
     )  # fmt: skip
     return [(f"{h:.1f}", replace(common, entropy_threshold=h)) for h in ENTROPY_THRESHOLDS]
 

@@ -39,6 +39,7 @@ class TrialSpec:
     random_start: bool = True  # the paper's trials draw the robot's start (DESIGN 10)
     absent_at_time_limit: bool = False
     fixed_kb: bool = False
+    reask_tv: float | None = 0.3  # None: the paper's rule (H2 studies its threshold)
     mode: str = "mission"  # "mission", or "asp" for the ASP-only prior (no robot)
 
 
