@@ -21,6 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from asppomdp.errors import ScenarioError
 from asppomdp.grid import Cell, distance_field
 from reasoning.hierarchy import ClassHierarchy, HierarchyError
+from robot.expectations import Expectation, ExpectTable, check_expectations
 from robot.floorplan import _STRUCTURAL, DOOR_CLOSED, DOOR_OPEN, FloorPlan
 
 ASP_NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
@@ -112,6 +113,7 @@ class _ScenarioFile(_Model):
     human: _HumanSection = _HumanSection()
     sensing: _SensingSection = _SensingSection()
     search: _SearchSection = _SearchSection()
+    expect: list[ExpectTable] = []  # robot/expectations.py
 
     @field_validator("classes")
     @classmethod
@@ -188,6 +190,7 @@ class Scenario:
     human: HumanSpec
     sensing_model: str
     search: SearchSpec
+    expectations: tuple[Expectation, ...] = ()
 
     def object_names(self) -> list[str]:
         """Names of every object the world will hold (listed, then generated)."""
@@ -442,6 +445,15 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     search = SearchSpec(
         s.policy, s.merge, s.existence, s.found_threshold, s.absent_threshold, s.travel_cost
     )
+    expectations = check_expectations(
+        f.expect,
+        source,
+        objects=all_names,
+        classes=hierarchy.classes,
+        primary=hierarchy.primary,
+        rooms=rooms,
+        scenario_targets_absent=bool(targets) and targets[0].absent_class is not None,
+    )
     return Scenario(
         source=source,
         name=f.scenario.name,
@@ -457,4 +469,5 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
         human=human,
         sensing_model=sensing,
         search=search,
+        expectations=expectations,
     )
