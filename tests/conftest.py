@@ -26,3 +26,14 @@ def _clear_blackboard():
 @pytest.fixture
 def office_path() -> Path:
     return SCENARIOS / "office.toml"
+
+
+def pytest_configure(config):
+    """The asppomdp plugin (bt/pytest_plugin.py) comes from its pytest11 entry point once the
+    package is installed; with entry points off (PYTEST_DISABLE_PLUGIN_AUTOLOAD) it is
+    registered here, so the scenario files' [[expect]] tables are still collected."""
+    import bt.pytest_plugin as plugin
+
+    pm = config.pluginmanager
+    if not pm.is_registered(plugin) and not pm.is_blocked("asppomdp"):
+        pm.register(plugin, "asppomdp")
