@@ -10,6 +10,7 @@ import pytest
 
 from bt.cli import main
 from tests.bt.check.worlds import FAILING, PASSING, write_world
+from tests.conftest import REPO
 
 
 def check_json(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, dict]:
@@ -198,3 +199,16 @@ def test_missing_sim_and_bad_arguments_exit_2(tmp_path, capsys):
     ):
         assert main(["check", str(good), "--no-artifacts", *argv]) == 2, argv
         assert needle in capsys.readouterr().err
+
+
+def test_the_docs_example_passes(tmp_path, capsys):
+    """The [[expect]] example of docs/SCENARIOS.md, copied into a world it fits, passes."""
+    text = (REPO / "docs" / "SCENARIOS.md").read_text()
+    section = text[text.index("## Expectations") :]
+    example = section[
+        section.index("```toml\n") + 8 : section.index("```", section.index("```toml") + 7)
+    ]
+    assert example.startswith("[[expect]]")
+    status, doc = check_json([str(write_world(tmp_path, "\n" + example)), "--no-artifacts"], capsys)
+    assert status == 0
+    assert doc["expectations"][0]["bounds"]["kb_holds"] == ["in(monitor1,office)"]
