@@ -179,20 +179,24 @@ def _key_re(key: str) -> re.Pattern[str]:
     )
 
 
+def _match_key(line: str, keys: Sequence[str]) -> tuple[str | None, re.Match[str] | None]:
+    """The key among ``keys`` that ``line`` sets, with its match (lead, value, trail)."""
+    for key in keys:
+        m = _key_re(key).fullmatch(line)
+        if m is not None:
+            return key, m
+    return None, None
+
+
 def _edit_block(body: list[str], top: list[bool], sets: dict[str, Any], drop: set[str]) -> None:
     """Set and drop single-line keys of one table's body in place; new keys after its last."""
     remaining = dict(sets)
     keep: list[tuple[str, bool]] = []
     for line, is_top in zip(body, top):
-        m = None
-        if is_top:
-            key, m = next(
-                ((k, m) for k in [*remaining, *sorted(drop)] if (m := _key_re(k).fullmatch(line))),
-                (None, None),
-            )
-        if m is not None and key in drop:
+        key, m = _match_key(line, [*remaining, *sorted(drop)]) if is_top else (None, None)
+        if key in drop:
             continue
-        if m is not None and key is not None:
+        if key is not None and m is not None:
             line = m["lead"] + _value_text(key, remaining.pop(key)) + m["trail"]
         keep.append((line, is_top))
     last = max((i for i, (ln, t) in enumerate(keep) if not (t and _blank(ln))), default=-1)

@@ -10,6 +10,7 @@ bound; the expectation passes when the share of its runs that do is at least ``m
 
 from __future__ import annotations
 
+import time
 from collections import Counter
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -245,6 +246,7 @@ def run_task(task: RunTask, scenario: Scenario | None = None) -> RunRecord:
 
     from bt.runner import RunOptions, build_run, run_mission, write_artifacts
 
+    t0 = time.perf_counter()
     if scenario is None:
         scenario = load_scenario(task.path)
     # a fresh blackboard, whatever ran before in this process: same seed, same run
@@ -277,7 +279,7 @@ def run_task(task: RunTask, scenario: Scenario | None = None) -> RunRecord:
         time_units=float(doc["time_units"]),
         kb=held,
         run_dir=task.run_dir,
-        wall_s=float(doc["wall_s"]),
+        wall_s=time.perf_counter() - t0,  # building, running and writing the run
     )
 
 
