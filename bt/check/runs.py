@@ -172,14 +172,20 @@ def has_expectations(path: Path) -> bool:
 
 def find_files(args: Sequence[str]) -> list[Path]:
     """The scenario files named by ``args``: files as given (or bundled names), and under each
-    folder every ``*.toml`` that holds ``[[expect]]`` tables (recursively, sorted)."""
+    folder every ``*.toml`` that holds ``[[expect]]`` tables (recursively, sorted; hidden files
+    and folders, such as a virtual environment's, left out)."""
     if not args:
         raise AspPomdpError("check: name at least one scenario file or folder")
     out: list[Path] = []
     for a in args:
         p = Path(a)
         if p.is_dir():
-            found = [f for f in sorted(p.rglob("*.toml")) if has_expectations(f)]
+            found = [
+                f
+                for f in sorted(p.rglob("*.toml"))
+                if not any(part.startswith(".") for part in f.relative_to(p).parts)
+                and has_expectations(f)
+            ]
             if not found:
                 raise ScenarioError(a, "expect", "no scenario file with [[expect]] tables here")
             out += found

@@ -123,11 +123,14 @@ def test_junit_has_one_case_per_expectation(tmp_path, capsys):
 
 
 def test_folder_collects_files_with_expectations(tmp_path, capsys):
-    """A folder argument runs every *.toml under it that holds [[expect]] tables, and no other."""
+    """A folder argument runs every *.toml under it that holds [[expect]] tables, and no other
+    (hidden folders left out)."""
     write_world(tmp_path, PASSING, name="a.toml")
     (tmp_path / "sub").mkdir()
     write_world(tmp_path / "sub", FAILING, name="b.toml")
     write_world(tmp_path, name="plain.toml")  # no tables: not a check
+    (tmp_path / ".venv").mkdir()
+    (tmp_path / ".venv" / "broken.toml").write_text("[[expect]\n")  # hidden: not looked at
     status, doc = check_json([str(tmp_path), "--no-artifacts"], capsys)
     assert status == 1
     assert [e["file"].rsplit("/", 1)[1] for e in doc["expectations"]] == ["a.toml", "b.toml"]
