@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 from collections import Counter
-from collections.abc import Iterable, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -135,7 +135,7 @@ def parse_seeds(value: Any, source: str, key: str) -> tuple[tuple[int, ...], str
     raise ScenarioError(source, key, 'give a list of seeds or a range like "100-119"')
 
 
-def parse_kb_atom(text: str, source: str, key: str, names: dict[str, Iterable[str]]) -> KBAtom:
+def parse_kb_atom(text: str, source: str, key: str, names: Mapping[str, Collection[str]]) -> KBAtom:
     """Read one ``kb_holds`` atom; ``names`` maps ``object``, ``class`` and ``room`` to the
     scenario's names, which a fluent's arguments must be."""
     m = _FLUENT.fullmatch(text)
@@ -149,15 +149,15 @@ def parse_kb_atom(text: str, source: str, key: str, names: dict[str, Iterable[st
                 raise ScenarioError(source, key, f"{arg!r} is not an ASP constant")
             if arg not in names[kind]:
                 raise ScenarioError(source, key, f"unknown {kind} {arg!r} in {text!r}")
-        sym = clingo.Function(name, [clingo.Function(a) for a in args], m["neg"] is None)
-        return KBAtom(text.strip(), sym, fluent=True)
+        fluent = clingo.Function(name, [clingo.Function(a) for a in args], m["neg"] is None)
+        return KBAtom(text.strip(), fluent, fluent=True)
     if re.match(r"\s*-?\s*holds\b", text):
         try:
             return KBAtom(text.strip(), parse_atom(text), fluent=False)
         except KBError as exc:
             raise ScenarioError(source, key, str(exc)) from None
     try:
-        sym = clingo.parse_term(text)
+        sym: clingo.Symbol | None = clingo.parse_term(text)
     except RuntimeError:
         sym = None
     if sym is None or sym.type != clingo.SymbolType.Function or not sym.name:
