@@ -1,0 +1,72 @@
+"""Each experiment's claim, tested small: seeded trials of the points the claim compares, at a
+count the suite can afford (DESIGN 10; docs/EXPERIMENTS.md has the full runs). A claim that the
+measurements do not support is marked xfail with the numbers, never loosened."""
+
+from __future__ import annotations
+
+import statistics
+
+import pytest
+
+from bt.experiments import EXPERIMENTS
+from bt.experiments.report import _error
+from bt.experiments.trials import run_trial
+
+SEED0 = 1000
+
+
+def _points(name: str, trials: int, labels: tuple[str, ...]) -> dict[str, list[dict]]:
+    specs = [s for s in EXPERIMENTS[name].specs(trials, SEED0) if s.point in labels]
+    rows: dict[str, list[dict]] = {label: [] for label in labels}
+    for spec in specs:
+        rows[spec.point].append(run_trial(spec))
+    return rows
+
+
+def _success(rows: list[dict]) -> float:
+    return sum(bool(r["success"]) for r in rows) / len(rows)
+
+
+def _time(rows: list[dict]) -> float:
+    return statistics.fmean(float(r["time_units"]) for r in rows)
+
+
+@pytest.mark.slow
+def test_h1_more_knowledge_gives_at_least_the_accuracy_in_less_time():
+    rows = _points("h1-combined", 24, ("0.0", "1.0"))
+    none, full = rows["0.0"], rows["1.0"]
+    assert _success(full) >= _success(none), (_success(full), _success(none))
+    assert _time(full) < _time(none), (_time(full), _time(none))
+
+
+@pytest.mark.slow
+def test_h3_existence_tracking_ends_absent_target_trials_earlier_than_the_baseline():
+    """The baseline (no existence tracking) can only claim absence at the time limit."""
+    rows = _points("h3-absent", 16, ("paper/absent", "off/absent"))
+    tracked, baseline = rows["paper/absent"], rows["off/absent"]
+    assert _time(tracked) < _time(baseline), (_time(tracked), _time(baseline))
+
+
+@pytest.mark.slow
+def test_merging_bayesian_is_at_least_as_good_as_each_baseline_at_five_cells():
+    labels = ("bayesian", "none", "trust", "dirichlet")
+    rows = _points("merging", 16, labels)
+    share = {k: sum(_error(r) <= 5 for r in v) / len(v) for k, v in rows.items()}
+    for baseline in labels[1:]:
+        assert share["bayesian"] >= share[baseline], share
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    reason="measured false: with the paper's asking rule (every step a human is near and "
+    "H/lnN is above the threshold), 40 trials a point at 20% knowledge and limit 100 took "
+    "34.7 units at threshold 0.0, 33.7 at 0.5 and 25.6 at 1.0 (never asking), with success "
+    "0.925, 0.925 and 0.95: the time falls as the threshold rises, and never asking is fastest",
+    strict=True,
+)
+def test_h2_both_extremes_of_the_threshold_cost_time():
+    rows = _points("h2-human", 16, ("0.0", "0.5", "1.0"))
+    mid = _time(rows["0.5"])
+    assert _time(rows["0.0"]) > mid and _time(rows["1.0"]) > mid, {
+        k: _time(v) for k, v in rows.items()
+    }
