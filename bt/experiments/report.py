@@ -40,6 +40,22 @@ def _median(values: Sequence[float | None]) -> float | None:
     return round(float(np.median(v)), 6) if v else None
 
 
+def _mean_ci95(values: Sequence[float | None]) -> list[float] | None:
+    """A normal 95% interval of the mean (None below two values)."""
+    v = np.array([float(x) for x in values if x is not None])
+    if v.size < 2:
+        return None
+    half = 1.96 * float(v.std(ddof=1)) / float(np.sqrt(v.size))
+    return [round(float(v.mean()) - half, 6), round(float(v.mean()) + half, 6)]
+
+
+def _share(flags: Sequence[bool]) -> dict[str, Any]:
+    """A share with its Wilson 95% interval."""
+    n, k = len(flags), int(sum(bool(f) for f in flags))
+    lo, hi = wilson(k, n)
+    return {"share": round(k / n, 6) if n else None, "ci95": [round(lo, 6), round(hi, 6)]}
+
+
 def summarise_point(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     n = len(rows)
     wins = sum(1 for r in rows if r["success"])
@@ -54,10 +70,13 @@ def summarise_point(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
         ranks = [r["asp_rank"] for r in rows if r["asp_rank"] is not None]
         out["top1"] = round(sum(1 for k in ranks if k == 1) / max(1, len(ranks)), 6)
         out["top2"] = round(sum(1 for k in ranks if k <= 2) / max(1, len(ranks)), 6)
+        out["top1_ci95"] = _share([k == 1 for k in ranks])["ci95"]
+        out["top2_ci95"] = _share([k <= 2 for k in ranks])["ci95"]
         return out
     out.update(
         {
             "time_units_mean": _mean([r["time_units"] for r in rows]),
+            "time_units_ci95": _mean_ci95([r["time_units"] for r in rows]),
             "time_units_median": _median([r["time_units"] for r in rows]),
             "spl_mean": _mean([r["spl"] for r in rows]),
             "error_cells_mean": _mean([r["error_cells"] for r in rows]),
@@ -88,10 +107,27 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
             label: round(float(np.mean([_error(r) <= 5 for r in rs])), 6)
             for label, rs in by_point.items()
         }
+        doc["share_error_le_5_ci95"] = {
+            label: _share([_error(r) <= 5 for r in rs])["ci95"] for label, rs in by_point.items()
+        }
     if exp.name == "h3-absent":
         doc["share_done_within_75"] = {
             label: round(float(np.mean([r["time_units"] <= 75 for r in rs])), 6)
             for label, rs in by_point.items()
+        }
+        # the paper's figure: present and absent targets together (50/50), per strategy
+        pooled: dict[str, list[dict[str, Any]]] = {}
+        for label, rs in by_point.items():
+            pooled.setdefault(label.split("/")[0], []).extend(rs)
+        doc["pooled"] = {
+            mode: {
+                "trials": len(rs),
+                "done_within_75": _share([r["time_units"] <= 75 for r in rs]),
+                "success": _share([bool(r["success"]) for r in rs]),
+                "time_units_mean": _mean([r["time_units"] for r in rs]),
+                "time_units_ci95": _mean_ci95([r["time_units"] for r in rs]),
+            }
+            for mode, rs in pooled.items()
         }
     return doc
 
