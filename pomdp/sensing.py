@@ -54,7 +54,7 @@ import itertools
 import json
 import math
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -137,10 +137,17 @@ class VSSensing:
 
 
 def _bin(edges: tuple[float, ...], distance_m: npt.ArrayLike) -> npt.NDArray[np.int64]:
-    """Bin index of each distance for bin ``edges`` (outermost bins extend to 0 and infinity)."""
-    d = np.nan_to_num(np.asarray(distance_m, dtype=np.float64), nan=edges[0])
+    """Bin index of each distance for bin ``edges`` (outermost bins extend to 0 and infinity;
+    NaN falls in the first)."""
+    d = np.asarray(distance_m, dtype=np.float64)
+    i = np.searchsorted(_edges(edges), d, side="right") - 1  # NaN sorts last: the top bin
     n = len(edges) - 1
-    return np.clip(np.searchsorted(np.asarray(edges), d, side="right") - 1, 0, n - 1)
+    return np.where(np.isnan(d), 0, np.clip(i, 0, n - 1))
+
+
+@lru_cache(maxsize=64)
+def _edges(edges: tuple[float, ...]) -> npt.NDArray[np.float64]:
+    return np.asarray(edges, dtype=np.float64)
 
 
 @dataclass(frozen=True)
