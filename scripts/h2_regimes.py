@@ -1,0 +1,138 @@
+"""H2 in several regimes: where the paper's shape (both extremes of the entropy threshold cost
+time, a wide flat optimum between) appears, and where the curve is monotone.
+
+The h2-human experiment's trials (20% knowledge, humans near half the time, limit 100), run for
+a few thresholds under variations of what a question costs and what it is worth:
+
+* ``paper``: the experiment as shipped: the paper's asking rule, a question costs 2 units,
+  answers right 70% of the time, "I do not know" 20%, wrong 10%;
+* ``cheap``: a question costs 0.5 units;
+* ``reliable``: answers right 95% of the time, "I do not know" 5%;
+* ``reask``: the re-ask rule (a "where" question answered is asked again only once the room
+  belief moved by TV > 0.3);
+* ``no-knowledge``: the KB knows no object's room (0%), so an answer is worth more.
+
+    python scripts/h2_regimes.py --trials 30 --jobs 2 --out docs/figures/h2_regimes
+
+Writes ``h2_regimes.json`` and ``h2_regimes.png`` (mean time and success against the threshold,
+one line per regime) into ``--out``; progress on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+from pathlib import Path
+
+THRESHOLDS = (0.0, 0.3, 0.6, 0.8, 0.9, 1.0)
+REGIMES = ("paper", "cheap", "reliable", "reask", "no-knowledge")
+
+
+def _trial(job: tuple[str, float, int]) -> dict:
+    regime, threshold, seed = job
+    from bt.experiments import EXPERIMENTS
+    from bt.runner import RunOptions, build_run, run_mission
+    from pomdp.human import HumanRates, SimulatedHuman
+    from pomdp.vs_pomdp import TimeModel
+    from robot.scenario import load_scenario
+
+    base = next(s for s in EXPERIMENTS["h2-human"].specs(1, seed) if s.point == "0.0")
+    opts = RunOptions(
+        sim="grid",
+        seed=seed,
+        target=base.target,
+        existence=base.existence,
+        knowledge_fraction=0.0 if regime == "no-knowledge" else base.knowledge_fraction,
+        entropy_threshold=threshold,
+        time_limit_units=base.time_limit_units,
+        human_presence_prob=base.human_presence_prob,
+        random_start=True,
+        reask_tv=0.3 if regime == "reask" else None,
+    )
+    run = build_run(load_scenario(base.scenario), opts)
+    m = run.mission
+    if regime == "cheap":
+        m.time_model = replace(m.time_model, question_units=0.5)
+    if regime == "reliable":
+        m.human = SimulatedHuman(HumanRates(0.95, 0.05, 0.0), m.streams.human, m.plan.rooms)
+    assert isinstance(m.time_model, TimeModel)
+    doc = run_mission(run)
+    return {
+        "regime": regime,
+        "threshold": threshold,
+        "seed": seed,
+        "success": bool(doc["success"]),
+        "time_units": float(doc["time_units"]),
+        "human_queries": int(doc["human_queries"]),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--trials", type=int, default=30)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default="docs/figures/h2_regimes")
+    args = ap.parse_args(argv)
+    jobs = [
+        (r, h, args.seed + i) for r in REGIMES for h in THRESHOLDS for i in range(args.trials)
+    ]
+    t0 = time.perf_counter()
+    rows = []
+    with ProcessPoolExecutor(args.jobs) as pool:
+        for n, row in enumerate(pool.map(_trial, jobs, chunksize=4), 1):
+            rows.append(row)
+            if n % max(1, len(jobs) // 20) == 0:
+                print(f"h2-regimes: {n}/{len(jobs)}, {time.perf_counter() - t0:.0f} s",
+                      file=sys.stderr, flush=True)  # fmt: skip
+    summary: dict = {"trials": args.trials, "seed0": args.seed, "regimes": {}}
+    for r in REGIMES:
+        summary["regimes"][r] = {}
+        for h in THRESHOLDS:
+            rs = [x for x in rows if x["regime"] == r and x["threshold"] == h]
+            t = [x["time_units"] for x in rs]
+            summary["regimes"][r][f"{h:.1f}"] = {
+                "time_units_mean": round(statistics.fmean(t), 3),
+                "time_units_sem": round(statistics.stdev(t) / len(t) ** 0.5, 3),
+                "success": round(sum(x["success"] for x in rs) / len(rs), 3),
+                "human_queries_mean": round(statistics.fmean(x["human_queries"] for x in rs), 2),
+            }
+    summary["wall_s"] = round(time.perf_counter() - t0, 1)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "h2_regimes.json").write_text(json.dumps(summary, indent=2) + "\n")
+    _plot(summary, out / "h2_regimes.png")
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def _plot(summary: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8))
+    for r, pts in summary["regimes"].items():
+        hs = [float(h) for h in pts]
+        a.errorbar(hs, [p["time_units_mean"] for p in pts.values()],
+                   yerr=[1.96 * p["time_units_sem"] for p in pts.values()], label=r, capsize=2)  # fmt: skip
+        b.plot(hs, [p["success"] for p in pts.values()], marker="o", label=r)
+    a.set_xlabel("entropy threshold")
+    a.set_ylabel("mean time (units), 95% CI")
+    b.set_xlabel("entropy threshold")
+    b.set_ylabel("success")
+    a.legend(fontsize=8)
+    fig.suptitle(f"H2 by regime ({summary['trials']} trials a point)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
