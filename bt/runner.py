@@ -20,6 +20,7 @@ from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
 from bt.knowledge import open_mission_kb
 from bt.mission import Mission, MissionConfig, search_grid
+from bt.recorder import ViewRecorder
 from bt.trace import TraceWriter
 from bt.tree import build_tree
 from pomdp.human import HumanRates
@@ -170,12 +171,19 @@ def run_mission(
     run: MissionRun,
     trace: IO[str] | None = None,
     progress: Callable[[Mission, int], None] | None = None,
+    frames_dir: Path | None = None,
 ) -> dict[str, Any]:
-    """Tick the tree until the mission is decided; the outcome document (DESIGN 9 keys)."""
+    """Tick the tree until the mission is decided; the outcome document (DESIGN 9 keys).
+
+    With a ``trace``, each tick line also carries what the run's viewer needs
+    (:mod:`bt.recorder`), and camera frames are saved in ``frames_dir`` when one is given."""
     t0 = time.perf_counter()
     writer = None
+    recorder = None
     if trace is not None:
-        writer = TraceWriter(trace, run.tree.root)
+        recorder = ViewRecorder(run, frames_dir)
+        run.mission.backend = recorder.watch(run.mission.backend)
+        writer = TraceWriter(trace, run.tree.root, world=recorder.header())
     snapshot = py_trees.visitors.SnapshotVisitor()
     run.tree.visitors.append(snapshot)
     ticks = 0
@@ -190,8 +198,8 @@ def run_mission(
         ):
             run.tree.tick()
             ticks += 1
-            if writer is not None:
-                writer.after_tick(run.tree, snapshot.visited)
+            if writer is not None and recorder is not None:
+                writer.after_tick(run.tree, snapshot.visited, recorder.after_tick())
             if progress is not None:
                 progress(run.mission, ticks)
             if ticks >= run.options.max_ticks:

@@ -6,6 +6,11 @@ further line is ``{"kind": "tick", "tick": n, "statuses": {id: status}, "changed
 the statuses of the behaviours visited on that tick and the blackboard keys whose value
 changed, summarised (:func:`summarise`): arrays become shape, entropy and argmax, never their
 contents.
+
+Optional fields, for the run's viewer (:mod:`bt.recorder` writes them, :mod:`bt.viewer` reads
+them; replay ignores them, and traces without them still replay): ``"world"`` on the tree line
+(the floor plan, the target, the KB's initial facts) and ``"viewer"`` on a tick line (what
+changed on that tick: belief map, pose, VS action, scene, operators, KB, events).
 """
 
 from __future__ import annotations
@@ -86,14 +91,27 @@ def tree_nodes(root: py_trees.behaviour.Behaviour) -> list[dict[str, Any]]:
 class TraceWriter:
     """Writes a trace as the tree ticks; attach with :meth:`after_tick` as a post-tick handler."""
 
-    def __init__(self, stream: IO[str], root: py_trees.behaviour.Behaviour) -> None:
+    def __init__(
+        self,
+        stream: IO[str],
+        root: py_trees.behaviour.Behaviour,
+        world: dict[str, Any] | None = None,
+    ) -> None:
         self._stream = stream
         order = list(_preorder(root))
         self._ids = {b.id: i for i, b in enumerate(order)}
         self._last: dict[str, Any] = {}
-        self._stream.write(json.dumps({"kind": "tree", "nodes": tree_nodes(root)}) + "\n")
+        head: dict[str, Any] = {"kind": "tree", "nodes": tree_nodes(root)}
+        if world is not None:
+            head["world"] = world
+        self._stream.write(json.dumps(head, default=_json_default) + "\n")
 
-    def after_tick(self, tree: py_trees.trees.BehaviourTree, snapshot: dict[Any, Any]) -> None:
+    def after_tick(
+        self,
+        tree: py_trees.trees.BehaviourTree,
+        snapshot: dict[Any, Any],
+        viewer: dict[str, Any] | None = None,
+    ) -> None:
         statuses = {
             str(self._ids[uid]): status.name for uid, status in snapshot.items() if uid in self._ids
         }
@@ -105,6 +123,8 @@ class TraceWriter:
                 changed[key] = summary
                 self._last[key] = summary
         line = {"kind": "tick", "tick": tree.count, "statuses": statuses, "changed": changed}
+        if viewer:
+            line["viewer"] = viewer
         self._stream.write(json.dumps(line, default=_json_default) + "\n")
         self._stream.flush()
 
@@ -143,15 +163,39 @@ class TraceState:
             lines.append(f"{'    ' * n['depth']}{n['name']}{mark}")
         return "\n".join(lines)
 
+    def blackboard_lines(self) -> list[str]:
+        """The blackboard as ``asppomdp replay`` prints it: ``  key: value-as-JSON``, sorted."""
+        return [board_line(k, v) for k, v in sorted(self.blackboard.items())]
+
+
+def board_line(key: str, value: Any) -> str:
+    return f"  {key}: {json.dumps(value)}"
+
+
+@dataclass
+class Trace:
+    """A trace file read whole: the tree's nodes, its tick lines and the optional ``world``."""
+
+    nodes: list[dict[str, Any]]
+    ticks: list[dict[str, Any]]
+    world: dict[str, Any] | None
+
 
 def read_trace(path: str | Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     """The tree's nodes and the tick lines of a trace file (errors name the file and line)."""
+    t = load_trace(path)
+    return t.nodes, t.ticks
+
+
+def load_trace(path: str | Path) -> Trace:
+    """The whole trace file (errors name the file and line)."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise AspPomdpError(f"{p}: cannot read trace: {exc.strerror}") from None
     nodes: list[dict[str, Any]] | None = None
+    world: dict[str, Any] | None = None
     ticks: list[dict[str, Any]] = []
     for i, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
@@ -164,11 +208,21 @@ def read_trace(path: str | Path) -> tuple[list[dict[str, Any]], list[dict[str, A
             raise AspPomdpError(f"{p}: line {i}: not a trace record")
         if doc["kind"] == "tree":
             nodes = doc["nodes"]
+            world = doc.get("world")
         elif doc["kind"] == "tick":
             ticks.append(doc)
     if nodes is None:
         raise AspPomdpError(f"{p}: no tree record: not an asppomdp trace")
-    return nodes, ticks
+    return Trace(nodes, ticks, world)
+
+
+def replay(nodes: list[dict[str, Any]], ticks: list[dict[str, Any]]) -> Iterator[TraceState]:
+    """The tree and blackboard after each tick, in order (what ``state_at`` stops at)."""
+    board: dict[str, Any] = {}
+    for t in ticks:
+        board.update(t["changed"])
+        statuses = {int(k): v for k, v in t["statuses"].items()}
+        yield TraceState(t["tick"], nodes, statuses, dict(board))
 
 
 def state_at(path: str | Path, tick: int | None = None) -> TraceState:
@@ -181,11 +235,9 @@ def state_at(path: str | Path, tick: int | None = None) -> TraceState:
     if not any(t["tick"] == target for t in ticks):
         first = ticks[0]["tick"]
         raise AspPomdpError(f"{path}: --tick {target} is outside the trace ({first}..{last})")
-    board: dict[str, Any] = {}
-    statuses: dict[int, str] = {}
-    for t in ticks:
-        if t["tick"] > target:
+    state = None
+    for state in replay(nodes, ticks):
+        if state.tick == target:
             break
-        board.update(t["changed"])
-        statuses = {int(k): v for k, v in t["statuses"].items()}
-    return TraceState(target, nodes, statuses, board)
+    assert state is not None
+    return state

@@ -4,4 +4,4 @@ Each module defines ``add_parser(subparsers)``, which adds its parser and sets
 ``func=<callable taking the parsed args and returning an exit status>``.
 """
 
-COMMANDS = ("run", "prior", "kb", "scenario", "tree", "replay", "experiment", "calibrate")
+COMMANDS = ("run", "prior", "kb", "scenario", "tree", "replay", "experiment", "calibrate", "view")

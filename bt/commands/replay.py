@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from bt.commands._common import add_json_flag, print_json
 
@@ -32,6 +31,6 @@ def run(args: argparse.Namespace) -> int:
     print(f"tick {state.tick}")
     print(state.render())
     print("blackboard:")
-    for key, value in sorted(state.blackboard.items()):
-        print(f"  {key}: {json.dumps(value)}")
+    for line in state.blackboard_lines():
+        print(line)
     return 0

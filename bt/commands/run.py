@@ -35,6 +35,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from asppomdp.errors import AspPomdpError
     from bt.runner import RunOptions, build_run, run_mission, write_artifacts
+    from bt.viewer import write_viewer
     from robot.scenario import load_scenario
 
     if args.knowledge is not None and not 0.0 <= args.knowledge <= 1.0:
@@ -67,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
     tee = _Tee(streams) if streams else None
     progress = None if args.json else _progress_printer()
     try:
-        doc = run_mission(mission_run, trace=tee, progress=progress)
+        frames = out_dir / "frames" if out_dir is not None else None
+        doc = run_mission(mission_run, trace=tee, progress=progress, frames_dir=frames)
     finally:
         for s in streams:
             s.close()
@@ -77,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
     if out_dir is not None:
         artifacts = write_artifacts(mission_run, doc, out_dir)
         artifacts["trace"] = str(out_dir / "trace.jsonl")
+        artifacts["viewer"] = str(write_viewer(out_dir / "trace.jsonl", outcome=doc).path)
     if args.trace:
         artifacts["trace_copy"] = args.trace
     doc["artifacts"] = artifacts

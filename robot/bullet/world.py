@@ -63,6 +63,25 @@ def _stdout_silenced() -> Iterator[None]:
         os.close(devnull)
 
 
+class _StdoutOnStderr:
+    """Point file descriptor 1 at stderr until :meth:`restore`: the GUI's threads print on
+    stdout at any time from connect to disconnect (``ven = Mesa/X.org``, ``stopping threads``),
+    and stdout must stay clean for ``--json`` output."""
+
+    def __init__(self) -> None:
+        sys.stdout.flush()
+        self._saved: int | None = os.dup(1)
+        os.dup2(2, 1)
+
+    def restore(self) -> None:
+        if self._saved is None:
+            return
+        sys.stdout.flush()
+        os.dup2(self._saved, 1)
+        os.close(self._saved)
+        self._saved = None
+
+
 def display_available() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
@@ -86,8 +105,17 @@ class BulletWorld:
         self.floorplan = floorplan
         self.config = config or PhysicsConfig()
         mode = p.GUI if gui and display_available() else p.DIRECT
-        with _stdout_silenced():
-            self.client = BulletClient(connection_mode=mode)
+        self._gui_stdout: _StdoutOnStderr | None = None
+        if mode == p.GUI:
+            self._gui_stdout = _StdoutOnStderr()
+            try:
+                self.client = BulletClient(connection_mode=mode)
+            except BaseException:
+                self._gui_stdout.restore()
+                raise
+        else:
+            with _stdout_silenced():
+                self.client = BulletClient(connection_mode=mode)
         c = self.client
         c.setRealTimeSimulation(0)
         c.setGravity(0, 0, -self.config.gravity_m_s2)
@@ -260,3 +288,5 @@ class BulletWorld:
             except p.error:
                 pass
             self.client = None  # type: ignore[assignment]
+        if self._gui_stdout is not None:
+            self._gui_stdout.restore()
