@@ -76,3 +76,9 @@ def test_default_run_is_a_bullet_office_mission(tmp_path):
     doc = json.loads(done.stdout)
     assert doc["sim"] == "bullet" and doc["scenario"] == "office"
     assert DESIGN_KEYS <= set(doc)
+    # the run folder (with its viewer and camera frames) stays small (DESIGN 9)
+    folder = tmp_path / "r"
+    assert {"outcome.json", "trace.jsonl", "mission.png", "viewer.html"} <= {
+        p.name for p in folder.iterdir()
+    }
+    assert sum(p.stat().st_size for p in folder.rglob("*") if p.is_file()) < 5_000_000
