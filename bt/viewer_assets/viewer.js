@@ -454,7 +454,7 @@
   }
 
   // ------------------------------------------------------------------ curves
-  const curves = { h: 80, gap: 10, left: 52, right: 10 };
+  const curves = { h: 64, gap: 8, left: 52, right: 10 };
   const series = [
     { key: "entropy", label: "entropy (nats)", colour: "#8250df" },
     { key: "p_absent", label: "p(absent)", colour: "#cf222e", max: 1 },
