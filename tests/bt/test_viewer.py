@@ -113,6 +113,19 @@ def test_trace_records_what_the_viewer_needs(grid_run):
     assert claims[-1] == {"cell": outcome["claimed_cell"], "outcome": outcome["outcome"]}
 
 
+def test_recording_does_not_change_the_mission(grid_run, capsys):
+    """The same seed without a trace (so without the recorder) gives the same outcome."""
+    capsys.readouterr()
+    argv = ["run", "office", "--sim", "grid", "--seed", "3", "--json", "--no-artifacts"]
+    assert main(argv) == 0
+    plain = json.loads(capsys.readouterr().out)
+    recorded = json.loads((grid_run / "outcome.json").read_text())
+    timing = {"wall_s", "planning_s_per_decision", "artifacts"}
+    assert {k: v for k, v in plain.items() if k not in timing} == {
+        k: v for k, v in recorded.items() if k not in timing
+    }
+
+
 def test_view_writes_one_offline_page(grid_run, capsys, tmp_path):
     """`view RUN --json` names the page it wrote; the page loads nothing from anywhere: no
     address, no external script, style or image."""
