@@ -19,7 +19,8 @@ from pathlib import Path
 from asppomdp.errors import AspPomdpError
 
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
-_CONSOLE = re.compile(r":CONSOLE(?:\(\d+\))?[:\]]\s*(.*)")
+# "[pid:tid:time:INFO:CONSOLE:4] "message", source: file:///... (4)" (older: "CONSOLE(4)]")
+_CONSOLE = re.compile(r":CONSOLE(?:\(\d+\)|:\d+)?\]\s*(.*)")
 
 
 def find_chromium() -> str | None:

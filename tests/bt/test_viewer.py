@@ -169,6 +169,21 @@ def test_page_at_a_tick_shows_what_replay_prints(grid_run, capsys, which):
 
 
 @needs_chromium
+def test_the_browser_harness_sees_script_errors(tmp_path):
+    """What the page tests rely on: a console message and an uncaught error are reported."""
+    page = tmp_path / "broken.html"
+    page.write_text(
+        "<html><body><p id=o>x</p><script>console.log('hello from the page');"
+        "document.getElementById('o').textContent = location.hash; noSuchFunction();"
+        "</script></body></html>"
+    )
+    load = load_page(page, "tick=7")
+    assert text(load.dom, "o") == "#tick=7"
+    assert any("hello from the page" in m for m in load.console)
+    assert any("noSuchFunction" in m for m in load.console)
+
+
+@needs_chromium
 def test_two_ticks_render_differently(grid_run):
     """Two ticks draw different maps, scenes and cursors; one tick drawn twice is the same."""
     ticks = ticks_of(grid_run / "trace.jsonl")
@@ -329,3 +344,20 @@ def test_bullet_page_shows_replay_and_the_camera(bullet_run, capsys):
     assert re.search(r"on region \d", text(load.dom, "operators"))
     assert "frame file missing" not in caption
     assert body_attrs(load.dom)["data-errors"] == "0" and load.console == []
+
+
+@pytest.mark.slow
+def test_trace_away_from_its_frames_views_with_a_warning(bullet_run, tmp_path, capsys):
+    """A PyBullet trace copied out of its run folder still views; the page says the frames
+    are missing and `view` warns on stderr, naming them."""
+    out, _ = bullet_run
+    copy = tmp_path / "copy.jsonl"
+    copy.write_text((out / "trace.jsonl").read_text())
+    capsys.readouterr()
+    assert main(["view", str(copy), "--json"]) == 0
+    captured = capsys.readouterr()
+    doc = json.loads(captured.out)
+    assert doc["frames"] == 0 and doc["warnings"]
+    assert all("camera frame missing" in w for w in doc["warnings"])
+    assert str(tmp_path / "frames" / "scene-0001.jpg") in captured.err
+    assert "data:image/jpeg" not in (tmp_path / "copy.html").read_text(encoding="utf-8")
