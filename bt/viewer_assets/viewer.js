@@ -588,9 +588,18 @@
     renderCurves(i);
     renderKB(i);
     if (/digest=1/.test(location.hash)) digestCanvases();
-    if (!fromHash) {
-      try { history.replaceState(null, "", "#tick=" + T[i]); } catch (err) { /* file pages may refuse */ }
-    }
+    if (!fromHash) scheduleHash();
+  }
+  // The address follows the tick once it settles: browsers throttle (and complain about)
+  // hundreds of history updates in a few seconds, which playback would make.
+  let hashTimer = null;
+  function scheduleHash() {
+    if (hashTimer !== null) clearTimeout(hashTimer);
+    hashTimer = setTimeout(() => {
+      hashTimer = null;
+      const keep = /digest=1/.test(location.hash) ? "&digest=1" : "";
+      try { history.replaceState(null, "", "#tick=" + T[current] + keep); } catch (err) { /* file pages may refuse */ }
+    }, timer === null ? 150 : 1000);
   }
   // With "#tick=N&digest=1", each canvas carries a hash of its pixels (data-digest), so a
   // headless browser's DOM tells whether two ticks drew differently.
