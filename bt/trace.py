@@ -194,6 +194,8 @@ def load_trace(path: str | Path) -> Trace:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise AspPomdpError(f"{p}: cannot read trace: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise AspPomdpError(f"{p}: not a trace (not UTF-8 text)") from None
     nodes: list[dict[str, Any]] | None = None
     world: dict[str, Any] | None = None
     ticks: list[dict[str, Any]] = []

@@ -264,6 +264,7 @@ def test_older_trace_page_in_chromium(grid_run, tmp_path, capsys):
 def _bad_inputs(tmp: Path, run: Path) -> dict[str, tuple[list[str], str]]:
     (tmp / "empty").mkdir()
     (tmp / "notes.txt").write_text("not a trace\n")
+    (tmp / "image.png").write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe\x00")
     (tmp / "notrace.jsonl").write_text('{"kind": "tick", "tick": 1}\n')
     (tmp / "noticks").mkdir()
     head = (run / "trace.jsonl").read_text().splitlines()[0]
@@ -275,6 +276,7 @@ def _bad_inputs(tmp: Path, run: Path) -> dict[str, tuple[list[str], str]]:
         "missing": ([str(tmp / "nowhere")], "nowhere: no such file"),
         "empty folder": ([str(tmp / "empty")], "empty: no trace.jsonl"),
         "not json": ([str(tmp / "notes.txt")], "notes.txt: line 1: not JSON"),
+        "binary": ([str(tmp / "image.png")], "image.png: not a trace (not UTF-8 text)"),
         "no tree line": ([str(tmp / "notrace.jsonl")], "notrace.jsonl: no tree record"),
         "no tick": ([str(tmp / "noticks")], "trace.jsonl: the trace holds no tick"),
         "bad outcome": ([str(tmp / "badout")], "outcome.json: not JSON"),
@@ -287,7 +289,16 @@ def _bad_inputs(tmp: Path, run: Path) -> dict[str, tuple[list[str], str]]:
 
 @pytest.mark.parametrize(
     "case",
-    ["missing", "empty folder", "not json", "no tree line", "no tick", "bad outcome", "bad --out"],
+    [
+        "missing",
+        "empty folder",
+        "not json",
+        "binary",
+        "no tree line",
+        "no tick",
+        "bad outcome",
+        "bad --out",
+    ],
 )
 def test_view_bad_input_exits_2_and_writes_nothing(grid_run, tmp_path, capsys, case):
     """Bad input to `view` is refused with exit 2, a message naming the file, and no page."""
