@@ -4,11 +4,11 @@
                                      [--seed 3] [--tick N] [--width-px 800] [--distance-m 4]
 
 Without a display it starts itself again under ``xvfb-run`` (Debian's ``xvfb``), on a virtual
-screen the size of PyBullet's window. The mission is the one ``asppomdp run --gui`` runs; at
-tick ``--tick`` (or when the mission ends, if sooner) PyBullet's camera is put behind the
-robot and the screen is grabbed from the X server (Pillow's ``ImageGrab``), downscaled to
+screen the size of PyBullet's window. The mission is the one ``asppomdp run --gui`` runs, up
+to tick ``--tick`` (or its end, if sooner): there PyBullet's camera is put behind the robot
+and the screen is grabbed from the X server (Pillow's ``ImageGrab``), downscaled to
 ``--width-px`` and written as PNG. It prints one JSON document: the PNG, the tick it was taken
-at, and the mission's outcome. Errors exit 2.
+at, and the mission's outcome then (``timeout`` when stopped at ``--tick``). Errors exit 2.
 """
 
 from __future__ import annotations
@@ -69,7 +69,9 @@ def main(argv: list[str]) -> int:
         return 2
     try:
         scenario = load_scenario(args.scenario)
-        run = build_run(scenario, RunOptions(sim="bullet", seed=args.seed, gui=True))
+        # the mission stops at the screenshot's tick: the rest would only cost time
+        opts = RunOptions(sim="bullet", seed=args.seed, gui=True, max_ticks=max(1, args.tick))
+        run = build_run(scenario, opts)
     except AspPomdpError as exc:
         print(f"gui_screenshot: error: {exc}", file=sys.stderr)
         return 2
@@ -110,7 +112,7 @@ def main(argv: list[str]) -> int:
     if not shot:
         print("gui_screenshot: error: the mission ended before any tick", file=sys.stderr)
         return 2
-    json.dump({**shot, "outcome": doc["outcome"], "ticks": doc["ticks"]}, sys.stdout)
+    json.dump({**shot, "ticks": doc["ticks"], "outcome": doc["outcome"]}, sys.stdout)
     sys.stdout.write("\n")
     return 0
 

@@ -386,3 +386,23 @@ def test_trace_away_from_its_frames_views_with_a_warning(bullet_run, tmp_path, c
     assert all("camera frame missing" in w for w in doc["warnings"])
     assert str(tmp_path / "frames" / "scene-0001.jpg") in captured.err
     assert "data:image/jpeg" not in (tmp_path / "copy.html").read_text(encoding="utf-8")
+
+
+@needs_chromium
+def test_viewer_screenshot_script(grid_run, tmp_path):
+    """scripts/viewer_screenshot.py screenshots a run's page: a PNG of the window's size."""
+    from PIL import Image
+
+    png = tmp_path / "viewer.png"
+    done = subprocess.run(
+        [sys.executable, "scripts/viewer_screenshot.py", "--run", str(grid_run), "--out", str(png),
+         "--size", "1200x800"],
+        capture_output=True, text=True, cwd=REPO, timeout=300, check=False,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["tick"] in {
+        t["tick"] for t in load_trace(grid_run / "trace.jsonl").ticks
+    }
+    with Image.open(png) as image:
+        assert image.size == (1200, 800)
+        assert len(image.getcolors(256) or []) > 20  # panels, heat map and text, not a blank

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -67,3 +68,25 @@ def test_run_gui_json_is_one_json_document():
     assert doc["sim"] == "bullet" and doc["outcome"] in ("found", "absent", "timeout")
     assert doc["ticks"] > 1
     assert "stopping threads" in done.stderr  # the window was open: its lines went to stderr
+
+
+@pytest.mark.slow
+@needs_xvfb
+def test_gui_screenshot_script_grabs_the_window(tmp_path):
+    """scripts/gui_screenshot.py starts its own virtual display, runs a few GUI ticks and saves
+    the window: a PNG of the asked width that is not one flat colour."""
+    import cv2
+
+    png = tmp_path / "gui.png"
+    done = subprocess.run(
+        [sys.executable, "scripts/gui_screenshot.py", "--scenario", "apartment", "--tick", "3",
+         "--out", str(png), "--width-px", "400"],
+        capture_output=True, text=True, cwd=REPO, timeout=300, check=False,
+        env={k: v for k, v in os.environ.items() if k != "DISPLAY"},
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    doc = json.loads(done.stdout)
+    assert doc["png"] == str(png) and doc["tick"] == 3
+    image = cv2.imread(str(png))
+    assert image.shape[1] == 400
+    assert image.reshape(-1, 3).std(axis=0).max() > 10  # walls, floor and sky, not a blank
