@@ -79,9 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default="docs/figures/h2_regimes")
     args = ap.parse_args(argv)
-    jobs = [
-        (r, h, args.seed + i) for r in REGIMES for h in THRESHOLDS for i in range(args.trials)
-    ]
+    jobs = [(r, h, args.seed + i) for r in REGIMES for h in THRESHOLDS for i in range(args.trials)]
     t0 = time.perf_counter()
     rows = []
     with ProcessPoolExecutor(args.jobs) as pool:
@@ -120,8 +118,9 @@ def _plot(summary: dict, path: Path) -> None:
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8))
     for r, pts in summary["regimes"].items():
         hs = [float(h) for h in pts]
-        a.errorbar(hs, [p["time_units_mean"] for p in pts.values()],
-                   yerr=[1.96 * p["time_units_sem"] for p in pts.values()], label=r, capsize=2)  # fmt: skip
+        means = [p["time_units_mean"] for p in pts.values()]
+        half = [1.96 * p["time_units_sem"] for p in pts.values()]
+        a.errorbar(hs, means, yerr=half, label=r, capsize=2)
         b.plot(hs, [p["success"] for p in pts.values()], marker="o", label=r)
     a.set_xlabel("entropy threshold")
     a.set_ylabel("mean time (units), 95% CI")
