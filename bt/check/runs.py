@@ -251,6 +251,7 @@ def run_task(task: RunTask, scenario: Scenario | None = None) -> RunRecord:
     import py_trees
 
     from bt.runner import RunOptions, build_run, run_mission, write_artifacts
+    from bt.viewer import write_viewer
 
     t0 = time.perf_counter()
     if scenario is None:
@@ -265,8 +266,9 @@ def run_task(task: RunTask, scenario: Scenario | None = None) -> RunRecord:
     if run_dir is not None:
         run_dir.mkdir(parents=True, exist_ok=True)
         with open(run_dir / "trace.jsonl", "w", encoding="utf-8") as trace:
-            doc = run_mission(run, trace=trace)
+            doc = run_mission(run, trace=trace, frames_dir=run_dir / "frames")
         write_artifacts(run, doc, run_dir)
+        write_viewer(run_dir / "trace.jsonl", outcome=doc)  # the run folder's viewer.html
     else:
         doc = run_mission(run)
     kb = run.mission.kb.kb  # the mission closed its journal, not its answer sets

@@ -33,6 +33,7 @@ def test_passing_expectation_exits_0_with_its_run_folders(tmp_path, capsys):
         assert doc["seed"] == seed and doc["outcome"] == "found"
         assert (run / "trace.jsonl").read_text().count("\n") == doc["ticks"] + 1
         assert (run / "mission.png").read_bytes()[:4] == b"\x89PNG"
+        assert "<html" in (run / "viewer.html").read_text()[:2000].lower()
 
 
 def test_failing_expectation_exits_1_and_reports_measured_against_bound(tmp_path, capsys):
