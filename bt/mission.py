@@ -319,10 +319,11 @@ class Mission:
             if not told:
                 self._heard_rooms = self.room_belief()
         self.question, self.answer = q, a
+        repeat = q.kind == "where" and not a.unknown and not told and not self.config.fixed_kb
         self.events.append(
             {"step": self.kb.step, "event": "question", "kind": q.kind, "room": q.room,
              "unknown": a.unknown, "answer_room": a.room, "accessible": a.accessible,
-             "correct": a.correct, "repeat": not a.unknown and not told}
+             "correct": a.correct, "repeat": repeat}
         )  # fmt: skip
         return q, a
 
