@@ -1,4 +1,5 @@
-"""``asppomdp scenario validate FILE``: check a scenario without running anything."""
+"""``asppomdp scenario validate FILE``: check a scenario without running anything; ``asppomdp
+scenario generate``: write a random valid one (:mod:`bt.commands.scenario_generate`)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import argparse
 import numpy as np
 
 from bt.commands._common import add_json_flag, print_json
+from bt.commands.scenario_generate import add_generate_parser
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -17,6 +19,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     v.add_argument("file", help="scenario TOML file, or the name of a bundled scenario")
     add_json_flag(v)
     v.set_defaults(func=run_validate)
+    add_generate_parser(verbs)
 
 
 def run_validate(args: argparse.Namespace) -> int:
