@@ -87,8 +87,9 @@ def candidates(n_rooms: int, shape: tuple[int, int]) -> list[_Candidate]:
     out = []
     for transposed in (False, True):
         h, w = (shape[1], shape[0]) if transposed else shape
-        for nr in range(1, max(1, (h - 2) // (_block_height_min(1) + 1)) + 1):
-            for nc in range(1, max(1, (w - 2) // (_block_width_min(1) + 1)) + 1):
+        # a block and the hallway line after it take at least (block minimum + 1) cells
+        for nr in range(1, (h - 1) // (_block_height_min(1) + 1) + 1):
+            for nc in range(1, (w - 1) // (_block_width_min(1) + 1) + 1):
                 for rb in (1, 2):
                     cost = _candidate(h, w, n_rooms, nr, nc, rb)
                     if cost is not None:
