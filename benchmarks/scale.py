@@ -20,7 +20,9 @@ Per size, over the seeds:
   read the locations again, median over ten tells at steps 2..11 of each seed's KB;
 * ``peak_rss_mb``: peak resident memory of the worker process that ran the size (each size
   runs in a fresh process, after a warm-up office mission);
-* ``success``: share of missions that localized their target (claimed within one cell).
+* ``success``: share of missions that localized their target (claimed within one cell);
+  ``stopped_by_max_steps``: timeouts that came before the time limit, from the mission's cap of
+  ``MissionConfig.max_steps`` actions (400), which the large floors' limits can outlast.
 
 The same figures for a bundled scenario (``--reference``, default the office; its target
 drawn from each seed, as on generated floors) are reported beside the sizes, outside the fit.
@@ -183,6 +185,11 @@ def run_size(task: dict[str, Any]) -> dict[str, Any]:
         "missions": len(runs),
         "success": round(sum(r["success"] for r in runs) / len(runs), 4),
         "outcomes": dict(Counter(r["outcome"] for r in runs)),
+        # timeouts before the time limit: the mission's action cap (MissionConfig.max_steps)
+        "stopped_by_max_steps": sum(
+            r["outcome"] == "timeout" and r["time_units"] < (scenario.time_limit_units or math.inf)
+            for r in runs
+        ),
         "s_per_decision": round(sum(walls) / max(1, decisions), 6),
         "planning_s_per_decision": round(planning / max(1, decisions), 6),
         "mission_wall_s_median": round(statistics.median(walls), 4),
@@ -265,7 +272,11 @@ def table(doc: dict[str, Any]) -> str:
         f"{'build':>6} {'dec':>6} {'units':>7} {'asks':>5} {'ground':>7} {'tell':>6} {'MB':>6} "
         f"{'success':>7}"
     )
-    lines = [f"time limit: {doc['time_limit_rule']}; seeds {doc['seeds']}", head]
+    lines = [
+        f"time limit: {doc['time_limit_rule']}, and at most {doc['max_steps']} actions; "
+        f"seeds {doc['seeds']}",
+        head,
+    ]
     for r in doc["sizes"] + ([doc["reference"]] if doc["reference"] else []):
         lines.append(
             f"{r['size']:>16} {r['cells']:>6} {r['time_limit_units']:>6.0f} "
@@ -311,8 +322,11 @@ def main() -> int:
     if args.reference:
         ref = {"label": f"{args.reference} (bundled)", "bundled": args.reference, "seeds": seeds}
         reference = _in_fresh_process(ref)
+    from bt.mission import MissionConfig
+
     doc: dict[str, Any] = {
         "time_limit_rule": TIME_LIMIT_RULE,
+        "max_steps": MissionConfig().max_steps,
         "sim": "grid",
         "seeds": args.seeds,
         "sizes": rows,
