@@ -11,8 +11,9 @@ cells), written into each generated scenario (``robot.scenariogen.time_limit_uni
 Per size, over the seeds:
 
 * ``s_per_decision``: mission wall time (build and run, as ``benchmarks/mission.py`` times
-  it) summed over missions, over their decisions summed; ``planning_s_per_decision``: the
-  missions' own planning seconds per decision;
+  it) summed over missions, over their decisions summed; ``cpu_s_per_decision``: the same in
+  this process's CPU time (steadier than wall time on a shared machine);
+  ``planning_s_per_decision``: the missions' own planning seconds per decision;
 * ``mission_wall_s``: median and mean mission wall time; ``build_s_median``: its share
   spent building the mission (world, KB, action set, the grid backend's sensing);
 * ``kb_ground_ms``: build the mission's KB (statics, the known objects' rooms at step 1) and
@@ -142,11 +143,11 @@ def run_size(task: dict[str, Any]) -> dict[str, Any]:
         ground_ms, tell_ms = _kb_times(scenario, world)
         grounds.append(ground_ms)
         tells += tell_ms
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         mission = build_run(scenario, RunOptions(sim="grid", seed=seed, target=target))
         built = time.perf_counter() - t0
         doc = run_mission(mission)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         runs.append(
             {
                 "seed": seed,
@@ -160,6 +161,7 @@ def run_size(task: dict[str, Any]) -> dict[str, Any]:
                 "planning_s_per_decision": doc["planning_s_per_decision"],
                 "build_s": round(built, 4),
                 "wall_s": round(wall, 4),
+                "cpu_s": round(cpu, 4),
             }
         )
         print(
@@ -191,6 +193,7 @@ def run_size(task: dict[str, Any]) -> dict[str, Any]:
             for r in runs
         ),
         "s_per_decision": round(sum(walls) / max(1, decisions), 6),
+        "cpu_s_per_decision": round(sum(r["cpu_s"] for r in runs) / max(1, decisions), 6),
         "planning_s_per_decision": round(planning / max(1, decisions), 6),
         "mission_wall_s_median": round(statistics.median(walls), 4),
         "mission_wall_s_mean": round(statistics.fmean(walls), 4),
@@ -211,11 +214,11 @@ def _in_fresh_process(task: dict[str, Any]) -> dict[str, Any]:
         return pool.submit(run_size, task).result()
 
 
-def growth(rows: list[dict[str, Any]]) -> dict[str, Any] | None:
-    """Least-squares slope of log(s_per_decision) on log(cells), and the factor per 10x cells."""
-    pts = [(math.log10(r["cells"]), math.log10(r["s_per_decision"])) for r in rows]
-    if len({x for x, _ in pts}) < 2 or any(r["s_per_decision"] <= 0 for r in rows):
+def growth(rows: list[dict[str, Any]], key: str = "s_per_decision") -> dict[str, Any] | None:
+    """Least-squares slope of log(rows[key]) on log(cells), and the factor per 10x cells."""
+    if len({r["cells"] for r in rows}) < 2 or any(r[key] <= 0 for r in rows):
         return None
+    pts = [(math.log10(r["cells"]), math.log10(r[key])) for r in rows]
     mx = statistics.fmean(x for x, _ in pts)
     my = statistics.fmean(y for _, y in pts)
     slope = sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
@@ -224,9 +227,7 @@ def growth(rows: list[dict[str, Any]]) -> dict[str, Any] | None:
         "loglog_slope": round(slope, 4),
         "per_10x_cells": round(10**slope, 3),
         "cells_ratio_last_first": round(last["cells"] / first["cells"], 3),
-        "s_per_decision_ratio_last_first": round(
-            last["s_per_decision"] / first["s_per_decision"], 3
-        ),
+        "ratio_last_first": round(last[key] / first[key], 3),
     }
 
 
@@ -239,6 +240,7 @@ def plot(rows: list[dict[str, Any]], path: Path, seeds: list[int]) -> Path:
     cells = [r["cells"] for r in rows]
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     ax.loglog(cells, [r["s_per_decision"] * 1e3 for r in rows], "o-", label="mission wall")
+    ax.loglog(cells, [r["cpu_s_per_decision"] * 1e3 for r in rows], "^-", label="mission CPU")
     ax.loglog(
         cells, [r["planning_s_per_decision"] * 1e3 for r in rows], "s--", label="planning only"
     )
@@ -268,9 +270,9 @@ def plot(rows: list[dict[str, Any]], path: Path, seeds: list[int]) -> Path:
 
 def table(doc: dict[str, Any]) -> str:
     head = (
-        f"{'size':>16} {'cells':>6} {'limit':>6} {'ms/dec':>7} {'plan ms':>7} {'wall s':>7} "
-        f"{'build':>6} {'dec':>6} {'units':>7} {'asks':>5} {'ground':>7} {'tell':>6} {'MB':>6} "
-        f"{'success':>7}"
+        f"{'size':>16} {'cells':>6} {'limit':>6} {'ms/dec':>7} {'cpu ms':>7} {'plan ms':>7} "
+        f"{'wall s':>7} {'build':>6} {'dec':>6} {'units':>7} {'asks':>5} {'ground':>7} {'tell':>6} "
+        f"{'MB':>6} {'success':>7}"
     )
     lines = [
         f"time limit: {doc['time_limit_rule']}, and at most {doc['max_steps']} actions; "
@@ -280,21 +282,23 @@ def table(doc: dict[str, Any]) -> str:
     for r in doc["sizes"] + ([doc["reference"]] if doc["reference"] else []):
         lines.append(
             f"{r['size']:>16} {r['cells']:>6} {r['time_limit_units']:>6.0f} "
-            f"{r['s_per_decision'] * 1e3:>7.2f} {r['planning_s_per_decision'] * 1e3:>7.2f} "
+            f"{r['s_per_decision'] * 1e3:>7.2f} {r['cpu_s_per_decision'] * 1e3:>7.2f} "
+            f"{r['planning_s_per_decision'] * 1e3:>7.2f} "
             f"{r['mission_wall_s_median']:>7.2f} "
             f"{r['build_s_median']:>6.2f} {r['decisions_mean']:>6.1f} "
             f"{r['time_units_mean']:>7.1f} {r['human_queries_mean']:>5.1f} "
             f"{r['kb_ground_ms']:>7.1f} {r['kb_tell_ms']:>6.1f} {r['peak_rss_mb']:>6.0f} "
             f"{r['success']:>7.2f}"
         )
-    g = doc["growth"]
-    if g is not None:
-        lines.append(
-            f"per-decision wall time: log-log slope {g['loglog_slope']}, "
-            f"x{g['per_10x_cells']} per 10x cells"
-        )
+    for what, g in (("wall", doc["growth"]), ("CPU", doc["growth_cpu"])):
+        if g is not None:
+            lines.append(
+                f"per-decision {what} time: log-log slope {g['loglog_slope']}, "
+                f"x{g['per_10x_cells']} per 10x cells"
+            )
     lines.append(
-        "columns: ms/dec = mission wall / decisions; wall s, build = median mission, its build;\n"
+        "columns: ms/dec, cpu ms = mission wall, CPU / decisions; wall s, build = median "
+        "mission, its build;\n"
         "dec, units, asks = mean decisions, time units, questions; ground, tell = KB ms; "
         "MB = peak RSS"
     )
@@ -332,6 +336,7 @@ def main() -> int:
         "sizes": rows,
         "reference": reference,
         "growth": growth(rows),
+        "growth_cpu": growth(rows, "cpu_s_per_decision"),
         "wall_s": round(time.perf_counter() - started, 1),
     }
     png = plot(rows, args.out, seeds).resolve()
