@@ -41,6 +41,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import resource
 import statistics
 import sys
@@ -276,7 +277,7 @@ def table(doc: dict[str, Any]) -> str:
     )
     lines = [
         f"time limit: {doc['time_limit_rule']}, and at most {doc['max_steps']} actions; "
-        f"seeds {doc['seeds']}",
+        f"seeds {doc['seeds']}; load average {doc['load_avg_1min']} (start, end)",
         head,
     ]
     for r in doc["sizes"] + ([doc["reference"]] if doc["reference"] else []):
@@ -320,6 +321,7 @@ def main() -> int:
     )
     args = ap.parse_args()
     seeds = _seeds(args.seeds)
+    load_before = os.getloadavg()[0]
     started = time.perf_counter()
     rows = [_in_fresh_process(task) for task in _sizes(args.sizes, seeds)]
     reference = None
@@ -338,6 +340,8 @@ def main() -> int:
         "growth": growth(rows),
         "growth_cpu": growth(rows, "cpu_s_per_decision"),
         "wall_s": round(time.perf_counter() - started, 1),
+        # wall times stretch when other work shares the cores; CPU times much less
+        "load_avg_1min": [round(load_before, 2), round(os.getloadavg()[0], 2)],
     }
     png = plot(rows, args.out, seeds).resolve()
     doc["png"] = str(png.relative_to(REPO)) if png.is_relative_to(REPO) else str(png)
