@@ -13,6 +13,8 @@ Per size, over the seeds:
 * ``s_per_decision``: mission wall time (build and run, as ``benchmarks/mission.py`` times
   it) summed over missions, over their decisions summed; ``cpu_s_per_decision``: the same in
   this process's CPU time (steadier than wall time on a shared machine);
+  ``s_per_decision_median``: the median over missions of each one's wall time per decision
+  (long missions weigh less: a KB's steps, and so its tells, grow with the mission);
   ``planning_s_per_decision``: the missions' own planning seconds per decision;
 * ``mission_wall_s``: median and mean mission wall time; ``build_s_median``: its share
   spent building the mission (world, KB, action set, the grid backend's sensing);
@@ -195,6 +197,9 @@ def run_size(task: dict[str, Any]) -> dict[str, Any]:
         ),
         "s_per_decision": round(sum(walls) / max(1, decisions), 6),
         "cpu_s_per_decision": round(sum(r["cpu_s"] for r in runs) / max(1, decisions), 6),
+        "s_per_decision_median": round(
+            statistics.median(r["wall_s"] / max(1, r["decisions"]) for r in runs), 6
+        ),
         "planning_s_per_decision": round(planning / max(1, decisions), 6),
         "mission_wall_s_median": round(statistics.median(walls), 4),
         "mission_wall_s_mean": round(statistics.fmean(walls), 4),
@@ -237,6 +242,7 @@ def plot(rows: list[dict[str, Any]], path: Path, seeds: list[int]) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     cells = [r["cells"] for r in rows]
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
@@ -257,8 +263,11 @@ def plot(rows: list[dict[str, Any]], path: Path, seeds: list[int]) -> Path:
             fontsize=7,
         )
     ax.margins(x=0.2, y=0.15)
+    ax.set_xticks(sorted(set(cells)))
+    ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("cells (rows x cols)")
-    ax.set_ylabel("wall time per decision (ms)")
+    ax.set_ylabel("time per decision (ms)")
     ax.set_title(f"Grid missions on generated floors ({len(seeds)} seeds a size)")
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
