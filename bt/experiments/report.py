@@ -213,9 +213,20 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
         ax.set_ylabel("share of trials with error <= x")
         ax.set_ylim(0, 1.02)
     elif exp.name == "h3-absent":
-        for label in labels:
-            t = np.sort([r["time_units"] for r in rows if r["point"] == label])
-            ax.step(t, np.arange(1, t.size + 1) / max(1, t.size), where="post", label=label)
+        # the paper's figure: present and absent targets together, one line per strategy (a
+        # strategy drawn over another, e.g. exact over off, is dashed)
+        modes = list(dict.fromkeys(label.split("/")[0] for label in labels))
+        drawn: list[np.ndarray] = []
+        for i, mode in enumerate(modes):
+            t = np.sort([r["time_units"] for r in rows if r["point"].split("/")[0] == mode])
+            style = "--" if any(np.array_equal(t, d) for d in drawn) else "-"
+            drawn.append(t)
+            ax.step(t, np.arange(1, t.size + 1) / max(1, t.size), where="post", ls=style, lw=1.6,
+                    color=f"C{i}", label=f"{mode} (present + absent)")  # fmt: skip
+        for i, mode in enumerate(modes):
+            t = np.sort([r["time_units"] for r in rows if r["point"] == f"{mode}/absent"])
+            ax.step(t, np.arange(1, t.size + 1) / max(1, t.size), where="post", ls=":", lw=1.0,
+                    color=f"C{i}", label=f"{mode}, absent targets")  # fmt: skip
         ax.axvline(75, color="grey", lw=0.8, ls=":")
         ax.set_ylabel("share of trials done")
         ax.set_ylim(0, 1.02)
