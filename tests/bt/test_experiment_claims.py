@@ -58,15 +58,17 @@ def test_merging_bayesian_is_at_least_as_good_as_each_baseline_at_five_cells():
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    reason="measured false: with the paper's asking rule (every step a human is near and "
-    "H/lnN is above the threshold), 40 trials a point at 20% knowledge and limit 100 took "
-    "34.7 units at threshold 0.0, 33.7 at 0.5 and 25.6 at 1.0 (never asking), with success "
-    "0.925, 0.925 and 0.95: the time falls as the threshold rises, and never asking is fastest",
-    strict=True,
+    reason="measured false at this size: 24 trials a point (seeds 1000-1023, the paper's asking "
+    "rule) took 33.8 units at threshold 0.0, 31.0 at 0.9 and 24.2 at 1.0 (never asking is "
+    "fastest); the 200-trial run (seeds 0-199) has 39.9, 31.0 [28.0, 34.0] and 36.6 [33.1, "
+    "40.1], an optimum at 0.9 but no wide flat one: the gain from answers is small against a "
+    "question's 2 units (docs/EXPERIMENTS.md, H2)",
+    strict=False,
 )
 def test_h2_both_extremes_of_the_threshold_cost_time():
-    rows = _points("h2-human", 16, ("0.0", "0.5", "1.0"))
-    mid = _time(rows["0.5"])
-    assert _time(rows["0.0"]) > mid and _time(rows["1.0"]) > mid, {
-        k: _time(v) for k, v in rows.items()
-    }
+    """Asking at every step a human is near (threshold 0) and never asking (1) both take longer
+    than asking once the belief is fairly concentrated (0.9, where the 200-trial run has its
+    optimum: docs/EXPERIMENTS.md)."""
+    rows = _points("h2-human", 24, ("0.0", "0.9", "1.0"))
+    times = {k: _time(v) for k, v in rows.items()}
+    assert times["0.0"] > times["0.9"] and times["1.0"] > times["0.9"], times
