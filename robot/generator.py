@@ -23,7 +23,7 @@ import numpy as np
 from asppomdp.errors import ScenarioError
 from asppomdp.grid import Cell, distance_field
 from robot.floorplan import FloorPlan
-from robot.scenario import MAX_OBJECTS_PER_CELL, Scenario
+from robot.scenario import MAX_OBJECTS_PER_CELL, Scenario, generated_name
 from robot.world import PlacedObject, Target, World
 
 
@@ -107,7 +107,7 @@ def build_world(
                     room = spare[int(rng.integers(len(spare)))]
                     cell = _free_cell(cells_by_room[room], load, rng)
                     assert cell is not None
-                _place(f"{cls}{i}", cls, cell, room, load, placed)
+                _place(generated_name(cls, i), cls, cell, room, load, placed)
 
     by_name = {p.name: p for p in placed}
     chosen: list[Target] = []
@@ -132,9 +132,9 @@ def build_world(
             if cls not in scenario.hierarchy.primary:
                 raise ScenarioError(scenario.source, "targets", f"{cls!r} is not a primary class")
             n = 1 + sum(1 for p in placed if p.cls == cls)
-            while f"{cls}{n}" in by_name:
+            while generated_name(cls, n) in by_name:
                 n += 1
-            chosen.append(Target(f"{cls}{n}", cls, present=False))
+            chosen.append(Target(generated_name(cls, n), cls, present=False))
         else:
             if w not in by_name:
                 raise ScenarioError(scenario.source, "target", f"unknown object {w!r}")

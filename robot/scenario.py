@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib.resources
 import re
 from collections import Counter
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -196,12 +196,19 @@ class Scenario:
         """Names of every object the world will hold (listed, then generated)."""
         names = [o.name for o in self.objects]
         if self.generate is not None:
-            names += [
-                f"{c}{i}"
-                for c in self.hierarchy.primary
-                for i in range(1, self.generate.per_class + 1)
-            ]
+            names += generated_names(self.hierarchy.primary, self.generate.per_class)
         return names
+
+
+def generated_name(cls: str, i: int) -> str:
+    """The name of the ``i``-th object (from 1) of class ``cls`` that a world generates: the
+    ``[generate]`` section's objects, and an absent target's made-up name."""
+    return f"{cls}{i}"
+
+
+def generated_names(classes: Iterable[str], per_class: int) -> list[str]:
+    """The names ``[generate]`` gives: ``per_class`` objects of each class, in order."""
+    return [generated_name(c, i) for c in classes for i in range(1, per_class + 1)]
 
 
 # --------------------------------------------------------------------------- loading
@@ -365,10 +372,9 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     gen = None
     if f.generate is not None:
         gen = GenerateSpec(f.generate.per_class, f.generate.p_home, f.generate.p_share_sibling_home)
-        for c in hierarchy.primary:
-            for i in range(1, gen.per_class + 1):
-                if f"{c}{i}" in names:
-                    raise _err(source, "generate", f"generated name {c}{i} clashes with objects")
+        for name in generated_names(hierarchy.primary, gen.per_class):
+            if name in names:
+                raise _err(source, "generate", f"generated name {name} clashes with objects")
     capacity = sum(len(plan.cells_of(r)) for r in rooms) * MAX_OBJECTS_PER_CELL
     n_objects = len(objects) + (gen.per_class * len(primary) if gen else 0)
     if n_objects > capacity:
@@ -382,8 +388,20 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
 
     all_names = [o.name for o in objects]
     if gen is not None:
-        all_names += [f"{c}{i}" for c in hierarchy.primary for i in range(1, gen.per_class + 1)]
+        all_names += generated_names(hierarchy.primary, gen.per_class)
     name_set = set(all_names)
+    # the KB names objects, rooms and classes with one kind of constant: no name may be two
+    # (the same check the KB makes when a mission is built, so validate and run agree)
+    taken = {r: "room" for r in rooms} | {c: "class" for c in hierarchy.classes}
+    for i, o in enumerate(objects):
+        if o.name in taken:
+            raise _err(source, f"objects[{i}].name", f"{o.name!r} is also a {taken[o.name]} name")
+    if gen is not None:
+        for name in generated_names(hierarchy.primary, gen.per_class):
+            if name in taken:
+                raise _err(
+                    source, "generate", f"generated object {name!r} is also a {taken[name]} name"
+                )
 
     k = f.knowledge
     known = None

@@ -181,6 +181,16 @@ MALFORMED = [
     ("missing sensing model", lambda d: _set(d, "sensing.model", "nope.json"), "sensing.model"),
     ("unknown policy", lambda d: _set(d, "search.policy", "oracle"), "search.policy"),
     ("seed not an integer", lambda d: _set(d, "scenario.seed", "seven"), "scenario.seed"),
+    (
+        "generated object named like a room",
+        lambda d: _set(d, "map.rooms", dict(d["map"]["rooms"], a="printer1")),
+        "generate",
+    ),
+    (
+        "listed object named like a class",
+        lambda d: _set(d, "objects", [{"name": "laptop", "class": "printer", "room": "lab"}]),
+        "objects[0].name",
+    ),
 ]
 
 
@@ -208,3 +218,20 @@ def test_missing_file_is_refused():
     """A scenario name that is neither a file nor bundled is refused."""
     with pytest.raises(ScenarioError, match="no such scenario"):
         load_scenario("no_such_scenario_here")
+
+
+def test_validate_and_run_agree_on_a_name_that_is_two_things(tmp_path: Path, capsys):
+    """A generated object named like a room is refused by `scenario validate` as by `run`,
+    before anything runs, naming the file and the key."""
+    from bt.cli import main
+
+    text = (SCENARIOS / "office.toml").read_text(encoding="utf-8")
+    bad = tmp_path / "clash.toml"
+    bad.write_text(text.replace('a = "lab"', 'a = "printer1"'), encoding="utf-8")
+    validate = ["scenario", "validate", str(bad)]
+    run = ["run", str(bad), "--sim", "grid", "--out", str(tmp_path / "run")]
+    for argv in (validate, run):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert str(bad) in err and "generate" in err and "printer1" in err
+    assert not (tmp_path / "run").exists()
