@@ -329,10 +329,7 @@ class Mission:
 
     def _door_open(self, room: str) -> bool:
         """The truth a simulated human knows: are the doors of ``room`` open in the world?"""
-        is_open = getattr(self.backend, "is_room_open", None)
-        if callable(is_open):
-            return bool(is_open(room))
-        return all(d.is_open for d in self.plan.doors_of(room))
+        return self.backend.is_room_open(room)
 
     # ------------------------------------------------------------------ acting
     def select_action(self) -> VSAction | None:

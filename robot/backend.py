@@ -107,4 +107,10 @@ class Backend(Protocol):
         """Turn to face ``look_at`` (under physics on bullet) and capture a scene."""
         ...
 
+    def is_room_open(self, room: str) -> bool:
+        """The simulator's truth, for a simulated human who is asked "is ``room``
+        accessible?": whether every door of ``room`` is open in the world now. The robot's own
+        belief comes from navigation and the KB, never from here."""
+        ...
+
     def close(self) -> None: ...

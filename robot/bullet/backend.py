@@ -129,6 +129,10 @@ class BulletBackend:
             self.sim.step(6)
         return self.capture()
 
+    def is_room_open(self, room: str) -> bool:
+        """Whether every door of ``room`` is open in the simulated world now."""
+        return all(self.sim.door_open[d.cell] for d in self.floorplan.doors_of(room))
+
     def close(self) -> None:
         self.sim.close()
 

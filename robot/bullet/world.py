@@ -128,10 +128,12 @@ class BulletWorld:
         self.walls = self._build_walls()
         self.door_leaves: dict[int, Cell] = {}  # body id -> door cell
         self.door_body: dict[Cell, int] = {}
+        self.door_open: dict[Cell, bool] = {}  # the true state of every door, now
         for door in floorplan.doors:
             body = self._build_door(door.cell, door.is_open)
             self.door_leaves[body] = door.cell
             self.door_body[door.cell] = body
+            self.door_open[door.cell] = door.is_open
         self.labels = LabelTextures(c)
         self.object_body: dict[str, int] = {}
         self.body_object: dict[int, PlacedObject] = {}
@@ -239,6 +241,7 @@ class BulletWorld:
         """Open or shut the door at ``cell`` (someone else does it; the robot only finds out)."""
         pos, quat = self.door_leaf_pose(cell, is_open)
         self.client.resetBasePositionAndOrientation(self.door_body[cell], pos, quat)
+        self.door_open[cell] = is_open
 
     def place_object(self, obj: PlacedObject, *, variant: int | None = None) -> int:
         """Load ``obj``'s model, fixed, at its cell quadrant; returns its body id."""

@@ -91,3 +91,18 @@ def test_blocked_cells_that_shut_the_robot_in_are_forgotten():
         nav, status = drive(backend, (0, 7))
         assert nav.cleared_blocked and status.state == "arrived"
         assert not backend.blocked_cells
+
+
+def test_the_room_is_open_as_its_door_leaf_stands_now():
+    """What a simulated human knows of a room's doors is the world's state now: a door shut
+    during the mission makes the room closed, opening it again makes it open."""
+    world = small_world(door="+")
+    with BulletBackend(world) as backend:
+        assert backend.is_room_open("lab")
+        (door,) = world.floorplan.doors_of("lab")
+        backend.sim.set_door(door.cell, False)
+        assert not backend.is_room_open("lab")
+        backend.sim.set_door(door.cell, True)
+        assert backend.is_room_open("lab")
+    with BulletBackend(small_world(door="=")) as backend:  # built shut
+        assert not backend.is_room_open("lab")
