@@ -36,7 +36,7 @@ import numpy as np
 import numpy.typing as npt
 
 from asppomdp.grid import Cell, astar
-from robot.backend import NavStatus, OperatorResult, Pose2D, SeenObject
+from robot.backend import NavState, NavStatus, OperatorResult, Pose2D, SeenObject
 from robot.floorplan import range_bearing
 from robot.world import World
 
@@ -97,7 +97,7 @@ class GridNavigation:
             return self._done
         self._path.pop(0)
         self._driven_m += self._b.move_to(nxt)
-        state = "arrived" if not self._path else "running"
+        state: NavState = "arrived" if not self._path else "running"
         status = NavStatus(state, nxt, self._driven_m)
         if state == "arrived":
             self._done = status

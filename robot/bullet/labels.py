@@ -53,14 +53,14 @@ def label_image(
 def label_texture_path(name: str, model: ObjectModel) -> Path:
     """The cached PNG of ``name``'s label on ``model``, written on first use."""
     rows, cols = model.label_rows, model.label_cols
-    rgb = tuple(model.rgba["body"][:3])
+    rgb = model.rgba["body"][:3]
     safe = re.sub(r"[^A-Za-z0-9_.-]", "_", name)[:40]
     key = zlib.crc32(f"{LABEL_FORMAT}|{name}|{rows}|{cols}|{rgb}".encode())
     path = cache_dir() / "labels" / f"{safe}-{key:08x}.png"
     if not path.is_file():
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_suffix(f".{zlib.crc32(str(path).encode()):08x}.tmp.png")
-        img = label_image(name, rows, cols, rgb)  # type: ignore[arg-type]
+        img = label_image(name, rows, cols, rgb)
         cv2.imwrite(str(tmp), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
         tmp.replace(path)
     return path

@@ -247,6 +247,13 @@ def label_tag(parts: list[Part]) -> tuple[trimesh.Trimesh, trimesh.Trimesh]:
     return core, label_band(*core.bounds)
 
 
+def _merged(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
+    """``meshes`` as one mesh (trimesh types a concatenation as any geometry, paths included)."""
+    mesh = trimesh.util.concatenate(meshes)
+    assert isinstance(mesh, trimesh.Trimesh)
+    return mesh
+
+
 def make_model(cls: str, variant: int) -> ObjectModel:
     """Build variant ``variant`` of class ``cls`` (deterministic in both)."""
     style = style_of(cls)
@@ -267,21 +274,23 @@ def make_model(cls: str, variant: int) -> ObjectModel:
     core, label = label_tag(parts)
     parts.append((core, "body"))
     meshes = {
-        role: trimesh.util.concatenate([m for m, r in parts if r == role])
+        role: _merged([m for m, r in parts if r == role])
         for role in ("body", "trim")
         if any(r == role for _, r in parts)
     }
     meshes["label"] = label
     lo, hi = trimesh.util.concatenate(list(meshes.values())).bounds
     r, g, b = colorsys.hsv_to_rgb(hue / 360.0, 0.85, 0.9)
-    ext = tuple(float(v) for v in hi - lo)
+    ex, ey, ez = (float(v) for v in hi - lo)
+    cx, cy, cz = (float(v) for v in (lo + hi) / 2)
+    ext = (ex, ey, ez)
     return ObjectModel(
         cls=cls,
         variant=variant,
         meshes=meshes,
         rgba={"body": (r, g, b, 1.0), "trim": TRIM_RGBA, "label": LABEL_RGBA},
-        box_extents_m=ext,  # type: ignore[arg-type]
-        box_center_m=tuple(float(v) for v in (lo + hi) / 2),  # type: ignore[arg-type]
+        box_extents_m=ext,
+        box_center_m=(cx, cy, cz),
         mass_kg=round(float(600.0 * np.prod(ext) + 0.3), 3),
     )
 
@@ -293,6 +302,7 @@ def label_shape_index(model: ObjectModel) -> int:
 
 def _label_obj_text(mesh: trimesh.Trimesh) -> str:
     """OBJ text of the label band with one ``vt`` and ``vn`` per vertex (pybullet reads them)."""
+    assert isinstance(mesh.visual, trimesh.visual.TextureVisuals)  # the band has UVs (label_band)
     uv = mesh.visual.uv
     normals = mesh.vertex_normals
     lines = ["# label band: written by robot.bullet.models"]

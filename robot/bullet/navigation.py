@@ -30,7 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 from asppomdp.grid import Cell, astar
-from robot.backend import NavStatus, Pose2D
+from robot.backend import NavState, NavStatus, Pose2D
 from robot.bullet.robot import DiffDriveRobot
 from robot.bullet.world import BulletWorld
 from robot.floorplan import FloorPlan
@@ -170,11 +170,12 @@ class BulletNavigation:
         pose = self.robot.pose()
         return _Progress(self.world.sim_time_s, pose.x, pose.y, pose.yaw)
 
-    def _finish(self, state: str, message: str = "", room: str | None = None) -> None:
+    def _finish(self, state: NavState, message: str = "", room: str | None = None) -> NavStatus:
         self.robot.command(0.0, 0.0)
         self.v_cmd = 0.0
         cell = self.plan.xy_to_cell(*self._xy())
-        self.status = NavStatus(state, cell, self.path_length_m, room, message)  # type: ignore[arg-type]
+        self.status = NavStatus(state, cell, self.path_length_m, room, message)
+        return self.status
 
     def _running(self) -> NavStatus:
         cell = self.plan.xy_to_cell(*self._xy())
@@ -297,8 +298,7 @@ class BulletNavigation:
             if i % 6 == 0 and self.backoff_until_s < 0:
                 room = self._closed_door_ahead()
                 if room is not None:
-                    self._finish("blocked", f"closed door of {room}", room)
-                    return self.status  # type: ignore[return-value]
+                    return self._finish("blocked", f"closed door of {room}", room)
                 self._check_stuck(pose)
             if self.status is None:
                 self._control(pose, dt)
@@ -310,8 +310,7 @@ class BulletNavigation:
             self.path_length_m += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
             self._last_xy = (x, y)
         if self.world.sim_time_s - self.t_start_s > self.budget_s:
-            self._finish("stuck", f"time budget of {self.budget_s:.0f} s used up")
-            return self.status  # type: ignore[return-value]
+            return self._finish("stuck", f"time budget of {self.budget_s:.0f} s used up")
         return self._running()
 
     def _final_status(self) -> NavStatus:

@@ -40,7 +40,10 @@ class JointInfo:
 
     @classmethod
     def from_pybullet(cls, info: tuple[object, ...]) -> JointInfo:
-        return cls(int(info[0]), bytes(info[1]).decode(), bytes(info[12]).decode())  # type: ignore[arg-type]
+        index, name, link_name = info[0], info[1], info[12]
+        # pybullet hands back the index as int and the names as bytes
+        assert isinstance(index, int) and isinstance(name, bytes) and isinstance(link_name, bytes)
+        return cls(index, name.decode(), link_name.decode())
 
 
 class DiffDriveRobot:

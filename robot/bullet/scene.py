@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 import cv2
 import numpy as np
@@ -173,7 +174,8 @@ class BulletScene:
         cfg = self.config
         hsv = to_hsv(self.image.rgb)
         sat = saturated_mask(hsv, self.operator_config.foreground).astype(np.uint8)
-        sat = cv2.morphologyEx(sat, cv2.MORPH_OPEN, _KERNEL)
+        # cv2's stubs type every result as MatLike; an opening keeps its input's dtype (uint8)
+        sat = cast(npt.NDArray[np.uint8], cv2.morphologyEx(sat, cv2.MORPH_OPEN, _KERNEL))
         blobs = blobs_of(sat, self.image.depth_m, cfg.min_seen_px, cfg.max_recognise_blobs)
         if not blobs:
             return []
@@ -182,19 +184,23 @@ class BulletScene:
             by_class.setdefault(cls, []).append(name)
         hists = {}
         for cls in by_class:
-            h = self.models(cls).hist
-            hists[cls] = h / max(float(h.sum()), 1e-9)
+            hist = self.models(cls).hist
+            hists[cls] = hist / max(float(hist.sum()), 1e-9)
         value = np.ascontiguousarray(hsv[..., 2])  # the level the instance templates hold
         icfg = self.operator_config.instance
         out = []
         for blob in blobs:
             x, y, w, h = blob.box
-            bh = cv2.calcHist(
-                [hsv[y : y + h, x : x + w]],
-                [0, 1],
-                sat[y : y + h, x : x + w],
-                list(HIST_BINS),
-                HIST_RANGES,
+            # cv2's stubs type every result as MatLike; calcHist's bins are float32
+            bh = cast(
+                npt.NDArray[np.float32],
+                cv2.calcHist(
+                    [hsv[y : y + h, x : x + w]],
+                    [0, 1],
+                    sat[y : y + h, x : x + w],
+                    list(HIST_BINS),
+                    HIST_RANGES,
+                ),
             )
             bh /= max(float(bh.sum()), 1e-9)
             overlap = {c: float(np.minimum(bh, hc).sum()) for c, hc in hists.items()}

@@ -16,7 +16,7 @@ import contextlib
 import os
 import sys
 import zlib
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -273,7 +273,7 @@ class BulletWorld:
         self.sim_time_s += n * self.config.time_step_s
 
     def ray_test(
-        self, start: Sequence[float], end: Sequence[float]
+        self, start: Iterable[float], end: Iterable[float]
     ) -> tuple[int, np.ndarray] | None:
         """The first body on the segment and the hit point, or ``None``."""
         hit = self.client.rayTest(list(start), list(end))[0]
@@ -287,6 +287,6 @@ class BulletWorld:
                 self.client.disconnect()
             except p.error:
                 pass
-            self.client = None  # type: ignore[assignment]
+            self.client = None
         if self._gui_stdout is not None:
             self._gui_stdout.restore()

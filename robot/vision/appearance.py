@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import cv2
 import numpy as np
@@ -59,7 +60,8 @@ class AppearanceModel:
 
 
 def to_hsv(rgb: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]:
-    return cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV)
+    # cv2's stubs type every result as MatLike, whatever its dtype; HSV of uint8 RGB is uint8
+    return cast(npt.NDArray[np.uint8], cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV))
 
 
 def saturated_mask(hsv: npt.NDArray[np.uint8], cfg: ForegroundConfig) -> npt.NDArray[np.bool_]:
@@ -81,7 +83,10 @@ def colour_hits(
     on saturated pixels, opened by a 3x3 kernel (one-pixel specks go)."""
     prob = cv2.calcBackProject([hsv], [0, 1], hist, HIST_RANGES, 1)
     hit = ((prob >= backprojection_min) & saturated_mask(hsv, fg)).astype(np.uint8)
-    return cv2.morphologyEx(hit, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+    # cv2's stubs type every result as MatLike; an opening keeps its input's dtype (uint8)
+    return cast(
+        npt.NDArray[np.uint8], cv2.morphologyEx(hit, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+    )
 
 
 def silhouette_features(mask: npt.NDArray[np.uint8]) -> npt.NDArray[np.float64]:
@@ -115,12 +120,17 @@ def fit_appearance(
         feats.append(silhouette_features(sil))
         ys, xs = np.nonzero(sil)
         r0, r1, c0, c1 = ys.min(), ys.max() + 1, xs.min(), xs.max() + 1
-        bgr = cv2.cvtColor(np.ascontiguousarray(view.rgb[r0:r1, c0:c1]), cv2.COLOR_RGB2BGR)
+        # cv2's stubs type every result as MatLike; BGR of uint8 RGB is uint8
+        bgr = cast(
+            npt.NDArray[np.uint8],
+            cv2.cvtColor(np.ascontiguousarray(view.rgb[r0:r1, c0:c1]), cv2.COLOR_RGB2BGR),
+        )
         depth = float(np.median(view.depth_m[sil.astype(bool)]))
         body = (view.mask & saturated_mask(hsv, fg)).astype(np.uint8)[r0:r1, c0:c1]
         templates.append(Template(bgr, body * 255, depth))
     if not templates:
         raise ValueError(f"no usable view of class {cls!r}")
-    hist = cv2.GaussianBlur(hist, (3, 3), 0)
+    # cv2's stubs type every result as MatLike; a blur keeps its input's dtype (float32)
+    hist = cast(npt.NDArray[np.float32], cv2.GaussianBlur(hist, (3, 3), 0))
     hist *= 255.0 / max(float(hist.max()), 1e-9)
     return AppearanceModel(cls, hist, np.array(feats), tuple(templates))

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import cast
 
 import cv2
 import numpy as np
@@ -80,17 +81,24 @@ def _components(
     mask: npt.NDArray[np.uint8], min_px: int, limit: int
 ) -> tuple[npt.NDArray[np.int32], list[tuple[int, int, int, int, int, int]]]:
     n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    # cv2's stubs type every result as MatLike; labels are int32 (CV_32S, the default ltype)
+    label_image = cast(npt.NDArray[np.int32], labels)
     if n <= 1:
-        return labels, []
+        return label_image, []
     areas = stats[1:, cv2.CC_STAT_AREA]
     order = np.argsort(-areas)[:limit]
-    out = [(*(int(v) for v in stats[1 + i, :5]), 1 + int(i)) for i in order if areas[i] >= min_px]
-    return labels, out  # type: ignore[return-value]
+    out = []
+    for i in order:
+        if areas[i] >= min_px:
+            x, y, w, h, area = (int(v) for v in stats[1 + i, :5])
+            out.append((x, y, w, h, area, 1 + int(i)))
+    return label_image, out
 
 
 def _foreground(view: RegionView, cfg: OperatorConfig) -> npt.NDArray[np.uint8]:
     fg = foreground_mask(view.hsv, cfg.foreground).astype(np.uint8)
-    return cv2.morphologyEx(fg, cv2.MORPH_OPEN, _KERNEL)
+    # cv2's stubs type every result as MatLike; an opening keeps its input's dtype (uint8)
+    return cast(npt.NDArray[np.uint8], cv2.morphologyEx(fg, cv2.MORPH_OPEN, _KERNEL))
 
 
 def detect_colour(view: RegionView, model: AppearanceModel, cfg: OperatorConfig) -> OperatorResult:
