@@ -501,9 +501,9 @@ class Mission:
 
     def update_beliefs(self) -> VSObservation:
         assert self.sp is not None and self.action is not None and self.scene is not None
+        assert self._region_of_state is not None and self._distance_of_state is not None
         region, conf = self.sp.result()
         obs = sp_to_vs_observation(region, conf, self._region_of_state, self.config.sharpen)
-        assert self._region_of_state is not None and self._distance_of_state is not None
         # the scene's evidence, region by region: it localizes by itself, so ``sharpen`` (an
         # option of the paper's binary observation) adds nothing to it
         lik = self.sp.cell_likelihood(

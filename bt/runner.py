@@ -11,7 +11,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
 import py_trees
@@ -21,7 +21,7 @@ from asppomdp.grid import Cell
 from bt.knowledge import open_mission_kb
 from bt.mission import Mission, MissionConfig, RandomStreams, search_grid
 from bt.recorder import ViewRecorder
-from bt.trace import TraceWriter
+from bt.trace import TextSink, TraceWriter
 from bt.tree import build_tree
 from pomdp.human import HumanRates
 from pomdp.sensing import SensingModel, load_sensing_model
@@ -185,7 +185,7 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
 
 def run_mission(
     run: MissionRun,
-    trace: IO[str] | None = None,
+    trace: TextSink | None = None,
     progress: Callable[[Mission, int], None] | None = None,
     frames_dir: Path | None = None,
 ) -> dict[str, Any]:
@@ -304,15 +304,15 @@ def write_artifacts(run: MissionRun, doc: dict[str, Any], out_dir: Path) -> dict
 
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "outcome.json").write_text(json.dumps(doc, indent=2) + "\n")
-    true_cell = tuple(doc["true_cell"]) if doc["true_cell"] else None
-    claimed = tuple(doc["claimed_cell"]) if doc["claimed_cell"] else None
+    true_cell: Cell | None = tuple(doc["true_cell"]) if doc["true_cell"] else None
+    claimed: Cell | None = tuple(doc["claimed_cell"]) if doc["claimed_cell"] else None
     png = plot_mission(
         out_dir / "mission.png",
         run.world.floorplan,
         run.mission.belief_map(),
         run.mission.robot_path,
-        true_cell,  # type: ignore[arg-type]
-        claimed,  # type: ignore[arg-type]
+        true_cell,
+        claimed,
         f"{doc['scenario']} / {doc['sim']} seed {doc['seed']}: {doc['target']} {doc['outcome']}"
         f" in {doc['time_units']:.1f} units",
     )

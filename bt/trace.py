@@ -20,7 +20,7 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Any
+from typing import Any, Protocol
 
 import numpy as np
 import py_trees
@@ -88,12 +88,20 @@ def tree_nodes(root: py_trees.behaviour.Behaviour) -> list[dict[str, Any]]:
     return nodes
 
 
+class TextSink(Protocol):
+    """Where a trace goes: an open text file, or anything that writes and flushes like one."""
+
+    def write(self, text: str, /) -> int: ...
+
+    def flush(self) -> None: ...
+
+
 class TraceWriter:
     """Writes a trace as the tree ticks; attach with :meth:`after_tick` as a post-tick handler."""
 
     def __init__(
         self,
-        stream: IO[str],
+        stream: TextSink,
         root: py_trees.behaviour.Behaviour,
         world: dict[str, Any] | None = None,
     ) -> None:

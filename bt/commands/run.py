@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
+from typing import IO
 
 from bt.commands._common import add_json_flag, print_json
 
@@ -91,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 class _Tee:
-    def __init__(self, streams):
+    def __init__(self, streams: Sequence[IO[str]]) -> None:
         self.streams = streams
 
     def write(self, text: str) -> int:

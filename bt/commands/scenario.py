@@ -29,24 +29,26 @@ def run_validate(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.file)
     # drawing the world also checks what only a draw can show (a room too full for its objects)
     world = build_world(scenario, np.random.default_rng(scenario.seed))
+    rows, cols = scenario.floorplan.shape
+    rooms = list(scenario.floorplan.rooms)
+    targets = [t.name for t in world.targets]
     summary = {
         "file": scenario.source,
         "valid": True,
         "name": scenario.name,
-        "grid": list(scenario.floorplan.shape),
-        "rooms": list(scenario.floorplan.rooms),
+        "grid": [rows, cols],
+        "rooms": rooms,
         "closed_doors": [d.room for d in scenario.floorplan.doors if not d.is_open],
         "objects": len(world.objects),
         "primary_classes": list(scenario.hierarchy.primary),
-        "targets": [t.name for t in world.targets],
+        "targets": targets,
         "known": len(world.known),
     }
     if args.json:
         print_json(summary)
     else:
         print(
-            f"{scenario.source}: valid — {summary['grid'][0]}x{summary['grid'][1]} grid, "
-            f"{len(summary['rooms'])} rooms, {summary['objects']} objects, "
-            f"targets {', '.join(summary['targets'])}"
+            f"{scenario.source}: valid — {rows}x{cols} grid, {len(rooms)} rooms, "
+            f"{len(world.objects)} objects, targets {', '.join(targets)}"
         )
     return 0

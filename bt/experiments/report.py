@@ -204,7 +204,9 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
                  label="time")  # fmt: skip
         ax2.set_ylabel("mean time units", color="tab:red")
         lines = ax.get_lines() + ax2.get_lines()
-        ax.legend(lines, [line.get_label() for line in lines], fontsize=7, loc="lower right")
+        # matplotlib types a label as object; a plotted line's label is always a str
+        line_labels = [str(line.get_label()) for line in lines]
+        ax.legend(lines, line_labels, fontsize=7, loc="lower right")
     elif exp.name == "merging":
         grid = np.arange(0, 16)
         for label in labels:
