@@ -178,7 +178,8 @@ def episode(vs: VSPomdp, seed: int, decide: Callable, after: Callable | None = N
     prior = merge_bayesian(g.uniform_belief(), room_prior(g, world), g)
     target = int(world.choice(g.n_states, p=prior))
     hallway = np.argwhere(np.asarray(g.passable) & (np.asarray(g.room_index) < 0))
-    robot = tuple(int(x) for x in hallway[world.integers(len(hallway))])
+    row, col = hallway[world.integers(len(hallway))]
+    robot = (int(row), int(col))
     obs_rng = np.random.default_rng([seed, 1])
     b, t, decisions = prior, 0.0, []
     while t < TIME_LIMIT and b.max() <= FOUND:
@@ -212,7 +213,9 @@ def run_pomdp_py(vs: VSPomdp, tables: Tables, seed: int, budget: float, bonus: f
 
     def histogram(b, robot):
         flat = robot[0] * w + robot[1]
-        return pomdp_py.Histogram({SearchState(i, flat): float(b[i]) for i in np.flatnonzero(b)})
+        return pomdp_py.Histogram(
+            {SearchState(int(i), flat): float(b[i]) for i in np.flatnonzero(b)}
+        )
 
     state: dict = {}
 

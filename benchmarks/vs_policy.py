@@ -104,7 +104,8 @@ def bench(grid, name: str, trials: int, seed: int) -> dict[str, float]:
     for trial in range(trials):
         target = int(rng.integers(grid.n_states))
         b = grid.uniform_belief()
-        robot = tuple(int(x) for x in hallway[rng.integers(len(hallway))])
+        row, col = hallway[rng.integers(len(hallway))]
+        robot = (int(row), int(col))
         t = 0.0
         while t < 100 and b.max() <= 0.8:
             s = time.perf_counter()
@@ -142,6 +143,7 @@ def bench_sp(scenes: int, seed: int) -> dict[str, float]:
         ctx = SceneContext(
             rng.uniform(0.8, 4.0, n_r), rng.dirichlet(np.ones(3), n_r), rng.uniform(0, 30, n_r)
         )
+        assert ctx.bearing_deg is not None
         sp = SceneProcessor(cfg, b0, ctx, info_value=float(rng.uniform(1.0, 50.0)))
         truth = int(np.argmax(b0))
         while True:

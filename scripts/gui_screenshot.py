@@ -61,6 +61,7 @@ def main(argv: list[str]) -> int:
 
     from asppomdp.errors import AspPomdpError
     from bt.runner import RunOptions, build_run, run_mission
+    from robot.bullet.backend import BulletBackend
     from robot.scenario import load_scenario
 
     out = Path(args.out)
@@ -75,7 +76,9 @@ def main(argv: list[str]) -> int:
     except AspPomdpError as exc:
         print(f"gui_screenshot: error: {exc}", file=sys.stderr)
         return 2
-    client = run.mission.backend.sim.client
+    backend = run.mission.backend
+    assert isinstance(backend, BulletBackend)  # sim="bullet"
+    client = backend.sim.client
     if client.getConnectionInfo()["connectionMethod"] != p.GUI:
         print("gui_screenshot: error: PyBullet did not open its window", file=sys.stderr)
         return 2

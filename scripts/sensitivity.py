@@ -15,6 +15,7 @@ Writes ``sensitivity.json`` and ``sensitivity.png`` into ``--out``; progress on 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import statistics
 import sys
@@ -70,10 +71,7 @@ def _trial(job: tuple[str, str, str, str, int]) -> dict:
 
     if variant.startswith("lambda="):
         lam = float(variant.split("=")[1])
-
-        def prior_with_lambda(*args, **kwargs):  # type: ignore[no-untyped-def]
-            return compute_prior(*args, **kwargs, config=PriorConfig(smoothing=lam))
-
+        prior_with_lambda = functools.partial(compute_prior, config=PriorConfig(smoothing=lam))
         bt.knowledge.compute_prior = prior_with_lambda  # this worker's variant only
     else:
         bt.knowledge.compute_prior = compute_prior
