@@ -393,9 +393,10 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     # the KB names objects, rooms and classes with one kind of constant: no name may be two
     # (the same check the KB makes when a mission is built, so validate and run agree)
     taken = {r: "room" for r in rooms} | {c: "class" for c in hierarchy.classes}
-    for i, o in enumerate(objects):
-        if o.name in taken:
-            raise _err(source, f"objects[{i}].name", f"{o.name!r} is also a {taken[o.name]} name")
+    for i, spec in enumerate(objects):
+        if spec.name in taken:
+            what = taken[spec.name]
+            raise _err(source, f"objects[{i}].name", f"{spec.name!r} is also a {what} name")
     if gen is not None:
         for name in generated_names(hierarchy.primary, gen.per_class):
             if name in taken:
