@@ -16,13 +16,9 @@ from functools import cache
 from pathlib import Path
 
 from asppomdp.errors import AspPomdpError
+from robot.bullet.paths import repo_urdf_dir
 
 ROBOT_URDF = "robot.urdf"
-
-
-def repo_urdf_dir() -> Path:
-    """The ``urdf/`` folder next to the ``robot`` package (a source checkout)."""
-    return Path(__file__).resolve().parents[2] / "urdf"
 
 
 @cache
@@ -56,7 +52,7 @@ def _cache_dir() -> Path:
 
 def variant_of(name: str) -> int:
     """The model variant an object instance uses, a stable function of its name."""
-    from robot.bullet.models import VARIANTS
+    from robot.bullet.models import VARIANTS  # trimesh, only when a model is needed
 
     return zlib.crc32(name.encode()) % VARIANTS
 
@@ -68,6 +64,6 @@ def object_urdf_path(cls: str, variant: int) -> Path:
     for d in (urdf_dir() / "objects", _cache_dir()):
         if (d / stem).is_file():
             return d / stem
-    from robot.bullet.models import make_model, write_model
+    from robot.bullet.models import make_model, write_model  # trimesh, only to build one
 
     return write_model(make_model(cls, variant), _cache_dir())

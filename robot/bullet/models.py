@@ -40,6 +40,8 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from robot.bullet.paths import repo_urdf_dir
+
 MAX_FOOTPRINT_M = 0.22
 VARIANTS = 3
 TRIM_RGBA = (0.18, 0.18, 0.2, 1.0)
@@ -369,8 +371,6 @@ def write_models(out_dir: Path, classes: list[str] | None = None) -> list[Path]:
 
 
 def main() -> int:
-    from robot.bullet.assets import repo_urdf_dir
-
     ap = argparse.ArgumentParser(description="write the office-object URDF and OBJ models")
     ap.add_argument("--out", type=Path, default=repo_urdf_dir() / "objects")
     args = ap.parse_args()
