@@ -1,0 +1,98 @@
+"""The tree tick by tick, in py_trees' style: tick once, render with statuses, assert each
+node's status, through a short mission on the grid backend (the apartment, seed 1)."""
+
+from __future__ import annotations
+
+import py_trees
+from py_trees.common import Status
+
+from bt.runner import RunOptions, build_run
+from robot.scenario import load_scenario
+
+S, F, R, INV = Status.SUCCESS, Status.FAILURE, Status.RUNNING, Status.INVALID
+
+
+def _statuses(root: py_trees.behaviour.Behaviour) -> dict[str, Status]:
+    return {node.name: node.status for node in root.iterate()}
+
+
+def _mission():
+    run = build_run(load_scenario("apartment"), RunOptions(sim="grid", seed=1))
+    return run, run.tree.root
+
+
+def test_first_tick_prepares_the_search_and_starts_driving():
+    run, root = _mission()
+    run.tree.tick()
+    st = _statuses(root)
+    assert st["Mission"] == R
+    assert st["Query KB"] == st["Generate prior"] == st["Merge prior"] == S
+    assert st["Search until decided"] == st["Search step"] == R
+    # nothing was told yet: the refresh branch is not entered
+    assert st["KB unchanged?"] == S and st["Re-query after revision"] == INV
+    assert st["Select VS action"] == S
+    assert st["Navigate"] == R
+    assert st["Process scene (SP-POMDP)"] == st["Update beliefs, existence and KB"] == INV
+    text = py_trees.display.unicode_tree(root, show_status=True)
+    assert "Navigate [*]" in text and "Select VS action [✓]" in text
+
+
+def test_a_search_step_drives_then_processes_the_scene_then_updates():
+    """Navigate runs until it arrives, then the scene processor runs an operator a tick, and
+    the tick it decides the beliefs are updated and termination is checked."""
+    run, root = _mission()
+    seen: list[str] = []
+    for _ in range(200):
+        run.tree.tick()
+        st = _statuses(root)
+        if st["Navigate"] == R:
+            phase = "drive"
+            assert st["Process scene (SP-POMDP)"] == INV
+        elif st["Process scene (SP-POMDP)"] == R:
+            phase = "scene"
+            assert st["Navigate"] == S and st["Update beliefs, existence and KB"] == INV
+        else:
+            phase = "step done"
+            assert st["Process scene (SP-POMDP)"] == S
+            assert st["Update beliefs, existence and KB"] == S
+            assert st["Check termination"] == S
+            assert st["Search step"] == S
+        if not seen or seen[-1] != phase:
+            seen.append(phase)
+        if phase == "step done":
+            break
+    assert seen == ["drive", "scene", "step done"]
+    assert run.mission.steps == 1
+
+
+def test_a_revision_takes_the_refresh_branch_on_the_next_step():
+    """When a step told the KB something (objects seen, an answer), the next step's "KB
+    unchanged?" fails and the tree re-queries, regenerates and re-merges before it asks and
+    selects; a step after one that told nothing leaves the branch untouched (the office, seed
+    1). Statuses persist across ticks, so each step is judged on the tick it starts: the tick
+    that visits "Select VS action"."""
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=1))
+    root = run.tree.root
+    snapshot = py_trees.visitors.SnapshotVisitor()
+    run.tree.visitors.append(snapshot)
+    select = next(n for n in root.iterate() if n.name == "Select VS action")
+    refreshed = untouched = 0
+    for _ in range(3000):
+        dirty_before = run.mission.kb_dirty
+        run.tree.tick()
+        if root.status != R:
+            break
+        if select.id not in snapshot.visited:
+            continue  # a step already under way: its first tick was judged
+        st = _statuses(root)
+        if dirty_before:
+            assert st["KB unchanged?"] == F
+            assert st["Re-query after revision"] == S
+            assert st["Query KB again"] == st["Regenerate prior"] == st["Re-merge prior"] == S
+            assert not run.mission.kb_dirty
+            refreshed += 1
+        else:
+            assert st["KB unchanged?"] == S and st["Re-query after revision"] == INV
+            untouched += 1
+    assert refreshed >= 3 and untouched >= 3
+    assert root.status in (S, F) and run.mission.outcome is not None
