@@ -169,11 +169,10 @@ def test_time_ratios_use_trials_both_strategies_solved():
 @pytest.mark.slow
 @pytest.mark.xfail(
     reason="measured false: the paper's robot baselines took ~1.6x (POMDP only) and ~2.4x "
-    "(heuristic) our time; here, over trials both solved, PyBullet 30 trials a target gave "
-    "1.27x and 1.15x (benchmarks/results/robot-baselines-30), the grid 12 a target 1.36x and "
-    "0.90x (bearing-blind model): greedy looks at the likeliest cell from its nearest "
-    "viewpoint are about as fast as information gain per unit time with the binary D/not-D "
-    "channel",
+    "(heuristic) our time; here, over trials both solved, PyBullet 30 trials a target with random "
+    "starts gave 1.51x and 1.05x (benchmarks/results/robot-baselines-30-protocol), the grid 4 a "
+    "target 1.60x and 1.16x: greedy looks at the likeliest cell from its nearest viewpoint are "
+    "about as fast as information gain per unit time with the binary D/not-D channel",
     strict=False,
 )
 def test_baselines_take_longer_than_ours_by_the_papers_factors():
