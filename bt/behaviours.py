@@ -7,7 +7,9 @@ cleans up. The work itself is done by the mission's methods.
 
 Blackboard keys (declared per behaviour with their access): ``belief`` (HxW map), ``prior``,
 ``p_absent``, ``question``, ``answer``, ``action``, ``nav``, ``scene``, ``observation``,
-``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``.
+``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``. The search step's data flows
+through it: "Select VS action" WRITEs ``action`` (viewpoint, look-at cell, action index);
+"Navigate", "Process scene" and "Update beliefs" READ it and hand it to the mission.
 """
 
 from __future__ import annotations
@@ -136,10 +138,11 @@ class SelectVSAction(MissionBehaviour):
 class Navigate(MissionBehaviour):
     """Drive to the chosen viewpoint; RUNNING while driving, FAILURE if blocked or stuck."""
 
+    reads = ("action",)
     writes = ("nav", "time_units")
 
     def initialise(self) -> None:
-        self.m.start_navigation()
+        self.m.start_navigation(tuple(self.bb.action["from"]))
 
     def update(self) -> Status:
         status = self.m.step_navigation()
@@ -157,10 +160,12 @@ class Navigate(MissionBehaviour):
 class ProcessScene(MissionBehaviour):
     """Run the SP-POMDP on the camera view: RUNNING per operator, then a terminal decision."""
 
+    reads = ("action",)
     writes = ("scene",)
 
     def initialise(self) -> None:
-        self.m.start_scene()
+        action = self.bb.action
+        self.m.start_scene(tuple(action["from"]), tuple(action["look_at"]))
 
     def update(self) -> Status:
         done = self.m.step_scene()
@@ -172,10 +177,11 @@ class ProcessScene(MissionBehaviour):
 class UpdateBeliefs(MissionBehaviour):
     """Update the VS belief and existence with the scene's outcome; tell the KB what was seen."""
 
+    reads = ("action",)
     writes = ("belief", "p_absent", "observation", "time_units", "kb_revisions")
 
     def update(self) -> Status:
-        obs = self.m.update_beliefs()
+        obs = self.m.update_beliefs(int(self.bb.action["index"]))
         self.publish()
         self.feedback_message = f"detected={obs.detected}"
         return Status.SUCCESS

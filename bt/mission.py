@@ -362,10 +362,10 @@ class Mission:
         """No reachable viewpoint is left: judge the target absent (what is left can't be seen)."""
         self.outcome = "absent"
 
-    def start_navigation(self) -> None:
-        assert self.action is not None
+    def start_navigation(self, goal: Cell) -> None:
+        """Start driving to ``goal`` (the chosen action's viewpoint, read from the blackboard)."""
         self._nav_start_m = self.path_length_m
-        self.nav = self.backend.navigate(self.action.viewpoint_cell, self.inaccessible)
+        self.nav = self.backend.navigate(goal, self.inaccessible)
         self.nav_status = None
 
     def step_navigation(self) -> NavStatus:
@@ -395,10 +395,10 @@ class Mission:
         self.time_units += self.config.travel_cost * driven_cells
         self.nav = None
 
-    def start_scene(self) -> None:
-        assert self.action is not None
-        self.scene = self.backend.observe(self.action.target_cell)
-        view = (self.action.viewpoint_cell, self.action.target_cell)
+    def start_scene(self, viewpoint: Cell, look_at: Cell) -> None:
+        """Face ``look_at`` from ``viewpoint`` (the action on the blackboard) and start the SP."""
+        self.scene = self.backend.observe(look_at)
+        view = (viewpoint, look_at)
         self._views_taken.append(view)
         self.vs.mark_taken(*view)
         region = self.scene.region_of_cells(self.grid.state_cells)
@@ -496,8 +496,9 @@ class Mission:
             return f"{act.operator} on region {act.region}: {'+' if det else '-'}"
         return "started"
 
-    def update_beliefs(self) -> VSObservation:
-        assert self.sp is not None and self.action is not None and self.scene is not None
+    def update_beliefs(self, k: int) -> VSObservation:
+        """Update with the scene's decision for VS action ``k`` (the blackboard's action)."""
+        assert self.sp is not None and self.scene is not None
         assert self._region_of_state is not None and self._distance_of_state is not None
         region, conf = self.sp.result()
         obs = sp_to_vs_observation(region, conf, self._region_of_state, self.config.sharpen)
@@ -511,7 +512,6 @@ class Mission:
             self._sibling_log_odds += sibling_evidence(
                 self._region_of_state, self._sibling_p, self.sp.distractor_ratio()
             )
-        k = self.action.index
         if self.config.existence != "off":
             self.existence.observe(self.vs, self.belief, k, obs)
         self.belief, _ = self.vs.update(self.belief, k, obs)
@@ -613,7 +613,11 @@ class Mission:
             return "unknown" if a.unknown else (a.room or a.accessible)
         if key == "action":
             a = self.action
-            return None if a is None else {"look_at": a.target_cell, "from": a.viewpoint_cell}
+            return (
+                None
+                if a is None
+                else {"look_at": a.target_cell, "from": a.viewpoint_cell, "index": a.index}
+            )
         if key == "nav":
             s = self.nav_status
             return None if s is None else {"state": s.state, "cell": s.cell}

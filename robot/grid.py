@@ -80,6 +80,11 @@ class GridNavigation:
         if path is None:
             self._done = NavStatus("unreachable", backend.robot_cell(), 0.0, message="no path")
 
+    @property
+    def goal(self) -> Cell:
+        """The cell this drive is heading for."""
+        return self._goal
+
     def step(self) -> NavStatus:
         if self._done is not None:
             return self._done

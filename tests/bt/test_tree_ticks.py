@@ -96,3 +96,18 @@ def test_a_revision_takes_the_refresh_branch_on_the_next_step():
             untouched += 1
     assert refreshed >= 3 and untouched >= 3
     assert root.status in (S, F) and run.mission.outcome is not None
+
+
+def test_the_search_step_reads_its_action_from_the_blackboard():
+    """Navigate, Process scene and Update beliefs declare READ on ``action`` and act on what
+    the blackboard holds: the robot drives to the viewpoint "Select VS action" wrote."""
+    run, root = _mission()
+    nodes = {n.name: n for n in root.iterate()}
+    for name in ("Navigate", "Process scene (SP-POMDP)", "Update beliefs, existence and KB"):
+        assert "/action" in nodes[name].bb.read, name
+    assert "/action" in nodes["Select VS action"].bb.write
+    run.tree.tick()
+    action = nodes["Navigate"].bb.action
+    assert run.mission.nav is not None
+    assert tuple(run.mission.nav.goal) == tuple(action["from"])
+    assert action["index"] == run.mission.action.index
