@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+from typing import Any
 
 import py_trees
 
@@ -71,13 +72,39 @@ def build_tree() -> py_trees.behaviour.Behaviour:
     )
 
 
-def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
-    """The tree as ``ascii``, ``unicode``, ``dot`` text, or ``svg`` (needs graphviz's dot)."""
+def blackboard_keys(root: py_trees.behaviour.Behaviour) -> list[dict[str, Any]]:
+    """Every blackboard key the tree's behaviours declare, with the behaviours that WRITE it
+    and those that READ it (tree order)."""
+    keys: dict[str, dict[str, list[str]]] = {}
+    for node in root.iterate():
+        for client in node.blackboards:
+            for access, names in (("writers", client.write), ("readers", client.read)):
+                for name in names:
+                    entry = keys.setdefault(name.lstrip("/"), {"writers": [], "readers": []})
+                    if node.name not in entry[access]:
+                        entry[access].append(node.name)
+    return [{"key": k, **v} for k, v in sorted(keys.items())]
+
+
+def _blackboard_text(root: py_trees.behaviour.Behaviour) -> str:
+    lines = ["", "Blackboard (key: written by -> read by)"]
+    for entry in blackboard_keys(root):
+        readers = ", ".join(entry["readers"]) or "(the trace)"
+        lines.append(f"  {entry['key']}: {', '.join(entry['writers'])} -> {readers}")
+    return "\n".join(lines) + "\n"
+
+
+def render(root: py_trees.behaviour.Behaviour, fmt: str, blackboard: bool = False) -> str | bytes:
+    """The tree as ``ascii``, ``unicode``, ``dot`` text, or ``svg`` (needs graphviz's dot); with
+    ``blackboard``, the keys with their writers and readers too (as a list after the text
+    trees, as nodes and edges in dot and svg)."""
     if fmt == "ascii":
-        return py_trees.display.ascii_tree(root)
+        text = py_trees.display.ascii_tree(root)
+        return text + _blackboard_text(root) if blackboard else text
     if fmt == "unicode":
-        return py_trees.display.unicode_tree(root)
-    dot = py_trees.display.dot_tree(root).to_string()
+        text = py_trees.display.unicode_tree(root)
+        return text + _blackboard_text(root) if blackboard else text
+    dot = py_trees.display.dot_tree(root, with_blackboard_variables=blackboard).to_string()
     if fmt == "dot":
         return dot
     if fmt == "svg":

@@ -12,18 +12,25 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("tree", help="render the mission's behaviour tree")
     p.add_argument("--format", choices=("ascii", "unicode", "dot", "svg"), default="unicode")
     p.add_argument("--out", help="write to this file instead of stdout")
+    p.add_argument(
+        "--blackboard",
+        action="store_true",
+        help="also show the blackboard keys with the behaviours that write and read them",
+    )
     add_json_flag(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from bt.trace import tree_nodes
-    from bt.tree import build_tree, render
+    from bt.tree import blackboard_keys, build_tree, render
 
     root = build_tree()
-    text = render(root, args.format)
+    text = render(root, args.format, blackboard=args.blackboard)
     if args.json:
         doc = {"format": args.format, "nodes": tree_nodes(root)}
+        if args.blackboard:
+            doc["blackboard"] = blackboard_keys(root)
         doc["text"] = text.decode() if isinstance(text, bytes) else text
         print_json(doc)
         return 0

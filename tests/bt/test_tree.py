@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -56,3 +57,24 @@ def test_svg_with_graphviz(tmp_path):
     out = tmp_path / "tree.svg"
     assert main(["tree", "--format", "svg", "--out", str(out)]) == 0
     assert b"<svg" in out.read_bytes()
+
+
+def test_tree_blackboard_shows_each_keys_writers_and_readers(capsys):
+    """`tree --blackboard` lists every key with the behaviours that write and read it: the
+    search step's action goes from "Select VS action" to the three that act on it."""
+    from bt.cli import main
+
+    assert main(["tree", "--blackboard", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    keys = {e["key"]: e for e in doc["blackboard"]}
+    assert keys["action"]["writers"] == ["Select VS action"]
+    assert keys["action"]["readers"] == [
+        "Navigate", "Process scene (SP-POMDP)", "Update beliefs, existence and KB",
+    ]  # fmt: skip
+    assert "Check termination" in keys["outcome"]["writers"]
+    assert "Blackboard (key: written by -> read by)" in doc["text"]
+    assert main(["tree", "--format", "dot", "--blackboard"]) == 0
+    dot = capsys.readouterr().out
+    assert "action" in dot and "Navigate" in dot
+    assert main(["tree", "--format", "dot"]) == 0
+    assert "time_units" not in capsys.readouterr().out  # keys only when asked
