@@ -6,10 +6,12 @@ work; ``update`` never blocks, sets ``feedback_message`` and returns a status; `
 cleans up. The work itself is done by the mission's methods.
 
 Blackboard keys (declared per behaviour with their access): ``belief`` (HxW map), ``prior``,
-``p_absent``, ``question``, ``answer``, ``action``, ``nav``, ``scene``, ``observation``,
-``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``. The search step's data flows
-through it: "Select VS action" WRITEs ``action`` (viewpoint, look-at cell, action index);
-"Navigate", "Process scene" and "Update beliefs" READ it and hand it to the mission.
+``p_absent``, ``human_near``, ``question``, ``answer``, ``action``, ``nav``, ``scene``,
+``observation``, ``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``. The search step's
+data flows through it: "Select VS action" WRITEs ``action`` (viewpoint, look-at cell, action
+index); "Navigate", "Process scene" and "Update beliefs" READ it and hand it to the mission.
+"Look for a human" WRITEs ``human_near`` and the condition "No need to ask?" READs it, so no
+condition draws a random number.
 """
 
 from __future__ import annotations
@@ -99,11 +101,26 @@ class KBUnchanged(MissionBehaviour):
         return Status.FAILURE if self.m.kb_dirty else Status.SUCCESS
 
 
-class NoNeedToAsk(MissionBehaviour):
-    """Condition: SUCCESS unless a human is near and the belief's normalized entropy is high."""
+class LookForHuman(MissionBehaviour):
+    """Whether a human is near for this step (the simulation draws it); always SUCCESS."""
+
+    writes = ("human_near",)
 
     def update(self) -> Status:
-        need = self.m.need_human()
+        near = self.m.look_for_human()
+        self.publish()
+        self.feedback_message = "a human is near" if near else "no human near"
+        return Status.SUCCESS
+
+
+class NoNeedToAsk(MissionBehaviour):
+    """Condition: SUCCESS unless a human is near and the belief's normalized entropy is high.
+    It draws nothing: whether a human is near is read from the blackboard."""
+
+    reads = ("human_near",)
+
+    def update(self) -> Status:
+        need = self.m.need_human(bool(self.bb.human_near))
         self.feedback_message = self.m.last_human_reason
         return Status.FAILURE if need else Status.SUCCESS
 

@@ -152,6 +152,7 @@ class Mission:
         self.claimed_cell: Cell | None = None
         self.events: list[dict[str, Any]] = []
         self.last_human_reason = ""
+        self.human_near = False
         self.question: Question | None = None
         # the room belief once the last "where" answer was taken in (None: none heard yet), and
         # whether the next merge is that answer's
@@ -265,11 +266,18 @@ class Mission:
             return None
         return 0.5 * float(np.abs(self.room_belief() - self._heard_rooms).sum())
 
-    def need_human(self) -> bool:
+    def look_for_human(self) -> bool:
+        """Whether a human is near for this search step: the simulation's draw (the human
+        stream), made once a step by its own node so the condition that reads it draws
+        nothing."""
+        self.human_near = bool(self.streams.human.random() < self.config.human_presence_prob)
+        return self.human_near
+
+    def need_human(self, present: bool) -> bool:
         """The entropy trigger (DESIGN 6), with the re-ask rule: once a "where" question was
         answered, the human is asked again only when the room belief has moved by more than
-        ``reask_tv`` since, or to confirm a room found closed (asked once per room)."""
-        present = bool(self.streams.human.random() < self.config.human_presence_prob)
+        ``reask_tv`` since, or to confirm a room found closed (asked once per room). Pure:
+        ``present`` is what :meth:`look_for_human` drew."""
         h = normalized_entropy(self.belief)
         need = present and h > self.config.entropy_threshold
         reason = (
@@ -604,6 +612,8 @@ class Mission:
             return None if self.prior is None else self.prior.as_json()
         if key == "p_absent":
             return self.p_absent
+        if key == "human_near":
+            return self.human_near
         if key == "question":
             return None if self.question is None else f"{self.question.kind}:{self.question.room}"
         if key == "answer":

@@ -52,6 +52,7 @@ def build_tree() -> py_trees.behaviour.Behaviour:
         memory=True,
         children=[
             refresh,
+            b.LookForHuman("Look for a human"),
             ask,
             b.SelectVSAction("Select VS action"),
             b.Navigate("Navigate"),

@@ -112,7 +112,7 @@ def test_a_human_with_the_same_answer_is_not_asked_again_until_the_belief_moves(
     and the same answer again tells the KB nothing new and leaves the belief as it was."""
     m = _asking_mission(reask_tv=0.3)
     room = m.world.object(m.target.name).room
-    assert m.need_human()
+    assert m.need_human(m.look_for_human())
     revisions = m.kb.revisions
     q, a = m.ask_human()
     assert q.kind == "where" and a.room == room
@@ -120,11 +120,11 @@ def test_a_human_with_the_same_answer_is_not_asked_again_until_the_belief_moves(
     assert m.kb.revisions == revisions + 1  # the first answer is a revision
     assert m.belief_moved() == pytest.approx(0.0)
     for _ in range(5):  # nothing has changed: no question, however high the entropy
-        assert not m.need_human()
+        assert not m.need_human(m.look_for_human())
         assert "answered" in m.last_human_reason
     _move_belief_out_of(m, room)
     assert m.belief_moved() > 0.3
-    assert m.need_human()
+    assert m.need_human(m.look_for_human())
     before = m.belief.copy()
     q, a = m.ask_human()
     assert a.room == room
@@ -133,7 +133,7 @@ def test_a_human_with_the_same_answer_is_not_asked_again_until_the_belief_moves(
     _refresh(m)
     assert m.kb.revisions == revisions + 1
     np.testing.assert_array_equal(m.belief, before)
-    assert not m.need_human()  # and the clock starts again from this belief
+    assert not m.need_human(m.look_for_human())  # and the clock starts again from this belief
     assert m.human_queries == 2
 
 
@@ -142,4 +142,4 @@ def test_without_the_reask_rule_the_entropy_trigger_alone_decides():
     m = _asking_mission(reask_tv=None)
     m.ask_human()
     _refresh(m)
-    assert all(m.need_human() for _ in range(5))
+    assert all(m.need_human(m.look_for_human()) for _ in range(5))

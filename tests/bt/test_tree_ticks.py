@@ -111,3 +111,20 @@ def test_the_search_step_reads_its_action_from_the_blackboard():
     assert run.mission.nav is not None
     assert tuple(run.mission.nav.goal) == tuple(action["from"])
     assert action["index"] == run.mission.action.index
+
+
+def test_conditions_draw_no_random_numbers():
+    """ "No need to ask?" reads whether a human is near from the blackboard ("Look for a human"
+    drew it): evaluating the condition leaves every random stream where it was."""
+    run, root = _mission()
+    run.tree.tick()
+    nodes = {n.name: n for n in root.iterate()}
+    assert "/human_near" in nodes["Look for a human"].bb.write
+    assert "/human_near" in nodes["No need to ask?"].bb.read
+    m = run.mission
+    streams = (m.streams.world, m.streams.sensing, m.streams.policy, m.streams.human)
+    before = [s.bit_generator.state for s in streams]
+    for near in (True, False, True):
+        m.need_human(near)
+        nodes["KB unchanged?"].update()
+    assert [s.bit_generator.state for s in streams] == before
