@@ -216,11 +216,26 @@ class CheckTermination(MissionBehaviour):
         return Status.SUCCESS
 
 
+class RecordFailedStep(MissionBehaviour):
+    """A search step that ended early (blocked door, stuck robot, no viewpoint) still spent an
+    action's time; the step ended before its own "Check termination", so decide here. SUCCESS:
+    the failure is handled, and the next step starts on the next tick."""
+
+    writes = ("time_units", "outcome")
+
+    def update(self) -> Status:
+        self.m.note_failed_step()
+        outcome = self.m.check_termination()
+        self.publish()
+        self.feedback_message = f"step {self.m.failed_steps} failed; {outcome or 'continue'}"
+        return Status.SUCCESS
+
+
 class SearchUntilDecided(py_trees.decorators.Decorator):
     """Repeat the search step until the mission has an outcome (found, absent or timeout).
 
-    A step that fails (blocked door, stuck robot, no viewpoint) does not end the mission: the
-    failure is recorded by the mission and the next step starts on the next tick.
+    The decorator only repeats: a failed step is handled by the "Record failed step" node
+    beside the step, so the rendered tree shows all the work.
     """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour) -> None:
@@ -233,12 +248,7 @@ class SearchUntilDecided(py_trees.decorators.Decorator):
     def update(self) -> Status:
         assert self.mission is not None
         if self.decorated.status in (Status.SUCCESS, Status.FAILURE):
-            if self.decorated.status == Status.FAILURE:
-                # the step ended before its own "Check termination": decide here instead
-                self.mission.note_failed_step()
-                self.mission.check_termination()
             if self.mission.outcome is not None:
                 self.feedback_message = self.mission.outcome
                 return Status.SUCCESS
-            return Status.RUNNING
         return Status.RUNNING

@@ -68,7 +68,14 @@ def build_tree() -> py_trees.behaviour.Behaviour:
             b.QueryKB("Query KB"),
             b.GeneratePrior("Generate prior"),
             b.MergePrior("Merge prior"),
-            b.SearchUntilDecided("Search until decided", child=step),
+            b.SearchUntilDecided(
+                "Search until decided",
+                child=py_trees.composites.Selector(
+                    "Search step, or record its failure",
+                    memory=False,
+                    children=[step, b.RecordFailedStep("Record failed step")],
+                ),
+            ),
         ],
     )
 
