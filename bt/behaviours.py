@@ -190,6 +190,12 @@ class ProcessScene(MissionBehaviour):
         self.feedback_message = self.m.scene_feedback()
         return Status.SUCCESS if done else Status.RUNNING
 
+    def terminate(self, new_status: Status) -> None:
+        # interrupted (the tree stopped mid-scene): the half-processed scene is dropped; on
+        # SUCCESS it stays for "Update beliefs", which uses and clears it
+        if new_status == Status.INVALID and self.mission is not None:
+            self.m.abandon_scene()
+
 
 class UpdateBeliefs(MissionBehaviour):
     """Update the VS belief and existence with the scene's outcome; tell the KB what was seen."""

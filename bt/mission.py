@@ -493,6 +493,12 @@ class Mission:
         self._last_sp = (act, res.detected)
         return False
 
+    def abandon_scene(self) -> None:
+        """Drop a scene whose processing was interrupted: no decision, no evidence from it."""
+        self.scene = None
+        self.sp = None
+        self._last_sp = None
+
     def scene_feedback(self) -> str:
         if self.sp is None:
             return ""

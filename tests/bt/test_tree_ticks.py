@@ -128,3 +128,18 @@ def test_conditions_draw_no_random_numbers():
         m.need_human(near)
         nodes["KB unchanged?"].update()
     assert [s.bit_generator.state for s in streams] == before
+
+
+def test_an_interrupted_scene_is_dropped():
+    """Stopping the tree while the scene processor runs cleans up its state in terminate; a
+    finished scene is left for the belief update."""
+    run, root = _mission()
+    scene_node = next(n for n in root.iterate() if n.name == "Process scene (SP-POMDP)")
+    for _ in range(200):
+        run.tree.tick()
+        if scene_node.status == R:
+            break
+    assert scene_node.status == R and run.mission.scene is not None and run.mission.sp is not None
+    root.stop(INV)
+    assert scene_node.status == INV
+    assert run.mission.scene is None and run.mission.sp is None
