@@ -66,11 +66,7 @@ def world_header(run: MissionRun) -> dict[str, Any]:
     target = world.target
     truth = list(world.object(target.name).cell) if target.present else None
     return {
-        "scenario": run.scenario.name,
-        "sim": run.options.sim,
-        "seed": run.seed,
-        "target": target.name,
-        "target_class": target.cls,
+        **run.identity(),
         "true_cell": truth,
         "plan": {
             "rows": list(plan.rows),

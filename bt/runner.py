@@ -162,6 +162,18 @@ class MissionRun:
     options: RunOptions
     seed: int
 
+    def identity(self) -> dict[str, Any]:
+        """What names this mission in its outcome and its trace: scenario, simulator, seed,
+        target and its class."""
+        t = self.world.target
+        return {
+            "scenario": self.scenario.name,
+            "sim": self.options.sim,
+            "seed": self.seed,
+            "target": t.name,
+            "target_class": t.cls,
+        }
+
 
 def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
     seed = scenario.seed if opts.seed is None else opts.seed
@@ -246,11 +258,7 @@ def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, An
         if success:
             spl = 1.0 if shortest == 0 else shortest / max(m.path_length_m, shortest)
     return {
-        "scenario": run.scenario.name,
-        "sim": run.options.sim,
-        "seed": run.seed,
-        "target": target.name,
-        "target_class": target.cls,
+        **run.identity(),
         "target_present": target.present,
         "outcome": m.outcome,
         "claimed_cell": claimed,

@@ -356,11 +356,11 @@ class SceneProcessor:
     def _max_excluding(self, B: FloatArray) -> FloatArray:
         """``M[r1, r2]``: the largest region belief outside regions ``r1`` and ``r2``."""
         n_r = B.size
+        if n_r < 2:
+            return np.zeros((n_r, n_r))
         order = np.argsort(-B)
         top = np.append(B[order[:3]], [0.0, 0.0])
         M = np.full((n_r, n_r), top[0])
-        if n_r < 2:
-            return np.zeros((n_r, n_r))
         i0, i1 = int(order[0]), int(order[1])
         M[i0, :] = top[1]
         M[:, i0] = top[1]

@@ -25,9 +25,10 @@ import json
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
+
+from bt.experiments.trials import progress_lines, run_pool
 
 THRESHOLDS = (0.0, 0.3, 0.6, 0.8, 0.9, 1.0)
 REGIMES = ("paper", "cheap", "reliable", "reask", "no-knowledge")
@@ -81,13 +82,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     jobs = [(r, h, args.seed + i) for r in REGIMES for h in THRESHOLDS for i in range(args.trials)]
     t0 = time.perf_counter()
-    rows = []
-    with ProcessPoolExecutor(args.jobs) as pool:
-        for n, row in enumerate(pool.map(_trial, jobs, chunksize=4), 1):
-            rows.append(row)
-            if n % max(1, len(jobs) // 20) == 0:
-                print(f"h2-regimes: {n}/{len(jobs)}, {time.perf_counter() - t0:.0f} s",
-                      file=sys.stderr, flush=True)  # fmt: skip
+    rows = run_pool(_trial, jobs, args.jobs, progress_lines("h2-regimes", len(jobs)))
     summary: dict = {"trials": args.trials, "seed0": args.seed, "regimes": {}}
     for r in REGIMES:
         summary["regimes"][r] = {}

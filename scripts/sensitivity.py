@@ -20,9 +20,10 @@ import json
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
+
+from bt.experiments.trials import progress_lines, run_pool
 
 VARIANTS = (
     "shipped", "p_home=0.8", "p_home=0.6", "lambda=0.1", "lambda=2.0", "sensing=half-fp",
@@ -99,14 +100,7 @@ def main(argv: list[str] | None = None) -> int:
         for i in range(args.trials)
     ]
     t0 = time.perf_counter()
-    rows = []
-    # one variant per chunk of a worker: the λ patch is set per trial anyway
-    with ProcessPoolExecutor(args.jobs) as pool:
-        for n, row in enumerate(pool.map(_trial, jobs, chunksize=4), 1):
-            rows.append(row)
-            if n % max(1, len(jobs) // 20) == 0:
-                print(f"sensitivity: {n}/{len(jobs)}, {time.perf_counter() - t0:.0f} s",
-                      file=sys.stderr, flush=True)  # fmt: skip
+    rows = run_pool(_trial, jobs, args.jobs, progress_lines("sensitivity", len(jobs)))
     summary: dict = {"trials": args.trials, "seed0": args.seed, "variants": {}}
     for v in VARIANTS:
         summary["variants"][v] = {}

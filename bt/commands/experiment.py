@@ -54,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
 
     from asppomdp.errors import AspPomdpError
     from bt.experiments import EXPERIMENTS
-    from bt.experiments.trials import execute
+    from bt.experiments.trials import execute, progress_lines
     from robot.scenario import load_scenario
 
     names = sorted(EXPERIMENTS) if args.name == "all" else [args.name]
@@ -79,16 +79,8 @@ def run(args: argparse.Namespace) -> int:
     all_specs = [spec for _, _, specs in plan for spec in specs]
     t0 = time.perf_counter()
     tty = sys.stderr.isatty()
-    done = [0]
-    step = max(1, len(all_specs) // 20)
-
-    def log_line() -> None:
-        # without a terminal (a log file, CI) the bar is off: a plain line every 5%
-        done[0] += 1
-        if done[0] % step == 0 or done[0] == len(all_specs):
-            elapsed = time.perf_counter() - t0
-            print(f"{label}: {done[0]}/{len(all_specs)} trials, {elapsed:.0f} s", file=sys.stderr,
-                  flush=True)  # fmt: skip
+    # without a terminal (a log file, CI) the bar is off: a plain line every 5%
+    log_line = progress_lines(label, len(all_specs))
 
     with Progress(
         "[progress.description]{task.description}",
@@ -103,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
         def advance(_row: object) -> None:
             progress.advance(task)
             if not tty:
-                log_line()
+                log_line(_row)
 
         rows = execute(all_specs, args.jobs, args.executor, advance)
     wall = round(time.perf_counter() - t0, 3)

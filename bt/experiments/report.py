@@ -103,13 +103,9 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
         doc["time_ratio_vs_ours"] = _time_ratios(rows)
         doc["trials_solved_by_both"] = _solved_by_both(rows)
     if exp.name == "merging":
-        doc["share_error_le_5"] = {
-            label: round(float(np.mean([_error(r) <= 5 for r in rs])), 6)
-            for label, rs in by_point.items()
-        }
-        doc["share_error_le_5_ci95"] = {
-            label: _share([_error(r) <= 5 for r in rs])["ci95"] for label, rs in by_point.items()
-        }
+        within = {label: _share([_error(r) <= 5 for r in rs]) for label, rs in by_point.items()}
+        doc["share_error_le_5"] = {label: w["share"] for label, w in within.items()}
+        doc["share_error_le_5_ci95"] = {label: w["ci95"] for label, w in within.items()}
     if exp.name == "h3-absent":
         doc["share_done_within_75"] = {
             label: round(float(np.mean([r["time_units"] <= 75 for r in rs])), 6)

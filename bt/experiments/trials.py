@@ -9,12 +9,17 @@ row for the CSV.
 from __future__ import annotations
 
 import os
+import sys
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, fields
-from typing import Any
+from typing import Any, TypeVar
 
 from asppomdp.errors import AspPomdpError
+
+T = TypeVar("T")
+R = TypeVar("R")
 
 
 @dataclass(frozen=True)
@@ -142,24 +147,49 @@ def preflight(specs: Sequence[TrialSpec]) -> None:
         build_world(scenario, np.random.default_rng(spec.seed), targets=[spec.target])
 
 
+def run_pool(
+    fn: Callable[[T], R], items: Sequence[T], jobs: int, on_result: Callable[[R], None]
+) -> list[R]:
+    """``fn`` over ``items`` in ``jobs`` worker processes (in this process for one job), the
+    results in ``items``' order; ``on_result`` sees each as it ends. ``fn`` must be picklable
+    (a module-level function)."""
+    jobs = max(1, min(jobs, len(items) or 1))
+    out: list[R] = []
+    if jobs == 1:
+        for item in items:
+            result = fn(item)
+            on_result(result)
+            out.append(result)
+        return out
+    chunk = max(1, min(16, len(items) // (jobs * 8) or 1))
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        for result in pool.map(fn, items, chunksize=chunk):
+            on_result(result)
+            out.append(result)
+    return out
+
+
+def progress_lines(label: str, total: int) -> Callable[[object], None]:
+    """An ``on_result`` for a log without a terminal: ``label: n/total trials, s`` on stderr,
+    every 5% and at the end."""
+    t0 = time.perf_counter()
+    step = max(1, total // 20)
+    done = [0]
+
+    def line(_result: object) -> None:
+        done[0] += 1
+        if done[0] % step == 0 or done[0] == total:
+            elapsed = time.perf_counter() - t0
+            print(f"{label}: {done[0]}/{total} trials, {elapsed:.0f} s", file=sys.stderr,
+                  flush=True)  # fmt: skip
+
+    return line
+
+
 def _local(
     specs: Sequence[TrialSpec], jobs: int, on_row: Callable[[dict[str, Any]], None]
 ) -> list[dict[str, Any]]:
-    jobs = max(1, min(jobs, len(specs) or 1))
-    if jobs == 1:
-        out = []
-        for spec in specs:
-            row = run_trial(spec)
-            on_row(row)
-            out.append(row)
-        return out
-    chunk = max(1, min(16, len(specs) // (jobs * 8) or 1))
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        out = []
-        for row in pool.map(run_trial, specs, chunksize=chunk):
-            on_row(row)
-            out.append(row)
-        return out
+    return run_pool(run_trial, specs, jobs, on_row)
 
 
 def _ray(
