@@ -7,6 +7,11 @@ Writes ``trials.csv`` (one row per trial), ``summary.json`` and ``NAME.png`` int
 experiment's files go to ``OUT/NAME/``, and ``OUT/index.json`` and ``OUT/index.md`` list
 them with their headline figures and the wall time. ``--trials`` sets the trials per point of
 the grid experiments; ``--robot-trials`` those of robot-baselines (30 a target by default).
+
+Each finished trial is appended to ``OUT/checkpoint.jsonl`` as it ends
+(:mod:`bt.experiments.checkpoint`): a run that is stopped (a killed job, a closed laptop) goes on
+with the same command plus ``--resume``, and runs only the trials it lacks. The checkpoint is
+removed once the results are written.
 """
 
 from __future__ import annotations
@@ -36,6 +41,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenario", help="scenario file or bundled name (default: office)")
     p.add_argument("--targets", help="comma-separated target objects (robot-baselines)")
     p.add_argument("--out", metavar="DIR", help="result folder")
+    p.add_argument("--resume", action="store_true", help="go on with the stopped run in --out "
+                   "(its checkpoint.jsonl): run only the trials it lacks")  # fmt: skip
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -54,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
 
     from asppomdp.errors import AspPomdpError
     from bt.experiments import EXPERIMENTS
-    from bt.experiments.trials import execute, progress_lines
+    from bt.experiments.checkpoint import Checkpoint, ordered, spec_key
+    from bt.experiments.trials import TrialSpec, execute, progress_lines
     from robot.scenario import load_scenario
 
     names = sorted(EXPERIMENTS) if args.name == "all" else [args.name]
@@ -75,12 +83,25 @@ def run(args: argparse.Namespace) -> int:
         plan.append((exp, trials, specs))
     stamp = time.strftime("%Y%m%d-%H%M%S")
     label = "all" if args.name == "all" else names[0]
+    if args.resume and not args.out:
+        raise AspPomdpError("--resume: name the stopped run's folder with --out")
     out = Path(args.out) if args.out else Path("runs") / "experiments" / f"{label}-{stamp}"
     all_specs = [spec for _, _, specs in plan for spec in specs]
+    checkpoint = Checkpoint(out)
+    if checkpoint.exists() and not args.resume:
+        raise AspPomdpError(
+            f"--out: {checkpoint.path} holds a stopped run: add --resume to go on with it, or "
+            "choose another folder"
+        )
+    done = checkpoint.load(all_specs) if args.resume else {}
+    remaining = [s for s in all_specs if spec_key(s) not in done]
+    if done:
+        print(f"{label}: resuming, {len(done)} of {len(all_specs)} trials already done",
+              file=sys.stderr)  # fmt: skip
     t0 = time.perf_counter()
     tty = sys.stderr.isatty()
     # without a terminal (a log file, CI) the bar is off: a plain line every 5%
-    log_line = progress_lines(label, len(all_specs))
+    log_line = progress_lines(label, len(remaining))
 
     with Progress(
         "[progress.description]{task.description}",
@@ -90,22 +111,30 @@ def run(args: argparse.Namespace) -> int:
         transient=args.json,
         disable=not tty,
     ) as progress:
-        task = progress.add_task(label, total=len(all_specs))
+        task = progress.add_task(label, total=len(all_specs), completed=len(done))
 
-        def advance(_row: object) -> None:
+        def advance(spec: TrialSpec, row: dict) -> None:
+            checkpoint.append(spec, row)
             progress.advance(task)
             if not tty:
-                log_line(_row)
+                log_line(row)
 
-        rows = execute(all_specs, args.jobs, args.executor, advance)
+        try:
+            new = execute(remaining, args.jobs, args.executor, advance) if remaining else []
+        finally:
+            checkpoint.close()
+    rows = ordered(all_specs, done, remaining, new)
     wall = round(time.perf_counter() - t0, 3)
     by_name: dict[str, list[dict]] = {name: [] for name in names}
     for row in rows:
         by_name[row["experiment"]].append(row)
     meta = {"seed0": args.seed, "executor": args.executor, "jobs": args.jobs}
+    if done:
+        meta["resumed_trials"] = len(done)  # the wall time is this invocation's
     if args.name != "all":
         exp, trials, _ = plan[0]
         summary = _write(exp, by_name[exp.name], out, trials, args.scenario, meta, wall)
+        checkpoint.remove()
         if args.json:
             print_json(summary)
         else:
@@ -116,6 +145,7 @@ def run(args: argparse.Namespace) -> int:
         for exp, trials, _ in plan
     ]
     index = _index(summaries, wall, meta, out)
+    checkpoint.remove()
     if args.json:
         print_json(index)
     else:

@@ -110,13 +110,14 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
     }
 
 
+OnRow = Callable[[TrialSpec, dict[str, Any]], None]
+
+
 def execute(
-    specs: Sequence[TrialSpec],
-    jobs: int,
-    executor: str,
-    on_row: Callable[[dict[str, Any]], None],
+    specs: Sequence[TrialSpec], jobs: int, executor: str, on_row: OnRow
 ) -> list[dict[str, Any]]:
-    """Run ``specs`` and return their rows in spec order; ``on_row`` sees each as it ends.
+    """Run ``specs`` and return their rows in spec order; ``on_row(spec, row)`` sees each
+    trial as it ends (in any order).
 
     Every scenario and named target is checked first, in this process, so bad input is
     refused before any trial runs."""
@@ -186,15 +187,18 @@ def progress_lines(label: str, total: int) -> Callable[[object], None]:
     return line
 
 
-def _local(
-    specs: Sequence[TrialSpec], jobs: int, on_row: Callable[[dict[str, Any]], None]
-) -> list[dict[str, Any]]:
-    return run_pool(run_trial, specs, jobs, on_row)
+def _run_indexed(item: tuple[int, TrialSpec]) -> tuple[int, dict[str, Any]]:
+    return item[0], run_trial(item[1])
 
 
-def _ray(
-    specs: Sequence[TrialSpec], jobs: int, on_row: Callable[[dict[str, Any]], None]
-) -> list[dict[str, Any]]:
+def _local(specs: Sequence[TrialSpec], jobs: int, on_row: OnRow) -> list[dict[str, Any]]:
+    def seen(result: tuple[int, dict[str, Any]]) -> None:
+        on_row(specs[result[0]], result[1])
+
+    return [row for _, row in run_pool(_run_indexed, list(enumerate(specs)), jobs, seen)]
+
+
+def _ray(specs: Sequence[TrialSpec], jobs: int, on_row: OnRow) -> list[dict[str, Any]]:
     try:
         import ray
     except ImportError:
@@ -213,6 +217,6 @@ def _ray(
         done, pending = ray.wait(pending, num_returns=1)
         for ref in done:
             row = ray.get(ref)
-            on_row(row)
+            on_row(specs[index[ref]], row)
             out[index[ref]] = row
     return [r for r in out if r is not None]

@@ -39,9 +39,9 @@ def test_local_executor_keeps_spec_order():
     """Two worker processes return rows in the order of their specs."""
     specs = [TrialSpec("t", str(i), "apartment", seed=i, human_presence_prob=0.0) for i in range(4)]
     seen = []
-    rows = execute(specs, 2, "local", seen.append)
+    rows = execute(specs, 2, "local", lambda spec, row: seen.append((spec.point, row["point"])))
     assert [r["point"] for r in rows] == ["0", "1", "2", "3"]
-    assert len(seen) == 4
+    assert sorted(seen) == [(p, p) for p in ("0", "1", "2", "3")]  # each row with its spec
 
 
 def test_ray_executor_without_ray_is_a_clear_error(monkeypatch, capsys):
