@@ -9,9 +9,14 @@ times, in ms, medians over ``--runs`` runs (default 25):
 * ``ground_solve_ms``: build the KB (statics, steps 1..30, every fact) and solve it, reading
   the known locations at step 30;
 * ``incremental_ms``: tell one fact at a new step (31) and solve again (the tell's conflict
-  check), then read the locations at step 31.
+  check), then read the locations at step 31;
+* ``steps``: a mission's pace, a tell at each new step and a read, for steps 31..130 (the
+  window's slides included): ``per_step_ms`` its mean, ``p95_ms``, ``last10_ms`` the mean of
+  the last ten (flat with a window, growing without), for the default window and, as the
+  baseline in the same process, for a KB that grounds the whole history (``window_none``).
 
-Targets (DESIGN 5 / the foundation issue): ground_solve_ms <= 50, incremental_ms <= 10.
+Targets (DESIGN 5 / the foundation issue): ground_solve_ms <= 50, incremental_ms <= 10; the
+performance issue's: ground_solve_ms <= 25, incremental_ms <= 2.
 Usage: ``python benchmarks/kb.py --json``.
 """
 
@@ -27,7 +32,7 @@ import numpy as np
 
 from reasoning.facts import holds_accessible, holds_exists, holds_in
 from reasoning.hierarchy import ClassHierarchy
-from reasoning.kb import KnowledgeBase
+from reasoning.kb import WINDOW, KnowledgeBase
 
 ROOMS = ("lab", "office", "kitchen", "conference", "library")
 CLASSES = {
@@ -39,7 +44,9 @@ CLASSES = {
 STEPS = 30
 
 
-def synthetic_kb(seed: int = 0) -> tuple[KnowledgeBase, dict[str, str]]:
+def synthetic_kb(
+    seed: int = 0, window: int | None = WINDOW
+) -> tuple[KnowledgeBase, dict[str, str]]:
     """The benchmark's KB, built and solved once; also returns object -> room of everything."""
     rng = np.random.default_rng(seed)
     hierarchy = ClassHierarchy.from_mapping(CLASSES)
@@ -48,8 +55,9 @@ def synthetic_kb(seed: int = 0) -> tuple[KnowledgeBase, dict[str, str]]:
     known = sorted(objects)[::2]
     target = "printer2"
     kb = KnowledgeBase.from_facts(
-        ROOMS, objects, hierarchy, {o: rooms[o] for o in known}, tellable=[target]
-    )
+        ROOMS, objects, hierarchy, {o: rooms[o] for o in known}, tellable=[target],
+        window=window,
+    )  # fmt: skip
     kb.advance(STEPS)
     kb.tell(holds_accessible("kitchen", 10, negated=True))
     kb.tell(holds_exists("printer", "library", 20, negated=True))
@@ -76,6 +84,24 @@ def time_incremental() -> float:
     return elapsed
 
 
+def time_steps(window: int | None, n: int = 100) -> dict[str, float]:
+    """A tell at each new step and a read, steps 31..30+n, in ms per step."""
+    kb, _ = synthetic_kb(window=window)
+    moved = sorted(kb.known_locations(STEPS))[0]
+    times = []
+    for k in range(n):
+        step = STEPS + 1 + k
+        start = time.perf_counter()
+        kb.tell(holds_in(moved, ROOMS[k % len(ROOMS)], step), source="sensor")
+        kb.known_locations(step)
+        times.append((time.perf_counter() - start) * 1e3)
+    return {
+        "per_step_ms": round(statistics.fmean(times), 2),
+        "p95_ms": round(float(np.percentile(times, 95)), 2),
+        "last10_ms": round(statistics.fmean(times[-10:]), 2),
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON document")
@@ -84,9 +110,16 @@ def main(argv: list[str] | None = None) -> int:
     time_ground_solve()  # warm up imports and clingo
     ground = statistics.median(time_ground_solve() for _ in range(args.runs))
     incremental = statistics.median(time_incremental() for _ in range(args.runs))
+    windowed, whole = time_steps(WINDOW), time_steps(None)
     doc = {
         "ground_solve_ms": round(ground, 2),
         "incremental_ms": round(incremental, 2),
+        "window": WINDOW,
+        "steps_31_130": {
+            f"window_{WINDOW}": windowed,
+            "window_none": whole,
+            "per_step_ratio": round(windowed["per_step_ms"] / whole["per_step_ms"], 3),
+        },
         "runs": args.runs,
         "objects": 50,
         "rooms": len(ROOMS),

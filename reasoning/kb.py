@@ -63,6 +63,12 @@ _EXTERNAL = {
 }
 
 
+#: Steps a KB keeps ground behind its horizon (:meth:`KnowledgeBase._slide`): a solve and a
+#: ground step cost clasp and gringo work over the whole ground program, so without a window
+#: a tell at step 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
+WINDOW = 8
+
+
 @dataclass(frozen=True)
 class ToldFact:
     """One told fact and its provenance. ``seq`` orders facts by when they were told."""
@@ -147,9 +153,14 @@ class KnowledgeBase:
         journal_path: str | Path | None = None,
         steps: int = 1,
         tellable: Iterable[str] = (),
+        window: int | None = WINDOW,
     ) -> None:
         self._statics = Statics.build(rooms, objects, hierarchy)
         self._program = KBProgram(self._statics, tuple(Path(p) for p in rule_files))
+        if window is not None and window < 1:
+            raise KBError(f"window {window!r} is not a positive number of steps")
+        # user rules may look back further than one step: they get the whole history
+        self._window = None if self._program.rule_files else window
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
         self._journal_ids: dict[int, int] = {}  # ToldFact.seq -> journal row id
@@ -215,6 +226,7 @@ class KnowledgeBase:
         *,
         step: int = 1,
         tellable: Iterable[str] = (),
+        window: int | None = WINDOW,
     ) -> KnowledgeBase:
         """A KB that knows ``known_locations`` (object -> room, source ``initial``) at ``step``
         plus ``extra_facts`` (source ``scenario``; text is parsed with :func:`parse_atom`).
@@ -232,6 +244,7 @@ class KnowledgeBase:
             journal_path=journal_path,
             steps=0,  # so the initial facts come with their steps (no told-fact externals)
             tellable=tellable,
+            window=window,
         )
         items = [(a, "initial", 1.0) for a in initial] + [(a, "scenario", 1.0) for a in extra]
         kb._tell([(a, src, c) for a, src, c in items if a not in kb._active])
@@ -292,10 +305,12 @@ class KnowledgeBase:
         Returns False when the fact was not told (or was already retracted).
         """
         sym = parse_atom(atom) if isinstance(atom, str) else atom
-        self._check(sym)
-        reports = self._active.pop(sym, None)
-        if reports is None:
+        fl = self._check(sym)
+        if sym not in self._active:
             return False
+        if fl.step < self._program.start:
+            self._whole()  # the fact's step is before the window: ground the history again
+        reports = self._active.pop(sym)
         self._program.set_told(self._external(sym), False)
         self._changed()
         if self._journal is not None:
@@ -337,6 +352,7 @@ class KnowledgeBase:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
         if step <= self._program.horizon:
             return  # nothing is ground: what was read still holds
+        self._slide(step)
         self._program.ground_to(step)
         self._changed()
 
@@ -346,6 +362,7 @@ class KnowledgeBase:
         if step is not None:
             if step > self.current_step:
                 self.advance(step)
+        self._whole()
         if self._model is None:
             model = self._program.consequences(self._assumptions(), self._cautious)
             if model is None:  # _resolve keeps the told facts satisfiable
@@ -380,6 +397,8 @@ class KnowledgeBase:
         at = self.current_step if step is None else step
         if at > self.current_step:
             self.advance(at)
+        elif at < self._program.start:
+            self._whole()
         kind = (name, positive)
         truth = self._step_truth.setdefault(at, {})
         if kind not in truth:
@@ -471,6 +490,7 @@ class KnowledgeBase:
             for sym in self._active:
                 program.set_told(self._external(sym), None)
         else:
+            self._slide(horizon, keep_from=min(fl.step for fl in fluents))
             program.ground_to(horizon, facts=externals)
         self._changed()
 
@@ -498,10 +518,56 @@ class KnowledgeBase:
         """Literals assuming the told atoms (``only`` those, the other told ones false)."""
         keep = set(self._active) if only is None else set(only)
         lits = []
-        for sym in self._active:
+        for sym in self._in_window():
             lit = self._program.literal(self._external(sym))
             lits.append(lit if sym in keep else -lit)
         return lits
+
+    def _in_window(self) -> list[clingo.Symbol]:
+        """The told atoms of the ground steps (those before a window are carried state)."""
+        start = self._program.start
+        if start == 1:
+            return list(self._active)
+        return [sym for sym in self._active if sym.arguments[1].number >= start]
+
+    def _slide(self, horizon: int, keep_from: int | None = None) -> None:
+        """Before grounding new steps up to ``horizon``: when the ground steps would span more
+        than twice the window, start a new program at the last ``window`` steps (at most right
+        after the current horizon, and not after ``keep_from``, the first step of facts being
+        told), carrying what the step before it left. Only when that drops at least a window of
+        steps. A tell, retraction or read before the window grounds the whole history again
+        (:meth:`_whole`)."""
+        program, window = self._program, self._window
+        if window is None or horizon <= program.horizon:
+            return
+        if horizon - program.start + 1 <= 2 * window:
+            return
+        start = min(horizon - window + 1, program.horizon + 1)
+        if keep_from is not None:
+            start = min(start, keep_from)
+        if start - program.start < window:
+            return
+        carried = program.carried_state(start - 1, self._assumptions())
+        kept = [sym for sym in self._active if sym.arguments[1].number >= start]
+        tellable = (program.tellable_objects, program.tellable_classes)
+        program.build(
+            program.horizon, tellable, map(self._external, kept), start=start, carried=carried
+        )
+        for sym in kept:
+            program.set_told(self._external(sym), None)
+        self._changed()
+
+    def _whole(self) -> None:
+        """Ground the whole history again (steps 1.. with every told fact), if a window starts
+        later: for reads, tells and retractions before the window."""
+        program = self._program
+        if program.start == 1:
+            return
+        tellable = (program.tellable_objects, program.tellable_classes)
+        program.build(program.horizon, tellable, map(self._external, self._active))
+        for sym in self._active:
+            program.set_told(self._external(sym), None)
+        self._changed()
 
     def _resolve(self) -> list[Conflict]:
         """Retract told facts until the KB has an answer set; one :class:`Conflict` each."""
@@ -514,7 +580,9 @@ class KnowledgeBase:
             if core is None:
                 break
             in_core = [
-                sym for sym in self._active if self._program.literal(self._external(sym)) in core
+                sym
+                for sym in self._in_window()
+                if self._program.literal(self._external(sym)) in core
             ]
             if not in_core:
                 raise KBError(

@@ -117,6 +117,26 @@ class Statics:
         return out
 
 
+#: One atom a window carries from the step before it: (predicate, fluent), the predicate one
+#: of ``holds``, ``-holds``, ``observed``, ``observed_not``.
+Carried = tuple[str, clingo.Symbol]
+_CARRY_PART = {
+    "holds": "carry_holds",
+    "-holds": "carry_not_holds",
+    "observed": "carry_observed",
+    "observed_not": "carry_observed_not",
+}
+#: What the inertia rules of kb.lp look back at: (predicate, the fluent kind it applies to).
+_CARRIED_KINDS: tuple[tuple[str, Kind], ...] = (
+    ("holds", ("in", True)),
+    ("holds", ("accessible", True)),
+    ("-holds", ("accessible", False)),
+    ("-holds", ("exists", False)),
+    ("observed", ("exists", True)),
+    ("observed_not", ("in", True)),
+)
+
+
 def _fact_part(external: clingo.Symbol) -> Part:
     """The part declaring one told external: ``told_in(o,r,t)`` -> ``fact_in(o, r, t)``."""
     return ("fact" + external.name[len("told") :], external.arguments)
@@ -142,6 +162,7 @@ class KBProgram:
         for path in self.rule_files:
             _check_rule_file(path)
         self.horizon = 0
+        self.start = 1  # the first ground step (a window's: what came before is carried)
         self._built = False
         # names of objects and classes with told-fact externals (tellable, or told)
         self._named_objects: set[str] = set()
@@ -195,22 +216,58 @@ class KBProgram:
         horizon: int,
         tellable: tuple[Iterable[str], Iterable[str]],
         facts: Iterable[clingo.Symbol] = (),
+        *,
+        start: int = 1,
+        carried: Iterable[Carried] = (),
     ) -> None:
-        """(Re)ground everything from scratch: statics, tellable names, steps 1..``horizon``,
-        and the externals of the told ``facts`` (``told_*`` symbols). Told externals start
-        false: set the active ones with :meth:`set_told` afterwards."""
+        """(Re)ground everything from scratch: statics, tellable names, steps
+        ``start``..``horizon``, and the externals of the told ``facts`` (``told_*`` symbols, of
+        those steps). Told externals start false: set the active ones with :meth:`set_told`
+        afterwards.
+
+        ``start`` > 1 grounds a *window*: what the steps before it left is ``carried`` (the
+        atoms of step ``start - 1`` that step ``start``'s rules look back at, from
+        :meth:`carried_state`), ground as facts. The encoding looks back one step only, so the
+        window's answer set over its steps is the full program's."""
         if self._built:
             self._ctl = self._new_control()
         self._built = True
         self._literals = {}
-        self._step_symbols = {}
-        self._fluents = None
-        self._named_objects, self._named_classes = set(), set()
         objects, classes = (frozenset(t) for t in tellable)
         self.tellable_objects, self.tellable_classes = frozenset(), frozenset()
-        self.horizon = 0
+        self.start = start
+        self.horizon = start - 1
         parts: list[Part] = [("base", []), *self.statics.parts(), *map(_fact_part, facts)]
+        at = clingo.Number(start - 1)
+        parts += [(_CARRY_PART[pred], [fluent, at]) for pred, fluent in carried]
         self._ground_parts(parts, horizon, objects, classes)
+
+    def carried_state(self, step: int, assumptions: Sequence[int]) -> list[Carried]:
+        """The atoms of ``step`` that the next step's rules look back at (inertia: ``holds``
+        of ``in/2`` and ``accessible/1``, ``-holds`` of ``accessible/1`` and ``exists/2``,
+        ``observed/2``, ``observed_not/2``), from one solve: what a window starting at
+        ``step + 1`` carries. Only for a program with one answer set (no rule files)."""
+        number, F = clingo.Number(step), clingo.Function
+        fluents = self._fluent_symbols()
+        candidates: list[tuple[Carried, clingo.Symbol]] = []
+        for pred, kind in _CARRIED_KINDS:
+            if pred in ("holds", "-holds"):
+                name, positive = "holds", pred == "holds"
+            else:
+                name, positive = pred, True
+            for _, fluent in fluents[kind]:
+                candidates.append(((pred, fluent), F(name, [fluent, number], positive)))
+        found: list[list[Carried]] = []
+
+        def on_model(model: clingo.Model) -> None:
+            contains = model.contains
+            found[:] = [[c for c, sym in candidates if contains(sym)]]
+
+        self._configure(cautious=False)
+        result = self._ctl.solve(assumptions=list(assumptions), on_model=on_model)
+        if not result.satisfiable or not found:
+            raise KBError(f"the KB has no answer set at step {step} to carry into a window")
+        return found[0]
 
     def ground_to(
         self,

@@ -70,6 +70,20 @@ subclass(c1, c2).
 #program fact_not_accessible(r, t).
 #external told_not_accessible(r, t).
 
+% A window's start (reasoning/kbprogram.py, KBProgram.build): the atoms of the step before it
+% that inertia looks back at, one fact each; the steps before are not ground.
+#program carry_holds(f, t).
+holds(f, t).
+
+#program carry_not_holds(f, t).
+-holds(f, t).
+
+#program carry_observed(f, t).
+observed(f, t).
+
+#program carry_observed_not(f, t).
+observed_not(f, t).
+
 #program tellable_object(o).
 tellable_object(o).
 
