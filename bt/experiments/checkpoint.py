@@ -1,7 +1,8 @@
 """A run's rows as they land, so that a stopped experiment resumes where it stopped.
 
 ``experiment --out DIR`` appends every finished trial to ``DIR/checkpoint.jsonl``, one JSON
-object a line (``{"spec": {...}, "row": {...}}``), flushed at once; ``experiment --resume --out
+object a line (``{"spec": {...}, "row": {...}}``, the row without the fields it shares with
+the spec), flushed at once; ``experiment --resume --out
 DIR`` reads it back and runs only the trials it lacks. A line stands for a trial when every
 field of the trial's :class:`~bt.experiments.trials.TrialSpec` is equal in both, so a row of a
 run with other settings (another seed, point or scenario) is never taken for one of this run.
@@ -61,7 +62,7 @@ class Checkpoint:
                 continue
             key = _key(entry["spec"])
             if key in wanted:
-                done[key] = entry["row"]
+                done[key] = {**entry["spec"], **entry["row"]}
             else:
                 other += 1
         if other:
@@ -92,7 +93,10 @@ class Checkpoint:
         if self._fh is None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self._fh = self.path.open("a", encoding="utf-8")
-        line = {"spec": asdict(spec), "row": row}
+        fields_ = asdict(spec)
+        # the row repeats the spec's fields: keep only what the trial added or changed
+        own = {k: v for k, v in row.items() if k not in fields_ or fields_[k] != v}
+        line = {"spec": fields_, "row": own}
         self._fh.write(json.dumps(line, default=_plain) + "\n")
         self._fh.flush()
 
