@@ -18,13 +18,13 @@ from dataclasses import dataclass
 import clingo
 
 from asppomdp.errors import KBError
+from reasoning.signature import FLUENT_ARITY, FLUENTS, HOLDS
 
 #: A name the KB accepts: an ASP constant (lower-case initial, then letters, digits, ``_``).
 CONSTANT_RE = re.compile(r"[a-z][A-Za-z0-9_]*")
 _RESERVED = frozenset({"not"})
 
-#: Fluent name -> number of arguments (every argument a constant).
-FLUENT_ARITY = {"in": 2, "exists": 2, "accessible": 1}
+_FLUENT_LIST = ", ".join(f"{n}/{a}" for n, a in FLUENT_ARITY.items())
 
 _ATOM_RE = re.compile(
     r"\s*(?P<neg>-)?\s*holds\s*\(\s*(?P<fluent>[a-z][A-Za-z0-9_]*)\s*"
@@ -56,7 +56,7 @@ def _step(step: object) -> clingo.Symbol:
 
 
 def _holds(fluent: clingo.Symbol, step: int, negated: bool) -> clingo.Symbol:
-    return clingo.Function("holds", [fluent, _step(step)], not negated)
+    return clingo.Function(HOLDS, [fluent, _step(step)], not negated)
 
 
 def holds_in(obj: str, room: str, step: int, *, negated: bool = False) -> clingo.Symbol:
@@ -102,7 +102,7 @@ def check_atom(atom: object) -> Fluent:
     if not isinstance(atom, clingo.Symbol):
         raise KBError(f"told fact {atom!r} is not a clingo symbol")
     text = str(atom)
-    if atom.type != clingo.SymbolType.Function or atom.name != "holds" or len(atom.arguments) != 2:
+    if atom.type != clingo.SymbolType.Function or atom.name != HOLDS or len(atom.arguments) != 2:
         raise KBError(f"told fact {text!r} is not holds(F, I) or -holds(F, I)")
     fluent, step = atom.arguments
     if step.type != clingo.SymbolType.Number or step.number < 1:
@@ -112,7 +112,7 @@ def check_atom(atom: object) -> Fluent:
         or not fluent.positive
         or FLUENT_ARITY.get(fluent.name) != len(fluent.arguments)
     ):
-        raise KBError(f"told fact {text!r}: the fluent is not in/2, exists/2 or accessible/1")
+        raise KBError(f"told fact {text!r}: the fluent is not {_FLUENT_LIST}")
     args = []
     for arg in fluent.arguments:
         if arg.type != clingo.SymbolType.Function or arg.arguments or not arg.positive:
@@ -139,7 +139,7 @@ def parse_atom(text: str) -> clingo.Symbol:
         )
     name = m["fluent"]
     if name not in FLUENT_ARITY:
-        raise KBError(f"told fact {text!r}: unknown fluent {name!r} (in, exists, accessible)")
+        raise KBError(f"told fact {text!r}: unknown fluent {name!r} ({', '.join(FLUENTS)})")
     args = [a.strip() for a in m["args"].split(",")]
     if len(args) != FLUENT_ARITY[name]:
         raise KBError(f"told fact {text!r}: {name} takes {FLUENT_ARITY[name]} argument(s)")

@@ -50,18 +50,17 @@ from asppomdp.errors import KBError
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, utc_now
-from reasoning.kbprogram import INTERNAL_PREDICATES, KINDS, KBProgram, Kind, Statics, StepAtom
-
-#: Where ``told_*`` externals of a fluent live: (fluent, negated) -> external's name.
-_EXTERNAL = {
-    ("in", False): "told_in",
-    ("in", True): "told_not_in",
-    ("exists", False): "told_exists",
-    ("exists", True): "told_not_exists",
-    ("accessible", False): "told_accessible",
-    ("accessible", True): "told_not_accessible",
-}
-
+from reasoning.kbprogram import KBProgram, Statics, StepAtom
+from reasoning.signature import (
+    FLUENTS,
+    HOLDS,
+    INTERNAL_PREDICATES,
+    KINDS,
+    STEP,
+    TELLABLE_BY,
+    TOLD,
+    Kind,
+)
 
 #: Steps a KB keeps ground behind its horizon (:meth:`KnowledgeBase._slide`): a solve and a
 #: ground step cost clasp and gringo work over the whole ground program, so without a window
@@ -436,15 +435,14 @@ class KnowledgeBase:
 
     def _check(self, atom: clingo.Symbol) -> Fluent:
         fl = check_atom(atom)
-        kinds = {"in": ("object", "room"), "exists": ("class", "room"), "accessible": ("room",)}
-        for kind, name in zip(kinds[fl.name], fl.args):
+        for kind, name in zip(FLUENTS[fl.name], fl.args):
             if name not in getattr(self._statics, kind + "_names"):
                 raise KBError(f"told fact {atom}: unknown {kind} {name!r}")
         return fl
 
     @staticmethod
     def _tellable_names(fl: Fluent) -> set[str]:
-        return {fl.args[0]} if fl.name in ("in", "exists") else set()
+        return {fl.args[0]} if fl.name in TELLABLE_BY else set()
 
     def _split_tellable(self, names: Iterable[str]) -> tuple[set[str], set[str]]:
         objects, classes = set(), set()
@@ -462,7 +460,7 @@ class KnowledgeBase:
         if ext is None:
             fl = check_atom(atom)
             args = [clingo.Function(a) for a in fl.args]
-            name = _EXTERNAL[(fl.name, fl.negated)]
+            name = TOLD[(fl.name, fl.negated)].external
             ext = self._externals[atom] = clingo.Function(name, [*args, clingo.Number(fl.step)])
         return ext
 
@@ -643,9 +641,9 @@ def _by_kind(found: set[StepAtom], kinds: Iterable[Kind]) -> dict[Kind, set[tupl
 def _step_of(s: clingo.Symbol, default: int) -> int:
     """The step of a KB atom (``holds``/``-holds``/``step``); ``default`` for statics and user
     atoms."""
-    if s.name == "holds" and len(s.arguments) == 2:
+    if s.name == HOLDS and len(s.arguments) == 2:
         i = s.arguments[1]
-    elif s.name == "step" and len(s.arguments) == 1:
+    elif s.name == STEP and len(s.arguments) == 1:
         i = s.arguments[0]
     else:
         return default

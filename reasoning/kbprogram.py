@@ -7,6 +7,7 @@ nothing of provenance or conflicts policy (that is :mod:`reasoning.kb`).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -17,24 +18,25 @@ import clingo
 from asppomdp.errors import KBError
 from reasoning.facts import constant
 from reasoning.hierarchy import ClassHierarchy
+from reasoning.signature import (
+    CARRIED_KINDS,
+    CARRY_PARTS,
+    FLUENTS,
+    HOLDS,
+    INTERNAL_PREDICATES,
+    KINDS,
+    STATIC_PARTS,
+    STEP,
+    TELLABLE_BY,
+    TELLABLE_PARTS,
+    TOLD,
+    TOLD_PART,
+    Kind,
+)
+
+__all__ = ["ENCODING", "INTERNAL_PREDICATES", "KINDS", "KBProgram", "Kind", "Statics", "StepAtom"]
 
 ENCODING = Path(__file__).with_name("asp") / "kb.lp"
-
-#: Predicates of kb.lp that are machinery, not beliefs: left out of the KB's answer sets.
-INTERNAL_PREDICATES = frozenset(
-    {
-        "told_in",
-        "told_not_in",
-        "told_exists",
-        "told_not_exists",
-        "told_accessible",
-        "told_not_accessible",
-        "observed",
-        "observed_not",
-        "tellable_object",
-        "tellable_class",
-    }
-)
 
 # --eq=0: equivalence preprocessing only costs time on these stratified programs. Also measured
 # (benchmarks/kb.py, 30 steps), none a gain beyond noise, so left at clasp's defaults:
@@ -48,11 +50,6 @@ _CLINGO_ARGS = ["--warn=none", "--eq=0"]
 Part = tuple[str, Sequence[clingo.Symbol]]
 #: One fluent literal at a step: (fluent name, its arguments, positive?) for ``[-]holds(F, I)``.
 StepAtom = tuple[str, tuple[str, ...], bool]
-#: A kind of fluent literal: (fluent name, positive?); a read asks for some kinds only.
-Kind = tuple[str, bool]
-KINDS: frozenset[Kind] = frozenset(
-    (name, pos) for name in ("in", "exists", "accessible") for pos in (True, False)
-)
 
 
 @dataclass(frozen=True)
@@ -110,36 +107,30 @@ class Statics:
 
     def parts(self) -> list[Part]:
         F = clingo.Function
-        out: list[Part] = [("room", [F(r)]) for r in self.rooms]
-        out += [("class", [F(c)]) for c in self.classes]
-        out += [("object", [F(o), F(c)]) for o, c in self.objects]
-        out += [("subclass", [F(a), F(b)]) for a, b in self.subclasses]
-        return out
+        rows: dict[str, Iterable[tuple[str, ...]]] = {
+            "room": ((r,) for r in self.rooms),
+            "class": ((c,) for c in self.classes),
+            "object": self.objects,
+            "subclass": self.subclasses,
+        }
+        assert rows.keys() == STATIC_PARTS.keys()
+        return [(part, [F(a) for a in row]) for part, rs in rows.items() for row in rs]
 
 
 #: One atom a window carries from the step before it: (predicate, fluent), the predicate one
-#: of ``holds``, ``-holds``, ``observed``, ``observed_not``.
+#: of :data:`reasoning.signature.CARRY_PARTS`.
 Carried = tuple[str, clingo.Symbol]
-_CARRY_PART = {
-    "holds": "carry_holds",
-    "-holds": "carry_not_holds",
-    "observed": "carry_observed",
-    "observed_not": "carry_observed_not",
+
+
+#: A told fact's part -> the sort of the name it makes a told-fact name (its first argument).
+_NAMING_PARTS: dict[str, str] = {
+    t.part: TELLABLE_BY[name] for (name, _), t in TOLD.items() if name in TELLABLE_BY
 }
-#: What the inertia rules of kb.lp look back at: (predicate, the fluent kind it applies to).
-_CARRIED_KINDS: tuple[tuple[str, Kind], ...] = (
-    ("holds", ("in", True)),
-    ("holds", ("accessible", True)),
-    ("-holds", ("accessible", False)),
-    ("-holds", ("exists", False)),
-    ("observed", ("exists", True)),
-    ("observed_not", ("in", True)),
-)
 
 
 def _fact_part(external: clingo.Symbol) -> Part:
     """The part declaring one told external: ``told_in(o,r,t)`` -> ``fact_in(o, r, t)``."""
-    return ("fact" + external.name[len("told") :], external.arguments)
+    return (TOLD_PART[external.name], external.arguments)
 
 
 def _check_rule_file(path: Path) -> None:
@@ -239,7 +230,7 @@ class KBProgram:
         self.horizon = start - 1
         parts: list[Part] = [("base", []), *self.statics.parts(), *map(_fact_part, facts)]
         at = clingo.Number(start - 1)
-        parts += [(_CARRY_PART[pred], [fluent, at]) for pred, fluent in carried]
+        parts += [(CARRY_PARTS[pred], [fluent, at]) for pred, fluent in carried]
         self._ground_parts(parts, horizon, objects, classes)
 
     def carried_state(self, step: int, assumptions: Sequence[int]) -> list[Carried]:
@@ -250,9 +241,9 @@ class KBProgram:
         number, F = clingo.Number(step), clingo.Function
         fluents = self._fluent_symbols()
         candidates: list[tuple[Carried, clingo.Symbol]] = []
-        for pred, kind in _CARRIED_KINDS:
-            if pred in ("holds", "-holds"):
-                name, positive = "holds", pred == "holds"
+        for pred, kind in CARRIED_KINDS:
+            if pred in (HOLDS, "-" + HOLDS):
+                name, positive = HOLDS, pred == HOLDS
             else:
                 name, positive = pred, True
             for _, fluent in fluents[kind]:
@@ -288,16 +279,17 @@ class KBProgram:
     ) -> None:
         F = clingo.Function
         parts = list(parts)
-        parts += [("tellable_object", [F(o)]) for o in sorted(objects - self.tellable_objects)]
-        parts += [("tellable_class", [F(c)]) for c in sorted(classes - self.tellable_classes)]
-        parts += [("step", [clingo.Number(t)]) for t in range(self.horizon + 1, horizon + 1)]
+        tell_object, tell_class = TELLABLE_PARTS["object"], TELLABLE_PARTS["class"]
+        parts += [(tell_object, [F(o)]) for o in sorted(objects - self.tellable_objects)]
+        parts += [(tell_class, [F(c)]) for c in sorted(classes - self.tellable_classes)]
+        parts += [(STEP, [clingo.Number(t)]) for t in range(self.horizon + 1, horizon + 1)]
         self._ground(parts)
-        named_objects, named_classes = set(objects), set(classes)
+        named = {"object": set(objects), "class": set(classes)}
         for name, args in parts:
-            if name in ("fact_in", "fact_not_in"):
-                named_objects.add(args[0].name)
-            elif name in ("fact_exists", "fact_not_exists"):
-                named_classes.add(args[0].name)
+            sort = _NAMING_PARTS.get(name)
+            if sort is not None:
+                named[sort].add(args[0].name)
+        named_objects, named_classes = named["object"], named["class"]
         if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
             self._fluents = None  # more fluents can hold now: read them too
             self._step_symbols = {}
@@ -331,14 +323,16 @@ class KBProgram:
         if self._fluents is None:
             st, F = self.statics, clingo.Function
             below = {c for c in st.classes if self._has_tellable_ancestor(c)}
-            names: list[tuple[str, tuple[str, ...]]] = [
-                ("in", (o, r))
-                for o, c in st.objects
-                if o in self._named_objects or c in below
-                for r in st.rooms
+            domain: dict[str, Sequence[str]] = {
+                "object": [o for o, c in st.objects if o in self._named_objects or c in below],
+                "class": st.classes,
+                "room": st.rooms,
+            }
+            names = [
+                (n, args)
+                for n, sorts in FLUENTS.items()
+                for args in itertools.product(*(domain[sort] for sort in sorts))
             ]
-            names += [("exists", (c, r)) for c in st.classes for r in st.rooms]
-            names += [("accessible", (r,)) for r in st.rooms]
             fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {k: [] for k in KINDS}
             made = self._fluent_made  # a fluent's symbol never changes: built once per KB
             for n, args in names:
@@ -366,7 +360,7 @@ class KBProgram:
         if cached is None:
             F, number = clingo.Function, clingo.Number(step)
             cached = [
-                (key, F("holds", [fl, number], kind[1])) for key, fl in self._fluent_symbols()[kind]
+                (key, F(HOLDS, [fl, number], kind[1])) for key, fl in self._fluent_symbols()[kind]
             ]
             self._step_symbols[(step, kind)] = cached
         return cached

@@ -25,7 +25,8 @@ import clingo
 from pydantic import BaseModel, ConfigDict, Field
 
 from asppomdp.errors import KBError, ScenarioError
-from reasoning.facts import FLUENT_ARITY, is_constant, parse_atom
+from reasoning.facts import is_constant, parse_atom
+from reasoning.signature import FLUENT_ARITY, FLUENTS
 
 OUTCOMES = ("found", "absent", "timeout")
 SIMS = ("grid", "bullet")
@@ -33,8 +34,7 @@ SIMS = ("grid", "bullet")
 BOUND_KEYS = ("outcome", "max_error_cells", "max_time_units", "kb_holds", "min_success")
 
 _SEED_RANGE = re.compile(r"\s*(\d+)\s*-\s*(\d+)\s*")
-_FLUENT = re.compile(r"\s*(?P<neg>-)?\s*(?P<name>in|exists|accessible)\s*\((?P<args>[^()]*)\)\s*")
-_FLUENT_KINDS = {"in": ("object", "room"), "exists": ("class", "room"), "accessible": ("room",)}
+_FLUENT = re.compile(rf"\s*(?P<neg>-)?\s*(?P<name>{'|'.join(FLUENTS)})\s*\((?P<args>[^()]*)\)\s*")
 
 
 class ExpectTable(BaseModel):
@@ -144,7 +144,7 @@ def parse_kb_atom(text: str, source: str, key: str, names: Mapping[str, Collecti
         args = [a.strip() for a in m["args"].split(",")]
         if len(args) != FLUENT_ARITY[name]:
             raise ScenarioError(source, key, f"{name} takes {FLUENT_ARITY[name]} argument(s)")
-        for kind, arg in zip(_FLUENT_KINDS[name], args):
+        for kind, arg in zip(FLUENTS[name], args):
             if not is_constant(arg):
                 raise ScenarioError(source, key, f"{arg!r} is not an ASP constant")
             if arg not in names[kind]:

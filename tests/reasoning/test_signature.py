@@ -1,0 +1,39 @@
+"""The signature table (reasoning/signature.py) is exactly what reasoning/asp/kb.lp declares."""
+
+from __future__ import annotations
+
+import re
+
+from reasoning import signature as sig
+from reasoning.kbprogram import ENCODING
+
+
+def _code() -> str:
+    """kb.lp without its comments."""
+    return "\n".join(line.split("%", 1)[0] for line in ENCODING.read_text().splitlines())
+
+
+def test_every_part_python_grounds_is_declared_with_its_arity() -> None:
+    declared = {
+        name: len([p for p in params.split(",") if p.strip()])
+        for name, params in re.findall(r"#program\s+(\w+)\s*\(([^)]*)\)\s*\.", _code())
+    }
+    declared["base"] = 0  # the implicit part of the statements before any #program
+    assert declared == sig.part_arities()
+
+
+def test_the_told_externals_are_the_tables() -> None:
+    externals = set(re.findall(r"#external\s+(\w+)\s*\(", _code()))
+    assert externals == {t.external for t in sig.TOLD.values()}
+
+
+def test_every_predicate_of_the_encoding_is_in_the_table() -> None:
+    """Each predicate kb.lp uses is a fluent's, a static, holds/step, or internal machinery; and
+    each internal predicate the table names is used there."""
+    code = re.sub(r"#program[^.]*\.", "", _code())
+    used = set(re.findall(r"(?<![\w#])-?([a-z]\w*)\s*\(", code))
+    known = (
+        set(sig.FLUENTS) | sig.STATIC_PREDICATES | {sig.HOLDS, sig.STEP} | sig.INTERNAL_PREDICATES
+    )
+    assert used - known == set()
+    assert sig.INTERNAL_PREDICATES <= used
