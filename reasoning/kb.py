@@ -39,14 +39,14 @@ in every answer set).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Hashable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import clingo
 
 from asppomdp.errors import KBError
+from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, utc_now
@@ -66,69 +66,6 @@ from reasoning.signature import (
 #: ground step cost clasp and gringo work over the whole ground program, so without a window
 #: a tell at step 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
 WINDOW = 8
-
-
-@dataclass(frozen=True)
-class ToldFact:
-    """One told fact and its provenance. ``seq`` orders facts by when they were told."""
-
-    atom: clingo.Symbol
-    source: str
-    confidence: float
-    seq: int
-    added_at: str
-
-    @property
-    def text(self) -> str:
-        return str(self.atom)
-
-    @property
-    def step(self) -> int:
-        return self.atom.arguments[1].number
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "atom": self.text,
-            "step": self.step,
-            "source": self.source,
-            "confidence": self.confidence,
-            "added_at": self.added_at,
-        }
-
-
-@dataclass(frozen=True)
-class Conflict:
-    """Told facts with no answer set together: ``retracted`` lost to ``kept``, for ``reason``."""
-
-    step: int
-    kept: tuple[ToldFact, ...]
-    retracted: ToldFact
-    reason: str
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "step": self.step,
-            "kept": [f.to_json() for f in self.kept],
-            "retracted": self.retracted.to_json(),
-            "reason": self.reason,
-        }
-
-
-def _describe(f: ToldFact) -> str:
-    return f"{f.text} ({f.source}, confidence {f.confidence:g})"
-
-
-def _conflict_reason(kept: Sequence[ToldFact], loser: ToldFact) -> str:
-    if not kept:
-        return f"{_describe(loser)} has no answer set with the rules; retracted it"
-    if all(k.confidence > loser.confidence for k in kept):
-        why = "lower confidence"
-    elif all(k.confidence == loser.confidence for k in kept):
-        why = "equal confidence, older"
-    else:
-        why = "lowest confidence, then oldest"
-    others = ", ".join(_describe(k) for k in kept)
-    return f"{_describe(loser)} contradicts {others}; retracted it ({why})"
 
 
 class KnowledgeBase:
@@ -508,11 +445,7 @@ class KnowledgeBase:
         self._model = None
         self._step_truth = {}
 
-    def _strongest(self, sym: clingo.Symbol) -> ToldFact:
-        """The report that speaks for an atom in a conflict: most confident, then newest."""
-        return max(self._active[sym], key=lambda f: (f.confidence, f.seq))
-
-    def _assumptions(self, only: Iterable[clingo.Symbol] | None = None) -> list[int]:
+    def _assumptions(self, only: Iterable[Hashable] | None = None) -> list[int]:
         """Literals assuming the told atoms (``only`` those, the other told ones false)."""
         keep = set(self._active) if only is None else set(only)
         lits = []
@@ -568,43 +501,43 @@ class KnowledgeBase:
         self._changed()
 
     def _resolve(self) -> list[Conflict]:
-        """Retract told facts until the KB has an answer set; one :class:`Conflict` each."""
-        conflicts: list[Conflict] = []
+        """Retract told facts until the KB has an answer set (the policy:
+        :func:`reasoning.conflicts.resolve`); one :class:`Conflict` each."""
+        program = self._program
         # Without rule files the model of the satisfiable check is the answer set: read the
         # horizon's fluents from it (the step queries usually ask about) instead of solving again.
         read = None if self._cautious else self.current_step
-        while True:
-            core, truth = self._program.check(self._assumptions(), read, READ_TOGETHER)
+        window = self._in_window()
+        truth: list[set[StepAtom] | None] = [None]
+
+        def core_atoms(core: set[int] | None) -> set[clingo.Symbol] | None:
             if core is None:
-                break
-            in_core = [
-                sym
-                for sym in self._in_window()
-                if self._program.literal(self._external(sym)) in core
-            ]
-            if not in_core:
-                raise KBError(
-                    "the KB has no answer set even without told facts: check the rule files "
-                    + ", ".join(str(p) for p in self._program.rule_files)
-                )
-            minimal = list(in_core)
-            for f in in_core:  # deletion-based minimisation of the core
-                rest = [g for g in minimal if g != f]
-                if rest and self._program.core(self._assumptions(rest)) is not None:
-                    minimal = rest
-            strongest = sorted((self._strongest(a) for a in minimal), key=lambda f: f.seq)
-            loser = min(strongest, key=lambda f: (f.confidence, f.seq))
-            kept = tuple(f for f in strongest if f is not loser)
-            step = max(f.step for f in strongest)
-            reason = _conflict_reason(kept, loser)
-            conflicts.append(Conflict(step, kept, loser, reason))
-            self._lost.append((self._active.pop(loser.atom), reason))
-            self._program.set_told(self._external(loser.atom), False)
+                return None
+            return {sym for sym in window if program.literal(self._external(sym)) in core}
+
+        def check(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:
+            for sym in set(window) - set(atoms):  # lost a conflict: its external is false now
+                program.set_told(self._external(sym), False)
+            core, truth[0] = program.check(self._assumptions(atoms), read, READ_TOGETHER)
+            return core_atoms(core)
+
+        def shrink(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:
+            return core_atoms(program.core(self._assumptions(atoms)))
+
+        try:
+            conflicts = resolve({sym: self._active[sym] for sym in window}, check, shrink)
+        except NoAnswerSetError:
+            raise KBError(
+                "the KB has no answer set even without told facts: check the rule files "
+                + ", ".join(str(p) for p in program.rule_files)
+            ) from None
+        for c in conflicts:
+            self._lost.append((self._active.pop(c.retracted.atom), c.reason))
         self._conflicts.extend(conflicts)
         if conflicts:
             self._changed()
-        if read is not None and truth is not None:
-            self._step_truth[read] = _by_kind(truth, READ_TOGETHER)
+        if read is not None and truth[0] is not None:
+            self._step_truth[read] = _by_kind(truth[0], READ_TOGETHER)
         return conflicts
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:
