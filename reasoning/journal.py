@@ -7,19 +7,26 @@ Each KB change is one transaction (``with journal.transaction():``), committed b
 moves on; the database runs in WAL mode with ``synchronous=FULL``, so a process killed at any
 moment (SIGKILL included) leaves every committed fact in the file and a file that passes
 ``PRAGMA integrity_check``. :meth:`active` gives the facts a reopened KB tells again.
+
+:class:`KBJournal` is a knowledge base's side of it: which row holds each told report, the
+replay on opening, and the writes of one KB change in one transaction.
 """
 
 from __future__ import annotations
 
 import json
 import sqlite3
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
+import clingo
+
 from asppomdp.errors import KBError
+from reasoning.conflicts import Conflict, ToldFact
+from reasoning.facts import parse_atom
 
 SCHEMA_VERSION = 1
 
@@ -182,3 +189,67 @@ def integrity_check(path: str | Path) -> str:
         return "; ".join(str(r[0]) for r in conn.execute("PRAGMA integrity_check"))
     finally:
         conn.close()
+
+
+@dataclass(frozen=True)
+class Replayed:
+    """A fact in force in a journal, read back to be told again."""
+
+    atom: clingo.Symbol
+    source: str
+    confidence: float
+    added_at: str
+    row_id: int
+
+
+class KBJournal:
+    """A KB's journal: the row of each told report (by :attr:`ToldFact.seq`), the facts to tell
+    again on opening, and each KB change written as one transaction."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.journal = Journal(path)
+        self._rows: dict[int, int] = {}  # ToldFact.seq -> journal row id
+
+    def replay(self) -> list[Replayed]:
+        """The facts in force, oldest first, their atoms parsed (a bad row names its id)."""
+        out = []
+        for row in self.journal.active():
+            try:
+                atom = parse_atom(row.atom)
+            except KBError as exc:
+                raise KBError(f"KB journal {self.journal.path}: row {row.id}: {exc}") from exc
+            out.append(Replayed(atom, row.source, row.confidence, row.added_at, row.id))
+        return out
+
+    def bind(self, fact: ToldFact, row_id: int) -> None:
+        """``fact`` is the report the journal holds in row ``row_id`` (a replayed fact)."""
+        self._rows[fact.seq] = row_id
+
+    def record(
+        self,
+        added: Sequence[ToldFact],
+        lost: Sequence[tuple[Sequence[ToldFact], str]],
+        conflicts: Sequence[Conflict],
+    ) -> None:
+        """One transaction: the new reports, the retractions of the reports that lost (with
+        their reasons) and the conflicts' records."""
+        if not added and not lost and not conflicts:
+            return
+        now = utc_now()
+        ids, journal = self._rows, self.journal
+        with journal.transaction():
+            for f in added:
+                ids[f.seq] = journal.add(f.text, f.step, f.source, f.confidence, f.added_at)
+            for reports, reason in lost:
+                for f in reports:
+                    journal.retract(ids[f.seq], reason, now)
+            for c in conflicts:
+                kept = tuple(ids[k.seq] for k in c.kept)
+                journal.add_conflict(c.step, kept, ids[c.retracted.seq], c.reason, now)
+
+    def retract(self, reports: Sequence[ToldFact], reason: str) -> None:
+        """One transaction: ``reports`` (one atom's) retracted for ``reason``."""
+        self.record((), [(reports, reason)], ())
+
+    def close(self) -> None:
+        self.journal.close()

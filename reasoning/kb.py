@@ -49,7 +49,7 @@ from asppomdp.errors import KBError
 from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
-from reasoning.journal import Journal, utc_now
+from reasoning.journal import Journal, KBJournal, utc_now
 from reasoning.kbprogram import KBProgram, Statics, StepAtom
 from reasoning.signature import (
     FLUENTS,
@@ -99,7 +99,6 @@ class KnowledgeBase:
         self._window = None if self._program.rule_files else window
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
-        self._journal_ids: dict[int, int] = {}  # ToldFact.seq -> journal row id
         self._lost: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
         self._seq = 0
         self._conflicts: list[Conflict] = []
@@ -110,27 +109,21 @@ class KnowledgeBase:
         # told atom -> its ``told_*`` external: building one validates the atom again
         # (check_atom), which made every solve's assumptions cost ~1 ms at 30 told facts.
         self._externals: dict[clingo.Symbol, clingo.Symbol] = {}
-        self._journal = Journal(journal_path) if journal_path is not None else None
+        self._log = KBJournal(journal_path) if journal_path is not None else None
         names = set()
         for n in tellable:
             names.add(n)
             if n in objects:
                 names.add(objects[n])
-        replay: list[tuple[clingo.Symbol, str, float, str, int]] = []
-        if self._journal is not None:
-            for row in self._journal.active():
-                try:
-                    atom = parse_atom(row.atom)
-                except KBError as exc:
-                    raise KBError(f"KB journal {self._journal.path}: row {row.id}: {exc}") from exc
-                replay.append((atom, row.source, row.confidence, row.added_at, row.id))
-        fluents = [self._check(atom) for atom, *_ in replay]
+        replay = self._log.replay() if self._log is not None else []
+        fluents = [self._check(r.atom) for r in replay]
         horizon = max([steps, *(fl.step for fl in fluents)])
-        externals = [self._external(atom) for atom, *_ in replay]
+        externals = [self._external(r.atom) for r in replay]
         self._program.build(horizon, self._split_tellable(names), externals)
-        for atom, source, confidence, added_at, row_id in replay:
-            fact = self._add_active(atom, source, confidence, added_at)
-            self._journal_ids[fact.seq] = row_id
+        for r in replay:
+            fact = self._add_active(r.atom, r.source, r.confidence, r.added_at)
+            if self._log is not None:
+                self._log.bind(fact, r.row_id)
         conflicts = self._resolve()
         self._journal_write([], conflicts)
         self._revisions = 0
@@ -249,11 +242,8 @@ class KnowledgeBase:
         reports = self._active.pop(sym)
         self._program.set_told(self._external(sym), False)
         self._changed()
-        if self._journal is not None:
-            now = utc_now()
-            with self._journal.transaction():
-                for f in reports:
-                    self._journal.retract(self._journal_ids[f.seq], reason, now)
+        if self._log is not None:
+            self._log.retract(reports, reason)
         self._revisions += 1
         return True
 
@@ -282,7 +272,7 @@ class KnowledgeBase:
 
     @property
     def journal(self) -> Journal | None:
-        return self._journal
+        return self._log.journal if self._log is not None else None
 
     def advance(self, step: int) -> None:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
@@ -365,8 +355,8 @@ class KnowledgeBase:
         return {r for (r,) in self._fluents_at(step, "accessible", False)}
 
     def close(self) -> None:
-        if self._journal is not None:
-            self._journal.close()
+        if self._log is not None:
+            self._log.close()
 
     # -- internals ------------------------------------------------------------------------------
 
@@ -541,21 +531,10 @@ class KnowledgeBase:
         return conflicts
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:
-        """One transaction: the new reports, the conflicts' retractions and records."""
+        """Journal one change: the new reports, the conflicts' retractions and records."""
         lost, self._lost = self._lost, []
-        if self._journal is None or (not added and not conflicts):
-            return
-        now = utc_now()
-        ids = self._journal_ids
-        with self._journal.transaction():
-            for f in added:
-                ids[f.seq] = self._journal.add(f.text, f.step, f.source, f.confidence, f.added_at)
-            for reports, reason in lost:
-                for f in reports:
-                    self._journal.retract(ids[f.seq], reason, now)
-            for c in conflicts:
-                kept = tuple(ids[k.seq] for k in c.kept)
-                self._journal.add_conflict(c.step, kept, ids[c.retracted.seq], c.reason, now)
+        if self._log is not None:
+            self._log.record(added, lost, conflicts)
 
 
 #: The kinds of fluent literal a prior and a mission read at every step (known locations, known
