@@ -18,7 +18,7 @@ import clingo
 
 from reasoning.facts import holds_accessible, holds_in
 from reasoning.hierarchy import ClassHierarchy
-from reasoning.kb import Conflict, KnowledgeBase
+from reasoning.kb import Conflict, KnowledgeBase, Report
 from reasoning.priors import Prior, compute_prior
 from robot.scenario import Scenario
 from robot.world import World
@@ -71,9 +71,9 @@ class MissionKB:
         if not self._pending:
             return []
         self.step += 1
-        items = [(p.symbol(self.step), p.source, p.confidence) for p in self._pending]
+        reports = [Report(p.symbol(self.step), p.source, p.confidence) for p in self._pending]
         self._pending = []
-        return self.kb.tell_each(items)
+        return self.kb.tell(*reports)
 
     def snapshot(self) -> KBFacts:
         self.flush()

@@ -41,7 +41,7 @@ from __future__ import annotations
 
 from collections.abc import Hashable, Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import clingo
 
@@ -66,6 +66,15 @@ from reasoning.signature import (
 #: ground step cost clasp and gringo work over the whole ground program, so without a window
 #: a tell at step 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
 WINDOW = 8
+
+
+class Report(NamedTuple):
+    """A fact to tell with its own provenance: the atom (symbol or text), who says it, how
+    sure."""
+
+    atom: clingo.Symbol | str
+    source: str
+    confidence: float
 
 
 class KnowledgeBase:
@@ -176,7 +185,7 @@ class KnowledgeBase:
             window=window,
         )
         items = [(a, "initial", 1.0) for a in initial] + [(a, "scenario", 1.0) for a in extra]
-        kb._tell([(a, src, c) for a, src, c in items if a not in kb._active])
+        kb._tell([Report(a, src, c) for a, src, c in items if a not in kb._active])
         kb.advance(step)
         kb._revisions = 0
         return kb
@@ -184,29 +193,22 @@ class KnowledgeBase:
     # -- telling and retracting -----------------------------------------------------------------
 
     def tell(
-        self, atom: clingo.Symbol | str, *, source: str = "sensor", confidence: float = 1.0
-    ) -> list[Conflict]:
-        """Tell one fact, e.g. ``holds_in("printer1", "office", 2)``; returns the conflicts it
-        caused (already resolved). Telling a fact already in force adds a report of it (its
-        provenance, and its strength in later conflicts) but changes no answer set."""
-        return self.tell_many([atom], source=source, confidence=confidence)
-
-    def tell_many(
         self,
-        atoms: Iterable[clingo.Symbol | str],
-        *,
+        *facts: clingo.Symbol | str | Report,
         source: str = "sensor",
         confidence: float = 1.0,
     ) -> list[Conflict]:
-        """Tell several facts in one transaction (one grounding, one solve)."""
-        return self._tell([(a, source, confidence) for a in atoms])
+        """Tell facts in one transaction (one grounding, one solve), e.g.
+        ``kb.tell(holds_in("printer1", "office", 2))``; returns the conflicts they caused
+        (already resolved). A fact is an atom (symbol or text), told with ``source`` and
+        ``confidence``, or a :class:`Report` with its own: what a robot learns from one action.
+        Telling a fact already in force adds a report of it (its provenance, and its strength
+        in later conflicts) but changes no answer set."""
+        return self._tell(
+            [f if isinstance(f, Report) else Report(f, source, confidence) for f in facts]
+        )
 
-    def tell_each(self, items: Iterable[tuple[clingo.Symbol | str, str, float]]) -> list[Conflict]:
-        """Tell several ``(atom, source, confidence)`` facts in one transaction (one grounding,
-        one solve), each with its own provenance: what a robot learns from one action."""
-        return self._tell(list(items))
-
-    def _tell(self, items: Sequence[tuple[clingo.Symbol | str, str, float]]) -> list[Conflict]:
+    def _tell(self, items: Sequence[Report]) -> list[Conflict]:
         for _, source, confidence in items:
             if not isinstance(source, str) or not source:
                 raise KBError(f"fact source {source!r} is not a non-empty string")

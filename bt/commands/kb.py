@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     world = build_world(scenario, np.random.default_rng(seed))
     kb = build_kb(scenario, world, args.kb)
     try:
-        conflicts = kb.tell_many(told, source="user") if told else []
+        conflicts = kb.tell(*told, source="user") if told else []
         step = args.step or max([kb.current_step, 1, *(a.arguments[1].number for a in told)])
         atoms = sorted(kb.answer_set(step))
     finally:

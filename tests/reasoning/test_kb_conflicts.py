@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from reasoning.facts import holds_accessible, holds_exists, holds_in
 from reasoning.hierarchy import ClassHierarchy
-from reasoning.kb import KnowledgeBase
+from reasoning.kb import KnowledgeBase, Report
 
 ROOMS = ("lab", "office", "kitchen")
 HIERARCHY = ClassHierarchy.from_mapping({"electronics": ["printer", "scanner"]})
@@ -89,7 +89,7 @@ def test_facts_at_different_steps_do_not_conflict() -> None:
 def test_unrelated_facts_are_not_retracted() -> None:
     """Only a minimal contradicting set is considered: other facts at the step stay."""
     kb = make_kb()
-    kb.tell_many([holds_in("p", "office", 3), holds_accessible("lab", 3)])
+    kb.tell(holds_in("p", "office", 3), holds_accessible("lab", 3))
     kb.tell(holds_in("o", "kitchen", 3), confidence=0.3)
     (c,) = kb.tell(holds_in("o", "lab", 3), confidence=0.6)
     assert c.retracted.text == "holds(in(o,kitchen),3)"
@@ -104,7 +104,7 @@ def test_unrelated_facts_are_not_retracted() -> None:
 def test_conflict_within_one_batch() -> None:
     """Two contradicting facts told together are resolved in that one call."""
     kb = make_kb()
-    conflicts = kb.tell_many([holds_in("o", "kitchen", 1), holds_in("o", "office", 1)])
+    conflicts = kb.tell(holds_in("o", "kitchen", 1), holds_in("o", "office", 1))
     assert len(conflicts) == 1
     assert conflicts[0].retracted.text == "holds(in(o,kitchen),1)"
 
@@ -136,3 +136,20 @@ def test_one_room_survives_any_sequence_of_reports(reports: list[tuple[str, floa
     best = max(range(len(reports)), key=lambda i: (reports[i][1], i))
     assert kb.known_locations(1) == {"o": reports[best][0]}
     assert {f.text for f in kb.facts} == {f"holds(in(o,{reports[best][0]}),1)"}
+
+
+def test_one_tell_mixes_reports_with_their_own_provenance() -> None:
+    """``tell`` takes atoms (told with its source and confidence) and Reports (with their own)
+    in one transaction; in the conflict between them the human's weaker report loses."""
+    kb = make_kb()
+    (conflict,) = kb.tell(
+        Report(holds_in("o", "kitchen", 2), "human", 0.6),
+        "holds(in(o,office),2)",
+        source="sensor",
+        confidence=0.9,
+    )
+    assert (conflict.retracted.source, conflict.retracted.confidence) == ("human", 0.6)
+    assert [(f.text, f.source, f.confidence) for f in kb.facts] == [
+        ("holds(in(o,office),2)", "sensor", 0.9)
+    ]
+    assert kb.revisions == 1

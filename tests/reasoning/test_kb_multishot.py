@@ -103,5 +103,5 @@ def test_answer_sets_match_a_from_scratch_kb() -> None:
         stepwise.tell(f)
     stepwise.retract(holds_in("p", "office", 2))
     at_once = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=5)
-    at_once.tell_many([f for f in facts if f != holds_in("p", "office", 2)])
+    at_once.tell(*[f for f in facts if f != holds_in("p", "office", 2)])
     assert sorted(stepwise.answer_set()) == sorted(at_once.answer_set())

@@ -58,7 +58,7 @@ def test_tell_then_read_at_the_horizon_solves_once(monkeypatch: pytest.MonkeyPat
 def test_horizon_read_after_a_conflict_is_the_resolved_answer_set() -> None:
     """The check that ends conflict resolution is what the next read at the horizon sees."""
     kb = KnowledgeBase(ROOMS, OBJECTS, HIERARCHY, steps=2, tellable=["printer1"])
-    (conflict,) = kb.tell_many([holds_in("printer1", "lab", 2), holds_in("printer1", "office", 2)])
+    (conflict,) = kb.tell(holds_in("printer1", "lab", 2), holds_in("printer1", "office", 2))
     assert conflict.retracted.text == "holds(in(printer1,lab),2)"
     assert kb.known_locations(2) == {"printer1": "office"}
     assert kb.known_locations() == kb.known_locations(2)

@@ -68,7 +68,7 @@ def run_script(seed: int, window: int | None, steps: int = 40) -> list:
         if rng.random() < 0.1:  # a late fact, told after its step (a delayed report)
             facts.append(random_fact(rng, int(rng.integers(1, step))))
         confidence = float(rng.choice([0.6, 0.9, 1.0]))
-        log.append(conflicts(kb.tell_many(facts, confidence=confidence)))
+        log.append(conflicts(kb.tell(*facts, confidence=confidence)))
         told += facts
         if rng.random() < 0.1:
             victim = told[int(rng.integers(len(told)))]
