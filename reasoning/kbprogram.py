@@ -8,7 +8,7 @@ nothing of provenance or conflicts policy (that is :mod:`reasoning.kb`).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -144,6 +144,27 @@ def _check_rule_file(path: Path) -> None:
         raise KBError(f"rule file {path}: #script is not allowed (encodings only)")
 
 
+class _Made(dict[Hashable, clingo.Symbol]):
+    """Symbols built once per process: a clingo symbol is an immutable value, so one built for
+    a KB serves every later KB (the next mission of an experiment's worker reads the same
+    ``holds(F, I)`` atoms): building one costs ~5 us, finding it ~0.3 us. Emptied when it holds
+    ``limit`` symbols, so memory stays bounded on long runs with many worlds."""
+
+    def __init__(self, limit: int) -> None:
+        super().__init__()
+        self.limit = limit
+
+    def put(self, key: Hashable, sym: clingo.Symbol) -> clingo.Symbol:
+        if len(self) >= self.limit:
+            self.clear()
+        self[key] = sym
+        return sym
+
+
+_FLUENTS_MADE = _Made(50_000)
+_HOLDS_MADE = _Made(200_000)
+
+
 class KBProgram:
     """A grounded KB program up to :attr:`horizon`, with its told-fact externals."""
 
@@ -165,7 +186,6 @@ class KBProgram:
         self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         self._cautious_mode: bool | None = None  # the solve configuration set last
         self._fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
-        self._fluent_made: dict[tuple[str, tuple[str, ...]], clingo.Symbol] = {}
         self._ctl = self._new_control()
 
     def _new_control(self) -> clingo.Control:
@@ -334,11 +354,11 @@ class KBProgram:
                 for args in itertools.product(*(domain[sort] for sort in sorts))
             ]
             fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {k: [] for k in KINDS}
-            made = self._fluent_made  # a fluent's symbol never changes: built once per KB
+            made = _FLUENTS_MADE  # a fluent's symbol never changes: built once per process
             for n, args in names:
                 fluent = made.get((n, args))
                 if fluent is None:
-                    fluent = made[(n, args)] = F(n, [F(a) for a in args])
+                    fluent = made.put((n, args), F(n, [F(a) for a in args]))
                 for pos in (True, False):
                     fluents[(n, pos)].append(((n, args, pos), fluent))
             self._fluents = fluents
@@ -358,10 +378,14 @@ class KBProgram:
         built once per step and kind (they depend on the fluents only, not on what is ground)."""
         cached = self._step_symbols.get((step, kind))
         if cached is None:
-            F, number = clingo.Function, clingo.Number(step)
-            cached = [
-                (key, F(HOLDS, [fl, number], kind[1])) for key, fl in self._fluent_symbols()[kind]
-            ]
+            F, number, pos = clingo.Function, clingo.Number(step), kind[1]
+            made = _HOLDS_MADE
+            cached = []
+            for key, fl in self._fluent_symbols()[kind]:
+                sym = made.get((fl, step, pos))
+                if sym is None:
+                    sym = made.put((fl, step, pos), F(HOLDS, [fl, number], pos))
+                cached.append((key, sym))
             self._step_symbols[(step, kind)] = cached
         return cached
 
