@@ -1,4 +1,4 @@
-"""The one error type users can cause, and its specialisations.
+"""The one error type users can cause, its specialisations, and how a message names a key.
 
 The CLI prints the message of any :class:`AspPomdpError` to stderr and exits with status 2
 (no traceback). Messages name the file, key or fact at fault.
@@ -31,3 +31,15 @@ class KBError(AspPomdpError):
 
 class CalibrationError(AspPomdpError):
     """A sensing-model JSON file is malformed."""
+
+
+def dotted_key(loc: tuple[int | str, ...]) -> str:
+    """A pydantic error location as the key a message names: ``objects[3].cell``,
+    ``sp.operators.colour.tpr``; ``<root>`` for the document itself."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "<root>"

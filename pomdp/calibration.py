@@ -43,7 +43,17 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
 
-from pomdp.sensing import REGION_STATES, CameraModel, parse_sp_section
+from asppomdp.sensing_schema import (
+    REGION_STATES,
+    CameraDoc,
+    OperatorDoc,
+    RatesDoc,
+    RecogniserDoc,
+    SensingDocument,
+    SPDoc,
+    VSDoc,
+)
+from pomdp.sensing import CameraModel, sp_sensing_from
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 
 DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
@@ -309,26 +319,33 @@ def fit_recogniser(
 def fit_sensing_model(
     train: Sequence[Record], heldout: Sequence[Record], meta: Mapping[str, Any]
 ) -> dict[str, Any]:
-    """The sensing-model document (schema of :mod:`pomdp.sensing`, version 2).
+    """The sensing-model document, built as a :class:`~asppomdp.sensing_schema.SensingDocument`
+    (version 2) and dumped.
 
-    ``meta`` carries ``camera`` (the :class:`pomdp.sensing.CameraModel` fields), ``regions``
-    ``[rows, cols]``, ``source`` and anything else to report under ``fit``.
+    ``meta`` carries ``camera`` (the :class:`~asppomdp.sensing_schema.CameraDoc` fields),
+    ``regions`` ``[rows, cols]``, ``source`` and anything else to report under ``fit``.
     """
     if not train:
         raise ValueError("calibration: no training records")
     regions = tuple(int(x) for x in meta.get("regions", (3, 3)))
     assert len(regions) == 2
     fitted = fit_rates(train)
-    sp_doc = {
-        "regions": list(regions),
-        "distance_edges_m": list(DISTANCE_EDGES_M),
-        "bearing_edges_deg": list(BEARING_EDGES_DEG),
-        "operators": {
-            name: {k: f[k] for k in ("tpr", "fpr", "cost_units", "level", "rates")}
+    sp = SPDoc(
+        regions=(regions[0], regions[1]),
+        distance_edges_m=list(DISTANCE_EDGES_M),
+        bearing_edges_deg=list(BEARING_EDGES_DEG),
+        operators={
+            name: OperatorDoc(
+                tpr=f["tpr"],
+                fpr=f["fpr"],
+                cost_units=f["cost_units"],
+                level=f["level"],
+                rates=RatesDoc.model_validate(f["rates"]),
+            )
             for name, f in fitted.items()
         },
-    }
-    cfg = SPConfig.from_sensing(parse_sp_section(sp_doc, "fitted sensing model"))
+    )
+    cfg = SPConfig.from_sensing(sp_sensing_from(sp))
     recogniser = fit_recogniser(train)
     p_state = clutter_prior(train)
     outcomes = pipeline_outcomes(train, cfg, p_state)
@@ -339,29 +356,21 @@ def fit_sensing_model(
     d = np.array([o["distance_m"] for o in inv])
     th = np.array([o["bearing_deg"] or 0.0 for o in inv])
     det = np.array([o["detected"] for o in inv])
-    vs = fit_vs_model(d, th, det)
+    fit_vs = fit_vs_model(d, th, det)
     eps = (sum(o["detected"] for o in outv) + 0.5) / (len(outv) + 1.0)
-    camera = dict(meta["camera"])
-    doc: dict[str, Any] = {
-        "version": 2,
-        "source": str(meta.get("source", "calibrate")),
-        "camera": camera,
-        "vs": {
-            "p_max": vs["p_max"],
-            "mu_m": vs["mu_m"],
-            "sigma_m": vs["sigma_m"],
-            "sigma_bearing_deg": vs["sigma_bearing_deg"],
-            "false_positive": round(eps, 4),
-        },
-        "sp": sp_doc,
-        "recogniser": {k: v for k, v in recogniser.items() if k != "counts"},
-    }
-    doc["fit"] = {
+    vs = VSDoc(
+        p_max=fit_vs["p_max"],
+        mu_m=fit_vs["mu_m"],
+        sigma_m=fit_vs["sigma_m"],
+        sigma_bearing_deg=fit_vs["sigma_bearing_deg"],
+        false_positive=round(eps, 4),
+    )
+    fit = {
         "method": "operator rates by region state and distance (shrunk counts); VS curve by "
         "Bernoulli maximum likelihood (scipy L-BFGS-B) on SP-pipeline replays",
         "train_views": len(train),
         "heldout_views": len(heldout),
-        "neg_log_likelihood": vs["neg_log_likelihood"],
+        "neg_log_likelihood": fit_vs["neg_log_likelihood"],
         "pipeline": _pipeline_summary(outcomes),
         "detection_by_distance": _binned_rate(d, det, DISTANCE_EDGES_M),
         "operator_counts": {name: f["counts"] for name, f in fitted.items()},
@@ -369,9 +378,20 @@ def fit_sensing_model(
         "clutter_prior": [[round(float(v), 4) for v in row] for row in p_state],
         **{k: v for k, v in meta.items() if k not in ("camera", "regions", "source")},
     }
-    if heldout:
-        doc["heldout"] = heldout_check(doc, heldout, cfg, p_state)
-    return doc
+    held = {"heldout": heldout_check(vs, heldout, cfg, p_state)} if heldout else {}
+    doc = SensingDocument(
+        version=2,
+        source=str(meta.get("source", "calibrate")),
+        camera=CameraDoc.model_validate(meta["camera"]),
+        vs=vs,
+        sp=sp,
+        recogniser=RecogniserDoc.model_validate(
+            {k: v for k, v in recogniser.items() if k != "counts"}
+        ),
+        fit=fit,
+        **held,
+    )
+    return doc.document()
 
 
 def _pipeline_summary(outcomes: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
@@ -391,15 +411,15 @@ def _pipeline_summary(outcomes: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
 
 
 def heldout_check(
-    doc: Mapping[str, Any],
+    vs: VSDoc,
     heldout: Sequence[Record],
     cfg: SPConfig,
     p_state: npt.NDArray[np.float64],
 ) -> dict[str, Any]:
     """Predicted against observed on held-out worlds: the pipeline's detection rate by distance
-    (fitted VS curve vs replayed SP) and each operator's positive rate by region state."""
-    vs = doc["vs"]
-    params = (vs["p_max"], vs["mu_m"], vs["sigma_m"], vs["sigma_bearing_deg"])
+    (the fitted VS curve ``vs`` vs replayed SP) and each operator's positive rate by region
+    state (``cfg``'s rates)."""
+    params = (vs.p_max, vs.mu_m, vs.sigma_m, vs.sigma_bearing_deg)
     outcomes = pipeline_outcomes(heldout, cfg, p_state)
     inv = [o for o in outcomes if o["in_scene"] and o["distance_m"] is not None]
     bins = []
@@ -447,7 +467,7 @@ def heldout_check(
         if bins
         else None,
         "false_positive_observed": round(float(np.mean(eps_obs)), 4) if eps_obs else None,
-        "false_positive_predicted": vs["false_positive"],
+        "false_positive_predicted": vs.false_positive,
         "pipeline": _pipeline_summary(outcomes),
         "operators": ops_check,
     }

@@ -1,18 +1,8 @@
 """Sensing models of both POMDP levels, read from a calibration JSON (DESIGN 6 and 7).
 
-Schema (versions 1 and 2; extra keys such as ``samples`` or ``fit`` are allowed and ignored)::
-
-    {"version": 2, "source": "...",
-     "camera": {"horizontal_fov_deg", "range_m", "width_px", "height_px",
-                "height_m"?, "pitch_deg"?, "object_height_m"?},
-     "vs": {"p_max", "mu_m", "sigma_m", "sigma_bearing_deg", "false_positive"},
-     "sp": {"regions": [rows, cols],
-            "distance_edges_m"?: [e0, e1, ..., en], "bearing_edges_deg"?: [b0, ..., bm],
-            "operators": {name: {"tpr", "fpr", "cost_units", "level"?,
-                                 "rates"?: {"target": [n] or [m][n], "distractor": ...,
-                                            "other": ..., "empty": ...}}, ...}},
-     "recogniser"?: {"distance_edges_m": [...], "correct": [n], "confused": [n],
-                     "precision": [n]}}
+The JSON's schema is one pydantic model, :class:`asppomdp.sensing_schema.SensingDocument`,
+which calibration writes with and :func:`load_sensing_model` reads with (versions 1 and 2;
+extra keys such as ``samples`` are ignored).
 
 An operator's optional ``level`` says what it tells apart: ``"class"`` (the default: it fires on
 any object of the target's class, so its ``fpr`` should count same-class distractors) or
@@ -50,7 +40,6 @@ negative observation from ever raising the belief of the viewed set.
 
 from __future__ import annotations
 
-import itertools
 import json
 import math
 from dataclasses import dataclass
@@ -63,10 +52,17 @@ import numpy as np
 import numpy.typing as npt
 
 from asppomdp.errors import CalibrationError
+from asppomdp.sensing_schema import (
+    DEFAULT_CAMERA_HEIGHT_M,
+    DEFAULT_CAMERA_PITCH_DEG,
+    DEFAULT_OBJECT_HEIGHT_M,
+    REGION_STATES,
+    SensingDocument,
+    SPDoc,
+    validate_sensing_document,
+)
 
 DEFAULT_NAME = "default"
-OPERATOR_LEVELS = ("class", "instance")
-REGION_STATES = ("target", "distractor", "other", "empty")
 _PACKAGED = "sensing_default.json"
 
 
@@ -76,9 +72,9 @@ class CameraModel:
     range_m: float
     width_px: int
     height_px: int
-    height_m: float = 0.485
-    pitch_deg: float = 15.0
-    object_height_m: float = 0.1
+    height_m: float = DEFAULT_CAMERA_HEIGHT_M
+    pitch_deg: float = DEFAULT_CAMERA_PITCH_DEG
+    object_height_m: float = DEFAULT_OBJECT_HEIGHT_M
 
     @property
     def focal_px(self) -> float:
@@ -272,184 +268,46 @@ def load_sensing_model(path_or_name: str = DEFAULT_NAME) -> SensingModel:
 
 
 def parse_sensing_model(doc: Any, label: str = "<sensing model>") -> SensingModel:
-    """Validate a decoded sensing-model document (see the module docstring for the schema)."""
-    v = _Validator(label)
-    root = v.obj(doc, "")
-    version = root.get("version")
-    if version not in (1, 2) or isinstance(version, bool):
-        v.fail("version", f"expected 1 or 2, got {version!r}")
-    source = root.get("source", "unknown")
-    if not isinstance(source, str):
-        v.fail("source", "must be a string")
-    cam = v.obj(v.key(root, "camera", ""), "camera")
+    """Validate a decoded sensing-model document (:class:`~asppomdp.sensing_schema.
+    SensingDocument`) and build its runtime models; errors name ``label`` and the key."""
+    return sensing_model_from(validate_sensing_document(doc, label), label)
+
+
+def sensing_model_from(doc: SensingDocument, label: str = "") -> SensingModel:
+    """The runtime models of a validated document; ``label`` becomes :attr:`SensingModel.path`."""
+    c = doc.camera
     camera = CameraModel(
-        horizontal_fov_deg=v.num(
-            cam, "horizontal_fov_deg", "camera", lo=0.0, hi=360.0, open_lo=True
-        ),
-        range_m=v.num(cam, "range_m", "camera", lo=0.0, open_lo=True),
-        width_px=v.int_(cam, "width_px", "camera"),
-        height_px=v.int_(cam, "height_px", "camera"),
-        height_m=v.opt_num(cam, "height_m", "camera", 0.485, lo=0.0, open_lo=True),
-        pitch_deg=v.opt_num(cam, "pitch_deg", "camera", 15.0, lo=-89.0, hi=89.0),
-        object_height_m=v.opt_num(cam, "object_height_m", "camera", 0.1, lo=0.0),
+        c.horizontal_fov_deg,
+        c.range_m,
+        c.width_px,
+        c.height_px,
+        c.height_m,
+        c.pitch_deg,
+        c.object_height_m,
     )
-    vsd = v.obj(v.key(root, "vs", ""), "vs")
-    vs = VSSensing(
-        p_max=v.num(vsd, "p_max", "vs", lo=0.0, hi=1.0),
-        mu_m=v.num(vsd, "mu_m", "vs"),
-        sigma_m=v.num(vsd, "sigma_m", "vs", lo=0.0, open_lo=True),
-        sigma_bearing_deg=v.num(vsd, "sigma_bearing_deg", "vs", lo=0.0, open_lo=True),
-        false_positive=v.num(vsd, "false_positive", "vs", lo=0.0, hi=1.0),
-    )
-    sp = _parse_sp(v, v.key(root, "sp", ""))
+    v = doc.vs
+    vs = VSSensing(v.p_max, v.mu_m, v.sigma_m, v.sigma_bearing_deg, v.false_positive)
     recogniser = None
-    if "recogniser" in root:
-        rd = v.obj(root["recogniser"], "recogniser")
-        r_edges = v.edges(
-            v.key(rd, "distance_edges_m", "recogniser"), "recogniser.distance_edges_m"
-        )
-        n = len(r_edges) - 1
+    if doc.recogniser is not None:
+        r = doc.recogniser
         recogniser = RecogniserModel(
-            r_edges,
-            *(
-                v.probs(v.key(rd, k, "recogniser"), f"recogniser.{k}", n)
-                for k in ("correct", "confused", "precision")
-            ),
+            tuple(r.distance_edges_m), tuple(r.correct), tuple(r.confused), tuple(r.precision)
         )
-    return SensingModel(camera, vs, sp, source, label, recogniser)
+    return SensingModel(camera, vs, sp_sensing_from(doc.sp), doc.source, label, recogniser)
 
 
-def parse_sp_section(doc: Any, label: str = "<sensing model>") -> SPSensing:
-    """Validate the ``sp`` section of a sensing-model document on its own (as the fitter
-    builds it); errors name ``label`` and the key, as :func:`parse_sensing_model`'s do."""
-    return _parse_sp(_Validator(label), doc)
-
-
-def _parse_sp(v: _Validator, doc: Any) -> SPSensing:
-    spd = v.obj(doc, "sp")
-    regions = v.key(spd, "regions", "sp")
-    if (
-        not isinstance(regions, list)
-        or len(regions) != 2
-        or not all(isinstance(x, int) and not isinstance(x, bool) and x > 0 for x in regions)
-    ):
-        v.fail("sp.regions", f"expected [rows, cols] of positive integers, got {regions!r}")
-    edges: tuple[float, ...] | None = None
-    if "distance_edges_m" in spd:
-        edges = v.edges(spd["distance_edges_m"], "sp.distance_edges_m")
-    b_edges: tuple[float, ...] | None = None
-    if "bearing_edges_deg" in spd:
-        b_edges = v.edges(spd["bearing_edges_deg"], "sp.bearing_edges_deg")
-    ops_doc = v.obj(v.key(spd, "operators", "sp"), "sp.operators")
-    if not ops_doc:
-        v.fail("sp.operators", "at least one operator is needed")
+def sp_sensing_from(doc: SPDoc) -> SPSensing:
+    """The runtime SP model of a validated ``sp`` section (the fitter builds one on its own)."""
+    b_edges = tuple(doc.bearing_edges_deg) if doc.bearing_edges_deg is not None else None
     ops = []
-    for name, od in ops_doc.items():
-        where = f"sp.operators.{name}"
-        od = v.obj(od, where)
-        tpr = v.num(od, "tpr", where, lo=0.0, hi=1.0)
-        fpr = v.num(od, "fpr", where, lo=0.0, hi=1.0)
-        cost = v.num(od, "cost_units", where, lo=0.0)
-        level = od.get("level", "class")
-        if level not in OPERATOR_LEVELS:
-            v.fail(f"{where}.level", f"expected one of {list(OPERATOR_LEVELS)}, got {level!r}")
+    for name, od in doc.operators.items():
         table = None
-        if "rates" in od:
-            if edges is None:
-                v.fail(f"{where}.rates", "needs sp.distance_edges_m")
-            assert edges is not None
-            rd = v.obj(od["rates"], f"{where}.rates")
-            n_d = len(edges) - 1
-            per_state: list[tuple[tuple[float, ...], ...]] = []
-            for st in REGION_STATES:
-                key, raw = f"{where}.rates.{st}", v.key(rd, st, f"{where}.rates")
-                if b_edges is None:
-                    per_state.append((v.probs(raw, key, n_d),))
-                    continue
-                n_b = len(b_edges) - 1
-                if not isinstance(raw, list) or len(raw) != n_b:
-                    v.fail(key, f"expected {n_b} rows (bearing bins) of {n_d} probabilities")
-                per_state.append(
-                    tuple(v.probs(row, f"{key}[{i}]", n_d) for i, row in enumerate(raw))
-                )
-            table = RateTable(edges, tuple(per_state), b_edges or (0.0, 180.0))
-        ops.append(OperatorModel(str(name), tpr, fpr, cost, level, table))
-    return SPSensing((int(regions[0]), int(regions[1])), tuple(ops))
-
-
-class _Validator:
-    def __init__(self, label: str) -> None:
-        self.label = label
-
-    def fail(self, key: str, message: str) -> None:
-        raise CalibrationError(f"{self.label}: {key or '<root>'}: {message}")
-
-    def obj(self, value: Any, where: str) -> dict[str, Any]:
-        if not isinstance(value, dict):
-            self.fail(where, f"expected an object, got {type(value).__name__}")
-        return value
-
-    def key(self, d: dict[str, Any], key: str, where: str) -> Any:
-        if key not in d:
-            self.fail(f"{where}.{key}" if where else key, "missing")
-        return d[key]
-
-    def num(
-        self,
-        d: dict[str, Any],
-        key: str,
-        where: str,
-        lo: float | None = None,
-        hi: float | None = None,
-        open_lo: bool = False,
-    ) -> float:
-        full = f"{where}.{key}"
-        x = self.key(d, key, where)
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-            self.fail(full, f"expected a finite number, got {x!r}")
-        if lo is not None and (x < lo or (open_lo and x == lo)):
-            self.fail(full, f"must be {'>' if open_lo else '>='} {lo}, got {x}")
-        if hi is not None and x > hi:
-            self.fail(full, f"must be <= {hi}, got {x}")
-        return float(x)
-
-    def opt_num(
-        self,
-        d: dict[str, Any],
-        key: str,
-        where: str,
-        default: float,
-        lo: float | None = None,
-        hi: float | None = None,
-        open_lo: bool = False,
-    ) -> float:
-        return self.num(d, key, where, lo, hi, open_lo) if key in d else default
-
-    def edges(self, value: Any, where: str) -> tuple[float, ...]:
-        ok = (
-            isinstance(value, list)
-            and len(value) >= 2
-            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
-            and all(math.isfinite(x) and x >= 0 for x in value)
-            and all(a < b for a, b in itertools.pairwise(value))
-        )
-        if not ok:
-            self.fail(where, f"expected at least two increasing distances >= 0, got {value!r}")
-        return tuple(float(x) for x in value)
-
-    def probs(self, value: Any, where: str, n: int) -> tuple[float, ...]:
-        ok = (
-            isinstance(value, list)
-            and len(value) == n
-            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
-            and all(math.isfinite(x) and 0.0 <= x <= 1.0 for x in value)
-        )
-        if not ok:
-            self.fail(where, f"expected {n} probabilities in [0, 1], got {value!r}")
-        return tuple(float(x) for x in value)
-
-    def int_(self, d: dict[str, Any], key: str, where: str) -> int:
-        x = self.key(d, key, where)
-        if isinstance(x, bool) or not isinstance(x, int) or x <= 0:
-            self.fail(f"{where}.{key}", f"expected a positive integer, got {x!r}")
-        return int(x)
+        if od.rates is not None:
+            assert doc.distance_edges_m is not None  # SPDoc checks it
+            table = RateTable(
+                tuple(doc.distance_edges_m),
+                tuple(tuple(tuple(row) for row in rows) for rows in od.rates.rows()),
+                b_edges or (0.0, 180.0),
+            )
+        ops.append(OperatorModel(name, od.tpr, od.fpr, od.cost_units, od.level, table))
+    return SPSensing((doc.regions[0], doc.regions[1]), tuple(ops))

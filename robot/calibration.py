@@ -40,6 +40,7 @@ import numpy.typing as npt
 import pybullet as p
 
 from asppomdp.grid import Cell
+from asppomdp.sensing_schema import REGION_STATES
 from robot.bullet.backend import BulletBackend
 from robot.bullet.camera import CameraConfig, Transform
 from robot.bullet.scene import BulletScene
@@ -47,7 +48,6 @@ from robot.floorplan import range_bearing
 from robot.vision.operators import OPERATORS
 from robot.world import PlacedObject, World
 
-REGION_STATES = ("target", "distractor", "other", "empty")
 VISIBLE_MIN_PX = 20  # mask pixels for an object to count as visible (a label)
 _DIGITS = 4
 
@@ -138,14 +138,15 @@ def _label_regions(
     dists: list[float | None] = []
     for r in range(n_regions):
         here = obj_region == r
-        for state, kind in (("target", is_target), ("distractor", same), ("other", ~is_target)):
+        # target, distractor, other, in that order of precedence; else empty
+        for state, kind in zip(REGION_STATES, (is_target, same, ~is_target), strict=False):
             sel = here & kind
             if sel.any():
                 states.append(state)
                 dists.append(_r(obj_dist[sel].min()))
                 break
         else:
-            states.append("empty")
+            states.append(REGION_STATES[-1])
             dists.append(None)
     return states, dists
 

@@ -109,3 +109,14 @@ def test_plot_is_written(fitted, tmp_path):
     png = tmp_path / "cal.png"
     write_plots(doc, train, png)
     assert png.stat().st_size > 10_000
+
+
+def test_document_is_the_schema_dumped_in_its_order(fitted):
+    """The fitter builds a SensingDocument: its keys come in the schema's order, the camera
+    keeps only the fields it was given, and validating the dump gives the same document."""
+    from asppomdp.sensing_schema import validate_sensing_document
+
+    doc, _ = fitted
+    assert list(doc) == ["version", "source", "camera", "vs", "sp", "recogniser", "fit", "heldout"]
+    assert list(doc["camera"]) == list(CAMERA)
+    assert validate_sensing_document(json.loads(json.dumps(doc))).document() == doc

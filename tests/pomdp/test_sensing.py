@@ -174,3 +174,41 @@ def test_camera_regions_follow_the_pitched_pinhole():
     assert reg[0] == 7 and reg[1] == 4 and reg[2] == 1
     assert reg[3] == 3  # 0.8 m left at 2 m: left column, middle row
     assert reg[4] == -1  # behind the camera
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "key", "says"),
+    [
+        ("vs.p_max", "high", "vs.p_max", "valid number, got 'high'"),  # wrong type
+        ("camera.width_px", 320.5, "camera.width_px", "valid integer, got 320.5"),
+        ("camera.range_m", KeyError, "camera.range_m", "missing"),  # missing key
+        ("sp.operators.shape.fpr", KeyError, "sp.operators.shape.fpr", "missing"),
+        ("sp.operators.shape.fpr", 1.2, "sp.operators.shape.fpr", "less than or equal to 1"),
+        ("vs.false_positive", -0.1, "vs.false_positive", "greater than or equal to 0"),
+        ("sp.operators.features.rates.empty", [0.0, 1.5], "sp.operators.features.rates.empty[1]",
+         "less than or equal to 1, got 1.5"),
+        ("recogniser.correct", [0.8, 1.01], "recogniser.correct[1]", "less than or equal to 1"),
+        ("recogniser.confused", [0.1], "recogniser.confused", "expected 2 probabilities"),
+    ],
+)  # fmt: skip
+def test_errors_name_the_file_and_the_exact_key(tmp_path, path, value, key, says):
+    """A wrong type, a missing key and a probability out of [0, 1] are CalibrationErrors whose
+    message is ``file: dotted.key[index]: what is wrong``."""
+    doc = _v2_doc()
+    _set(doc, path, value)
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps(doc))
+    with pytest.raises(CalibrationError) as exc:
+        load_sensing_model(str(p))
+    assert str(exc.value).startswith(f"{p}: {key}: ")
+    assert says in str(exc.value)
+
+
+def test_the_packaged_default_round_trips_through_the_schema():
+    """The shipped file is a SensingDocument: dumped again, it is the same document."""
+    from importlib import resources
+
+    from asppomdp.sensing_schema import validate_sensing_document
+
+    doc = json.loads(resources.files("pomdp").joinpath("data", "sensing_default.json").read_text())
+    assert validate_sensing_document(doc).document() == doc
