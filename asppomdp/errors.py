@@ -25,6 +25,19 @@ class ScenarioError(AspPomdpError):
         return (type(self), (self.source, self.key, self.detail))
 
 
+class FloorPlanError(AspPomdpError):
+    """A floor plan's text cannot be parsed; ``key`` is ``grid`` or ``rooms.<letter>`` (the
+    scenario names it ``map.grid``, ``map.rooms.<letter>``)."""
+
+    def __init__(self, key: str, message: str) -> None:
+        self.key = key
+        self.detail = message
+        super().__init__(f"{key}: {message}")
+
+    def __reduce__(self) -> tuple[type, tuple[str, str]]:
+        return (type(self), (self.key, self.detail))
+
+
 class KBError(AspPomdpError):
     """A fact or rule file refused by the knowledge base (not an ASP constant, bad syntax...)."""
 

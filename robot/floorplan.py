@@ -17,12 +17,15 @@ The arrays the planners need are exposed read-only and typed:
 
 from __future__ import annotations
 
+import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
 
+from asppomdp.errors import FloorPlanError
 from asppomdp.grid import Cell
 
 HALLWAY = "."
@@ -43,15 +46,62 @@ class Door:
 
 @dataclass(frozen=True)
 class FloorPlan:
-    """An immutable floor plan. Build it with :func:`robot.scenario.load_scenario` or directly.
-
-    ``rows`` must already be validated (rectangular, known characters, one room per door);
-    :mod:`robot.scenario` does that and names the offending key.
+    """An immutable floor plan. Parse it from text with :meth:`parse` (as
+    :func:`robot.scenario.load_scenario` does), or build it directly from rows already valid
+    (rectangular, known characters, one room per door).
     """
 
     rows: tuple[str, ...]
     cell_size_m: float
     legend: dict[str, str] = field(hash=False)  # letter -> room name, in declaration order
+
+    @classmethod
+    def parse(
+        cls,
+        grid: str,
+        cell_size_m: float,
+        rooms: Mapping[str, str],
+        room_name: re.Pattern[str] | None = None,
+    ) -> FloorPlan:
+        """The plan of a character ``grid`` (one row a line; blank lines and the spaces
+        around a row are dropped) with ``rooms`` mapping letters to room names, in order.
+
+        Raises :class:`~asppomdp.errors.FloorPlanError` naming ``grid`` or ``rooms.<letter>``:
+        a ragged or empty grid, a character neither structural nor a room letter, a room key
+        that is not one letter, a room name used twice or not matching ``room_name``, a letter
+        with no cell, a door that does not border exactly one room.
+        """
+        rows = tuple(r.strip() for r in grid.strip("\n").splitlines() if r.strip())
+        if not rows:
+            raise FloorPlanError("grid", "the grid is empty")
+        width = len(rows[0])
+        for r, row in enumerate(rows):
+            if len(row) != width:
+                raise FloorPlanError("grid", f"row {r} has {len(row)} cells, row 0 has {width}")
+        legend = _legend(rooms, room_name)
+        used = set()
+        for r, row in enumerate(rows):
+            for c, ch in enumerate(row):
+                if ch in _STRUCTURAL:
+                    continue
+                if ch not in legend:
+                    raise FloorPlanError(
+                        "grid", f"cell ({r}, {c}) has {ch!r}, not in map.rooms or .#+="
+                    )
+                used.add(ch)
+        for letter in legend:
+            if letter not in used:
+                raise FloorPlanError(f"rooms.{letter}", "room letter has no cell in map.grid")
+        plan = cls(rows, cell_size_m, legend)
+        for r, c in zip(*np.nonzero(plan.door_mask)):
+            near = {
+                plan.room_index[r + dr, c + dc]
+                for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))
+                if 0 <= r + dr < len(rows) and 0 <= c + dc < width
+            } - {-1}
+            if len(near) != 1:
+                raise FloorPlanError("grid", f"door at ({r}, {c}) must border exactly one room")
+        return plan
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -164,6 +214,23 @@ class FloorPlan:
         r = int(np.clip(self.shape[0] - 1 - np.floor(y / s), 0, self.shape[0] - 1))
         c = int(np.clip(np.floor(x / s), 0, self.shape[1] - 1))
         return (r, c)
+
+
+def _legend(rooms: Mapping[str, str], room_name: re.Pattern[str] | None) -> dict[str, str]:
+    """``rooms`` checked: single-letter keys that are not structural, names unique and, with
+    ``room_name``, matching it."""
+    legend: dict[str, str] = {}
+    for letter, name in rooms.items():
+        key = f"rooms.{letter}"
+        if len(letter) != 1 or not letter.isalpha() or letter in _STRUCTURAL:
+            raise FloorPlanError(key, "room keys are single letters")
+        if room_name is not None and not room_name.match(name):
+            rule = room_name.pattern.removeprefix("^").removesuffix("$")
+            raise FloorPlanError(key, f"room name {name!r} is not a valid name ({rule})")
+        if name in legend.values():
+            raise FloorPlanError(key, f"room name {name!r} used twice")
+        legend[letter] = name
+    return legend
 
 
 def range_bearing(

@@ -18,11 +18,11 @@ from typing import Any, Literal
 import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from asppomdp.errors import ScenarioError
+from asppomdp.errors import FloorPlanError, ScenarioError, dotted_key
 from asppomdp.grid import Cell, distance_field
 from reasoning.hierarchy import ClassHierarchy, HierarchyError
 from robot.expectations import Expectation, ExpectTable, check_expectations
-from robot.floorplan import _STRUCTURAL, DOOR_CLOSED, DOOR_OPEN, FloorPlan
+from robot.floorplan import FloorPlan
 
 ASP_NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 MAX_OBJECTS_PER_CELL = 4
@@ -242,7 +242,7 @@ def parse_scenario(raw: Mapping[str, Any], source: str, base_dir: Path | None = 
         f = _ScenarioFile.model_validate(raw)
     except ValidationError as exc:
         err = exc.errors()[0]
-        key = _loc_to_key(err["loc"])
+        key = dotted_key(err["loc"])
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
             msg = "unknown key"
@@ -250,16 +250,6 @@ def parse_scenario(raw: Mapping[str, Any], source: str, base_dir: Path | None = 
             msg = "required key is missing"
         raise ScenarioError(source, key, msg) from None
     return _check(f, source, base_dir or Path("."))
-
-
-def _loc_to_key(loc: tuple[Any, ...]) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
-    return out or "<root>"
 
 
 def _err(source: str, key: str, msg: str) -> ScenarioError:
@@ -271,63 +261,69 @@ def _check_name(source: str, key: str, name: str, what: str) -> None:
         raise _err(source, key, f"{what} {name!r} is not a valid name ([a-z][A-Za-z0-9_]*)")
 
 
-def _check_floorplan(f: _ScenarioFile, source: str) -> FloorPlan:
-    rows = [r.strip() for r in f.map.grid.strip("\n").splitlines() if r.strip()]
-    if not rows:
-        raise _err(source, "map.grid", "the grid is empty")
-    width = len(rows[0])
-    for r, row in enumerate(rows):
-        if len(row) != width:
-            raise _err(source, "map.grid", f"row {r} has {len(row)} cells, row 0 has {width}")
-    legend: dict[str, str] = {}
-    for letter, name in f.map.rooms.items():
-        if len(letter) != 1 or not letter.isalpha() or letter in _STRUCTURAL:
-            raise _err(source, f"map.rooms.{letter}", "room keys are single letters")
-        _check_name(source, f"map.rooms.{letter}", name, "room name")
-        if name in legend.values():
-            raise _err(source, f"map.rooms.{letter}", f"room name {name!r} used twice")
-        legend[letter] = name
-    used = set()
-    for r, row in enumerate(rows):
-        for c, ch in enumerate(row):
-            if ch in _STRUCTURAL:
-                continue
-            if ch not in legend:
-                raise _err(
-                    source, "map.grid", f"cell ({r}, {c}) has {ch!r}, not in map.rooms or .#+="
-                )
-            used.add(ch)
-    for letter in legend:
-        if letter not in used:
-            raise _err(source, f"map.rooms.{letter}", "room letter has no cell in map.grid")
-    plan = FloorPlan(tuple(rows), f.map.cell_size_m, legend)
-    # each door borders exactly one room
-    for r, row in enumerate(rows):
-        for c, ch in enumerate(row):
-            if ch not in (DOOR_OPEN, DOOR_CLOSED):
-                continue
-            near = {
-                plan.room_index[r + dr, c + dc]
-                for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))
-                if 0 <= r + dr < len(rows) and 0 <= c + dc < width
-            } - {-1}
-            if len(near) != 1:
-                raise _err(source, "map.grid", f"door at ({r}, {c}) must border exactly one room")
-    return plan
-
-
 def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
-    plan = _check_floorplan(f, source)
-    rooms = plan.rooms
+    """Check the sections in this order (the first error found is the one reported), then
+    freeze them into a :class:`Scenario`."""
+    plan = _check_map(f, source)
+    hierarchy = _check_classes(f, source)
+    start = _check_robot(f, source, plan)
+    objects = _check_objects(f, source, plan, hierarchy)
+    gen = _check_generate(f, source, plan, hierarchy, objects)
+    names = _check_object_names(source, plan, hierarchy, objects, gen)
+    knowledge = _check_knowledge(f, source, base_dir, names)
+    targets = _check_targets(f, source, hierarchy, names)
+    human = _check_human(f, source)
+    sensing = _check_sensing(f, source, base_dir)
+    search = _check_search(f, source, plan)
+    expectations = check_expectations(
+        f.expect,
+        source,
+        objects=names,
+        classes=hierarchy.classes,
+        primary=hierarchy.primary,
+        rooms=plan.rooms,
+        scenario_targets_absent=bool(targets) and targets[0].absent_class is not None,
+    )
+    return Scenario(
+        source=source,
+        name=f.scenario.name,
+        seed=f.scenario.seed,
+        time_limit_units=f.scenario.time_limit,
+        floorplan=plan,
+        hierarchy=hierarchy,
+        objects=objects,
+        generate=gen,
+        knowledge=knowledge,
+        robot_start=start,
+        targets=targets,
+        human=human,
+        sensing_model=sensing,
+        search=search,
+        expectations=expectations,
+    )
+
+
+def _check_map(f: _ScenarioFile, source: str) -> FloorPlan:
+    """``[map]``: the grid and its room letters (:meth:`FloorPlan.parse`)."""
+    try:
+        return FloorPlan.parse(f.map.grid, f.map.cell_size_m, f.map.rooms, room_name=ASP_NAME)
+    except FloorPlanError as exc:
+        raise _err(source, f"map.{exc.key}", exc.detail) from None
+
+
+def _check_classes(f: _ScenarioFile, source: str) -> ClassHierarchy:
+    """``[classes]``: a tree of valid names."""
     try:
         hierarchy = ClassHierarchy.from_mapping(f.classes)
     except HierarchyError as exc:
         raise _err(source, f"classes.{exc.key}", str(exc)) from None
     for c in hierarchy.classes:
         _check_name(source, f"classes.{c}", c, "class name")
-    primary = set(hierarchy.primary)
+    return hierarchy
 
-    # robot start and reachability of every room with all doors open
+
+def _check_robot(f: _ScenarioFile, source: str, plan: FloorPlan) -> Cell:
+    """``[robot]``: a free start cell from which every room is reachable, doors all open."""
     start = f.robot.start
     if not (0 <= start[0] < plan.shape[0] and 0 <= start[1] < plan.shape[1]):
         raise _err(source, "robot.start", f"{list(start)} is outside the {plan.shape} grid")
@@ -337,10 +333,18 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     for d in plan.doors:
         all_open[d.cell] = True
     reach = distance_field(all_open, start)
-    for room in rooms:
+    for room in plan.rooms:
         if not any(reach[c] < float("inf") for c in plan.cells_of(room)):
             raise _err(source, "map.rooms", f"room {room!r} cannot be reached from robot.start")
+    return (int(start[0]), int(start[1]))
 
+
+def _check_objects(
+    f: _ScenarioFile, source: str, plan: FloorPlan, hierarchy: ClassHierarchy
+) -> tuple[ObjectSpec, ...]:
+    """``[[objects]]``: unique valid names of primary classes, each at a room cell (at most
+    :data:`MAX_OBJECTS_PER_CELL` a cell) or in a room."""
+    primary = set(hierarchy.primary)
     objects: list[ObjectSpec] = []
     per_cell: Counter[Cell] = Counter()
     names: set[str] = set()
@@ -365,18 +369,31 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
                 raise _err(source, f"{key}.cell", f"more than {MAX_OBJECTS_PER_CELL} objects")
             objects.append(ObjectSpec(o.name, o.class_, cell, None))
         else:
-            if o.room not in rooms:
+            if o.room not in plan.rooms:
                 raise _err(source, f"{key}.room", f"unknown room {o.room!r}")
             objects.append(ObjectSpec(o.name, o.class_, None, o.room))
+    return tuple(objects)
 
+
+def _check_generate(
+    f: _ScenarioFile,
+    source: str,
+    plan: FloorPlan,
+    hierarchy: ClassHierarchy,
+    objects: tuple[ObjectSpec, ...],
+) -> GenerateSpec | None:
+    """``[generate]``: names that clash with no listed object, and room for every object (the
+    listed ones and the generated ones)."""
     gen = None
     if f.generate is not None:
         gen = GenerateSpec(f.generate.per_class, f.generate.p_home, f.generate.p_share_sibling_home)
+        listed = {o.name for o in objects}
         for name in generated_names(hierarchy.primary, gen.per_class):
-            if name in names:
+            if name in listed:
                 raise _err(source, "generate", f"generated name {name} clashes with objects")
+    rooms = plan.rooms
     capacity = sum(len(plan.cells_of(r)) for r in rooms) * MAX_OBJECTS_PER_CELL
-    n_objects = len(objects) + (gen.per_class * len(primary) if gen else 0)
+    n_objects = len(objects) + (gen.per_class * len(hierarchy.primary) if gen else 0)
     if n_objects > capacity:
         raise _err(source, "objects", f"{n_objects} objects do not fit in the rooms")
     for room in rooms:
@@ -385,28 +402,41 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
         )
         if fixed > len(plan.cells_of(room)) * MAX_OBJECTS_PER_CELL:
             raise _err(source, "objects", f"room {room!r} cannot hold {fixed} objects")
+    return gen
 
-    all_names = [o.name for o in objects]
-    if gen is not None:
-        all_names += generated_names(hierarchy.primary, gen.per_class)
-    name_set = set(all_names)
+
+def _check_object_names(
+    source: str,
+    plan: FloorPlan,
+    hierarchy: ClassHierarchy,
+    objects: tuple[ObjectSpec, ...],
+    gen: GenerateSpec | None,
+) -> list[str]:
+    """Every object's name (listed, then generated), none of them also a room or a class."""
+    generated = generated_names(hierarchy.primary, gen.per_class) if gen is not None else []
     # the KB names objects, rooms and classes with one kind of constant: no name may be two
     # (the same check the KB makes when a mission is built, so validate and run agree)
-    taken = {r: "room" for r in rooms} | {c: "class" for c in hierarchy.classes}
+    taken = {r: "room" for r in plan.rooms} | {c: "class" for c in hierarchy.classes}
     for i, spec in enumerate(objects):
         if spec.name in taken:
             what = taken[spec.name]
             raise _err(source, f"objects[{i}].name", f"{spec.name!r} is also a {what} name")
-    if gen is not None:
-        for name in generated_names(hierarchy.primary, gen.per_class):
-            if name in taken:
-                raise _err(
-                    source, "generate", f"generated object {name!r} is also a {taken[name]} name"
-                )
+    for name in generated:
+        if name in taken:
+            raise _err(
+                source, "generate", f"generated object {name!r} is also a {taken[name]} name"
+            )
+    return [o.name for o in objects] + generated
 
+
+def _check_knowledge(
+    f: _ScenarioFile, source: str, base_dir: Path, names: list[str]
+) -> KnowledgeSpec:
+    """``[knowledge]``: known objects that exist, rule files that exist, facts not empty."""
     k = f.knowledge
     known = None
     if k.known is not None:
+        name_set = set(names)
         for i, n in enumerate(k.known):
             if n not in name_set:
                 raise _err(source, f"knowledge.known[{i}]", f"unknown object {n!r}")
@@ -420,7 +450,16 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     for i, fact in enumerate(k.facts):
         if not isinstance(fact, str) or not fact.strip():
             raise _err(source, f"knowledge.facts[{i}]", "empty fact")
+    return KnowledgeSpec(k.fraction, known, tuple(k.facts), tuple(rules))
 
+
+def _check_targets(
+    f: _ScenarioFile, source: str, hierarchy: ClassHierarchy, names: list[str]
+) -> tuple[TargetSpec, ...]:
+    """``[[targets]]``: an object of the world, or an absent target of a primary class; a world
+    with no object needs an absent target."""
+    primary = set(hierarchy.primary)
+    name_set = set(names)
     targets = []
     for i, t in enumerate(f.targets):
         key = f"targets[{i}]"
@@ -442,51 +481,36 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
             targets.append(TargetSpec(t.object, None))
     if not name_set and not any(t.absent_class for t in targets):
         raise _err(source, "objects", "the world has no objects and no absent target")
+    return tuple(targets)
 
+
+def _check_human(f: _ScenarioFile, source: str) -> HumanSpec:
+    """``[human]``: answer rates that sum to 1."""
     a = f.human.answers
     total = a.correct + a.unknown + a.wrong
     if abs(total - 1.0) > 1e-6:
         raise _err(source, "human.answers", f"correct + unknown + wrong = {total:g}, not 1")
-    human = HumanSpec(
+    return HumanSpec(
         f.human.presence_prob, a.correct, a.unknown, a.wrong, f.human.entropy_threshold
     )
 
+
+def _check_sensing(f: _ScenarioFile, source: str, base_dir: Path) -> str:
+    """``[sensing]``: ``default`` or a model file that exists (resolved)."""
     sensing = f.sensing.model
     if sensing != "default":
         p = (base_dir / sensing).resolve()
         if not p.is_file():
             raise _err(source, "sensing.model", f"no such sensing model file {str(p)!r}")
         sensing = str(p)
+    return sensing
 
+
+def _check_search(f: _ScenarioFile, source: str, plan: FloorPlan) -> SearchSpec:
+    """``[search]``: a found threshold above one cell's share of a uniform belief."""
     s = f.search
     if s.found_threshold <= 0.5 / max(1, plan.passable.sum()):
         raise _err(source, "search.found_threshold", "threshold too low to be meaningful")
-    search = SearchSpec(
+    return SearchSpec(
         s.policy, s.merge, s.existence, s.found_threshold, s.absent_threshold, s.travel_cost
-    )
-    expectations = check_expectations(
-        f.expect,
-        source,
-        objects=all_names,
-        classes=hierarchy.classes,
-        primary=hierarchy.primary,
-        rooms=rooms,
-        scenario_targets_absent=bool(targets) and targets[0].absent_class is not None,
-    )
-    return Scenario(
-        source=source,
-        name=f.scenario.name,
-        seed=f.scenario.seed,
-        time_limit_units=f.scenario.time_limit,
-        floorplan=plan,
-        hierarchy=hierarchy,
-        objects=tuple(objects),
-        generate=gen,
-        knowledge=KnowledgeSpec(k.fraction, known, tuple(k.facts), tuple(rules)),
-        robot_start=(int(start[0]), int(start[1])),
-        targets=tuple(targets),
-        human=human,
-        sensing_model=sensing,
-        search=search,
-        expectations=expectations,
     )
