@@ -127,7 +127,7 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
     ops = {o.name: o for o in sensing.sp.operators}
 
     def p_positive(operator: str, state: str, distance_m: float, bearing_deg: float) -> float:
-        return float(ops[operator].p_positive(state, distance_m, bearing_deg))
+        return ops[operator].p_positive_at(state, distance_m, bearing_deg)
 
     rec = sensing.recogniser
     return GridSensing(

@@ -40,6 +40,7 @@ negative observation from ever raising the belief of the viewed set.
 
 from __future__ import annotations
 
+import bisect
 import json
 import math
 from dataclasses import dataclass
@@ -141,6 +142,13 @@ def _bin(edges: tuple[float, ...], distance_m: npt.ArrayLike) -> npt.NDArray[np.
     return np.where(np.isnan(d), 0, np.clip(i, 0, n - 1))
 
 
+def _bin_at(edges: tuple[float, ...], x: float) -> int:
+    """:func:`_bin` of one value, without arrays (the grid backend asks one at a time)."""
+    if x != x:  # NaN
+        return 0
+    return min(max(bisect.bisect_right(edges, x) - 1, 0), len(edges) - 2)
+
+
 @lru_cache(maxsize=64)
 def _edges(edges: tuple[float, ...]) -> npt.NDArray[np.float64]:
     return np.asarray(edges, dtype=np.float64)
@@ -173,6 +181,13 @@ class RateTable:
     ) -> npt.NDArray[np.float64]:
         return self.rates_by_state(distance_m, bearing_deg)[REGION_STATES.index(state)]
 
+    def rate_at(self, state: str, distance_m: float, bearing_deg: float = 0.0) -> float:
+        """:meth:`rate` at one place, as a float."""
+        by_bearing = self.rates[REGION_STATES.index(state)]
+        return by_bearing[_bin_at(self.bearing_edges_deg, abs(bearing_deg))][
+            _bin_at(self.edges_m, distance_m)
+        ]
+
 
 @dataclass(frozen=True)
 class OperatorModel:
@@ -200,6 +215,14 @@ class OperatorModel:
             return np.full(d.shape, self.tpr)
         return np.full(d.shape, self.fpr)
 
+    def p_positive_at(self, state: str, distance_m: float, bearing_deg: float = 0.0) -> float:
+        """:meth:`p_positive` at one place, as a float (no arrays: the grid backend's call)."""
+        if self.rates is not None:
+            return self.rates.rate_at(state, distance_m, bearing_deg)
+        if state == "target" or (state == "distractor" and self.level == "class"):
+            return self.tpr
+        return self.fpr
+
     def p_positive_states(
         self, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0
     ) -> npt.NDArray[np.float64]:
@@ -221,7 +244,7 @@ class RecogniserModel:
 
     def rates(self, distance_m: float) -> tuple[float, float, float]:
         """``(correct, confused, precision)`` at ``distance_m``."""
-        b = int(_bin(self.edges_m, distance_m))
+        b = _bin_at(self.edges_m, distance_m)
         return self.correct[b], self.confused[b], self.precision[b]
 
 

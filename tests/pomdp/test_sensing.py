@@ -212,3 +212,24 @@ def test_the_packaged_default_round_trips_through_the_schema():
 
     doc = json.loads(resources.files("pomdp").joinpath("data", "sensing_default.json").read_text())
     assert validate_sensing_document(doc).document() == doc
+
+
+def test_the_scalar_rate_is_the_vector_rate_everywhere():
+    """``p_positive_at`` (the grid backend's one-value call) gives exactly ``p_positive``'s value
+    for every operator and state of the shipped model, at bin edges, between them, beyond both
+    ends, with NaN, and with negative bearings; so does the recogniser's bin."""
+    from pomdp.sensing import _bin, _bin_at
+
+    model = load_sensing_model()
+    rng = np.random.default_rng(3)
+    for op in model.sp.operators:
+        edges = op.rates.edges_m if op.rates is not None else (0.0, 1.0)
+        dists = [*edges, *(e + 1e-9 for e in edges), -1.0, 0.0, 50.0, math.nan,
+                 *rng.uniform(0, 6, 40)]  # fmt: skip
+        for state in ("target", "distractor", "other", "empty"):
+            for d in dists:
+                for th in (0.0, -25.0, 25.0, 179.0, *rng.uniform(-60, 60, 3)):
+                    want = float(op.p_positive(state, d, th))
+                    assert op.p_positive_at(state, float(d), float(th)) == want
+        for d in dists:
+            assert _bin_at(edges, float(d)) == int(_bin(edges, d))
