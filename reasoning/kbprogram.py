@@ -7,7 +7,6 @@ nothing of provenance or conflicts policy (that is :mod:`reasoning.kb`).
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -21,10 +20,10 @@ from reasoning.hierarchy import ClassHierarchy
 from reasoning.signature import (
     CARRIED_KINDS,
     CARRY_PARTS,
-    FLUENTS,
     HOLDS,
     INTERNAL_PREDICATES,
     KINDS,
+    OBSERVED_NOT,
     STATIC_PARTS,
     STEP,
     TELLABLE_BY,
@@ -128,6 +127,22 @@ _NAMING_PARTS: dict[str, str] = {
 }
 
 
+def _by_kinds(
+    names: Iterable[tuple[str, tuple[str, ...]]],
+) -> dict[Kind, list[tuple[StepAtom, clingo.Symbol]]]:
+    """``(key, fluent)`` of each named fluent under both polarities, by kind; the symbols from
+    the process's table."""
+    F, made = clingo.Function, _FLUENTS_MADE
+    out: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {}
+    for n, args in names:
+        fluent = made.get((n, args))
+        if fluent is None:
+            fluent = made.put((n, args), F(n, [F(a) for a in args]))
+        for pos in (True, False):
+            out.setdefault((n, pos), []).append(((n, args, pos), fluent))
+    return out
+
+
 def _fact_part(external: clingo.Symbol) -> Part:
     """The part declaring one told external: ``told_in(o,r,t)`` -> ``fact_in(o, r, t)``."""
     return (TOLD_PART[external.name], external.arguments)
@@ -185,7 +200,11 @@ class KBProgram:
         self._literals: dict[clingo.Symbol, int] = {}
         self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         self._cautious_mode: bool | None = None  # the solve configuration set last
-        self._fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        # the fluents each read tests, by kind (_fluents_of); None: to be built again
+        self._static_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._told_in: set[tuple[str, str]] = set()  # (object, room) of every told in-fact
         self._ctl = self._new_control()
 
     def _new_control(self) -> clingo.Control:
@@ -259,14 +278,15 @@ class KBProgram:
         ``observed/2``, ``observed_not/2``), from one solve: what a window starting at
         ``step + 1`` carries. Only for a program with one answer set (no rule files)."""
         number, F = clingo.Number(step), clingo.Function
-        fluents = self._fluent_symbols()
         candidates: list[tuple[Carried, clingo.Symbol]] = []
         for pred, kind in CARRIED_KINDS:
             if pred in (HOLDS, "-" + HOLDS):
                 name, positive = HOLDS, pred == HOLDS
             else:
                 name, positive = pred, True
-            for _, fluent in fluents[kind]:
+            # observed_not(in(O,R)) comes from told "not here" facts: the wide in/2 list
+            source = self._fluents_of((kind[0], False) if pred == OBSERVED_NOT else kind)
+            for _, fluent in source:
                 candidates.append(((pred, fluent), F(name, [fluent, number], positive)))
         found: list[list[Carried]] = []
 
@@ -305,19 +325,30 @@ class KBProgram:
         parts += [(STEP, [clingo.Number(t)]) for t in range(self.horizon + 1, horizon + 1)]
         self._ground(parts)
         named = {"object": set(objects), "class": set(classes)}
+        told_in = set()
         for name, args in parts:
             sort = _NAMING_PARTS.get(name)
             if sort is not None:
                 named[sort].add(args[0].name)
+            if name == TOLD[("in", False)].part:
+                told_in.add((args[0].name, args[1].name))
         named_objects, named_classes = named["object"], named["class"]
         if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
-            self._fluents = None  # more fluents can hold now: read them too
-            self._step_symbols = {}
+            self._in_fluents = None  # more fluents can hold now: read them too
+            self._forget_steps(("in", False), ("in", True))
             self._named_objects |= named_objects
             self._named_classes |= named_classes
+        if not (told_in <= self._told_in and objects <= self.tellable_objects):
+            self._told_in_fluents = None
+            self._forget_steps(("in", True))
+            self._told_in |= told_in
         self.tellable_objects |= objects
         self.tellable_classes |= classes
         self.horizon = horizon
+
+    def _forget_steps(self, *kinds: Kind) -> None:
+        """Drop the step symbols built for ``kinds`` (their fluents changed)."""
+        self._step_symbols = {k: v for k, v in self._step_symbols.items() if k[1] not in kinds}
 
     def has_external(self, sym: clingo.Symbol) -> bool:
         atom = self._ctl.symbolic_atoms[sym]
@@ -336,33 +367,39 @@ class KBProgram:
         """Free (``None``: assumed true at solves), or fix a told external's truth value."""
         self._ctl.assign_external(sym, value)  # None is free (TruthValue.Free would read as True)
 
-    def _fluent_symbols(self) -> dict[Kind, list[tuple[StepAtom, clingo.Symbol]]]:
-        """Every fluent that can hold at some step, by kind, built once per program: ``in/2`` of
-        the objects that can have in-atoms (named by a told external, or of a class below
-        one), ``exists/2`` of every class, ``accessible/1`` of every room."""
-        if self._fluents is None:
-            st, F = self.statics, clingo.Function
+    def _fluents_of(self, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
+        """Every fluent of ``kind`` that can hold at some step, as ``(key, fluent)``:
+
+        * ``exists/2`` of every class and ``accessible/1`` of every room (built once);
+        * ``in/2`` of the objects that can have in-atoms (named by a told external, or of a
+          class below one), in every room, for ``-holds(in(O,R),I)``;
+        * for ``holds(in(O,R),I)`` without rule files, only the pairs told (a positive in-atom
+          comes from a told fact and inertia alone) and the tellable objects in every room: on
+          a floor of 300 objects and 30 rooms a fortieth of the first list, and this is the kind
+          every step reads. With rule files, which may derive in-atoms, the first list.
+        """
+        name, positive = kind
+        if name != "in":
+            if self._static_fluents is None:
+                st = self.statics
+                self._static_fluents = _by_kinds(
+                    [("exists", (c, r)) for c in st.classes for r in st.rooms]
+                    + [("accessible", (r,)) for r in st.rooms]
+                )
+            return self._static_fluents.get(kind, [])
+        if positive and not self.rule_files:
+            if self._told_in_fluents is None:
+                pairs = set(self._told_in) | {
+                    (o, r) for o in self.tellable_objects for r in self.statics.rooms
+                }
+                self._told_in_fluents = _by_kinds([("in", p) for p in sorted(pairs)])
+            return self._told_in_fluents.get(kind, [])
+        if self._in_fluents is None:
+            st = self.statics
             below = {c for c in st.classes if self._has_tellable_ancestor(c)}
-            domain: dict[str, Sequence[str]] = {
-                "object": [o for o, c in st.objects if o in self._named_objects or c in below],
-                "class": st.classes,
-                "room": st.rooms,
-            }
-            names = [
-                (n, args)
-                for n, sorts in FLUENTS.items()
-                for args in itertools.product(*(domain[sort] for sort in sorts))
-            ]
-            fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {k: [] for k in KINDS}
-            made = _FLUENTS_MADE  # a fluent's symbol never changes: built once per process
-            for n, args in names:
-                fluent = made.get((n, args))
-                if fluent is None:
-                    fluent = made.put((n, args), F(n, [F(a) for a in args]))
-                for pos in (True, False):
-                    fluents[(n, pos)].append(((n, args, pos), fluent))
-            self._fluents = fluents
-        return self._fluents
+            objects = [o for o, c in st.objects if o in self._named_objects or c in below]
+            self._in_fluents = _by_kinds([("in", (o, r)) for o in objects for r in st.rooms])
+        return self._in_fluents.get(kind, [])
 
     def _has_tellable_ancestor(self, cls: str) -> bool:
         parent = self.statics.parent
@@ -381,7 +418,7 @@ class KBProgram:
             F, number, pos = clingo.Function, clingo.Number(step), kind[1]
             made = _HOLDS_MADE
             cached = []
-            for key, fl in self._fluent_symbols()[kind]:
+            for key, fl in self._fluents_of(kind):
                 sym = made.get((fl, step, pos))
                 if sym is None:
                     sym = made.put((fl, step, pos), F(HOLDS, [fl, number], pos))
