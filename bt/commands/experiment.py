@@ -43,6 +43,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", metavar="DIR", help="result folder")
     p.add_argument("--resume", action="store_true", help="go on with the stopped run in --out "
                    "(its checkpoint.jsonl): run only the trials it lacks")  # fmt: skip
+    p.add_argument("--report-done", action="store_true", help="with --resume: run nothing; "
+                   "write the results of each experiment whose trials are all in the checkpoint "
+                   "(a run still going, or stopped) and say what the others lack")  # fmt: skip
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -93,7 +96,11 @@ def run(args: argparse.Namespace) -> int:
             f"--out: {checkpoint.path} holds a stopped run: add --resume to go on with it, or "
             "choose another folder"
         )
+    if args.report_done and not args.resume:
+        raise AspPomdpError("--report-done: only with --resume (it reads the run's checkpoint)")
     done = checkpoint.load(all_specs) if args.resume else {}
+    if args.report_done:
+        return _report_done(plan, done, out, args)
     remaining = [s for s in all_specs if spec_key(s) not in done]
     if done:
         print(f"{label}: resuming, {len(done)} of {len(all_specs)} trials already done",
@@ -152,6 +159,32 @@ def run(args: argparse.Namespace) -> int:
         for summary in summaries:
             _print(summary)
         print(f"all: {len(all_specs)} trials in {wall:.0f} s; index: {index['files']['md']}")
+    return 0
+
+
+def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) -> int:
+    """``--report-done``: the results of every experiment the checkpoint holds whole; the
+    checkpoint is left as it is (the run may still be going)."""
+    from bt.experiments.checkpoint import spec_key
+
+    meta = {"seed0": args.seed, "executor": args.executor, "jobs": args.jobs, "partial_run": True}
+    entries = []
+    for exp, trials, specs in plan:
+        keys = [spec_key(s) for s in specs]
+        have = sum(k in done for k in keys)
+        entry: dict = {"experiment": exp.name, "trials": len(keys), "done": have}
+        if have == len(keys):
+            folder = out / exp.name if args.name == "all" else out
+            rows = [done[k] for k in keys]
+            entry["files"] = _write(exp, rows, folder, trials, args.scenario, meta, None)["files"]
+        entries.append(entry)
+    if args.json:
+        print_json({"experiments": entries, "out": str(out)})
+    else:
+        for e in entries:
+            state = f"written to {Path(e['files']['summary']).parent}" if "files" in e else (
+                f"{e['trials'] - e['done']} trials to go")  # fmt: skip
+            print(f"{e['experiment']}: {e['done']}/{e['trials']} trials done, {state}")
     return 0
 
 

@@ -94,3 +94,27 @@ def test_rows_of_other_settings_are_not_taken_for_this_run(tmp_path, capsys):
     assert "1 rows of other trials left out" in captured.err
     assert "resumed_trials" not in json.loads(captured.out)
     assert {r["seed"] for r in _rows(out)} == {"0", "1"}
+
+
+def test_report_done_writes_the_complete_experiments_of_a_stopped_run(tmp_path, capsys):
+    """``--report-done`` runs nothing: the experiment whose trials are all in the checkpoint gets
+    its CSV, summary and plot (the same as a whole run's); the other is reported with what it
+    lacks; the checkpoint stays."""
+    argv = ["experiment", "all", "--trials", "1", "--robot-trials", "1", "--scenario", "apartment"]
+    out = tmp_path / "run"
+    specs = EXPERIMENTS["h1-asp"].specs(1, 0, "apartment")
+    checkpoint = Checkpoint(out)
+    for spec in specs:
+        checkpoint.append(spec, run_trial(spec))
+    checkpoint.close()
+    before = (out / FILE).read_bytes()
+    assert main([*argv, "--out", str(out), "--resume", "--report-done", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    by = {e["experiment"]: e for e in doc["experiments"]}
+    assert by["h1-asp"]["done"] == by["h1-asp"]["trials"] == len(specs)
+    assert (out / "h1-asp" / "h1-asp.png").read_bytes()[:4] == b"\x89PNG"
+    assert len(_rows(out / "h1-asp")) == len(specs)
+    assert by["merging"]["done"] == 0 and "files" not in by["merging"]
+    assert not (out / "merging").exists()
+    assert (out / FILE).read_bytes() == before
+    assert main([*argv, "--out", str(out), "--report-done"]) == 2  # needs --resume
