@@ -12,7 +12,6 @@ seen, a closed door, an answer) is told to the KB as one batch at a new KB step
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -23,11 +22,11 @@ import numpy.typing as npt
 
 from asppomdp.grid import Cell
 from bt.knowledge import KBFacts, MissionKB
-from pomdp.existence import ExistenceTracker, termination
+from pomdp.existence import termination
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.human import HumanRates, Question, SimulatedHuman, choose_question, normalized_entropy
-from pomdp.merging import Merger, make_merger
 from pomdp.policies import NoActionError, Policy, make_policy
+from pomdp.search_state import SearchState
 from pomdp.sensing import SensingModel
 from pomdp.sp_pomdp import (
     SceneContext,
@@ -41,7 +40,7 @@ from pomdp.sp_pomdp import (
     vs_to_sp_belief,
 )
 from pomdp.visibility import VSAction
-from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
+from pomdp.vs_pomdp import TimeModel, VSObservation
 from reasoning.priors import Prior
 from robot.backend import Backend, Navigation, NavStatus, Scene
 from robot.floorplan import FloorPlan, range_bearing
@@ -127,16 +126,11 @@ class Mission:
         self.sp_config = SPConfig.from_sensing(sensing.sp)
         self.human = SimulatedHuman(config.human_rates, streams.human, self.plan.rooms)
         self.inaccessible: frozenset[str] = frozenset()
-        self.grid = self._grid()
-        self.vs = VSPomdp(self.grid, sensing, self.time_model)
-        self.merger: Merger = make_merger(config.merge, self.grid)
-        self.belief: FloatArray = self.grid.uniform_belief()
-        # the belief updated by observations alone, from uniform (DESIGN 6's merging)
-        self.evidence: FloatArray = self.grid.uniform_belief()
-        self.existence = ExistenceTracker(0.0, sensing.vs.false_positive, _mode(config.existence))
+        self.search = SearchState(
+            self._grid(), sensing, self.time_model, config.merge, config.existence
+        )
         self.facts: KBFacts | None = None
         self.prior: Prior | None = None
-        self._absent_prior: float | None = None
         self.kb_dirty = False
         # bookkeeping for the outcome
         self.time_units = 0.0
@@ -169,14 +163,10 @@ class Mission:
         self._distance_of_state: np.ndarray | None = None
         self._bearing_of_state: np.ndarray | None = None
         self._info_value = self.sp_config.info_value
-        # log-odds evidence, per state, that a cell holds a sibling of the target (it persists:
-        # a sibling seen once explains the next look's class-level hits)
-        self._sibling_log_odds: FloatArray = np.zeros(self.grid.n_states)
         self._sibling_p: FloatArray | None = None
         self._last_sp: tuple[SPAction, bool] | None = None
         self.observation: VSObservation | None = None
         self._answered_access: set[str] = set()
-        self._views_taken: list[tuple[Cell, Cell]] = []
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
@@ -184,32 +174,12 @@ class Mission:
         return search_grid(self.plan, self.plan.walls, self.inaccessible)
 
     def _set_inaccessible(self, rooms: frozenset[str]) -> None:
-        """Rebuild the search space when the set of inaccessible rooms changes."""
+        """Rebase the search when the set of inaccessible rooms changes."""
         if rooms == self.inaccessible:
             return
-        old_grid = self.grid
         self.inaccessible = rooms
-        self.grid = self._grid()
-        self.vs = VSPomdp(self.grid, self.sensing, self.time_model)
-        for vp, cell in self._views_taken:
-            self.vs.mark_taken(vp, cell)
-        # cells of a room that became accessible again start from an even share, so combining
-        # with the prior (which only rescales rooms) can give them mass
-        reopened = self.grid.from_map(~old_grid.state_mask & self.grid.state_mask) > 0
-        self.evidence = self._carry_over(old_grid, self.evidence, reopened)
-        self.belief = self._carry_over(old_grid, self.belief, reopened)
-        self._sibling_log_odds = self.grid.from_map(old_grid.to_map(self._sibling_log_odds))
-        self.merger = make_merger(self.config.merge, self.grid)
+        self.search.rebase(self._grid())
         self.events.append({"step": self.kb.step, "event": "rooms", "inaccessible": sorted(rooms)})
-
-    def _carry_over(
-        self, old_grid: SearchGrid, belief: FloatArray, reopened: npt.NDArray[np.bool_]
-    ) -> FloatArray:
-        """``belief`` on the old grid as a belief on the new one (reopened cells: 1/N each)."""
-        out = self.grid.from_map(old_grid.to_map(belief))
-        out[reopened] = 1.0 / self.grid.n_states
-        total = float(out.sum())
-        return out / total if total > 0 else self.grid.uniform_belief()
 
     # ------------------------------------------------------------------ KB, prior, merge
     def query_kb(self) -> KBFacts:
@@ -225,39 +195,16 @@ class Mission:
         self.kb_dirty = False
         return self.prior
 
-    def _room_prior(self) -> FloatArray:
-        assert self.prior is not None
-        p = self.prior.dirichlet.copy()
-        acc = np.array(self.grid.accessible, dtype=bool)
-        p[~acc] = 0.0
-        return p / p.sum() if p.sum() > 0 else np.where(acc, 1.0 / max(1, acc.sum()), 0.0)
-
     def merge_prior(self) -> None:
         assert self.prior is not None
-        room_prior = self._room_prior()
-        # every strategy, at the start and at every revision: the evidence-only belief with the
-        # current prior (DESIGN 6), so no evidence counts twice and none is lost
-        self.belief = self.merger.combine(self.evidence, room_prior, self.prior.alpha0)
-        self._reprior_absent(self.prior.p_absent)
+        self.search.merge(self.prior.dirichlet, self.prior.alpha0, self.prior.p_absent)
         if self._heard_pending:
             self._heard_rooms, self._heard_pending = self.room_belief(), False
-
-    def _reprior_absent(self, new_prior: float) -> None:
-        """Swap the prior part of p(¬E), keeping the evidence gathered since (as an odds ratio)."""
-        if self.config.existence == "off":
-            return
-        if self._absent_prior is None:
-            self.existence.reset(new_prior)
-        else:
-            evidence = _odds(self.existence.p_absent) / max(_odds(self._absent_prior), 1e-300)
-            o = _odds(new_prior) * evidence
-            self.existence.reset(o / (1.0 + o) if math.isfinite(o) else 1.0)
-        self._absent_prior = new_prior
 
     # ------------------------------------------------------------------ human feedback
     def room_belief(self) -> FloatArray:
         """The belief's mass in each room of the plan (``grid.room_names`` order)."""
-        return self.grid.room_probs(self.belief)
+        return self.search.room_belief()
 
     def belief_moved(self) -> float | None:
         """Total variation between the room belief now and once the last "where" answer was
@@ -278,7 +225,7 @@ class Mission:
         answered, the human is asked again only when the room belief has moved by more than
         ``reask_tv`` since, or to confirm a room found closed (asked once per room). Pure:
         ``present`` is what :meth:`look_for_human` drew."""
-        h = normalized_entropy(self.belief)
+        h = normalized_entropy(self.search.belief)
         need = present and h > self.config.entropy_threshold
         reason = (
             f"human {'near' if present else 'away'}, H/lnN={h:.2f} "
@@ -296,7 +243,7 @@ class Mission:
         # a room found closed is doubtful until a human has answered for it once
         doubtful = sorted(self.kb.closed_rooms_seen - self._answered_access)
         room_prior = self.prior.dirichlet if self.prior is not None else None
-        q = choose_question(self.belief, self.grid, doubtful, room_prior)
+        q = choose_question(self.search.belief, self.search.grid, doubtful, room_prior)
         if q.kind == "where":
             truth: str | bool | None = (
                 self.world.object(self.target.name).room if self.target.present else None
@@ -343,7 +290,9 @@ class Mission:
     def select_action(self) -> VSAction | None:
         t0 = time.perf_counter()
         try:
-            action = self.policy.choose(self.belief, self.backend.robot_cell(), self.vs)
+            action = self.policy.choose(
+                self.search.belief, self.backend.robot_cell(), self.search.vs
+            )
         except NoActionError:
             action = None
         self.planning_s += time.perf_counter() - t0
@@ -360,8 +309,8 @@ class Mission:
         """Time units a nat of information is worth now: the chosen look's time over its
         expected information (clipped to [1, 50]); the SP runs an operator when what it teaches
         beats that rate."""
-        gain = float(self.vs.info_gain(self.belief)[k])
-        t = float(self.vs.action_times(self.backend.robot_cell())[k])
+        gain = float(self.search.vs.info_gain(self.search.belief)[k])
+        t = float(self.search.vs.action_times(self.backend.robot_cell())[k])
         if not np.isfinite(t) or gain <= 1e-9:
             return 50.0
         return float(np.clip(t / gain, 1.0, 50.0))
@@ -406,17 +355,15 @@ class Mission:
     def start_scene(self, viewpoint: Cell, look_at: Cell) -> None:
         """Face ``look_at`` from ``viewpoint`` (the action on the blackboard) and start the SP."""
         self.scene = self.backend.observe(look_at)
-        view = (viewpoint, look_at)
-        self._views_taken.append(view)
-        self.vs.mark_taken(*view)
-        region = self.scene.region_of_cells(self.grid.state_cells)
+        self.search.mark_taken(viewpoint, look_at)
+        region = self.scene.region_of_cells(self.search.grid.state_cells)
         self._region_of_state = region
         pose = self.backend.robot_pose()
         dist, bearing = range_bearing(
-            (pose.x, pose.y), pose.yaw, self.plan.cell_centers_xy(self.grid.state_cells)
+            (pose.x, pose.y), pose.yaw, self.plan.cell_centers_xy(self.search.grid.state_cells)
         )
         self._distance_of_state, self._bearing_of_state = dist, np.abs(bearing)
-        b0 = vs_to_sp_belief(self.belief, region, self.sp_config.n_regions)
+        b0 = vs_to_sp_belief(self.search.belief, region, self.sp_config.n_regions)
         self.sp = SceneProcessor(
             self.sp_config, b0, self.scene_context(region), info_value=self._info_value
         )
@@ -430,7 +377,7 @@ class Mission:
         n_r = self.sp_config.n_regions
         inside = region >= 0
         d = self._distance_of_state
-        w = self.belief + 1e-9
+        w = self.search.belief + 1e-9
         num = np.bincount(region[inside], (w * d)[inside], n_r)[:n_r]
         den = np.bincount(region[inside], w[inside], n_r)[:n_r]
         dist = np.where(den > 0, num / np.maximum(den, 1e-300), 2.0)
@@ -438,7 +385,7 @@ class Mission:
         num_b = np.bincount(region[inside], (w * self._bearing_of_state)[inside], n_r)[:n_r]
         bearing = np.where(den > 0, num_b / np.maximum(den, 1e-300), 0.0)
         same, other = self._expected_objects_per_state()
-        q = sibling_probability(same, self._sibling_log_odds)
+        q = sibling_probability(same, self.search.sibling_log_odds)
         self._sibling_p = q
         return SceneContext(dist, region_clutter_prior(region, q, other, n_r), bearing)
 
@@ -447,7 +394,7 @@ class Mission:
         those the KB places, in their rooms; the others spread over the accessible rooms (by
         the class's ASP prior for the target's class, evenly for the rest), each room's share
         spread evenly over its cells."""
-        grid = self.grid
+        grid = self.search.grid
         n_rooms = len(grid.room_names)
         room_of_state = grid.state_room
         cells_per_room = np.bincount(room_of_state, minlength=n_rooms).astype(float)
@@ -523,13 +470,10 @@ class Mission:
         )
         obs = VSObservation(obs.detected, obs.confidence, obs.region_states, lik)
         if self._sibling_p is not None:
-            self._sibling_log_odds += sibling_evidence(
+            self.search.sibling_log_odds += sibling_evidence(
                 self._region_of_state, self._sibling_p, self.sp.distractor_ratio()
             )
-        if self.config.existence != "off":
-            self.existence.observe(self.vs, self.belief, k, obs)
-        self.belief, _ = self.vs.update(self.belief, k, obs)
-        self.evidence, _ = self.vs.update(self.evidence, k, obs)
+        self.search.observe(k, obs)
         self.observation = obs
         self.time_units += self.time_model.action_units + self.sp.cost_units
         self.operator_units += self.sp.cost_units
@@ -575,17 +519,17 @@ class Mission:
     # ------------------------------------------------------------------ termination
     @property
     def p_absent(self) -> float:
-        return 0.0 if self.config.existence == "off" else self.existence.p_absent
+        return self.search.p_absent
 
     def check_termination(self) -> str | None:
         if self.outcome is not None:
             return self.outcome
         t = termination(
-            self.belief,
+            self.search.belief,
             self.p_absent,
             self.config.found_threshold,
             self.config.absent_threshold,
-            self.grid,
+            self.search.grid,
         )
         if t is not None:
             self.outcome = t.outcome
@@ -597,8 +541,8 @@ class Mission:
             and self.time_units >= self.config.time_limit_units
         ) or self.steps + self.failed_steps >= self.config.max_steps:
             self.outcome = "absent" if self.config.absent_at_time_limit else "timeout"
-        if self.outcome in ("timeout",) and self.belief.size:
-            self.claimed_cell = self.grid.cell_of_state(int(np.argmax(self.belief)))
+        if self.outcome in ("timeout",) and self.search.belief.size:
+            self.claimed_cell = self.search.grid.cell_of_state(int(np.argmax(self.search.belief)))
         return self.outcome
 
     def _tell_found(self, cell: Cell, probability: float) -> None:
@@ -609,7 +553,7 @@ class Mission:
 
     # ------------------------------------------------------------------ views for the tree
     def belief_map(self) -> FloatArray:
-        return self.grid.to_map(self.belief)
+        return self.search.grid.to_map(self.search.belief)
 
     def blackboard_value(self, key: str) -> Any:
         if key == "belief":
@@ -666,11 +610,3 @@ def search_grid(
         plan.rooms,
         inaccessible=sorted(inaccessible),
     )
-
-
-def _mode(existence: str) -> Any:
-    return "exact" if existence == "exact" else "paper"
-
-
-def _odds(p: float) -> float:
-    return math.inf if p >= 1.0 else p / (1.0 - p)

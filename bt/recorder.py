@@ -264,8 +264,8 @@ class ViewRecorder:
         m = self.mission
         a = m.action
         assert a is not None
-        states = m.vs.actions.view_states(a.index)
-        cells = m.grid.state_cells[states]
+        states = m.search.vs.actions.view_states(a.index)
+        cells = m.search.grid.state_cells[states]
         return {
             "viewpoint": list(a.viewpoint_cell),
             "look_at": list(a.target_cell),

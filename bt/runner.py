@@ -277,7 +277,7 @@ def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, An
         "decisions": m.decisions,
         "planning_s_per_decision": round(m.planning_s / max(1, m.decisions), 9),
         "p_absent": round(m.p_absent, 6),
-        "belief_max": round(float(m.belief.max()) if m.belief.size else 0.0, 6),
+        "belief_max": round(float(m.search.belief.max()) if m.search.belief.size else 0.0, 6),
         "policy": m.config.policy,
         "merge": m.config.merge,
         "existence": m.config.existence,
@@ -291,11 +291,11 @@ def _shortest_view_path_m(run: MissionRun, true_cell: list[int] | None) -> float
     if true_cell is None:
         return 0.0
     m = run.mission
-    grid = m.grid
+    grid = m.search.grid
     cell = (true_cell[0], true_cell[1])
     if not grid.state_mask[cell]:
         return 0.0
-    acts = m.vs.actions
+    acts = m.search.vs.actions
     ks = acts.actions_for_target(grid.state_index(cell))
     if ks.size == 0:
         return 0.0

@@ -114,9 +114,10 @@ def _progress_printer():
         if now - last[0] < 0.5 and mission.outcome is None:
             return
         last[0] = now
+        belief = mission.search.belief
         sys.stderr.write(
             f"\rtick {ticks:5d}  actions {mission.steps:3d}  time {mission.time_units:6.1f}  "
-            f"belief max {float(mission.belief.max()) if mission.belief.size else 0:.2f}  "
+            f"belief max {float(belief.max()) if belief.size else 0:.2f}  "
             f"p(absent) {mission.p_absent:.2f}"
         )
         sys.stderr.flush()

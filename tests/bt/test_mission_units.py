@@ -26,25 +26,25 @@ def mission():
 def test_inaccessible_room_leaves_the_search_and_can_come_back(mission):
     """Closing the lab drops its cells from the states; reopening gives them mass again."""
     m = mission
-    n = m.grid.n_states
+    n = m.search.grid.n_states
     m._set_inaccessible(frozenset({"lab"}))
-    assert m.grid.n_states == n - 25
-    assert m.belief.sum() == pytest.approx(1.0)
+    assert m.search.grid.n_states == n - 25
+    assert m.search.belief.sum() == pytest.approx(1.0)
     m.merge_prior()  # the prior merged while the lab was closed gave it nothing
     m._set_inaccessible(frozenset())
-    lab = m.grid.room_names.index("lab")
-    assert m.grid.room_probs(m.belief)[lab] > 0
+    lab = m.search.grid.room_names.index("lab")
+    assert m.search.grid.room_probs(m.search.belief)[lab] > 0
     m.merge_prior()  # dividing out the old factor must not wipe the reopened room
-    assert m.grid.room_probs(m.belief)[lab] > 0.01
-    assert m.belief.sum() == pytest.approx(1.0)
+    assert m.search.grid.room_probs(m.search.belief)[lab] > 0.01
+    assert m.search.belief.sum() == pytest.approx(1.0)
 
 
 def test_remerge_does_not_count_the_prior_twice(mission):
     """Merging the same prior again after a (no-op) revision leaves the belief unchanged."""
     m = mission
-    before = m.belief.copy()
+    before = m.search.belief.copy()
     m.merge_prior()
-    np.testing.assert_allclose(m.belief, before, atol=1e-12)
+    np.testing.assert_allclose(m.search.belief, before, atol=1e-12)
 
 
 @pytest.mark.parametrize("merge", ["bayesian", "none", "trust", "dirichlet"])
@@ -57,16 +57,18 @@ def test_no_strategy_loses_or_recounts_evidence_at_a_revision(merge):
     m = run.mission
     while m.steps < 3:  # some search steps: looks, their observations
         run.tree.tick()
-    assert not np.allclose(m.evidence, m.grid.uniform_belief())
+    assert not np.allclose(m.search.evidence, m.search.grid.uniform_belief())
     m.merge_prior()
-    once = m.belief.copy()
+    once = m.search.belief.copy()
     m.merge_prior()
     m.merge_prior()
-    np.testing.assert_allclose(m.belief, once, atol=1e-12)
-    expected = m.merger.combine(m.evidence, m._room_prior(), m.prior.alpha0)
+    np.testing.assert_allclose(m.search.belief, once, atol=1e-12)
+    expected = m.search.merger.combine(
+        m.search.evidence, m.search.room_prior(m.prior.dirichlet), m.prior.alpha0
+    )
     np.testing.assert_allclose(once, expected, atol=1e-12)
     if merge == "none":
-        np.testing.assert_allclose(once, m.evidence, atol=1e-12)
+        np.testing.assert_allclose(once, m.search.evidence, atol=1e-12)
     m.kb.close()
 
 
@@ -100,10 +102,10 @@ def _refresh(m):
 
 def _move_belief_out_of(m, room):
     """What searching ``room`` in vain does to the belief: its cells lose their mass."""
-    k = m.grid.room_names.index(room)
-    b = m.belief.copy()
-    b[m.grid.state_room == k] *= 0.05
-    m.belief = b / b.sum()
+    k = m.search.grid.room_names.index(room)
+    b = m.search.belief.copy()
+    b[m.search.grid.state_room == k] *= 0.05
+    m.search.belief = b / b.sum()
 
 
 def test_a_human_with_the_same_answer_is_not_asked_again_until_the_belief_moves():
@@ -125,14 +127,14 @@ def test_a_human_with_the_same_answer_is_not_asked_again_until_the_belief_moves(
     _move_belief_out_of(m, room)
     assert m.belief_moved() > 0.3
     assert m.need_human(m.look_for_human())
-    before = m.belief.copy()
+    before = m.search.belief.copy()
     q, a = m.ask_human()
     assert a.room == room
     assert m.events[-1]["repeat"] is True
     assert not m.kb_dirty  # a source already heard: no fact, no re-merge
     _refresh(m)
     assert m.kb.revisions == revisions + 1
-    np.testing.assert_array_equal(m.belief, before)
+    np.testing.assert_array_equal(m.search.belief, before)
     assert not m.need_human(m.look_for_human())  # and the clock starts again from this belief
     assert m.human_queries == 2
 

@@ -67,7 +67,7 @@ def test_the_human_stream_leaves_the_sensing_stream_alone():
     assert asked.human_queries == 1 and quiet.human_queries == 0
     assert asked.action is not None and quiet.action is not None
     assert asked.action.index == quiet.action.index
-    np.testing.assert_array_equal(asked.evidence, quiet.evidence)
+    np.testing.assert_array_equal(asked.search.evidence, quiet.search.evidence)
 
 
 def test_the_h3_baseline_claims_absent_at_the_time_limit():
