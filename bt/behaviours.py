@@ -7,7 +7,8 @@ cleans up. The work itself is done by the mission's methods.
 
 Blackboard keys (declared per behaviour with their access): ``belief`` (HxW map), ``prior``,
 ``p_absent``, ``human_near``, ``question``, ``answer``, ``action``, ``nav``, ``scene``,
-``observation``, ``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``. The search step's
+``observation``, ``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``. Each behaviour
+writes its own keys, from what its mission method returned or the mission exposes. The step's
 data flows through it: "Select VS action" WRITEs ``action`` (viewpoint, look-at cell, action
 index); "Navigate", "Process scene" and "Update beliefs" READ it and hand it to the mission.
 "Look for a human" WRITEs ``human_near`` and the condition "No need to ask?" READs it, so no
@@ -51,10 +52,17 @@ class MissionBehaviour(py_trees.behaviour.Behaviour):
         assert self.mission is not None, f"{self.name}: tree not set up"
         return self.mission
 
-    def publish(self) -> None:
-        """Write the mission's summary keys this behaviour declared."""
-        for key in self.writes:
-            setattr(self.bb, key, self.m.blackboard_value(key))
+    # what several behaviours write, projected from the mission the same way by each
+    def write_search(self) -> None:
+        """``belief`` (the HxW map) and ``p_absent``."""
+        self.bb.belief = self.m.belief_map()
+        self.bb.p_absent = self.m.p_absent
+
+    def write_time(self) -> None:
+        self.bb.time_units = round(self.m.time_units, 6)
+
+    def write_outcome(self) -> None:
+        self.bb.outcome = self.m.outcome
 
 
 class QueryKB(MissionBehaviour):
@@ -64,7 +72,8 @@ class QueryKB(MissionBehaviour):
 
     def update(self) -> Status:
         facts = self.m.query_kb()
-        self.publish()
+        self.bb.kb_step = self.m.kb.step
+        self.bb.kb_revisions = self.m.kb.revisions
         self.feedback_message = f"{len(facts.locations)} known locations at step {facts.step}"
         return Status.SUCCESS
 
@@ -76,7 +85,7 @@ class GeneratePrior(MissionBehaviour):
 
     def update(self) -> Status:
         prior = self.m.generate_prior()
-        self.publish()
+        self.bb.prior = prior.as_json()
         best = prior.rooms[int(prior.dirichlet.argmax())]
         self.feedback_message = f"most likely room {best}, p(not E)={prior.p_absent:.2f}"
         return Status.SUCCESS
@@ -89,7 +98,7 @@ class MergePrior(MissionBehaviour):
 
     def update(self) -> Status:
         self.m.merge_prior()
-        self.publish()
+        self.write_search()
         self.feedback_message = f"merged ({self.m.config.merge})"
         return Status.SUCCESS
 
@@ -108,7 +117,7 @@ class LookForHuman(MissionBehaviour):
 
     def update(self) -> Status:
         near = self.m.look_for_human()
-        self.publish()
+        self.bb.human_near = near
         self.feedback_message = "a human is near" if near else "no human near"
         return Status.SUCCESS
 
@@ -132,7 +141,9 @@ class AskHuman(MissionBehaviour):
 
     def update(self) -> Status:
         q, a = self.m.ask_human()
-        self.publish()
+        self.bb.question = f"{q.kind}:{q.room}"
+        self.bb.answer = "unknown" if a.unknown else (a.room or a.accessible)
+        self.write_time()
         self.feedback_message = f"{q} -> {a}"
         return Status.SUCCESS
 
@@ -144,7 +155,15 @@ class SelectVSAction(MissionBehaviour):
 
     def update(self) -> Status:
         action = self.m.select_action()
-        self.publish()
+        self.bb.action = (
+            None
+            if action is None
+            else {
+                "look_at": action.target_cell,
+                "from": action.viewpoint_cell,
+                "index": action.index,
+            }
+        )
         if action is None:
             self.feedback_message = "no reachable viewpoint"
             return Status.FAILURE
@@ -163,7 +182,8 @@ class Navigate(MissionBehaviour):
 
     def update(self) -> Status:
         status = self.m.step_navigation()
-        self.publish()
+        self.bb.nav = {"state": status.state, "cell": status.cell}
+        self.write_time()
         self.feedback_message = f"{status.state} at {status.cell}"
         if status.state == "running":
             return Status.RUNNING
@@ -186,8 +206,7 @@ class ProcessScene(MissionBehaviour):
 
     def update(self) -> Status:
         done = self.m.step_scene()
-        self.publish()
-        self.feedback_message = self.m.scene_feedback()
+        self.feedback_message = self.bb.scene = self.m.scene_feedback()
         return Status.SUCCESS if done else Status.RUNNING
 
     def terminate(self, new_status: Status) -> None:
@@ -205,7 +224,10 @@ class UpdateBeliefs(MissionBehaviour):
 
     def update(self) -> Status:
         obs = self.m.update_beliefs(int(self.bb.action["index"]))
-        self.publish()
+        self.write_search()
+        self.bb.observation = {"detected": obs.detected, "confidence": obs.confidence}
+        self.write_time()
+        self.bb.kb_revisions = self.m.kb.revisions
         self.feedback_message = f"detected={obs.detected}"
         return Status.SUCCESS
 
@@ -217,7 +239,7 @@ class CheckTermination(MissionBehaviour):
 
     def update(self) -> Status:
         outcome = self.m.check_termination()
-        self.publish()
+        self.write_outcome()
         self.feedback_message = outcome or "continue"
         return Status.SUCCESS
 
@@ -232,7 +254,8 @@ class RecordFailedStep(MissionBehaviour):
     def update(self) -> Status:
         self.m.note_failed_step()
         outcome = self.m.check_termination()
-        self.publish()
+        self.write_time()
+        self.write_outcome()
         self.feedback_message = f"step {self.m.failed_steps} failed; {outcome or 'continue'}"
         return Status.SUCCESS
 

@@ -147,15 +147,12 @@ class Mission:
         self.events: list[dict[str, Any]] = []
         self.last_human_reason = ""
         self.human_near = False
-        self.question: Question | None = None
         # the room belief once the last "where" answer was taken in (None: none heard yet), and
         # whether the next merge is that answer's
         self._heard_rooms: FloatArray | None = None
         self._heard_pending = False
-        self.answer: Any = None
         self.action: VSAction | None = None
         self.nav: Navigation | None = None
-        self.nav_status: NavStatus | None = None
         self._nav_start_m = 0.0
         self.scene: Scene | None = None
         self.sp: SceneProcessor | None = None
@@ -165,7 +162,6 @@ class Mission:
         self._info_value = self.sp_config.info_value
         self._sibling_p: FloatArray | None = None
         self._last_sp: tuple[SPAction, bool] | None = None
-        self.observation: VSObservation | None = None
         self._answered_access: set[str] = set()
 
     # ------------------------------------------------------------------ grid and accessibility
@@ -273,7 +269,6 @@ class Mission:
             self._heard_pending = told
             if not told:
                 self._heard_rooms = self.room_belief()
-        self.question, self.answer = q, a
         repeat = q.kind == "where" and not a.unknown and not told and not self.config.fixed_kb
         self.events.append(
             {"step": self.kb.step, "event": "question", "kind": q.kind, "room": q.room,
@@ -323,12 +318,10 @@ class Mission:
         """Start driving to ``goal`` (the chosen action's viewpoint, read from the blackboard)."""
         self._nav_start_m = self.path_length_m
         self.nav = self.backend.navigate(goal, self.inaccessible)
-        self.nav_status = None
 
     def step_navigation(self) -> NavStatus:
         assert self.nav is not None
         status = self.nav.step()
-        self.nav_status = status
         self.path_length_m = self._nav_start_m + status.path_length_m
         if self.robot_path[-1] != status.cell:
             self.robot_path.append(status.cell)
@@ -474,7 +467,6 @@ class Mission:
                 self._region_of_state, self._sibling_p, self.sp.distractor_ratio()
             )
         self.search.observe(k, obs)
-        self.observation = obs
         self.time_units += self.time_model.action_units + self.sp.cost_units
         self.operator_units += self.sp.cost_units
         self.steps += 1
@@ -554,47 +546,6 @@ class Mission:
     # ------------------------------------------------------------------ views for the tree
     def belief_map(self) -> FloatArray:
         return self.search.grid.to_map(self.search.belief)
-
-    def blackboard_value(self, key: str) -> Any:
-        if key == "belief":
-            return self.belief_map()
-        if key == "prior":
-            return None if self.prior is None else self.prior.as_json()
-        if key == "p_absent":
-            return self.p_absent
-        if key == "human_near":
-            return self.human_near
-        if key == "question":
-            return None if self.question is None else f"{self.question.kind}:{self.question.room}"
-        if key == "answer":
-            a = self.answer
-            if a is None:
-                return None
-            return "unknown" if a.unknown else (a.room or a.accessible)
-        if key == "action":
-            a = self.action
-            return (
-                None
-                if a is None
-                else {"look_at": a.target_cell, "from": a.viewpoint_cell, "index": a.index}
-            )
-        if key == "nav":
-            s = self.nav_status
-            return None if s is None else {"state": s.state, "cell": s.cell}
-        if key == "scene":
-            return self.scene_feedback()
-        if key == "observation":
-            o = self.observation
-            return None if o is None else {"detected": o.detected, "confidence": o.confidence}
-        if key == "time_units":
-            return round(self.time_units, 6)
-        if key == "kb_step":
-            return self.kb.step
-        if key == "kb_revisions":
-            return self.kb.revisions
-        if key == "outcome":
-            return self.outcome
-        raise KeyError(key)
 
 
 def search_grid(

@@ -143,3 +143,26 @@ def test_an_interrupted_scene_is_dropped():
     root.stop(INV)
     assert scene_node.status == INV
     assert run.mission.scene is None and run.mission.sp is None
+
+
+def test_each_behaviour_writes_what_it_declares_from_what_it_did():
+    """After a whole mission every declared key is on the blackboard, and the last writer's
+    value agrees with the mission it projects: the belief map, p(¬E), time, KB and outcome."""
+    import numpy as np
+
+    from bt.behaviours import MissionBehaviour
+
+    run, root = _mission()
+    while root.status not in (S, F):
+        run.tree.tick()
+    m = run.mission
+    declared = {k for n in root.iterate() if isinstance(n, MissionBehaviour) for k in n.writes}
+    board = {k.lstrip("/"): v for k, v in py_trees.blackboard.Blackboard.storage.items()}
+    assert declared <= board.keys()
+    np.testing.assert_array_equal(board["belief"], m.belief_map())
+    assert board["p_absent"] == m.p_absent
+    assert board["time_units"] == round(m.time_units, 6)
+    # the found target is told after the last update wrote: one revision pending at most
+    assert m.kb.revisions - board["kb_revisions"] in (0, 1) and board["kb_step"] <= m.kb.step
+    assert board["outcome"] == m.outcome is not None
+    assert board["action"]["index"] == m.action.index
