@@ -13,9 +13,9 @@ seen, a closed door, an answer) is told to the KB as one batch at a new KB step
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -67,7 +67,8 @@ class MissionConfig:
     sharpen: bool = False
     max_steps: int = 400  # a safety net when there is no time limit
     # every ``knowledge_additions_every`` actions the KB is told the rooms of
-    # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4)
+    # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4;
+    # bt.knowledge.KnowledgeAdditions, a hook the runner adds)
     knowledge_additions_every: int = 0
     knowledge_additions_count: int = 2
     # a "where" question already answered is not asked again until the belief over rooms has
@@ -101,8 +102,18 @@ class RandomStreams:
         return cls(*(np.random.default_rng(s) for s in (world, sensing, policy, human)))
 
 
+class MissionHook(Protocol):
+    """What an experiment adds to a mission (:attr:`Mission.hooks`, e.g.
+    :class:`bt.knowledge.KnowledgeAdditions`)."""
+
+    def after_look(self, mission: Mission) -> None:
+        """Called after each look's update, once what the look taught is queued for the KB."""
+        ...
+
+
 class Mission:
-    """One search for ``world.target`` by ``backend``, with the KB in ``kb``."""
+    """One search for ``world.target`` by ``backend``, with the KB in ``kb``; ``hooks`` are
+    an experiment's additions."""
 
     def __init__(
         self,
@@ -112,6 +123,7 @@ class Mission:
         sensing: SensingModel,
         config: MissionConfig,
         streams: RandomStreams,
+        hooks: Sequence[MissionHook] = (),
     ) -> None:
         self.world = world
         self.backend = backend
@@ -119,6 +131,7 @@ class Mission:
         self.sensing = sensing
         self.config = config
         self.streams = streams
+        self.hooks = tuple(hooks)
         self.target = world.target
         self.plan = world.floorplan
         self.time_model = TimeModel(travel_cost=config.travel_cost)
@@ -478,30 +491,10 @@ class Mission:
                     seen.name, room, "sensor", seen.confidence
                 ):
                     self.kb_dirty = True
-        every = self.config.knowledge_additions_every
-        if every > 0 and self.steps % every == 0 and not self.config.fixed_kb:
-            self._add_knowledge(self.config.knowledge_additions_count)
+        for hook in self.hooks:
+            hook.after_look(self)
         self.scene = None
         return obs
-
-    def _add_knowledge(self, count: int) -> None:
-        """Tell the KB the true rooms of ``count`` objects it does not know yet (source
-        ``external``), drawn uniformly with the world's stream."""
-        unknown = [
-            o
-            for o in self.world.objects
-            if self.kb.believed_location(o.name) is None and o.name != self.target.name
-        ]
-        if not unknown or count <= 0:
-            return
-        picks = self.streams.world.choice(
-            len(unknown), size=min(count, len(unknown)), replace=False
-        )
-        for i in sorted(int(i) for i in picks):
-            o = unknown[i]
-            if self.kb.tell_location(o.name, o.room, "external", 1.0):
-                self.kb_dirty = True
-        self.events.append({"step": self.kb.step, "event": "knowledge-added", "count": len(picks)})
 
     def note_failed_step(self) -> None:
         """A step that ended early (blocked, stuck, no viewpoint) still spent an action's time."""

@@ -18,8 +18,8 @@ import py_trees
 
 from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
-from bt.knowledge import open_mission_kb
-from bt.mission import Mission, MissionConfig, RandomStreams, search_grid
+from bt.knowledge import KnowledgeAdditions, open_mission_kb
+from bt.mission import Mission, MissionConfig, MissionHook, RandomStreams, search_grid
 from bt.recorder import ViewRecorder
 from bt.trace import TextSink, TraceWriter
 from bt.tree import build_tree
@@ -91,6 +91,17 @@ def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
     overrides["fixed_kb"] = opts.fixed_kb
     overrides["reask_tv"] = opts.reask_tv
     return replace(cfg, **overrides)
+
+
+def mission_hooks(cfg: MissionConfig) -> list[MissionHook]:
+    """The experiment features a mission's config asks for (its KB learns nothing when
+    fixed)."""
+    hooks: list[MissionHook] = []
+    if cfg.knowledge_additions_every > 0 and not cfg.fixed_kb:
+        hooks.append(
+            KnowledgeAdditions(cfg.knowledge_additions_every, cfg.knowledge_additions_count)
+        )
+    return hooks
 
 
 def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
@@ -189,7 +200,8 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
     sensing = load_sensing_model(scenario.sensing_model)
     backend = make_backend(opts.sim, world, sensing, streams.sensing, opts.gui)
     kb = open_mission_kb(scenario, world, opts.kb_path)
-    mission = Mission(world, backend, kb, sensing, mission_config(scenario, opts), streams)
+    cfg = mission_config(scenario, opts)
+    mission = Mission(world, backend, kb, sensing, cfg, streams, mission_hooks(cfg))
     tree = py_trees.trees.BehaviourTree(build_tree())
     tree.setup(mission=mission)
     return MissionRun(scenario, world, mission, tree, opts, seed)
