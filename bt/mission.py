@@ -22,28 +22,23 @@ import numpy.typing as npt
 
 from asppomdp.grid import Cell
 from bt.knowledge import KBFacts, MissionKB
+from bt.scene import SceneRun, placed_objects
 from pomdp.existence import termination
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.human import HumanRates, Question, SimulatedHuman, choose_question, normalized_entropy
 from pomdp.policies import NoActionError, Policy, make_policy
+from pomdp.scene_context import expected_objects_per_state
 from pomdp.search_state import SearchState
 from pomdp.sensing import SensingModel
 from pomdp.sp_pomdp import (
-    SceneContext,
     SceneProcessor,
-    SPAction,
     SPConfig,
-    region_clutter_prior,
-    sibling_evidence,
-    sibling_probability,
-    sp_to_vs_observation,
-    vs_to_sp_belief,
 )
 from pomdp.visibility import VSAction
 from pomdp.vs_pomdp import TimeModel, VSObservation
 from reasoning.priors import Prior
-from robot.backend import Backend, Navigation, NavStatus, Scene
-from robot.floorplan import FloorPlan, range_bearing
+from robot.backend import Backend, Navigation, NavStatus
+from robot.floorplan import FloorPlan
 from robot.world import World
 
 
@@ -167,14 +162,10 @@ class Mission:
         self.action: VSAction | None = None
         self.nav: Navigation | None = None
         self._nav_start_m = 0.0
-        self.scene: Scene | None = None
+        # the scene being processed, and the SP of the last one (the viewer shows its decision)
+        self.scene: SceneRun | None = None
         self.sp: SceneProcessor | None = None
-        self._region_of_state: np.ndarray | None = None
-        self._distance_of_state: np.ndarray | None = None
-        self._bearing_of_state: np.ndarray | None = None
         self._info_value = self.sp_config.info_value
-        self._sibling_p: FloatArray | None = None
-        self._last_sp: tuple[SPAction, bool] | None = None
         self._answered_access: set[str] = set()
 
     # ------------------------------------------------------------------ grid and accessibility
@@ -360,131 +351,51 @@ class Mission:
 
     def start_scene(self, viewpoint: Cell, look_at: Cell) -> None:
         """Face ``look_at`` from ``viewpoint`` (the action on the blackboard) and start the SP."""
-        self.scene = self.backend.observe(look_at)
         self.search.mark_taken(viewpoint, look_at)
-        region = self.scene.region_of_cells(self.search.grid.state_cells)
-        self._region_of_state = region
-        pose = self.backend.robot_pose()
-        dist, bearing = range_bearing(
-            (pose.x, pose.y), pose.yaw, self.plan.cell_centers_xy(self.search.grid.state_cells)
+        self.scene = SceneRun.start(
+            self.backend,
+            look_at,
+            self.plan,
+            self.search,
+            self.sp_config,
+            self._info_value,
+            self._expected_objects(),
         )
-        self._distance_of_state, self._bearing_of_state = dist, np.abs(bearing)
-        b0 = vs_to_sp_belief(self.search.belief, region, self.sp_config.n_regions)
-        self.sp = SceneProcessor(
-            self.sp_config, b0, self.scene_context(region), info_value=self._info_value
-        )
-        self._last_sp = None
+        self.sp = self.scene.sp
 
-    def scene_context(self, region: npt.NDArray[np.int64]) -> SceneContext:
-        """What the SP knows of the scene: each region's distance and bearing (belief-weighted
-        over its cells) and its clutter prior, from where the KB places the other objects
-        (objects it does not place are spread over the accessible rooms' cells)."""
-        assert self._distance_of_state is not None
-        n_r = self.sp_config.n_regions
-        inside = region >= 0
-        d = self._distance_of_state
-        w = self.search.belief + 1e-9
-        num = np.bincount(region[inside], (w * d)[inside], n_r)[:n_r]
-        den = np.bincount(region[inside], w[inside], n_r)[:n_r]
-        dist = np.where(den > 0, num / np.maximum(den, 1e-300), 2.0)
-        assert self._bearing_of_state is not None
-        num_b = np.bincount(region[inside], (w * self._bearing_of_state)[inside], n_r)[:n_r]
-        bearing = np.where(den > 0, num_b / np.maximum(den, 1e-300), 0.0)
-        same, other = self._expected_objects_per_state()
-        q = sibling_probability(same, self.search.sibling_log_odds)
-        self._sibling_p = q
-        return SceneContext(dist, region_clutter_prior(region, q, other, n_r), bearing)
-
-    def _expected_objects_per_state(self) -> tuple[FloatArray, FloatArray]:
-        """Expected non-target objects of the target's class, and of other classes, per state:
-        those the KB places, in their rooms; the others spread over the accessible rooms (by
-        the class's ASP prior for the target's class, evenly for the rest), each room's share
-        spread evenly over its cells."""
-        grid = self.search.grid
-        n_rooms = len(grid.room_names)
-        room_of_state = grid.state_room
-        cells_per_room = np.bincount(room_of_state, minlength=n_rooms).astype(float)
-        acc = cells_per_room > 0
-        known_same = np.zeros(n_rooms)
-        known_other = np.zeros(n_rooms)
-        unknown_same = unknown_other = 0
+    def _expected_objects(self) -> tuple[FloatArray, FloatArray]:
+        """Expected siblings and other objects per state, from where the KB places them."""
         locations = self.facts.locations if self.facts is not None else {}
-        index = {name: i for i, name in enumerate(grid.room_names)}
-        for name, cls in self.kb.classes.items():
-            if name == self.target.name:
-                continue
-            same = cls == self.target.cls
-            room = locations.get(name)
-            if room is not None and room in index:
-                (known_same if same else known_other)[index[room]] += 1
-            elif same:
-                unknown_same += 1
-            else:
-                unknown_other += 1
-        spread = np.where(acc, 1.0 / max(1, int(acc.sum())), 0.0)
-        # objects of the target's class the KB does not place stand where its class tends to
-        # be: the ASP prior of the class (Postulates 1-3), over the accessible rooms
-        spread_same = spread
-        if self.prior is not None:
-            p = np.where(acc, self.prior.dirichlet[: len(acc)], 0.0)
-            if p.sum() > 0:
-                spread_same = p / p.sum()
-        per_cell = 1.0 / np.maximum(cells_per_room, 1.0)
-        same_room = (known_same + unknown_same * spread_same) * per_cell
-        other_room = (known_other + unknown_other * spread) * per_cell
-        return same_room[room_of_state], other_room[room_of_state]
+        t, grid = self.target, self.search.grid
+        counts = placed_objects(self.kb.classes, locations, t.name, t.cls, grid)
+        prior = self.prior.dirichlet if self.prior is not None else None
+        return expected_objects_per_state(grid, *counts, class_prior=prior)
 
     def step_scene(self) -> bool:
         """One SP step: apply the next operator, or reach the terminal decision (True)."""
-        assert self.sp is not None and self.scene is not None
-        act = self.sp.next_action()
-        if act.terminal:
-            return True
-        assert act.operator is not None and act.region is not None
-        res = self.scene.apply(act.operator, act.region, self.target.cls, self.target.name)
-        self.sp.update(act, res.detected)
-        self._last_sp = (act, res.detected)
-        return False
+        assert self.scene is not None
+        return self.scene.step(self.target.cls, self.target.name)
 
     def abandon_scene(self) -> None:
         """Drop a scene whose processing was interrupted: no decision, no evidence from it."""
         self.scene = None
         self.sp = None
-        self._last_sp = None
 
     def scene_feedback(self) -> str:
-        if self.sp is None:
-            return ""
-        if self.sp.done:
-            region, conf = self.sp.result()
-            return f"declared {'not here' if region is None else f'region {region}'} ({conf:.2f})"
-        if self._last_sp is not None:
-            act, det = self._last_sp
-            return f"{act.operator} on region {act.region}: {'+' if det else '-'}"
-        return "started"
+        return "" if self.scene is None else self.scene.feedback()
 
     def update_beliefs(self, k: int) -> VSObservation:
         """Update with the scene's decision for VS action ``k`` (the blackboard's action)."""
-        assert self.sp is not None and self.scene is not None
-        assert self._region_of_state is not None and self._distance_of_state is not None
-        region, conf = self.sp.result()
-        obs = sp_to_vs_observation(region, conf, self._region_of_state, self.config.sharpen)
-        # the scene's evidence, region by region: it localizes by itself, so ``sharpen`` (an
-        # option of the paper's binary observation) adds nothing to it
-        lik = self.sp.cell_likelihood(
-            self._region_of_state, self._distance_of_state, self._bearing_of_state
-        )
-        obs = VSObservation(obs.detected, obs.confidence, obs.region_states, lik)
-        if self._sibling_p is not None:
-            self.search.sibling_log_odds += sibling_evidence(
-                self._region_of_state, self._sibling_p, self.sp.distractor_ratio()
-            )
+        assert self.scene is not None
+        obs = self.scene.observation(self.config.sharpen)
+        self.search.sibling_log_odds += self.scene.sibling_evidence()
         self.search.observe(k, obs)
-        self.time_units += self.time_model.action_units + self.sp.cost_units
-        self.operator_units += self.sp.cost_units
+        cost = self.scene.sp.cost_units
+        self.time_units += self.time_model.action_units + cost
+        self.operator_units += cost
         self.steps += 1
         self.kb.advance()
-        for seen in () if self.config.fixed_kb else self.scene.seen_objects():
+        for seen in () if self.config.fixed_kb else self.scene.scene.seen_objects():
             if self.streams.sensing.random() < seen.confidence:
                 room = self.plan.room_of(seen.cell)
                 if room is not None and self.kb.tell_location(
