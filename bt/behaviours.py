@@ -130,7 +130,7 @@ class NoNeedToAsk(MissionBehaviour):
 
     def update(self) -> Status:
         need = self.m.need_human(bool(self.bb.human_near))
-        self.feedback_message = self.m.last_human_reason
+        self.feedback_message = self.m.asking.reason
         return Status.FAILURE if need else Status.SUCCESS
 
 

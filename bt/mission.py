@@ -21,11 +21,12 @@ import numpy as np
 import numpy.typing as npt
 
 from asppomdp.grid import Cell
+from bt.human import Asking
 from bt.knowledge import KBFacts, MissionKB
 from bt.scene import SceneRun, placed_objects
 from pomdp.existence import termination
 from pomdp.grid_model import FloatArray, SearchGrid
-from pomdp.human import HumanRates, Question, SimulatedHuman, choose_question, normalized_entropy
+from pomdp.human import Answer, HumanRates, Question, SimulatedHuman
 from pomdp.policies import NoActionError, Policy, make_policy
 from pomdp.scene_context import expected_objects_per_state
 from pomdp.search_state import SearchState
@@ -132,7 +133,7 @@ class Mission:
         self.time_model = TimeModel(travel_cost=config.travel_cost)
         self.policy: Policy = make_policy(config.policy, streams.policy)
         self.sp_config = SPConfig.from_sensing(sensing.sp)
-        self.human = SimulatedHuman(config.human_rates, streams.human, self.plan.rooms)
+        self.asking = Asking(SimulatedHuman(config.human_rates, streams.human, self.plan.rooms))
         self.inaccessible: frozenset[str] = frozenset()
         self.search = SearchState(
             self._grid(), sensing, self.time_model, config.merge, config.existence
@@ -153,12 +154,6 @@ class Mission:
         self.outcome: str | None = None
         self.claimed_cell: Cell | None = None
         self.events: list[dict[str, Any]] = []
-        self.last_human_reason = ""
-        self.human_near = False
-        # the room belief once the last "where" answer was taken in (None: none heard yet), and
-        # whether the next merge is that answer's
-        self._heard_rooms: FloatArray | None = None
-        self._heard_pending = False
         self.action: VSAction | None = None
         self.nav: Navigation | None = None
         self._nav_start_m = 0.0
@@ -166,7 +161,6 @@ class Mission:
         self.scene: SceneRun | None = None
         self.sp: SceneProcessor | None = None
         self._info_value = self.sp_config.info_value
-        self._answered_access: set[str] = set()
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
@@ -198,92 +192,48 @@ class Mission:
     def merge_prior(self) -> None:
         assert self.prior is not None
         self.search.merge(self.prior.dirichlet, self.prior.alpha0, self.prior.p_absent)
-        if self._heard_pending:
-            self._heard_rooms, self._heard_pending = self.room_belief(), False
+        self.asking.merged(self.search.room_belief())
 
     # ------------------------------------------------------------------ human feedback
-    def room_belief(self) -> FloatArray:
-        """The belief's mass in each room of the plan (``grid.room_names`` order)."""
-        return self.search.room_belief()
-
-    def belief_moved(self) -> float | None:
-        """Total variation between the room belief now and once the last "where" answer was
-        taken in (None if no such answer was heard)."""
-        if self._heard_rooms is None or self._heard_pending:
-            return None
-        return 0.5 * float(np.abs(self.room_belief() - self._heard_rooms).sum())
-
     def look_for_human(self) -> bool:
         """Whether a human is near for this search step: the simulation's draw (the human
         stream), made once a step by its own node so the condition that reads it draws
         nothing."""
-        self.human_near = bool(self.streams.human.random() < self.config.human_presence_prob)
-        return self.human_near
+        return self.asking.look(self.streams.human, self.config.human_presence_prob)
 
     def need_human(self, present: bool) -> bool:
-        """The entropy trigger (DESIGN 6), with the re-ask rule: once a "where" question was
-        answered, the human is asked again only when the room belief has moved by more than
-        ``reask_tv`` since, or to confirm a room found closed (asked once per room). Pure:
+        """The entropy trigger (DESIGN 6) with the re-ask rule (:class:`bt.human.Asking`);
         ``present`` is what :meth:`look_for_human` drew."""
-        h = normalized_entropy(self.search.belief)
-        need = present and h > self.config.entropy_threshold
-        reason = (
-            f"human {'near' if present else 'away'}, H/lnN={h:.2f} "
-            f"(threshold {self.config.entropy_threshold:.2f})"
+        c, s = self.config, self.search
+        closed = self.kb.closed_rooms_seen
+        return self.asking.need(
+            present, s.belief, s.room_belief(), closed, c.entropy_threshold, c.reask_tv
         )
-        tv, limit = self.belief_moved(), self.config.reask_tv
-        if need and limit is not None and tv is not None and tv <= limit:
-            if not self.kb.closed_rooms_seen - self._answered_access:
-                need = False
-                reason += f", answered and belief moved {tv:.2f} <= {limit:.2f}"
-        self.last_human_reason = reason
-        return need
 
-    def ask_human(self) -> tuple[Question, Any]:
-        # a room found closed is doubtful until a human has answered for it once
-        doubtful = sorted(self.kb.closed_rooms_seen - self._answered_access)
+    def ask_human(self) -> tuple[Question, Answer]:
+        """Ask, charge the question's time and tell the KB the answer (at a new KB step)."""
+        s = self.search
         room_prior = self.prior.dirichlet if self.prior is not None else None
-        q = choose_question(self.search.belief, self.search.grid, doubtful, room_prior)
-        if q.kind == "where":
-            truth: str | bool | None = (
-                self.world.object(self.target.name).room if self.target.present else None
-            )
-        else:
-            assert q.room is not None
-            truth = self._door_open(q.room)
-        a = self.human.answer(q, truth)
+        q = self.asking.question(s.belief, s.grid, self.kb.closed_rooms_seen, room_prior)
+        a = self.asking.human.answer(q, self._truth(q))
         self.time_units += self.time_model.question_units
         self.human_queries += 1
         self.kb.advance()
-        conf = self.config.human_confidence
-        told = False
-        if not a.unknown:
-            if q.kind == "where" and a.room is not None and not self.config.fixed_kb:
-                # an answer the KB already holds is the same source heard again: no new fact,
-                # and no revision (a re-merge would pull the belief back toward the prior)
-                told = self.kb.tell_location(self.target.name, a.room, "human", conf)
-            elif q.kind == "accessible" and q.room is not None and a.accessible is not None:
-                self.kb.tell_accessible(q.room, a.accessible, "human", conf)
-                self._answered_access.add(q.room)
-                told = True
-            self.kb_dirty = self.kb_dirty or told
-        if q.kind == "where":
-            # the belief to compare with is the one once this answer is merged (now, when it
-            # tells the KB nothing new)
-            self._heard_pending = told
-            if not told:
-                self._heard_rooms = self.room_belief()
-        repeat = q.kind == "where" and not a.unknown and not told and not self.config.fixed_kb
-        self.events.append(
-            {"step": self.kb.step, "event": "question", "kind": q.kind, "room": q.room,
-             "unknown": a.unknown, "answer_room": a.room, "accessible": a.accessible,
-             "correct": a.correct, "repeat": repeat}
-        )  # fmt: skip
+        c = self.config
+        told, event = self.asking.take_in(
+            self.kb, a, s.room_belief(), c.human_confidence, c.fixed_kb
+        )
+        self.kb_dirty = self.kb_dirty or told
+        self.events.append(event)
         return q, a
 
-    def _door_open(self, room: str) -> bool:
-        """The truth a simulated human knows: are the doors of ``room`` open in the world?"""
-        return self.backend.is_room_open(room)
+    def _truth(self, q: Question) -> str | bool | None:
+        """What the simulated human knows: the target's room (None if absent), or whether the
+        doors of the room asked about are open in the world."""
+        if q.kind == "where":
+            return self.world.object(self.target.name).room if self.target.present else None
+        assert q.room is not None
+        return self.backend.is_room_open(q.room)
 
     # ------------------------------------------------------------------ acting
     def select_action(self) -> VSAction | None:

@@ -60,7 +60,7 @@ def _trial(job: tuple[str, float, int]) -> dict:
     if regime == "cheap":
         m.time_model = replace(m.time_model, question_units=0.5)
     if regime == "reliable":
-        m.human = SimulatedHuman(HumanRates(0.95, 0.05, 0.0), m.streams.human, m.plan.rooms)
+        m.asking.human = SimulatedHuman(HumanRates(0.95, 0.05, 0.0), m.streams.human, m.plan.rooms)
     assert isinstance(m.time_model, TimeModel)
     doc = run_mission(run)
     return {

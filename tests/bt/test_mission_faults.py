@@ -111,4 +111,4 @@ def test_policies_all_run_missions(policy):
 def test_human_rates_reach_the_simulated_human():
     """The scenario's answer rates are the simulated human's."""
     run = build_run(load_scenario("office"), RunOptions(sim="grid"))
-    assert run.mission.human.rates == HumanRates(0.7, 0.2, 0.1)
+    assert run.mission.asking.human.rates == HumanRates(0.7, 0.2, 0.1)

@@ -86,7 +86,7 @@ def _asking_mission(reask_tv):
     run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=4))
     m = run.mission
     m.config = replace(m.config, entropy_threshold=0.0, human_presence_prob=1.0, reask_tv=reask_tv)
-    m.human = SimulatedHuman(HumanRates(1.0, 0.0, 0.0), m.streams.human, m.plan.rooms)
+    m.asking.human = SimulatedHuman(HumanRates(1.0, 0.0, 0.0), m.streams.human, m.plan.rooms)
     m.query_kb()
     m.generate_prior()
     m.merge_prior()
@@ -120,12 +120,12 @@ def test_a_human_with_the_same_answer_is_not_asked_again_until_the_belief_moves(
     assert q.kind == "where" and a.room == room
     _refresh(m)
     assert m.kb.revisions == revisions + 1  # the first answer is a revision
-    assert m.belief_moved() == pytest.approx(0.0)
+    assert m.asking.belief_moved(m.search.room_belief()) == pytest.approx(0.0)
     for _ in range(5):  # nothing has changed: no question, however high the entropy
         assert not m.need_human(m.look_for_human())
-        assert "answered" in m.last_human_reason
+        assert "answered" in m.asking.reason
     _move_belief_out_of(m, room)
-    assert m.belief_moved() > 0.3
+    assert m.asking.belief_moved(m.search.room_belief()) > 0.3
     assert m.need_human(m.look_for_human())
     before = m.search.belief.copy()
     q, a = m.ask_human()
