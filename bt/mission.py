@@ -21,6 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from asppomdp.grid import Cell
+from asppomdp.settings import MissionSettings
 from bt.human import Asking
 from bt.knowledge import KBFacts, MissionKB
 from bt.scene import SceneRun, placed_objects
@@ -44,39 +45,11 @@ from robot.world import World
 
 
 @dataclass(frozen=True)
-class MissionConfig:
-    """Knobs of one mission; defaults are DESIGN 6's."""
+class MissionConfig(MissionSettings):
+    """Knobs of one mission: the settings declared in :mod:`asppomdp.settings` (defaults DESIGN
+    6's) and the human's answer rates."""
 
-    policy: str = "info-gain"
-    merge: str = "bayesian"
-    existence: str = "paper"  # "paper" | "exact" | "off"
-    found_threshold: float = 0.8
-    absent_threshold: float = 0.9
-    travel_cost: float = 0.1
-    time_limit_units: float | None = 100.0
-    entropy_threshold: float = 0.6
-    human_presence_prob: float = 0.5
     human_rates: HumanRates = field(default_factory=HumanRates)
-    human_confidence: float = 0.7  # confidence of a human's answer told to the KB
-    # let the SP region sharpen the binary VS observation (DESIGN 6 option); the mission updates
-    # with the scene's likelihood, which is region-resolved already
-    sharpen: bool = False
-    max_steps: int = 400  # a safety net when there is no time limit
-    # every ``knowledge_additions_every`` actions the KB is told the rooms of
-    # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4;
-    # bt.knowledge.KnowledgeAdditions, a hook the runner adds)
-    knowledge_additions_every: int = 0
-    knowledge_additions_count: int = 2
-    # a "where" question already answered is not asked again until the belief over rooms has
-    # moved this far (total variation) from what it was once the answer was taken in; None asks
-    # whenever the entropy trigger fires (the paper's rule)
-    reask_tv: float | None = 0.3
-    # the H3 baseline without existence tracking claims "absent" when the time limit passes
-    # without a find, as the paper's does
-    absent_at_time_limit: bool = False
-    # the KB learns no object locations during the mission (seen objects, knowledge added, the
-    # found target; a door found closed is still told, it shapes the search space)
-    fixed_kb: bool = False
 
 
 @dataclass(frozen=True)

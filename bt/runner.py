@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +18,7 @@ import py_trees
 
 from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
+from asppomdp.settings import DEFAULTS, RUN_OVERRIDES, RUN_SETTINGS, SearchSettings
 from bt.knowledge import KnowledgeAdditions, open_mission_kb
 from bt.mission import Mission, MissionConfig, MissionHook, RandomStreams, search_grid
 from bt.recorder import ViewRecorder
@@ -36,6 +37,11 @@ SIMS = ("bullet", "grid")
 
 @dataclass(frozen=True)
 class RunOptions:
+    """One run: the simulator, seed, target and what it sets over its scenario's settings.
+
+    The settings are named in :mod:`asppomdp.settings` (:data:`RUN_OVERRIDES`, None: the
+    scenario's; :data:`RUN_SETTINGS`, always set), their defaults read from there."""
+
     sim: str = "bullet"
     seed: int | None = None
     target: str | None = None
@@ -53,43 +59,29 @@ class RunOptions:
     # the paper's trial protocol (DESIGN 10): a start drawn per trial; the H3 baseline claims
     # "absent" at the time limit; the KB learns no locations during the trial
     random_start: bool = False
-    absent_at_time_limit: bool = False
-    fixed_kb: bool = False
+    absent_at_time_limit: bool = DEFAULTS.absent_at_time_limit
+    fixed_kb: bool = DEFAULTS.fixed_kb
     # the re-ask rule's total-variation bound (None: the paper's rule, ask whenever H is high)
-    reask_tv: float | None = MissionConfig.reask_tv
+    reask_tv: float | None = DEFAULTS.reask_tv
 
 
 def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
-    s, h = scenario.search, scenario.human
+    """The scenario's settings (its ``[search]`` section, time limit and human), then what
+    the run sets over them."""
+    h = scenario.human
+    section = {f.name: getattr(scenario.search, f.name) for f in fields(SearchSettings)}
     cfg = MissionConfig(
-        policy=s.policy,
-        merge=s.merge,
-        existence=s.existence,
-        found_threshold=s.found_threshold,
-        absent_threshold=s.absent_threshold,
-        travel_cost=s.travel_cost,
+        **section,
         time_limit_units=scenario.time_limit_units,
         entropy_threshold=h.entropy_threshold,
         human_presence_prob=h.presence_prob,
         human_rates=HumanRates(h.p_correct, h.p_unknown, h.p_wrong),
     )
-    overrides: dict[str, Any] = {}
-    keys = (
-        "policy",
-        "merge",
-        "existence",
-        "entropy_threshold",
-        "time_limit_units",
-        "human_presence_prob",
-        "knowledge_additions_every",
-    )
-    for key in keys:
+    overrides: dict[str, Any] = {k: getattr(opts, k) for k in RUN_SETTINGS}
+    for key in RUN_OVERRIDES:
         value = getattr(opts, key)
         if value is not None:
             overrides[key] = value
-    overrides["absent_at_time_limit"] = opts.absent_at_time_limit
-    overrides["fixed_kb"] = opts.fixed_kb
-    overrides["reask_tv"] = opts.reask_tv
     return replace(cfg, **overrides)
 
 

@@ -13,13 +13,14 @@ from collections import Counter
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from asppomdp.errors import ScenarioError
 from asppomdp.grid import Cell, distance_field
+from asppomdp.settings import SearchSettings
 from reasoning.hierarchy import ClassHierarchy, HierarchyError
 from robot.expectations import Expectation, ExpectTable, check_expectations
 from robot.floorplan import _STRUCTURAL, DOOR_CLOSED, DOOR_OPEN, FloorPlan
@@ -92,15 +93,6 @@ class _SensingSection(_Model):
     model: str = "default"
 
 
-class _SearchSection(_Model):
-    policy: Literal["info-gain", "lookahead", "heuristic", "random"] = "info-gain"
-    merge: Literal["bayesian", "none", "trust", "dirichlet"] = "bayesian"
-    existence: Literal["paper", "exact", "off"] = "paper"
-    found_threshold: float = Field(default=0.8, gt=0, lt=1)
-    absent_threshold: float = Field(default=0.9, gt=0, lt=1)
-    travel_cost: float = Field(default=0.1, ge=0)
-
-
 class _ScenarioFile(_Model):
     scenario: _ScenarioSection
     map: _MapSection
@@ -112,7 +104,7 @@ class _ScenarioFile(_Model):
     targets: list[_TargetSpec] = []
     human: _HumanSection = _HumanSection()
     sensing: _SensingSection = _SensingSection()
-    search: _SearchSection = _SearchSection()
+    search: SearchSettings = SearchSettings()  # declared in asppomdp.settings
     expect: list[ExpectTable] = []  # robot/expectations.py
 
     @field_validator("classes")
@@ -164,14 +156,8 @@ class HumanSpec:
     entropy_threshold: float
 
 
-@dataclass(frozen=True)
-class SearchSpec:
-    policy: str
-    merge: str
-    existence: str
-    found_threshold: float
-    absent_threshold: float
-    travel_cost: float
+# the [search] section as validated: the settings' one declaration (asppomdp.settings)
+SearchSpec = SearchSettings
 
 
 @dataclass(frozen=True)
@@ -244,7 +230,7 @@ def parse_scenario(raw: Mapping[str, Any], source: str, base_dir: Path | None = 
         err = exc.errors()[0]
         key = _loc_to_key(err["loc"])
         msg = err["msg"]
-        if err["type"] == "extra_forbidden":
+        if err["type"] in ("extra_forbidden", "unexpected_keyword_argument"):
             msg = "unknown key"
         elif err["type"] == "missing":
             msg = "required key is missing"
@@ -461,9 +447,7 @@ def _check(f: _ScenarioFile, source: str, base_dir: Path) -> Scenario:
     s = f.search
     if s.found_threshold <= 0.5 / max(1, plan.passable.sum()):
         raise _err(source, "search.found_threshold", "threshold too low to be meaningful")
-    search = SearchSpec(
-        s.policy, s.merge, s.existence, s.found_threshold, s.absent_threshold, s.travel_cost
-    )
+    search = s
     expectations = check_expectations(
         f.expect,
         source,

@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any, TypeVar
 
 from asppomdp.errors import AspPomdpError
+from asppomdp.settings import DEFAULTS
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -25,7 +26,9 @@ R = TypeVar("R")
 @dataclass(frozen=True)
 class TrialSpec:
     """Everything one trial needs. ``target``: an object name, ``"*"`` (one drawn uniformly),
-    ``"absent:*"`` (an absent target of a drawn class)."""
+    ``"absent:*"`` (an absent target of a drawn class). Its fields are the trial CSV's first
+    columns; the settings among them are the run's of the same names (:mod:`asppomdp.settings`:
+    None sets nothing, the defaults are read from there)."""
 
     experiment: str
     point: str
@@ -42,9 +45,9 @@ class TrialSpec:
     time_limit_units: float | None = None
     knowledge_additions_every: int | None = None
     random_start: bool = True  # the paper's trials draw the robot's start (DESIGN 10)
-    absent_at_time_limit: bool = False
-    fixed_kb: bool = False
-    reask_tv: float | None = 0.3  # None: the paper's rule (H2 studies its threshold)
+    absent_at_time_limit: bool = DEFAULTS.absent_at_time_limit
+    fixed_kb: bool = DEFAULTS.fixed_kb
+    reask_tv: float | None = DEFAULTS.reask_tv  # None: the paper's rule (H2 studies its threshold)
     mode: str = "mission"  # "mission", or "asp" for the ASP-only prior (no robot)
 
 
