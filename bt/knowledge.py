@@ -11,16 +11,20 @@ steps continue after them.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import clingo
+import numpy as np
 
+from asppomdp.grid import Cell
 from reasoning.facts import holds_accessible, holds_in
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.kb import Conflict, KnowledgeBase
 from reasoning.priors import Prior, compute_prior
+from robot.backend import SeenObject
 from robot.scenario import Scenario
 from robot.world import World
 
@@ -103,6 +107,29 @@ class MissionKB:
         self._believed[obj] = room
         self._pending.append(_Pending("in", (obj, room), False, source, confidence))
         return True
+
+    def tell_seen(
+        self,
+        seen: Iterable[SeenObject],
+        room_of: Callable[[Cell], str | None],
+        rng: np.random.Generator,
+    ) -> bool:
+        """Queue the rooms of the objects a look recognised, each kept with its confidence
+        (drawn with the sensing stream); True if one was queued."""
+        told = False
+        for obj in seen:
+            if rng.random() < obj.confidence:
+                room = room_of(obj.cell)
+                if room is not None and self.tell_location(
+                    obj.name, room, "sensor", obj.confidence
+                ):
+                    told = True
+        return told
+
+    def tell_door_closed(self, room: str) -> None:
+        """The robot found ``room``'s door closed: told at a new step, with full confidence."""
+        self.advance()
+        self.tell_accessible(room, False, "sensor", 1.0)
 
     def tell_accessible(self, room: str, accessible: bool, source: str, confidence: float) -> None:
         """Queue ``holds(accessible(room), I)`` or its negation."""

@@ -25,6 +25,7 @@ from asppomdp.settings import MissionSettings
 from bt.human import Asking
 from bt.knowledge import KBFacts, MissionKB
 from bt.scene import SceneRun, placed_objects
+from bt.streams import RandomStreams
 from pomdp.existence import termination
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.human import Answer, HumanRates, Question, SimulatedHuman
@@ -50,25 +51,6 @@ class MissionConfig(MissionSettings):
     6's) and the human's answer rates."""
 
     human_rates: HumanRates = field(default_factory=HumanRates)
-
-
-@dataclass(frozen=True)
-class RandomStreams:
-    """The independent random streams of one mission, spawned from its seed: the world (objects,
-    target, start, known objects, knowledge added later), the sensing (the grid backend's
-    operator outputs, which seen objects are recognised), the policy (its ties) and the human
-    (presence, answers). An extra draw in one leaves the others as they were, so strategies
-    compared on one seed share more than the world."""
-
-    world: np.random.Generator
-    sensing: np.random.Generator
-    policy: np.random.Generator
-    human: np.random.Generator
-
-    @classmethod
-    def from_seed(cls, seed: int) -> RandomStreams:
-        world, sensing, policy, human = np.random.SeedSequence(seed).spawn(4)
-        return cls(*(np.random.default_rng(s) for s in (world, sensing, policy, human)))
 
 
 class MissionHook(Protocol):
@@ -221,21 +203,11 @@ class Mission:
         self.decisions += 1
         self.action = action
         if action is not None:
-            self._info_value = self._nat_value(action.index)
+            self._info_value = self.search.nat_value(action.index, self.backend.robot_cell())
         if action is None:
             self.events.append({"step": self.kb.step, "event": "no-action"})
             self._decide_without_action()
         return action
-
-    def _nat_value(self, k: int) -> float:
-        """Time units a nat of information is worth now: the chosen look's time over its
-        expected information (clipped to [1, 50]); the SP runs an operator when what it teaches
-        beats that rate."""
-        gain = float(self.search.vs.info_gain(self.search.belief)[k])
-        t = float(self.search.vs.action_times(self.backend.robot_cell())[k])
-        if not np.isfinite(t) or gain <= 1e-9:
-            return 50.0
-        return float(np.clip(t / gain, 1.0, 50.0))
 
     def _decide_without_action(self) -> None:
         """No reachable viewpoint is left: judge the target absent (what is left can't be seen)."""
@@ -253,8 +225,7 @@ class Mission:
         if self.robot_path[-1] != status.cell:
             self.robot_path.append(status.cell)
         if status.state == "blocked" and status.blocked_room is not None:
-            self.kb.advance()
-            self.kb.tell_accessible(status.blocked_room, False, "sensor", 1.0)
+            self.kb.tell_door_closed(status.blocked_room)
             self.kb_dirty = True
             self.events.append(
                 {"step": self.kb.step, "event": "door-closed", "room": status.blocked_room}
@@ -318,13 +289,10 @@ class Mission:
         self.operator_units += cost
         self.steps += 1
         self.kb.advance()
-        for seen in () if self.config.fixed_kb else self.scene.scene.seen_objects():
-            if self.streams.sensing.random() < seen.confidence:
-                room = self.plan.room_of(seen.cell)
-                if room is not None and self.kb.tell_location(
-                    seen.name, room, "sensor", seen.confidence
-                ):
-                    self.kb_dirty = True
+        if not self.config.fixed_kb:
+            seen = self.scene.scene.seen_objects()
+            if self.kb.tell_seen(seen, self.plan.room_of, self.streams.sensing):
+                self.kb_dirty = True
         for hook in self.hooks:
             hook.after_look(self)
         self.scene = None

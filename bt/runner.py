@@ -20,8 +20,9 @@ from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
 from asppomdp.settings import DEFAULTS, RUN_OVERRIDES, RUN_SETTINGS, SearchSettings
 from bt.knowledge import KnowledgeAdditions, open_mission_kb
-from bt.mission import Mission, MissionConfig, MissionHook, RandomStreams, search_grid
+from bt.mission import Mission, MissionConfig, MissionHook, search_grid
 from bt.recorder import ViewRecorder
+from bt.streams import RandomStreams
 from bt.trace import TextSink, TraceWriter
 from bt.tree import build_tree
 from pomdp.human import HumanRates
@@ -331,4 +332,4 @@ def write_artifacts(run: MissionRun, doc: dict[str, Any], out_dir: Path) -> dict
     return {"outcome": str(out_dir / "outcome.json"), "plot": str(png)}
 
 
-__all__ = ["SIMS", "MissionRun", "RunOptions", "build_run", "run_mission"]
+__all__ = ["SIMS", "MissionRun", "RandomStreams", "RunOptions", "build_run", "run_mission"]

@@ -115,6 +115,16 @@ class SearchState:
         self.views_taken.append((viewpoint, look_at))
         self.vs.mark_taken(viewpoint, look_at)
 
+    def nat_value(self, k: int, robot_cell: Cell) -> float:
+        """Time units a nat of information is worth now: look ``k``'s time from
+        ``robot_cell`` over its expected information (clipped to [1, 50]); the SP runs an
+        operator when what it teaches beats that rate."""
+        gain = float(self.vs.info_gain(self.belief)[k])
+        t = float(self.vs.action_times(robot_cell)[k])
+        if not np.isfinite(t) or gain <= 1e-9:
+            return 50.0
+        return float(np.clip(t / gain, 1.0, 50.0))
+
     def observe(self, k: int, obs: VSObservation) -> None:
         """Update p(¬E), the belief and the evidence with action ``k``'s observation."""
         if self.existence_mode != "off":

@@ -122,3 +122,16 @@ def test_observe_updates_belief_and_evidence_by_the_same_likelihood():
     s.observe(3, VSObservation(True))
     np.testing.assert_allclose(s.belief, s.evidence)
     assert not np.allclose(s.belief, s.grid.uniform_belief())
+
+
+def test_a_nat_is_worth_the_looks_time_over_its_information_clipped():
+    """nat_value is time / expected information in [1, 50]; a taken view is worth 50."""
+    s = _state()
+    s.merge(PRIOR, 5.0, 0.2)
+    robot = (0, 0)
+    gain, t = s.vs.info_gain(s.belief), s.vs.action_times(robot)
+    k = int(np.argmax(gain))
+    assert s.nat_value(k, robot) == pytest.approx(np.clip(t[k] / gain[k], 1.0, 50.0))
+    vp = tuple(int(v) for v in s.vs.actions.viewpoints[k])
+    s.mark_taken(vp, s.grid.cell_of_state(int(s.vs.actions.target_states[k])))
+    assert s.nat_value(k, robot) == 50.0

@@ -1,4 +1,5 @@
-"""The merging experiment's periodic knowledge additions, a mission hook."""
+"""What the mission tells its KB: the merging experiment's periodic additions (a mission
+hook), the objects a look recognised and a door found closed."""
 
 from __future__ import annotations
 
@@ -71,3 +72,35 @@ def test_a_mission_with_additions_records_them():
     doc = run_mission(build_run(load_scenario("office"), opts))
     added = [e for e in doc["events"] if e["event"] == "knowledge-added"]
     assert added and all(e["count"] == 2 for e in added)
+
+
+def test_seen_objects_are_told_with_their_confidence_drawn(mission):
+    """A recognised object is told where it was seen when the draw keeps it: confidence 1
+    always, 0 never; a cell in no room tells nothing."""
+    import numpy as np
+
+    from robot.backend import SeenObject
+
+    m = mission
+    name = _unknown(m)[0]
+    cell = m.world.object(name).cell
+    rng = np.random.default_rng(0)
+    assert not m.kb.tell_seen(
+        [SeenObject(name, m.world.object(name).cls, cell, 0.0)], m.plan.room_of, rng
+    )
+    assert not m.kb.tell_seen(
+        [SeenObject(name, m.world.object(name).cls, cell, 1.0)], lambda c: None, rng
+    )
+    assert m.kb.tell_seen(
+        [SeenObject(name, m.world.object(name).cls, cell, 1.0)], m.plan.room_of, rng
+    )
+    assert m.kb.believed_location(name) == m.world.object(name).room
+
+
+def test_a_closed_door_is_told_at_a_new_step(mission):
+    """A door found closed starts a new batch and is remembered as seen closed."""
+    m = mission
+    m.kb.tell_door_closed("lab")
+    assert "lab" in m.kb.closed_rooms_seen
+    facts = m.kb.snapshot()
+    assert "lab" in facts.inaccessible
