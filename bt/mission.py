@@ -2,7 +2,11 @@
 
 :class:`Mission` binds the KB (:mod:`bt.knowledge`), the POMDPs (:mod:`pomdp`) and a robot
 backend (:mod:`robot.backend`). Each method is one stage of DESIGN 8 and is called by exactly one
-kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and ``reasoning``.
+kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and ``reasoning``,
+and the jobs the stages hand on have their own homes: the search state and its rebasing
+(:class:`pomdp.search_state.SearchState`), a scene's processing (:class:`bt.scene.SceneRun`),
+asking a human (:class:`bt.human.Asking`), telling the KB (:class:`bt.knowledge.MissionKB`),
+an experiment's additions (a :class:`MissionHook`).
 
 Time (DESIGN 6): a VS action costs 1 unit plus ``travel_cost`` per cell driven plus the cost of
 the SP operators it ran; a question costs 2 units. What one action or question teaches (objects

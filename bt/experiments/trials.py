@@ -2,7 +2,7 @@
 
 A :class:`TrialSpec` is plain, picklable data; :func:`run_trial` builds the world from the
 trial's seed (independent streams spawned from it draw the world and the robot's start, the
-sensing, the policy's ties and the human: :class:`bt.mission.RandomStreams`) and returns a flat
+sensing, the policy's ties and the human: :class:`bt.streams.RandomStreams`) and returns a flat
 row for the CSV.
 """
 
