@@ -1,4 +1,4 @@
-"""The one error type users can cause, and its specialisations.
+"""The one error type users can cause, its specialisations, and how a message names a key.
 
 The CLI prints the message of any :class:`AspPomdpError` to stderr and exits with status 2
 (no traceback). Messages name the file, key or fact at fault.
@@ -25,9 +25,34 @@ class ScenarioError(AspPomdpError):
         return (type(self), (self.source, self.key, self.detail))
 
 
+class FloorPlanError(AspPomdpError):
+    """A floor plan's text cannot be parsed; ``key`` is ``grid`` or ``rooms.<letter>`` (the
+    scenario names it ``map.grid``, ``map.rooms.<letter>``)."""
+
+    def __init__(self, key: str, message: str) -> None:
+        self.key = key
+        self.detail = message
+        super().__init__(f"{key}: {message}")
+
+    def __reduce__(self) -> tuple[type, tuple[str, str]]:
+        return (type(self), (self.key, self.detail))
+
+
 class KBError(AspPomdpError):
     """A fact or rule file refused by the knowledge base (not an ASP constant, bad syntax...)."""
 
 
 class CalibrationError(AspPomdpError):
     """A sensing-model JSON file is malformed."""
+
+
+def dotted_key(loc: tuple[int | str, ...]) -> str:
+    """A pydantic error location as the key a message names: ``objects[3].cell``,
+    ``sp.operators.colour.tpr``; ``<root>`` for the document itself."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "<root>"

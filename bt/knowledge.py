@@ -22,7 +22,7 @@ import numpy as np
 from asppomdp.grid import Cell
 from reasoning.facts import holds_accessible, holds_in
 from reasoning.hierarchy import ClassHierarchy
-from reasoning.kb import Conflict, KnowledgeBase
+from reasoning.kb import Conflict, KnowledgeBase, Report
 from reasoning.priors import Prior, compute_prior
 from robot.backend import SeenObject
 from robot.scenario import Scenario
@@ -79,9 +79,9 @@ class MissionKB:
         if not self._pending:
             return []
         self.step += 1
-        items = [(p.symbol(self.step), p.source, p.confidence) for p in self._pending]
+        reports = [Report(p.symbol(self.step), p.source, p.confidence) for p in self._pending]
         self._pending = []
-        return self.kb.tell_each(items)
+        return self.kb.tell(*reports)
 
     def snapshot(self) -> KBFacts:
         self.flush()

@@ -39,91 +39,42 @@ in every answer set).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Hashable, Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import clingo
 
 from asppomdp.errors import KBError
+from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
-from reasoning.journal import Journal, utc_now
-from reasoning.kbprogram import INTERNAL_PREDICATES, KINDS, KBProgram, Kind, Statics, StepAtom
+from reasoning.journal import Journal, KBJournal, utc_now
+from reasoning.kbprogram import KBProgram, Statics, StepAtom
+from reasoning.signature import (
+    FLUENTS,
+    HOLDS,
+    INTERNAL_PREDICATES,
+    KINDS,
+    STEP,
+    TELLABLE_BY,
+    TOLD,
+    Kind,
+)
 
-#: Where ``told_*`` externals of a fluent live: (fluent, negated) -> external's name.
-_EXTERNAL = {
-    ("in", False): "told_in",
-    ("in", True): "told_not_in",
-    ("exists", False): "told_exists",
-    ("exists", True): "told_not_exists",
-    ("accessible", False): "told_accessible",
-    ("accessible", True): "told_not_accessible",
-}
+#: Steps a KB keeps ground behind its horizon (:meth:`KnowledgeBase._slide`): a solve and a
+#: ground step cost clasp and gringo work over the whole ground program, so without a window
+#: a tell at step 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
+WINDOW = 8
 
 
-@dataclass(frozen=True)
-class ToldFact:
-    """One told fact and its provenance. ``seq`` orders facts by when they were told."""
+class Report(NamedTuple):
+    """A fact to tell with its own provenance: the atom (symbol or text), who says it, how
+    sure."""
 
-    atom: clingo.Symbol
+    atom: clingo.Symbol | str
     source: str
     confidence: float
-    seq: int
-    added_at: str
-
-    @property
-    def text(self) -> str:
-        return str(self.atom)
-
-    @property
-    def step(self) -> int:
-        return self.atom.arguments[1].number
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "atom": self.text,
-            "step": self.step,
-            "source": self.source,
-            "confidence": self.confidence,
-            "added_at": self.added_at,
-        }
-
-
-@dataclass(frozen=True)
-class Conflict:
-    """Told facts with no answer set together: ``retracted`` lost to ``kept``, for ``reason``."""
-
-    step: int
-    kept: tuple[ToldFact, ...]
-    retracted: ToldFact
-    reason: str
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "step": self.step,
-            "kept": [f.to_json() for f in self.kept],
-            "retracted": self.retracted.to_json(),
-            "reason": self.reason,
-        }
-
-
-def _describe(f: ToldFact) -> str:
-    return f"{f.text} ({f.source}, confidence {f.confidence:g})"
-
-
-def _conflict_reason(kept: Sequence[ToldFact], loser: ToldFact) -> str:
-    if not kept:
-        return f"{_describe(loser)} has no answer set with the rules; retracted it"
-    if all(k.confidence > loser.confidence for k in kept):
-        why = "lower confidence"
-    elif all(k.confidence == loser.confidence for k in kept):
-        why = "equal confidence, older"
-    else:
-        why = "lowest confidence, then oldest"
-    others = ", ".join(_describe(k) for k in kept)
-    return f"{_describe(loser)} contradicts {others}; retracted it ({why})"
 
 
 class KnowledgeBase:
@@ -147,12 +98,16 @@ class KnowledgeBase:
         journal_path: str | Path | None = None,
         steps: int = 1,
         tellable: Iterable[str] = (),
+        window: int | None = WINDOW,
     ) -> None:
         self._statics = Statics.build(rooms, objects, hierarchy)
         self._program = KBProgram(self._statics, tuple(Path(p) for p in rule_files))
+        if window is not None and window < 1:
+            raise KBError(f"window {window!r} is not a positive number of steps")
+        # user rules may look back further than one step: they get the whole history
+        self._window = None if self._program.rule_files else window
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
-        self._journal_ids: dict[int, int] = {}  # ToldFact.seq -> journal row id
         self._lost: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
         self._seq = 0
         self._conflicts: list[Conflict] = []
@@ -163,27 +118,21 @@ class KnowledgeBase:
         # told atom -> its ``told_*`` external: building one validates the atom again
         # (check_atom), which made every solve's assumptions cost ~1 ms at 30 told facts.
         self._externals: dict[clingo.Symbol, clingo.Symbol] = {}
-        self._journal = Journal(journal_path) if journal_path is not None else None
+        self._log = KBJournal(journal_path) if journal_path is not None else None
         names = set()
         for n in tellable:
             names.add(n)
             if n in objects:
                 names.add(objects[n])
-        replay: list[tuple[clingo.Symbol, str, float, str, int]] = []
-        if self._journal is not None:
-            for row in self._journal.active():
-                try:
-                    atom = parse_atom(row.atom)
-                except KBError as exc:
-                    raise KBError(f"KB journal {self._journal.path}: row {row.id}: {exc}") from exc
-                replay.append((atom, row.source, row.confidence, row.added_at, row.id))
-        fluents = [self._check(atom) for atom, *_ in replay]
+        replay = self._log.replay() if self._log is not None else []
+        fluents = [self._check(r.atom) for r in replay]
         horizon = max([steps, *(fl.step for fl in fluents)])
-        externals = [self._external(atom) for atom, *_ in replay]
+        externals = [self._external(r.atom) for r in replay]
         self._program.build(horizon, self._split_tellable(names), externals)
-        for atom, source, confidence, added_at, row_id in replay:
-            fact = self._add_active(atom, source, confidence, added_at)
-            self._journal_ids[fact.seq] = row_id
+        for r in replay:
+            fact = self._add_active(r.atom, r.source, r.confidence, r.added_at)
+            if self._log is not None:
+                self._log.bind(fact, r.row_id)
         conflicts = self._resolve()
         self._journal_write([], conflicts)
         self._revisions = 0
@@ -215,6 +164,7 @@ class KnowledgeBase:
         *,
         step: int = 1,
         tellable: Iterable[str] = (),
+        window: int | None = WINDOW,
     ) -> KnowledgeBase:
         """A KB that knows ``known_locations`` (object -> room, source ``initial``) at ``step``
         plus ``extra_facts`` (source ``scenario``; text is parsed with :func:`parse_atom`).
@@ -232,9 +182,10 @@ class KnowledgeBase:
             journal_path=journal_path,
             steps=0,  # so the initial facts come with their steps (no told-fact externals)
             tellable=tellable,
+            window=window,
         )
         items = [(a, "initial", 1.0) for a in initial] + [(a, "scenario", 1.0) for a in extra]
-        kb._tell([(a, src, c) for a, src, c in items if a not in kb._active])
+        kb._tell([Report(a, src, c) for a, src, c in items if a not in kb._active])
         kb.advance(step)
         kb._revisions = 0
         return kb
@@ -242,29 +193,22 @@ class KnowledgeBase:
     # -- telling and retracting -----------------------------------------------------------------
 
     def tell(
-        self, atom: clingo.Symbol | str, *, source: str = "sensor", confidence: float = 1.0
-    ) -> list[Conflict]:
-        """Tell one fact, e.g. ``holds_in("printer1", "office", 2)``; returns the conflicts it
-        caused (already resolved). Telling a fact already in force adds a report of it (its
-        provenance, and its strength in later conflicts) but changes no answer set."""
-        return self.tell_many([atom], source=source, confidence=confidence)
-
-    def tell_many(
         self,
-        atoms: Iterable[clingo.Symbol | str],
-        *,
+        *facts: clingo.Symbol | str | Report,
         source: str = "sensor",
         confidence: float = 1.0,
     ) -> list[Conflict]:
-        """Tell several facts in one transaction (one grounding, one solve)."""
-        return self._tell([(a, source, confidence) for a in atoms])
+        """Tell facts in one transaction (one grounding, one solve), e.g.
+        ``kb.tell(holds_in("printer1", "office", 2))``; returns the conflicts they caused
+        (already resolved). A fact is an atom (symbol or text), told with ``source`` and
+        ``confidence``, or a :class:`Report` with its own: what a robot learns from one action.
+        Telling a fact already in force adds a report of it (its provenance, and its strength
+        in later conflicts) but changes no answer set."""
+        return self._tell(
+            [f if isinstance(f, Report) else Report(f, source, confidence) for f in facts]
+        )
 
-    def tell_each(self, items: Iterable[tuple[clingo.Symbol | str, str, float]]) -> list[Conflict]:
-        """Tell several ``(atom, source, confidence)`` facts in one transaction (one grounding,
-        one solve), each with its own provenance: what a robot learns from one action."""
-        return self._tell(list(items))
-
-    def _tell(self, items: Sequence[tuple[clingo.Symbol | str, str, float]]) -> list[Conflict]:
+    def _tell(self, items: Sequence[Report]) -> list[Conflict]:
         for _, source, confidence in items:
             if not isinstance(source, str) or not source:
                 raise KBError(f"fact source {source!r} is not a non-empty string")
@@ -292,17 +236,16 @@ class KnowledgeBase:
         Returns False when the fact was not told (or was already retracted).
         """
         sym = parse_atom(atom) if isinstance(atom, str) else atom
-        self._check(sym)
-        reports = self._active.pop(sym, None)
-        if reports is None:
+        fl = self._check(sym)
+        if sym not in self._active:
             return False
+        if fl.step < self._program.start:
+            self._whole()  # the fact's step is before the window: ground the history again
+        reports = self._active.pop(sym)
         self._program.set_told(self._external(sym), False)
         self._changed()
-        if self._journal is not None:
-            now = utc_now()
-            with self._journal.transaction():
-                for f in reports:
-                    self._journal.retract(self._journal_ids[f.seq], reason, now)
+        if self._log is not None:
+            self._log.retract(reports, reason)
         self._revisions += 1
         return True
 
@@ -331,12 +274,13 @@ class KnowledgeBase:
 
     @property
     def journal(self) -> Journal | None:
-        return self._journal
+        return self._log.journal if self._log is not None else None
 
     def advance(self, step: int) -> None:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
         if step <= self._program.horizon:
             return  # nothing is ground: what was read still holds
+        self._slide(step)
         self._program.ground_to(step)
         self._changed()
 
@@ -346,6 +290,7 @@ class KnowledgeBase:
         if step is not None:
             if step > self.current_step:
                 self.advance(step)
+        self._whole()
         if self._model is None:
             model = self._program.consequences(self._assumptions(), self._cautious)
             if model is None:  # _resolve keeps the told facts satisfiable
@@ -380,6 +325,8 @@ class KnowledgeBase:
         at = self.current_step if step is None else step
         if at > self.current_step:
             self.advance(at)
+        elif at < self._program.start:
+            self._whole()
         kind = (name, positive)
         truth = self._step_truth.setdefault(at, {})
         if kind not in truth:
@@ -410,22 +357,21 @@ class KnowledgeBase:
         return {r for (r,) in self._fluents_at(step, "accessible", False)}
 
     def close(self) -> None:
-        if self._journal is not None:
-            self._journal.close()
+        if self._log is not None:
+            self._log.close()
 
     # -- internals ------------------------------------------------------------------------------
 
     def _check(self, atom: clingo.Symbol) -> Fluent:
         fl = check_atom(atom)
-        kinds = {"in": ("object", "room"), "exists": ("class", "room"), "accessible": ("room",)}
-        for kind, name in zip(kinds[fl.name], fl.args):
+        for kind, name in zip(FLUENTS[fl.name], fl.args):
             if name not in getattr(self._statics, kind + "_names"):
                 raise KBError(f"told fact {atom}: unknown {kind} {name!r}")
         return fl
 
     @staticmethod
     def _tellable_names(fl: Fluent) -> set[str]:
-        return {fl.args[0]} if fl.name in ("in", "exists") else set()
+        return {fl.args[0]} if fl.name in TELLABLE_BY else set()
 
     def _split_tellable(self, names: Iterable[str]) -> tuple[set[str], set[str]]:
         objects, classes = set(), set()
@@ -443,7 +389,7 @@ class KnowledgeBase:
         if ext is None:
             fl = check_atom(atom)
             args = [clingo.Function(a) for a in fl.args]
-            name = _EXTERNAL[(fl.name, fl.negated)]
+            name = TOLD[(fl.name, fl.negated)].external
             ext = self._externals[atom] = clingo.Function(name, [*args, clingo.Number(fl.step)])
         return ext
 
@@ -471,6 +417,7 @@ class KnowledgeBase:
             for sym in self._active:
                 program.set_told(self._external(sym), None)
         else:
+            self._slide(horizon, keep_from=min(fl.step for fl in fluents))
             program.ground_to(horizon, facts=externals)
         self._changed()
 
@@ -490,73 +437,106 @@ class KnowledgeBase:
         self._model = None
         self._step_truth = {}
 
-    def _strongest(self, sym: clingo.Symbol) -> ToldFact:
-        """The report that speaks for an atom in a conflict: most confident, then newest."""
-        return max(self._active[sym], key=lambda f: (f.confidence, f.seq))
-
-    def _assumptions(self, only: Iterable[clingo.Symbol] | None = None) -> list[int]:
+    def _assumptions(self, only: Iterable[Hashable] | None = None) -> list[int]:
         """Literals assuming the told atoms (``only`` those, the other told ones false)."""
         keep = set(self._active) if only is None else set(only)
         lits = []
-        for sym in self._active:
+        for sym in self._in_window():
             lit = self._program.literal(self._external(sym))
             lits.append(lit if sym in keep else -lit)
         return lits
 
+    def _in_window(self) -> list[clingo.Symbol]:
+        """The told atoms of the ground steps (those before a window are carried state)."""
+        start = self._program.start
+        if start == 1:
+            return list(self._active)
+        return [sym for sym in self._active if sym.arguments[1].number >= start]
+
+    def _slide(self, horizon: int, keep_from: int | None = None) -> None:
+        """Before grounding new steps up to ``horizon``: when the ground steps would span more
+        than twice the window, start a new program at the last ``window`` steps (at most right
+        after the current horizon, and not after ``keep_from``, the first step of facts being
+        told), carrying what the step before it left. Only when that drops at least a window of
+        steps. A tell, retraction or read before the window grounds the whole history again
+        (:meth:`_whole`)."""
+        program, window = self._program, self._window
+        if window is None or horizon <= program.horizon:
+            return
+        if horizon - program.start + 1 <= 2 * window:
+            return
+        start = min(horizon - window + 1, program.horizon + 1)
+        if keep_from is not None:
+            start = min(start, keep_from)
+        if start - program.start < window:
+            return
+        carried = program.carried_state(start - 1, self._assumptions())
+        kept = [sym for sym in self._active if sym.arguments[1].number >= start]
+        tellable = (program.tellable_objects, program.tellable_classes)
+        program.build(
+            program.horizon, tellable, map(self._external, kept), start=start, carried=carried
+        )
+        for sym in kept:
+            program.set_told(self._external(sym), None)
+        self._changed()
+
+    def _whole(self) -> None:
+        """Ground the whole history again (steps 1.. with every told fact), if a window starts
+        later: for reads, tells and retractions before the window."""
+        program = self._program
+        if program.start == 1:
+            return
+        tellable = (program.tellable_objects, program.tellable_classes)
+        program.build(program.horizon, tellable, map(self._external, self._active))
+        for sym in self._active:
+            program.set_told(self._external(sym), None)
+        self._changed()
+
     def _resolve(self) -> list[Conflict]:
-        """Retract told facts until the KB has an answer set; one :class:`Conflict` each."""
-        conflicts: list[Conflict] = []
+        """Retract told facts until the KB has an answer set (the policy:
+        :func:`reasoning.conflicts.resolve`); one :class:`Conflict` each."""
+        program = self._program
         # Without rule files the model of the satisfiable check is the answer set: read the
         # horizon's fluents from it (the step queries usually ask about) instead of solving again.
         read = None if self._cautious else self.current_step
-        while True:
-            core, truth = self._program.check(self._assumptions(), read, READ_TOGETHER)
+        window = self._in_window()
+        truth: list[set[StepAtom] | None] = [None]
+
+        def core_atoms(core: set[int] | None) -> set[clingo.Symbol] | None:
             if core is None:
-                break
-            in_core = [
-                sym for sym in self._active if self._program.literal(self._external(sym)) in core
-            ]
-            if not in_core:
-                raise KBError(
-                    "the KB has no answer set even without told facts: check the rule files "
-                    + ", ".join(str(p) for p in self._program.rule_files)
-                )
-            minimal = list(in_core)
-            for f in in_core:  # deletion-based minimisation of the core
-                rest = [g for g in minimal if g != f]
-                if rest and self._program.core(self._assumptions(rest)) is not None:
-                    minimal = rest
-            strongest = sorted((self._strongest(a) for a in minimal), key=lambda f: f.seq)
-            loser = min(strongest, key=lambda f: (f.confidence, f.seq))
-            kept = tuple(f for f in strongest if f is not loser)
-            step = max(f.step for f in strongest)
-            reason = _conflict_reason(kept, loser)
-            conflicts.append(Conflict(step, kept, loser, reason))
-            self._lost.append((self._active.pop(loser.atom), reason))
-            self._program.set_told(self._external(loser.atom), False)
+                return None
+            return {sym for sym in window if program.literal(self._external(sym)) in core}
+
+        def check(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:
+            for sym in set(window) - set(atoms):  # lost a conflict: its external is false now
+                program.set_told(self._external(sym), False)
+            core, truth[0] = program.check(self._assumptions(atoms), read, READ_TOGETHER)
+            return core_atoms(core)
+
+        def shrink(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:
+            return core_atoms(program.core(self._assumptions(atoms)))
+
+        try:
+            conflicts = resolve({sym: self._active[sym] for sym in window}, check, shrink)
+        except NoAnswerSetError:
+            raise KBError(
+                "the KB has no answer set even without told facts: check the rule files "
+                + ", ".join(str(p) for p in program.rule_files)
+            ) from None
+        for c in conflicts:
+            self._lost.append((self._active.pop(c.retracted.atom), c.reason))
         self._conflicts.extend(conflicts)
         if conflicts:
             self._changed()
-        if read is not None and truth is not None:
-            self._step_truth[read] = _by_kind(truth, READ_TOGETHER)
+        if read is not None and truth[0] is not None:
+            self._step_truth[read] = _by_kind(truth[0], READ_TOGETHER)
         return conflicts
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:
-        """One transaction: the new reports, the conflicts' retractions and records."""
+        """Journal one change: the new reports, the conflicts' retractions and records."""
         lost, self._lost = self._lost, []
-        if self._journal is None or (not added and not conflicts):
-            return
-        now = utc_now()
-        ids = self._journal_ids
-        with self._journal.transaction():
-            for f in added:
-                ids[f.seq] = self._journal.add(f.text, f.step, f.source, f.confidence, f.added_at)
-            for reports, reason in lost:
-                for f in reports:
-                    self._journal.retract(ids[f.seq], reason, now)
-            for c in conflicts:
-                kept = tuple(ids[k.seq] for k in c.kept)
-                self._journal.add_conflict(c.step, kept, ids[c.retracted.seq], c.reason, now)
+        if self._log is not None:
+            self._log.record(added, lost, conflicts)
 
 
 #: The kinds of fluent literal a prior and a mission read at every step (known locations, known
@@ -575,9 +555,9 @@ def _by_kind(found: set[StepAtom], kinds: Iterable[Kind]) -> dict[Kind, set[tupl
 def _step_of(s: clingo.Symbol, default: int) -> int:
     """The step of a KB atom (``holds``/``-holds``/``step``); ``default`` for statics and user
     atoms."""
-    if s.name == "holds" and len(s.arguments) == 2:
+    if s.name == HOLDS and len(s.arguments) == 2:
         i = s.arguments[1]
-    elif s.name == "step" and len(s.arguments) == 1:
+    elif s.name == STEP and len(s.arguments) == 1:
         i = s.arguments[0]
     else:
         return default

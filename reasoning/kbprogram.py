@@ -7,7 +7,7 @@ nothing of provenance or conflicts policy (that is :mod:`reasoning.kb`).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -17,24 +17,25 @@ import clingo
 from asppomdp.errors import KBError
 from reasoning.facts import constant
 from reasoning.hierarchy import ClassHierarchy
+from reasoning.signature import (
+    CARRIED_KINDS,
+    CARRY_PARTS,
+    HOLDS,
+    INTERNAL_PREDICATES,
+    KINDS,
+    OBSERVED_NOT,
+    STATIC_PARTS,
+    STEP,
+    TELLABLE_BY,
+    TELLABLE_PARTS,
+    TOLD,
+    TOLD_PART,
+    Kind,
+)
+
+__all__ = ["ENCODING", "INTERNAL_PREDICATES", "KINDS", "KBProgram", "Kind", "Statics", "StepAtom"]
 
 ENCODING = Path(__file__).with_name("asp") / "kb.lp"
-
-#: Predicates of kb.lp that are machinery, not beliefs: left out of the KB's answer sets.
-INTERNAL_PREDICATES = frozenset(
-    {
-        "told_in",
-        "told_not_in",
-        "told_exists",
-        "told_not_exists",
-        "told_accessible",
-        "told_not_accessible",
-        "observed",
-        "observed_not",
-        "tellable_object",
-        "tellable_class",
-    }
-)
 
 # --eq=0: equivalence preprocessing only costs time on these stratified programs. Also measured
 # (benchmarks/kb.py, 30 steps), none a gain beyond noise, so left at clasp's defaults:
@@ -48,11 +49,6 @@ _CLINGO_ARGS = ["--warn=none", "--eq=0"]
 Part = tuple[str, Sequence[clingo.Symbol]]
 #: One fluent literal at a step: (fluent name, its arguments, positive?) for ``[-]holds(F, I)``.
 StepAtom = tuple[str, tuple[str, ...], bool]
-#: A kind of fluent literal: (fluent name, positive?); a read asks for some kinds only.
-Kind = tuple[str, bool]
-KINDS: frozenset[Kind] = frozenset(
-    (name, pos) for name in ("in", "exists", "accessible") for pos in (True, False)
-)
 
 
 @dataclass(frozen=True)
@@ -110,16 +106,46 @@ class Statics:
 
     def parts(self) -> list[Part]:
         F = clingo.Function
-        out: list[Part] = [("room", [F(r)]) for r in self.rooms]
-        out += [("class", [F(c)]) for c in self.classes]
-        out += [("object", [F(o), F(c)]) for o, c in self.objects]
-        out += [("subclass", [F(a), F(b)]) for a, b in self.subclasses]
-        return out
+        rows: dict[str, Iterable[tuple[str, ...]]] = {
+            "room": ((r,) for r in self.rooms),
+            "class": ((c,) for c in self.classes),
+            "object": self.objects,
+            "subclass": self.subclasses,
+        }
+        assert rows.keys() == STATIC_PARTS.keys()
+        return [(part, [F(a) for a in row]) for part, rs in rows.items() for row in rs]
+
+
+#: One atom a window carries from the step before it: (predicate, fluent), the predicate one
+#: of :data:`reasoning.signature.CARRY_PARTS`.
+Carried = tuple[str, clingo.Symbol]
+
+
+#: A told fact's part -> the sort of the name it makes a told-fact name (its first argument).
+_NAMING_PARTS: dict[str, str] = {
+    t.part: TELLABLE_BY[name] for (name, _), t in TOLD.items() if name in TELLABLE_BY
+}
+
+
+def _by_kinds(
+    names: Iterable[tuple[str, tuple[str, ...]]],
+) -> dict[Kind, list[tuple[StepAtom, clingo.Symbol]]]:
+    """``(key, fluent)`` of each named fluent under both polarities, by kind; the symbols from
+    the process's table."""
+    F, made = clingo.Function, _FLUENTS_MADE
+    out: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {}
+    for n, args in names:
+        fluent = made.get((n, args))
+        if fluent is None:
+            fluent = made.put((n, args), F(n, [F(a) for a in args]))
+        for pos in (True, False):
+            out.setdefault((n, pos), []).append(((n, args, pos), fluent))
+    return out
 
 
 def _fact_part(external: clingo.Symbol) -> Part:
     """The part declaring one told external: ``told_in(o,r,t)`` -> ``fact_in(o, r, t)``."""
-    return ("fact" + external.name[len("told") :], external.arguments)
+    return (TOLD_PART[external.name], external.arguments)
 
 
 def _check_rule_file(path: Path) -> None:
@@ -133,6 +159,27 @@ def _check_rule_file(path: Path) -> None:
         raise KBError(f"rule file {path}: #script is not allowed (encodings only)")
 
 
+class _Made(dict[Hashable, clingo.Symbol]):
+    """Symbols built once per process: a clingo symbol is an immutable value, so one built for
+    a KB serves every later KB (the next mission of an experiment's worker reads the same
+    ``holds(F, I)`` atoms): building one costs ~5 us, finding it ~0.3 us. Emptied when it holds
+    ``limit`` symbols, so memory stays bounded on long runs with many worlds."""
+
+    def __init__(self, limit: int) -> None:
+        super().__init__()
+        self.limit = limit
+
+    def put(self, key: Hashable, sym: clingo.Symbol) -> clingo.Symbol:
+        if len(self) >= self.limit:
+            self.clear()
+        self[key] = sym
+        return sym
+
+
+_FLUENTS_MADE = _Made(50_000)
+_HOLDS_MADE = _Made(200_000)
+
+
 class KBProgram:
     """A grounded KB program up to :attr:`horizon`, with its told-fact externals."""
 
@@ -142,6 +189,7 @@ class KBProgram:
         for path in self.rule_files:
             _check_rule_file(path)
         self.horizon = 0
+        self.start = 1  # the first ground step (a window's: what came before is carried)
         self._built = False
         # names of objects and classes with told-fact externals (tellable, or told)
         self._named_objects: set[str] = set()
@@ -152,8 +200,11 @@ class KBProgram:
         self._literals: dict[clingo.Symbol, int] = {}
         self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         self._cautious_mode: bool | None = None  # the solve configuration set last
-        self._fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
-        self._fluent_made: dict[tuple[str, tuple[str, ...]], clingo.Symbol] = {}
+        # the fluents each read tests, by kind (_fluents_of); None: to be built again
+        self._static_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._told_in: set[tuple[str, str]] = set()  # (object, room) of every told in-fact
         self._ctl = self._new_control()
 
     def _new_control(self) -> clingo.Control:
@@ -195,22 +246,59 @@ class KBProgram:
         horizon: int,
         tellable: tuple[Iterable[str], Iterable[str]],
         facts: Iterable[clingo.Symbol] = (),
+        *,
+        start: int = 1,
+        carried: Iterable[Carried] = (),
     ) -> None:
-        """(Re)ground everything from scratch: statics, tellable names, steps 1..``horizon``,
-        and the externals of the told ``facts`` (``told_*`` symbols). Told externals start
-        false: set the active ones with :meth:`set_told` afterwards."""
+        """(Re)ground everything from scratch: statics, tellable names, steps
+        ``start``..``horizon``, and the externals of the told ``facts`` (``told_*`` symbols, of
+        those steps). Told externals start false: set the active ones with :meth:`set_told`
+        afterwards.
+
+        ``start`` > 1 grounds a *window*: what the steps before it left is ``carried`` (the
+        atoms of step ``start - 1`` that step ``start``'s rules look back at, from
+        :meth:`carried_state`), ground as facts. The encoding looks back one step only, so the
+        window's answer set over its steps is the full program's."""
         if self._built:
             self._ctl = self._new_control()
         self._built = True
         self._literals = {}
-        self._step_symbols = {}
-        self._fluents = None
-        self._named_objects, self._named_classes = set(), set()
         objects, classes = (frozenset(t) for t in tellable)
         self.tellable_objects, self.tellable_classes = frozenset(), frozenset()
-        self.horizon = 0
+        self.start = start
+        self.horizon = start - 1
         parts: list[Part] = [("base", []), *self.statics.parts(), *map(_fact_part, facts)]
+        at = clingo.Number(start - 1)
+        parts += [(CARRY_PARTS[pred], [fluent, at]) for pred, fluent in carried]
         self._ground_parts(parts, horizon, objects, classes)
+
+    def carried_state(self, step: int, assumptions: Sequence[int]) -> list[Carried]:
+        """The atoms of ``step`` that the next step's rules look back at (inertia: ``holds``
+        of ``in/2`` and ``accessible/1``, ``-holds`` of ``accessible/1`` and ``exists/2``,
+        ``observed/2``, ``observed_not/2``), from one solve: what a window starting at
+        ``step + 1`` carries. Only for a program with one answer set (no rule files)."""
+        number, F = clingo.Number(step), clingo.Function
+        candidates: list[tuple[Carried, clingo.Symbol]] = []
+        for pred, kind in CARRIED_KINDS:
+            if pred in (HOLDS, "-" + HOLDS):
+                name, positive = HOLDS, pred == HOLDS
+            else:
+                name, positive = pred, True
+            # observed_not(in(O,R)) comes from told "not here" facts: the wide in/2 list
+            source = self._fluents_of((kind[0], False) if pred == OBSERVED_NOT else kind)
+            for _, fluent in source:
+                candidates.append(((pred, fluent), F(name, [fluent, number], positive)))
+        found: list[list[Carried]] = []
+
+        def on_model(model: clingo.Model) -> None:
+            contains = model.contains
+            found[:] = [[c for c, sym in candidates if contains(sym)]]
+
+        self._configure(cautious=False)
+        result = self._ctl.solve(assumptions=list(assumptions), on_model=on_model)
+        if not result.satisfiable or not found:
+            raise KBError(f"the KB has no answer set at step {step} to carry into a window")
+        return found[0]
 
     def ground_to(
         self,
@@ -231,24 +319,36 @@ class KBProgram:
     ) -> None:
         F = clingo.Function
         parts = list(parts)
-        parts += [("tellable_object", [F(o)]) for o in sorted(objects - self.tellable_objects)]
-        parts += [("tellable_class", [F(c)]) for c in sorted(classes - self.tellable_classes)]
-        parts += [("step", [clingo.Number(t)]) for t in range(self.horizon + 1, horizon + 1)]
+        tell_object, tell_class = TELLABLE_PARTS["object"], TELLABLE_PARTS["class"]
+        parts += [(tell_object, [F(o)]) for o in sorted(objects - self.tellable_objects)]
+        parts += [(tell_class, [F(c)]) for c in sorted(classes - self.tellable_classes)]
+        parts += [(STEP, [clingo.Number(t)]) for t in range(self.horizon + 1, horizon + 1)]
         self._ground(parts)
-        named_objects, named_classes = set(objects), set(classes)
+        named = {"object": set(objects), "class": set(classes)}
+        told_in = set()
         for name, args in parts:
-            if name in ("fact_in", "fact_not_in"):
-                named_objects.add(args[0].name)
-            elif name in ("fact_exists", "fact_not_exists"):
-                named_classes.add(args[0].name)
+            sort = _NAMING_PARTS.get(name)
+            if sort is not None:
+                named[sort].add(args[0].name)
+            if name == TOLD[("in", False)].part:
+                told_in.add((args[0].name, args[1].name))
+        named_objects, named_classes = named["object"], named["class"]
         if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
-            self._fluents = None  # more fluents can hold now: read them too
-            self._step_symbols = {}
+            self._in_fluents = None  # more fluents can hold now: read them too
+            self._forget_steps(("in", False), ("in", True))
             self._named_objects |= named_objects
             self._named_classes |= named_classes
+        if not (told_in <= self._told_in and objects <= self.tellable_objects):
+            self._told_in_fluents = None
+            self._forget_steps(("in", True))
+            self._told_in |= told_in
         self.tellable_objects |= objects
         self.tellable_classes |= classes
         self.horizon = horizon
+
+    def _forget_steps(self, *kinds: Kind) -> None:
+        """Drop the step symbols built for ``kinds`` (their fluents changed)."""
+        self._step_symbols = {k: v for k, v in self._step_symbols.items() if k[1] not in kinds}
 
     def has_external(self, sym: clingo.Symbol) -> bool:
         atom = self._ctl.symbolic_atoms[sym]
@@ -267,31 +367,39 @@ class KBProgram:
         """Free (``None``: assumed true at solves), or fix a told external's truth value."""
         self._ctl.assign_external(sym, value)  # None is free (TruthValue.Free would read as True)
 
-    def _fluent_symbols(self) -> dict[Kind, list[tuple[StepAtom, clingo.Symbol]]]:
-        """Every fluent that can hold at some step, by kind, built once per program: ``in/2`` of
-        the objects that can have in-atoms (named by a told external, or of a class below
-        one), ``exists/2`` of every class, ``accessible/1`` of every room."""
-        if self._fluents is None:
-            st, F = self.statics, clingo.Function
+    def _fluents_of(self, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
+        """Every fluent of ``kind`` that can hold at some step, as ``(key, fluent)``:
+
+        * ``exists/2`` of every class and ``accessible/1`` of every room (built once);
+        * ``in/2`` of the objects that can have in-atoms (named by a told external, or of a
+          class below one), in every room, for ``-holds(in(O,R),I)``;
+        * for ``holds(in(O,R),I)`` without rule files, only the pairs told (a positive in-atom
+          comes from a told fact and inertia alone) and the tellable objects in every room: on
+          a floor of 300 objects and 30 rooms a fortieth of the first list, and this is the kind
+          every step reads. With rule files, which may derive in-atoms, the first list.
+        """
+        name, positive = kind
+        if name != "in":
+            if self._static_fluents is None:
+                st = self.statics
+                self._static_fluents = _by_kinds(
+                    [("exists", (c, r)) for c in st.classes for r in st.rooms]
+                    + [("accessible", (r,)) for r in st.rooms]
+                )
+            return self._static_fluents.get(kind, [])
+        if positive and not self.rule_files:
+            if self._told_in_fluents is None:
+                pairs = set(self._told_in) | {
+                    (o, r) for o in self.tellable_objects for r in self.statics.rooms
+                }
+                self._told_in_fluents = _by_kinds([("in", p) for p in sorted(pairs)])
+            return self._told_in_fluents.get(kind, [])
+        if self._in_fluents is None:
+            st = self.statics
             below = {c for c in st.classes if self._has_tellable_ancestor(c)}
-            names: list[tuple[str, tuple[str, ...]]] = [
-                ("in", (o, r))
-                for o, c in st.objects
-                if o in self._named_objects or c in below
-                for r in st.rooms
-            ]
-            names += [("exists", (c, r)) for c in st.classes for r in st.rooms]
-            names += [("accessible", (r,)) for r in st.rooms]
-            fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] = {k: [] for k in KINDS}
-            made = self._fluent_made  # a fluent's symbol never changes: built once per KB
-            for n, args in names:
-                fluent = made.get((n, args))
-                if fluent is None:
-                    fluent = made[(n, args)] = F(n, [F(a) for a in args])
-                for pos in (True, False):
-                    fluents[(n, pos)].append(((n, args, pos), fluent))
-            self._fluents = fluents
-        return self._fluents
+            objects = [o for o, c in st.objects if o in self._named_objects or c in below]
+            self._in_fluents = _by_kinds([("in", (o, r)) for o in objects for r in st.rooms])
+        return self._in_fluents.get(kind, [])
 
     def _has_tellable_ancestor(self, cls: str) -> bool:
         parent = self.statics.parent
@@ -307,10 +415,14 @@ class KBProgram:
         built once per step and kind (they depend on the fluents only, not on what is ground)."""
         cached = self._step_symbols.get((step, kind))
         if cached is None:
-            F, number = clingo.Function, clingo.Number(step)
-            cached = [
-                (key, F("holds", [fl, number], kind[1])) for key, fl in self._fluent_symbols()[kind]
-            ]
+            F, number, pos = clingo.Function, clingo.Number(step), kind[1]
+            made = _HOLDS_MADE
+            cached = []
+            for key, fl in self._fluents_of(kind):
+                sym = made.get((fl, step, pos))
+                if sym is None:
+                    sym = made.put((fl, step, pos), F(HOLDS, [fl, number], pos))
+                cached.append((key, sym))
             self._step_symbols[(step, kind)] = cached
         return cached
 

@@ -174,3 +174,62 @@ def test_camera_regions_follow_the_pitched_pinhole():
     assert reg[0] == 7 and reg[1] == 4 and reg[2] == 1
     assert reg[3] == 3  # 0.8 m left at 2 m: left column, middle row
     assert reg[4] == -1  # behind the camera
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "key", "says"),
+    [
+        ("vs.p_max", "high", "vs.p_max", "valid number, got 'high'"),  # wrong type
+        ("camera.width_px", 320.5, "camera.width_px", "valid integer, got 320.5"),
+        ("camera.range_m", KeyError, "camera.range_m", "missing"),  # missing key
+        ("sp.operators.shape.fpr", KeyError, "sp.operators.shape.fpr", "missing"),
+        ("sp.operators.shape.fpr", 1.2, "sp.operators.shape.fpr", "less than or equal to 1"),
+        ("vs.false_positive", -0.1, "vs.false_positive", "greater than or equal to 0"),
+        ("sp.operators.features.rates.empty", [0.0, 1.5], "sp.operators.features.rates.empty[1]",
+         "less than or equal to 1, got 1.5"),
+        ("recogniser.correct", [0.8, 1.01], "recogniser.correct[1]", "less than or equal to 1"),
+        ("recogniser.confused", [0.1], "recogniser.confused", "expected 2 probabilities"),
+    ],
+)  # fmt: skip
+def test_errors_name_the_file_and_the_exact_key(tmp_path, path, value, key, says):
+    """A wrong type, a missing key and a probability out of [0, 1] are CalibrationErrors whose
+    message is ``file: dotted.key[index]: what is wrong``."""
+    doc = _v2_doc()
+    _set(doc, path, value)
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps(doc))
+    with pytest.raises(CalibrationError) as exc:
+        load_sensing_model(str(p))
+    assert str(exc.value).startswith(f"{p}: {key}: ")
+    assert says in str(exc.value)
+
+
+def test_the_packaged_default_round_trips_through_the_schema():
+    """The shipped file is a SensingDocument: dumped again, it is the same document."""
+    from importlib import resources
+
+    from asppomdp.sensing_schema import validate_sensing_document
+
+    doc = json.loads(resources.files("pomdp").joinpath("data", "sensing_default.json").read_text())
+    assert validate_sensing_document(doc).document() == doc
+
+
+def test_the_scalar_rate_is_the_vector_rate_everywhere():
+    """``p_positive_at`` (the grid backend's one-value call) gives exactly ``p_positive``'s value
+    for every operator and state of the shipped model, at bin edges, between them, beyond both
+    ends, with NaN, and with negative bearings; so does the recogniser's bin."""
+    from pomdp.sensing import _bin, _bin_at
+
+    model = load_sensing_model()
+    rng = np.random.default_rng(3)
+    for op in model.sp.operators:
+        edges = op.rates.edges_m if op.rates is not None else (0.0, 1.0)
+        dists = [*edges, *(e + 1e-9 for e in edges), -1.0, 0.0, 50.0, math.nan,
+                 *rng.uniform(0, 6, 40)]  # fmt: skip
+        for state in ("target", "distractor", "other", "empty"):
+            for d in dists:
+                for th in (0.0, -25.0, 25.0, 179.0, *rng.uniform(-60, 60, 3)):
+                    want = float(op.p_positive(state, d, th))
+                    assert op.p_positive_at(state, float(d), float(th)) == want
+        for d in dists:
+            assert _bin_at(edges, float(d)) == int(_bin(edges, d))
