@@ -11,17 +11,25 @@ steps continue after them.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import clingo
+import numpy as np
 
+from asppomdp.grid import Cell
 from reasoning.facts import holds_accessible, holds_in
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.kb import Conflict, KnowledgeBase, Report
 from reasoning.priors import Prior, compute_prior
+from robot.backend import SeenObject
 from robot.scenario import Scenario
 from robot.world import World
+
+if TYPE_CHECKING:
+    from bt.mission import Mission
 
 
 @dataclass(frozen=True)
@@ -100,6 +108,29 @@ class MissionKB:
         self._pending.append(_Pending("in", (obj, room), False, source, confidence))
         return True
 
+    def tell_seen(
+        self,
+        seen: Iterable[SeenObject],
+        room_of: Callable[[Cell], str | None],
+        rng: np.random.Generator,
+    ) -> bool:
+        """Queue the rooms of the objects a look recognised, each kept with its confidence
+        (drawn with the sensing stream); True if one was queued."""
+        told = False
+        for obj in seen:
+            if rng.random() < obj.confidence:
+                room = room_of(obj.cell)
+                if room is not None and self.tell_location(
+                    obj.name, room, "sensor", obj.confidence
+                ):
+                    told = True
+        return told
+
+    def tell_door_closed(self, room: str) -> None:
+        """The robot found ``room``'s door closed: told at a new step, with full confidence."""
+        self.advance()
+        self.tell_accessible(room, False, "sensor", 1.0)
+
     def tell_accessible(self, room: str, accessible: bool, source: str, confidence: float) -> None:
         """Queue ``holds(accessible(room), I)`` or its negation."""
         if not accessible and source == "sensor":
@@ -174,3 +205,34 @@ def world_prior(
         return facts, mkb.prior(facts, t.cls, world.hierarchy, world.floorplan.rooms)
     finally:
         mkb.close()
+
+
+@dataclass(frozen=True)
+class KnowledgeAdditions:
+    """The merging experiment's periodic additions (paper §4, knowledge learned elsewhere): a
+    mission hook (:class:`bt.mission.MissionHook`) that, after every ``every``-th look, tells
+    the KB the true rooms of ``count`` objects it does not know yet (source ``external``),
+    drawn uniformly with the world's stream."""
+
+    every: int
+    count: int = 2
+
+    def after_look(self, mission: Mission) -> None:
+        if self.every <= 0 or mission.steps % self.every != 0:
+            return
+        kb = mission.kb
+        unknown = [
+            o
+            for o in mission.world.objects
+            if kb.believed_location(o.name) is None and o.name != mission.target.name
+        ]
+        if not unknown or self.count <= 0:
+            return
+        picks = mission.streams.world.choice(
+            len(unknown), size=min(self.count, len(unknown)), replace=False
+        )
+        for i in sorted(int(i) for i in picks):
+            o = unknown[i]
+            if kb.tell_location(o.name, o.room, "external", 1.0):
+                mission.kb_dirty = True
+        mission.events.append({"step": kb.step, "event": "knowledge-added", "count": len(picks)})

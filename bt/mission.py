@@ -2,7 +2,11 @@
 
 :class:`Mission` binds the KB (:mod:`bt.knowledge`), the POMDPs (:mod:`pomdp`) and a robot
 backend (:mod:`robot.backend`). Each method is one stage of DESIGN 8 and is called by exactly one
-kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and ``reasoning``.
+kind of behaviour in :mod:`bt.behaviours`; the arithmetic lives in ``pomdp`` and ``reasoning``,
+and the jobs the stages hand on have their own homes: the search state and its rebasing
+(:class:`pomdp.search_state.SearchState`), a scene's processing (:class:`bt.scene.SceneRun`),
+asking a human (:class:`bt.human.Asking`), telling the KB (:class:`bt.knowledge.MissionKB`),
+an experiment's additions (a :class:`MissionHook`).
 
 Time (DESIGN 6): a VS action costs 1 unit plus ``travel_cost`` per cell driven plus the cost of
 the SP operators it ran; a question costs 2 units. What one action or question teaches (objects
@@ -12,98 +16,59 @@ seen, a closed door, an answer) is told to the KB as one batch at a new KB step
 
 from __future__ import annotations
 
-import math
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import numpy.typing as npt
 
 from asppomdp.grid import Cell
+from asppomdp.settings import MissionSettings
+from bt.human import Asking
 from bt.knowledge import KBFacts, MissionKB
-from pomdp.existence import ExistenceTracker, termination
+from bt.scene import SceneRun, placed_objects
+from bt.streams import RandomStreams
+from pomdp.existence import termination
 from pomdp.grid_model import FloatArray, SearchGrid
-from pomdp.human import HumanRates, Question, SimulatedHuman, choose_question, normalized_entropy
-from pomdp.merging import Merger, make_merger
+from pomdp.human import Answer, HumanRates, Question, SimulatedHuman
 from pomdp.policies import NoActionError, Policy, make_policy
+from pomdp.scene_context import expected_objects_per_state
+from pomdp.search_state import SearchState
 from pomdp.sensing import SensingModel
 from pomdp.sp_pomdp import (
-    SceneContext,
     SceneProcessor,
-    SPAction,
     SPConfig,
-    region_clutter_prior,
-    sibling_evidence,
-    sibling_probability,
-    sp_to_vs_observation,
-    vs_to_sp_belief,
 )
 from pomdp.visibility import VSAction
-from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
+from pomdp.vs_pomdp import TimeModel, VSObservation
 from reasoning.priors import Prior
-from robot.backend import Backend, Navigation, NavStatus, Scene
-from robot.floorplan import FloorPlan, range_bearing
+from robot.backend import Backend, Navigation, NavStatus
+from robot.floorplan import FloorPlan
 from robot.world import World
 
 
 @dataclass(frozen=True)
-class MissionConfig:
-    """Knobs of one mission; defaults are DESIGN 6's."""
+class MissionConfig(MissionSettings):
+    """Knobs of one mission: the settings declared in :mod:`asppomdp.settings` (defaults DESIGN
+    6's) and the human's answer rates."""
 
-    policy: str = "info-gain"
-    merge: str = "bayesian"
-    existence: str = "paper"  # "paper" | "exact" | "off"
-    found_threshold: float = 0.8
-    absent_threshold: float = 0.9
-    travel_cost: float = 0.1
-    time_limit_units: float | None = 100.0
-    entropy_threshold: float = 0.6
-    human_presence_prob: float = 0.5
     human_rates: HumanRates = field(default_factory=HumanRates)
-    human_confidence: float = 0.7  # confidence of a human's answer told to the KB
-    # let the SP region sharpen the binary VS observation (DESIGN 6 option); the mission updates
-    # with the scene's likelihood, which is region-resolved already
-    sharpen: bool = False
-    max_steps: int = 400  # a safety net when there is no time limit
-    # every ``knowledge_additions_every`` actions the KB is told the rooms of
-    # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4)
-    knowledge_additions_every: int = 0
-    knowledge_additions_count: int = 2
-    # a "where" question already answered is not asked again until the belief over rooms has
-    # moved this far (total variation) from what it was once the answer was taken in; None asks
-    # whenever the entropy trigger fires (the paper's rule)
-    reask_tv: float | None = 0.3
-    # the H3 baseline without existence tracking claims "absent" when the time limit passes
-    # without a find, as the paper's does
-    absent_at_time_limit: bool = False
-    # the KB learns no object locations during the mission (seen objects, knowledge added, the
-    # found target; a door found closed is still told, it shapes the search space)
-    fixed_kb: bool = False
 
 
-@dataclass(frozen=True)
-class RandomStreams:
-    """The independent random streams of one mission, spawned from its seed: the world (objects,
-    target, start, known objects, knowledge added later), the sensing (the grid backend's
-    operator outputs, which seen objects are recognised), the policy (its ties) and the human
-    (presence, answers). An extra draw in one leaves the others as they were, so strategies
-    compared on one seed share more than the world."""
+class MissionHook(Protocol):
+    """What an experiment adds to a mission (:attr:`Mission.hooks`, e.g.
+    :class:`bt.knowledge.KnowledgeAdditions`)."""
 
-    world: np.random.Generator
-    sensing: np.random.Generator
-    policy: np.random.Generator
-    human: np.random.Generator
-
-    @classmethod
-    def from_seed(cls, seed: int) -> RandomStreams:
-        world, sensing, policy, human = np.random.SeedSequence(seed).spawn(4)
-        return cls(*(np.random.default_rng(s) for s in (world, sensing, policy, human)))
+    def after_look(self, mission: Mission) -> None:
+        """Called after each look's update, once what the look taught is queued for the KB."""
+        ...
 
 
 class Mission:
-    """One search for ``world.target`` by ``backend``, with the KB in ``kb``."""
+    """One search for ``world.target`` by ``backend``, with the KB in ``kb``; ``hooks`` are
+    an experiment's additions."""
 
     def __init__(
         self,
@@ -113,6 +78,7 @@ class Mission:
         sensing: SensingModel,
         config: MissionConfig,
         streams: RandomStreams,
+        hooks: Sequence[MissionHook] = (),
     ) -> None:
         self.world = world
         self.backend = backend
@@ -120,23 +86,19 @@ class Mission:
         self.sensing = sensing
         self.config = config
         self.streams = streams
+        self.hooks = tuple(hooks)
         self.target = world.target
         self.plan = world.floorplan
         self.time_model = TimeModel(travel_cost=config.travel_cost)
         self.policy: Policy = make_policy(config.policy, streams.policy)
         self.sp_config = SPConfig.from_sensing(sensing.sp)
-        self.human = SimulatedHuman(config.human_rates, streams.human, self.plan.rooms)
+        self.asking = Asking(SimulatedHuman(config.human_rates, streams.human, self.plan.rooms))
         self.inaccessible: frozenset[str] = frozenset()
-        self.grid = self._grid()
-        self.vs = VSPomdp(self.grid, sensing, self.time_model)
-        self.merger: Merger = make_merger(config.merge, self.grid)
-        self.belief: FloatArray = self.grid.uniform_belief()
-        # the belief updated by observations alone, from uniform (DESIGN 6's merging)
-        self.evidence: FloatArray = self.grid.uniform_belief()
-        self.existence = ExistenceTracker(0.0, sensing.vs.false_positive, _mode(config.existence))
+        self.search = SearchState(
+            self._grid(), sensing, self.time_model, config.merge, config.existence
+        )
         self.facts: KBFacts | None = None
         self.prior: Prior | None = None
-        self._absent_prior: float | None = None
         self.kb_dirty = False
         # bookkeeping for the outcome
         self.time_units = 0.0
@@ -151,32 +113,13 @@ class Mission:
         self.outcome: str | None = None
         self.claimed_cell: Cell | None = None
         self.events: list[dict[str, Any]] = []
-        self.last_human_reason = ""
-        self.human_near = False
-        self.question: Question | None = None
-        # the room belief once the last "where" answer was taken in (None: none heard yet), and
-        # whether the next merge is that answer's
-        self._heard_rooms: FloatArray | None = None
-        self._heard_pending = False
-        self.answer: Any = None
         self.action: VSAction | None = None
         self.nav: Navigation | None = None
-        self.nav_status: NavStatus | None = None
         self._nav_start_m = 0.0
-        self.scene: Scene | None = None
+        # the scene being processed, and the SP of the last one (the viewer shows its decision)
+        self.scene: SceneRun | None = None
         self.sp: SceneProcessor | None = None
-        self._region_of_state: np.ndarray | None = None
-        self._distance_of_state: np.ndarray | None = None
-        self._bearing_of_state: np.ndarray | None = None
         self._info_value = self.sp_config.info_value
-        # log-odds evidence, per state, that a cell holds a sibling of the target (it persists:
-        # a sibling seen once explains the next look's class-level hits)
-        self._sibling_log_odds: FloatArray = np.zeros(self.grid.n_states)
-        self._sibling_p: FloatArray | None = None
-        self._last_sp: tuple[SPAction, bool] | None = None
-        self.observation: VSObservation | None = None
-        self._answered_access: set[str] = set()
-        self._views_taken: list[tuple[Cell, Cell]] = []
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
@@ -184,32 +127,12 @@ class Mission:
         return search_grid(self.plan, self.plan.walls, self.inaccessible)
 
     def _set_inaccessible(self, rooms: frozenset[str]) -> None:
-        """Rebuild the search space when the set of inaccessible rooms changes."""
+        """Rebase the search when the set of inaccessible rooms changes."""
         if rooms == self.inaccessible:
             return
-        old_grid = self.grid
         self.inaccessible = rooms
-        self.grid = self._grid()
-        self.vs = VSPomdp(self.grid, self.sensing, self.time_model)
-        for vp, cell in self._views_taken:
-            self.vs.mark_taken(vp, cell)
-        # cells of a room that became accessible again start from an even share, so combining
-        # with the prior (which only rescales rooms) can give them mass
-        reopened = self.grid.from_map(~old_grid.state_mask & self.grid.state_mask) > 0
-        self.evidence = self._carry_over(old_grid, self.evidence, reopened)
-        self.belief = self._carry_over(old_grid, self.belief, reopened)
-        self._sibling_log_odds = self.grid.from_map(old_grid.to_map(self._sibling_log_odds))
-        self.merger = make_merger(self.config.merge, self.grid)
+        self.search.rebase(self._grid())
         self.events.append({"step": self.kb.step, "event": "rooms", "inaccessible": sorted(rooms)})
-
-    def _carry_over(
-        self, old_grid: SearchGrid, belief: FloatArray, reopened: npt.NDArray[np.bool_]
-    ) -> FloatArray:
-        """``belief`` on the old grid as a belief on the new one (reopened cells: 1/N each)."""
-        out = self.grid.from_map(old_grid.to_map(belief))
-        out[reopened] = 1.0 / self.grid.n_states
-        total = float(out.sum())
-        return out / total if total > 0 else self.grid.uniform_belief()
 
     # ------------------------------------------------------------------ KB, prior, merge
     def query_kb(self) -> KBFacts:
@@ -225,146 +148,70 @@ class Mission:
         self.kb_dirty = False
         return self.prior
 
-    def _room_prior(self) -> FloatArray:
-        assert self.prior is not None
-        p = self.prior.dirichlet.copy()
-        acc = np.array(self.grid.accessible, dtype=bool)
-        p[~acc] = 0.0
-        return p / p.sum() if p.sum() > 0 else np.where(acc, 1.0 / max(1, acc.sum()), 0.0)
-
     def merge_prior(self) -> None:
         assert self.prior is not None
-        room_prior = self._room_prior()
-        # every strategy, at the start and at every revision: the evidence-only belief with the
-        # current prior (DESIGN 6), so no evidence counts twice and none is lost
-        self.belief = self.merger.combine(self.evidence, room_prior, self.prior.alpha0)
-        self._reprior_absent(self.prior.p_absent)
-        if self._heard_pending:
-            self._heard_rooms, self._heard_pending = self.room_belief(), False
-
-    def _reprior_absent(self, new_prior: float) -> None:
-        """Swap the prior part of p(¬E), keeping the evidence gathered since (as an odds ratio)."""
-        if self.config.existence == "off":
-            return
-        if self._absent_prior is None:
-            self.existence.reset(new_prior)
-        else:
-            evidence = _odds(self.existence.p_absent) / max(_odds(self._absent_prior), 1e-300)
-            o = _odds(new_prior) * evidence
-            self.existence.reset(o / (1.0 + o) if math.isfinite(o) else 1.0)
-        self._absent_prior = new_prior
+        self.search.merge(self.prior.dirichlet, self.prior.alpha0, self.prior.p_absent)
+        self.asking.merged(self.search.room_belief())
 
     # ------------------------------------------------------------------ human feedback
-    def room_belief(self) -> FloatArray:
-        """The belief's mass in each room of the plan (``grid.room_names`` order)."""
-        return self.grid.room_probs(self.belief)
-
-    def belief_moved(self) -> float | None:
-        """Total variation between the room belief now and once the last "where" answer was
-        taken in (None if no such answer was heard)."""
-        if self._heard_rooms is None or self._heard_pending:
-            return None
-        return 0.5 * float(np.abs(self.room_belief() - self._heard_rooms).sum())
-
     def look_for_human(self) -> bool:
         """Whether a human is near for this search step: the simulation's draw (the human
         stream), made once a step by its own node so the condition that reads it draws
         nothing."""
-        self.human_near = bool(self.streams.human.random() < self.config.human_presence_prob)
-        return self.human_near
+        return self.asking.look(self.streams.human, self.config.human_presence_prob)
 
     def need_human(self, present: bool) -> bool:
-        """The entropy trigger (DESIGN 6), with the re-ask rule: once a "where" question was
-        answered, the human is asked again only when the room belief has moved by more than
-        ``reask_tv`` since, or to confirm a room found closed (asked once per room). Pure:
+        """The entropy trigger (DESIGN 6) with the re-ask rule (:class:`bt.human.Asking`);
         ``present`` is what :meth:`look_for_human` drew."""
-        h = normalized_entropy(self.belief)
-        need = present and h > self.config.entropy_threshold
-        reason = (
-            f"human {'near' if present else 'away'}, H/lnN={h:.2f} "
-            f"(threshold {self.config.entropy_threshold:.2f})"
+        c, s = self.config, self.search
+        closed = self.kb.closed_rooms_seen
+        return self.asking.need(
+            present, s.belief, s.room_belief(), closed, c.entropy_threshold, c.reask_tv
         )
-        tv, limit = self.belief_moved(), self.config.reask_tv
-        if need and limit is not None and tv is not None and tv <= limit:
-            if not self.kb.closed_rooms_seen - self._answered_access:
-                need = False
-                reason += f", answered and belief moved {tv:.2f} <= {limit:.2f}"
-        self.last_human_reason = reason
-        return need
 
-    def ask_human(self) -> tuple[Question, Any]:
-        # a room found closed is doubtful until a human has answered for it once
-        doubtful = sorted(self.kb.closed_rooms_seen - self._answered_access)
+    def ask_human(self) -> tuple[Question, Answer]:
+        """Ask, charge the question's time and tell the KB the answer (at a new KB step)."""
+        s = self.search
         room_prior = self.prior.dirichlet if self.prior is not None else None
-        q = choose_question(self.belief, self.grid, doubtful, room_prior)
-        if q.kind == "where":
-            truth: str | bool | None = (
-                self.world.object(self.target.name).room if self.target.present else None
-            )
-        else:
-            assert q.room is not None
-            truth = self._door_open(q.room)
-        a = self.human.answer(q, truth)
+        q = self.asking.question(s.belief, s.grid, self.kb.closed_rooms_seen, room_prior)
+        a = self.asking.human.answer(q, self._truth(q))
         self.time_units += self.time_model.question_units
         self.human_queries += 1
         self.kb.advance()
-        conf = self.config.human_confidence
-        told = False
-        if not a.unknown:
-            if q.kind == "where" and a.room is not None and not self.config.fixed_kb:
-                # an answer the KB already holds is the same source heard again: no new fact,
-                # and no revision (a re-merge would pull the belief back toward the prior)
-                told = self.kb.tell_location(self.target.name, a.room, "human", conf)
-            elif q.kind == "accessible" and q.room is not None and a.accessible is not None:
-                self.kb.tell_accessible(q.room, a.accessible, "human", conf)
-                self._answered_access.add(q.room)
-                told = True
-            self.kb_dirty = self.kb_dirty or told
-        if q.kind == "where":
-            # the belief to compare with is the one once this answer is merged (now, when it
-            # tells the KB nothing new)
-            self._heard_pending = told
-            if not told:
-                self._heard_rooms = self.room_belief()
-        self.question, self.answer = q, a
-        repeat = q.kind == "where" and not a.unknown and not told and not self.config.fixed_kb
-        self.events.append(
-            {"step": self.kb.step, "event": "question", "kind": q.kind, "room": q.room,
-             "unknown": a.unknown, "answer_room": a.room, "accessible": a.accessible,
-             "correct": a.correct, "repeat": repeat}
-        )  # fmt: skip
+        c = self.config
+        told, event = self.asking.take_in(
+            self.kb, a, s.room_belief(), c.human_confidence, c.fixed_kb
+        )
+        self.kb_dirty = self.kb_dirty or told
+        self.events.append(event)
         return q, a
 
-    def _door_open(self, room: str) -> bool:
-        """The truth a simulated human knows: are the doors of ``room`` open in the world?"""
-        return self.backend.is_room_open(room)
+    def _truth(self, q: Question) -> str | bool | None:
+        """What the simulated human knows: the target's room (None if absent), or whether the
+        doors of the room asked about are open in the world."""
+        if q.kind == "where":
+            return self.world.object(self.target.name).room if self.target.present else None
+        assert q.room is not None
+        return self.backend.is_room_open(q.room)
 
     # ------------------------------------------------------------------ acting
     def select_action(self) -> VSAction | None:
         t0 = time.perf_counter()
         try:
-            action = self.policy.choose(self.belief, self.backend.robot_cell(), self.vs)
+            action = self.policy.choose(
+                self.search.belief, self.backend.robot_cell(), self.search.vs
+            )
         except NoActionError:
             action = None
         self.planning_s += time.perf_counter() - t0
         self.decisions += 1
         self.action = action
         if action is not None:
-            self._info_value = self._nat_value(action.index)
+            self._info_value = self.search.nat_value(action.index, self.backend.robot_cell())
         if action is None:
             self.events.append({"step": self.kb.step, "event": "no-action"})
             self._decide_without_action()
         return action
-
-    def _nat_value(self, k: int) -> float:
-        """Time units a nat of information is worth now: the chosen look's time over its
-        expected information (clipped to [1, 50]); the SP runs an operator when what it teaches
-        beats that rate."""
-        gain = float(self.vs.info_gain(self.belief)[k])
-        t = float(self.vs.action_times(self.backend.robot_cell())[k])
-        if not np.isfinite(t) or gain <= 1e-9:
-            return 50.0
-        return float(np.clip(t / gain, 1.0, 50.0))
 
     def _decide_without_action(self) -> None:
         """No reachable viewpoint is left: judge the target absent (what is left can't be seen)."""
@@ -374,18 +221,15 @@ class Mission:
         """Start driving to ``goal`` (the chosen action's viewpoint, read from the blackboard)."""
         self._nav_start_m = self.path_length_m
         self.nav = self.backend.navigate(goal, self.inaccessible)
-        self.nav_status = None
 
     def step_navigation(self) -> NavStatus:
         assert self.nav is not None
         status = self.nav.step()
-        self.nav_status = status
         self.path_length_m = self._nav_start_m + status.path_length_m
         if self.robot_path[-1] != status.cell:
             self.robot_path.append(status.cell)
         if status.state == "blocked" and status.blocked_room is not None:
-            self.kb.advance()
-            self.kb.tell_accessible(status.blocked_room, False, "sensor", 1.0)
+            self.kb.tell_door_closed(status.blocked_room)
             self.kb_dirty = True
             self.events.append(
                 {"step": self.kb.step, "event": "door-closed", "room": status.blocked_room}
@@ -405,167 +249,58 @@ class Mission:
 
     def start_scene(self, viewpoint: Cell, look_at: Cell) -> None:
         """Face ``look_at`` from ``viewpoint`` (the action on the blackboard) and start the SP."""
-        self.scene = self.backend.observe(look_at)
-        view = (viewpoint, look_at)
-        self._views_taken.append(view)
-        self.vs.mark_taken(*view)
-        region = self.scene.region_of_cells(self.grid.state_cells)
-        self._region_of_state = region
-        pose = self.backend.robot_pose()
-        dist, bearing = range_bearing(
-            (pose.x, pose.y), pose.yaw, self.plan.cell_centers_xy(self.grid.state_cells)
+        self.search.mark_taken(viewpoint, look_at)
+        self.scene = SceneRun.start(
+            self.backend,
+            look_at,
+            self.plan,
+            self.search,
+            self.sp_config,
+            self._info_value,
+            self._expected_objects(),
         )
-        self._distance_of_state, self._bearing_of_state = dist, np.abs(bearing)
-        b0 = vs_to_sp_belief(self.belief, region, self.sp_config.n_regions)
-        self.sp = SceneProcessor(
-            self.sp_config, b0, self.scene_context(region), info_value=self._info_value
-        )
-        self._last_sp = None
+        self.sp = self.scene.sp
 
-    def scene_context(self, region: npt.NDArray[np.int64]) -> SceneContext:
-        """What the SP knows of the scene: each region's distance and bearing (belief-weighted
-        over its cells) and its clutter prior, from where the KB places the other objects
-        (objects it does not place are spread over the accessible rooms' cells)."""
-        assert self._distance_of_state is not None
-        n_r = self.sp_config.n_regions
-        inside = region >= 0
-        d = self._distance_of_state
-        w = self.belief + 1e-9
-        num = np.bincount(region[inside], (w * d)[inside], n_r)[:n_r]
-        den = np.bincount(region[inside], w[inside], n_r)[:n_r]
-        dist = np.where(den > 0, num / np.maximum(den, 1e-300), 2.0)
-        assert self._bearing_of_state is not None
-        num_b = np.bincount(region[inside], (w * self._bearing_of_state)[inside], n_r)[:n_r]
-        bearing = np.where(den > 0, num_b / np.maximum(den, 1e-300), 0.0)
-        same, other = self._expected_objects_per_state()
-        q = sibling_probability(same, self._sibling_log_odds)
-        self._sibling_p = q
-        return SceneContext(dist, region_clutter_prior(region, q, other, n_r), bearing)
-
-    def _expected_objects_per_state(self) -> tuple[FloatArray, FloatArray]:
-        """Expected non-target objects of the target's class, and of other classes, per state:
-        those the KB places, in their rooms; the others spread over the accessible rooms (by
-        the class's ASP prior for the target's class, evenly for the rest), each room's share
-        spread evenly over its cells."""
-        grid = self.grid
-        n_rooms = len(grid.room_names)
-        room_of_state = grid.state_room
-        cells_per_room = np.bincount(room_of_state, minlength=n_rooms).astype(float)
-        acc = cells_per_room > 0
-        known_same = np.zeros(n_rooms)
-        known_other = np.zeros(n_rooms)
-        unknown_same = unknown_other = 0
+    def _expected_objects(self) -> tuple[FloatArray, FloatArray]:
+        """Expected siblings and other objects per state, from where the KB places them."""
         locations = self.facts.locations if self.facts is not None else {}
-        index = {name: i for i, name in enumerate(grid.room_names)}
-        for name, cls in self.kb.classes.items():
-            if name == self.target.name:
-                continue
-            same = cls == self.target.cls
-            room = locations.get(name)
-            if room is not None and room in index:
-                (known_same if same else known_other)[index[room]] += 1
-            elif same:
-                unknown_same += 1
-            else:
-                unknown_other += 1
-        spread = np.where(acc, 1.0 / max(1, int(acc.sum())), 0.0)
-        # objects of the target's class the KB does not place stand where its class tends to
-        # be: the ASP prior of the class (Postulates 1-3), over the accessible rooms
-        spread_same = spread
-        if self.prior is not None:
-            p = np.where(acc, self.prior.dirichlet[: len(acc)], 0.0)
-            if p.sum() > 0:
-                spread_same = p / p.sum()
-        per_cell = 1.0 / np.maximum(cells_per_room, 1.0)
-        same_room = (known_same + unknown_same * spread_same) * per_cell
-        other_room = (known_other + unknown_other * spread) * per_cell
-        return same_room[room_of_state], other_room[room_of_state]
+        t, grid = self.target, self.search.grid
+        counts = placed_objects(self.kb.classes, locations, t.name, t.cls, grid)
+        prior = self.prior.dirichlet if self.prior is not None else None
+        return expected_objects_per_state(grid, *counts, class_prior=prior)
 
     def step_scene(self) -> bool:
         """One SP step: apply the next operator, or reach the terminal decision (True)."""
-        assert self.sp is not None and self.scene is not None
-        act = self.sp.next_action()
-        if act.terminal:
-            return True
-        assert act.operator is not None and act.region is not None
-        res = self.scene.apply(act.operator, act.region, self.target.cls, self.target.name)
-        self.sp.update(act, res.detected)
-        self._last_sp = (act, res.detected)
-        return False
+        assert self.scene is not None
+        return self.scene.step(self.target.cls, self.target.name)
 
     def abandon_scene(self) -> None:
         """Drop a scene whose processing was interrupted: no decision, no evidence from it."""
         self.scene = None
         self.sp = None
-        self._last_sp = None
 
     def scene_feedback(self) -> str:
-        if self.sp is None:
-            return ""
-        if self.sp.done:
-            region, conf = self.sp.result()
-            return f"declared {'not here' if region is None else f'region {region}'} ({conf:.2f})"
-        if self._last_sp is not None:
-            act, det = self._last_sp
-            return f"{act.operator} on region {act.region}: {'+' if det else '-'}"
-        return "started"
+        return "" if self.scene is None else self.scene.feedback()
 
     def update_beliefs(self, k: int) -> VSObservation:
         """Update with the scene's decision for VS action ``k`` (the blackboard's action)."""
-        assert self.sp is not None and self.scene is not None
-        assert self._region_of_state is not None and self._distance_of_state is not None
-        region, conf = self.sp.result()
-        obs = sp_to_vs_observation(region, conf, self._region_of_state, self.config.sharpen)
-        # the scene's evidence, region by region: it localizes by itself, so ``sharpen`` (an
-        # option of the paper's binary observation) adds nothing to it
-        lik = self.sp.cell_likelihood(
-            self._region_of_state, self._distance_of_state, self._bearing_of_state
-        )
-        obs = VSObservation(obs.detected, obs.confidence, obs.region_states, lik)
-        if self._sibling_p is not None:
-            self._sibling_log_odds += sibling_evidence(
-                self._region_of_state, self._sibling_p, self.sp.distractor_ratio()
-            )
-        if self.config.existence != "off":
-            self.existence.observe(self.vs, self.belief, k, obs)
-        self.belief, _ = self.vs.update(self.belief, k, obs)
-        self.evidence, _ = self.vs.update(self.evidence, k, obs)
-        self.observation = obs
-        self.time_units += self.time_model.action_units + self.sp.cost_units
-        self.operator_units += self.sp.cost_units
+        assert self.scene is not None
+        obs = self.scene.observation(self.config.sharpen)
+        self.search.sibling_log_odds += self.scene.sibling_evidence()
+        self.search.observe(k, obs)
+        cost = self.scene.sp.cost_units
+        self.time_units += self.time_model.action_units + cost
+        self.operator_units += cost
         self.steps += 1
         self.kb.advance()
-        for seen in () if self.config.fixed_kb else self.scene.seen_objects():
-            if self.streams.sensing.random() < seen.confidence:
-                room = self.plan.room_of(seen.cell)
-                if room is not None and self.kb.tell_location(
-                    seen.name, room, "sensor", seen.confidence
-                ):
-                    self.kb_dirty = True
-        every = self.config.knowledge_additions_every
-        if every > 0 and self.steps % every == 0 and not self.config.fixed_kb:
-            self._add_knowledge(self.config.knowledge_additions_count)
+        if not self.config.fixed_kb:
+            seen = self.scene.scene.seen_objects()
+            if self.kb.tell_seen(seen, self.plan.room_of, self.streams.sensing):
+                self.kb_dirty = True
+        for hook in self.hooks:
+            hook.after_look(self)
         self.scene = None
         return obs
-
-    def _add_knowledge(self, count: int) -> None:
-        """Tell the KB the true rooms of ``count`` objects it does not know yet (source
-        ``external``), drawn uniformly with the world's stream."""
-        unknown = [
-            o
-            for o in self.world.objects
-            if self.kb.believed_location(o.name) is None and o.name != self.target.name
-        ]
-        if not unknown or count <= 0:
-            return
-        picks = self.streams.world.choice(
-            len(unknown), size=min(count, len(unknown)), replace=False
-        )
-        for i in sorted(int(i) for i in picks):
-            o = unknown[i]
-            if self.kb.tell_location(o.name, o.room, "external", 1.0):
-                self.kb_dirty = True
-        self.events.append({"step": self.kb.step, "event": "knowledge-added", "count": len(picks)})
 
     def note_failed_step(self) -> None:
         """A step that ended early (blocked, stuck, no viewpoint) still spent an action's time."""
@@ -575,17 +310,17 @@ class Mission:
     # ------------------------------------------------------------------ termination
     @property
     def p_absent(self) -> float:
-        return 0.0 if self.config.existence == "off" else self.existence.p_absent
+        return self.search.p_absent
 
     def check_termination(self) -> str | None:
         if self.outcome is not None:
             return self.outcome
         t = termination(
-            self.belief,
+            self.search.belief,
             self.p_absent,
             self.config.found_threshold,
             self.config.absent_threshold,
-            self.grid,
+            self.search.grid,
         )
         if t is not None:
             self.outcome = t.outcome
@@ -597,8 +332,8 @@ class Mission:
             and self.time_units >= self.config.time_limit_units
         ) or self.steps + self.failed_steps >= self.config.max_steps:
             self.outcome = "absent" if self.config.absent_at_time_limit else "timeout"
-        if self.outcome in ("timeout",) and self.belief.size:
-            self.claimed_cell = self.grid.cell_of_state(int(np.argmax(self.belief)))
+        if self.outcome in ("timeout",) and self.search.belief.size:
+            self.claimed_cell = self.search.grid.cell_of_state(int(np.argmax(self.search.belief)))
         return self.outcome
 
     def _tell_found(self, cell: Cell, probability: float) -> None:
@@ -609,48 +344,7 @@ class Mission:
 
     # ------------------------------------------------------------------ views for the tree
     def belief_map(self) -> FloatArray:
-        return self.grid.to_map(self.belief)
-
-    def blackboard_value(self, key: str) -> Any:
-        if key == "belief":
-            return self.belief_map()
-        if key == "prior":
-            return None if self.prior is None else self.prior.as_json()
-        if key == "p_absent":
-            return self.p_absent
-        if key == "human_near":
-            return self.human_near
-        if key == "question":
-            return None if self.question is None else f"{self.question.kind}:{self.question.room}"
-        if key == "answer":
-            a = self.answer
-            if a is None:
-                return None
-            return "unknown" if a.unknown else (a.room or a.accessible)
-        if key == "action":
-            a = self.action
-            return (
-                None
-                if a is None
-                else {"look_at": a.target_cell, "from": a.viewpoint_cell, "index": a.index}
-            )
-        if key == "nav":
-            s = self.nav_status
-            return None if s is None else {"state": s.state, "cell": s.cell}
-        if key == "scene":
-            return self.scene_feedback()
-        if key == "observation":
-            o = self.observation
-            return None if o is None else {"detected": o.detected, "confidence": o.confidence}
-        if key == "time_units":
-            return round(self.time_units, 6)
-        if key == "kb_step":
-            return self.kb.step
-        if key == "kb_revisions":
-            return self.kb.revisions
-        if key == "outcome":
-            return self.outcome
-        raise KeyError(key)
+        return self.search.grid.to_map(self.search.belief)
 
 
 def search_grid(
@@ -666,11 +360,3 @@ def search_grid(
         plan.rooms,
         inaccessible=sorted(inaccessible),
     )
-
-
-def _mode(existence: str) -> Any:
-    return "exact" if existence == "exact" else "paper"
-
-
-def _odds(p: float) -> float:
-    return math.inf if p >= 1.0 else p / (1.0 - p)

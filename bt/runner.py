@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -18,9 +18,11 @@ import py_trees
 
 from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
-from bt.knowledge import open_mission_kb
-from bt.mission import Mission, MissionConfig, RandomStreams, search_grid
+from asppomdp.settings import DEFAULTS, RUN_OVERRIDES, RUN_SETTINGS, SearchSettings
+from bt.knowledge import KnowledgeAdditions, open_mission_kb
+from bt.mission import Mission, MissionConfig, MissionHook, search_grid
 from bt.recorder import ViewRecorder
+from bt.streams import RandomStreams
 from bt.trace import TextSink, TraceWriter
 from bt.tree import build_tree
 from pomdp.human import HumanRates
@@ -36,6 +38,11 @@ SIMS = ("bullet", "grid")
 
 @dataclass(frozen=True)
 class RunOptions:
+    """One run: the simulator, seed, target and what it sets over its scenario's settings.
+
+    The settings are named in :mod:`asppomdp.settings` (:data:`RUN_OVERRIDES`, None: the
+    scenario's; :data:`RUN_SETTINGS`, always set), their defaults read from there."""
+
     sim: str = "bullet"
     seed: int | None = None
     target: str | None = None
@@ -53,44 +60,41 @@ class RunOptions:
     # the paper's trial protocol (DESIGN 10): a start drawn per trial; the H3 baseline claims
     # "absent" at the time limit; the KB learns no locations during the trial
     random_start: bool = False
-    absent_at_time_limit: bool = False
-    fixed_kb: bool = False
+    absent_at_time_limit: bool = DEFAULTS.absent_at_time_limit
+    fixed_kb: bool = DEFAULTS.fixed_kb
     # the re-ask rule's total-variation bound (None: the paper's rule, ask whenever H is high)
-    reask_tv: float | None = MissionConfig.reask_tv
+    reask_tv: float | None = DEFAULTS.reask_tv
 
 
 def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
-    s, h = scenario.search, scenario.human
+    """The scenario's settings (its ``[search]`` section, time limit and human), then what
+    the run sets over them."""
+    h = scenario.human
+    section = {f.name: getattr(scenario.search, f.name) for f in fields(SearchSettings)}
     cfg = MissionConfig(
-        policy=s.policy,
-        merge=s.merge,
-        existence=s.existence,
-        found_threshold=s.found_threshold,
-        absent_threshold=s.absent_threshold,
-        travel_cost=s.travel_cost,
+        **section,
         time_limit_units=scenario.time_limit_units,
         entropy_threshold=h.entropy_threshold,
         human_presence_prob=h.presence_prob,
         human_rates=HumanRates(h.p_correct, h.p_unknown, h.p_wrong),
     )
-    overrides: dict[str, Any] = {}
-    keys = (
-        "policy",
-        "merge",
-        "existence",
-        "entropy_threshold",
-        "time_limit_units",
-        "human_presence_prob",
-        "knowledge_additions_every",
-    )
-    for key in keys:
+    overrides: dict[str, Any] = {k: getattr(opts, k) for k in RUN_SETTINGS}
+    for key in RUN_OVERRIDES:
         value = getattr(opts, key)
         if value is not None:
             overrides[key] = value
-    overrides["absent_at_time_limit"] = opts.absent_at_time_limit
-    overrides["fixed_kb"] = opts.fixed_kb
-    overrides["reask_tv"] = opts.reask_tv
     return replace(cfg, **overrides)
+
+
+def mission_hooks(cfg: MissionConfig) -> list[MissionHook]:
+    """The experiment features a mission's config asks for (its KB learns nothing when
+    fixed)."""
+    hooks: list[MissionHook] = []
+    if cfg.knowledge_additions_every > 0 and not cfg.fixed_kb:
+        hooks.append(
+            KnowledgeAdditions(cfg.knowledge_additions_every, cfg.knowledge_additions_count)
+        )
+    return hooks
 
 
 def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
@@ -189,7 +193,8 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
     sensing = load_sensing_model(scenario.sensing_model)
     backend = make_backend(opts.sim, world, sensing, streams.sensing, opts.gui)
     kb = open_mission_kb(scenario, world, opts.kb_path)
-    mission = Mission(world, backend, kb, sensing, mission_config(scenario, opts), streams)
+    cfg = mission_config(scenario, opts)
+    mission = Mission(world, backend, kb, sensing, cfg, streams, mission_hooks(cfg))
     tree = py_trees.trees.BehaviourTree(build_tree())
     tree.setup(mission=mission)
     return MissionRun(scenario, world, mission, tree, opts, seed)
@@ -277,7 +282,7 @@ def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, An
         "decisions": m.decisions,
         "planning_s_per_decision": round(m.planning_s / max(1, m.decisions), 9),
         "p_absent": round(m.p_absent, 6),
-        "belief_max": round(float(m.belief.max()) if m.belief.size else 0.0, 6),
+        "belief_max": round(float(m.search.belief.max()) if m.search.belief.size else 0.0, 6),
         "policy": m.config.policy,
         "merge": m.config.merge,
         "existence": m.config.existence,
@@ -291,11 +296,11 @@ def _shortest_view_path_m(run: MissionRun, true_cell: list[int] | None) -> float
     if true_cell is None:
         return 0.0
     m = run.mission
-    grid = m.grid
+    grid = m.search.grid
     cell = (true_cell[0], true_cell[1])
     if not grid.state_mask[cell]:
         return 0.0
-    acts = m.vs.actions
+    acts = m.search.vs.actions
     ks = acts.actions_for_target(grid.state_index(cell))
     if ks.size == 0:
         return 0.0
@@ -327,4 +332,4 @@ def write_artifacts(run: MissionRun, doc: dict[str, Any], out_dir: Path) -> dict
     return {"outcome": str(out_dir / "outcome.json"), "plot": str(png)}
 
 
-__all__ = ["SIMS", "MissionRun", "RunOptions", "build_run", "run_mission"]
+__all__ = ["SIMS", "MissionRun", "RandomStreams", "RunOptions", "build_run", "run_mission"]
