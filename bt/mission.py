@@ -187,10 +187,10 @@ class Mission:
         return q, a
 
     def _truth(self, q: Question) -> str | bool | None:
-        """What the simulated human knows: the target's room (None if absent), or whether the
-        doors of the room asked about are open in the world."""
+        """What the simulated human knows, from the simulator (declared :class:`Backend`
+        queries): the target's room (None if absent), or whether the room's doors are open."""
         if q.kind == "where":
-            return self.world.object(self.target.name).room if self.target.present else None
+            return self.backend.object_room(self.target.name)
         assert q.room is not None
         return self.backend.is_room_open(q.room)
 

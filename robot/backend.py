@@ -113,4 +113,10 @@ class Backend(Protocol):
         belief comes from navigation and the KB, never from here."""
         ...
 
+    def object_room(self, name: str) -> str | None:
+        """The simulator's truth, for a simulated human who is asked "where is ``name``?": the
+        room it is in, None if it is not in the world (an absent target). The robot's belief
+        never reads it."""
+        ...
+
     def close(self) -> None: ...

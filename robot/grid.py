@@ -254,6 +254,10 @@ class GridBackend:
         """Whether every door of ``room`` is open in the true world."""
         return all(self._open[c] for c, d in self._doors.items() if d.room == room)
 
+    def object_room(self, name: str) -> str | None:
+        """Where ``name`` is in the true world (None when it is not there)."""
+        return self.world.room_of_object(name)
+
     def set_door(self, room: str, is_open: bool) -> None:
         """Open or close the doors of ``room`` in the true world (fault injection in tests)."""
         for cell, d in self._doors.items():

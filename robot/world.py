@@ -54,6 +54,13 @@ class World:
                 return o
         raise KeyError(name)
 
+    def room_of_object(self, name: str) -> str | None:
+        """The room ``name`` stands in; None when no object of that name is in the world."""
+        for o in self.objects:
+            if o.name == name:
+                return o.room
+        return None
+
     @property
     def target(self) -> Target:
         return self.targets[0]

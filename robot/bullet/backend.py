@@ -133,6 +133,10 @@ class BulletBackend:
         """Whether every door of ``room`` is open in the simulated world now."""
         return all(self.sim.door_open[d.cell] for d in self.floorplan.doors_of(room))
 
+    def object_room(self, name: str) -> str | None:
+        """Where ``name`` stands in the simulated world (None when it is not there)."""
+        return self.world.room_of_object(name)
+
     def close(self) -> None:
         self.sim.close()
 

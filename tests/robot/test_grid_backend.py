@@ -118,3 +118,20 @@ def test_seen_objects_are_in_view_and_not_the_target(office_backend):
     assert all(s.name != backend.world.target.name for s in seen)
     assert all(0.0 < s.confidence <= 1.0 for s in seen)
     assert all(backend.floorplan.room_of(s.cell) == "office" for s in seen)
+
+
+def test_object_room_is_the_worlds_truth_and_none_for_an_absent_object():
+    """What a simulated human knows of where an object is comes from the simulator."""
+    import numpy as np
+
+    from robot.generator import build_world
+    from robot.grid import GridBackend
+    from robot.scenario import load_scenario
+
+    sc = load_scenario("office")
+    world = build_world(sc, np.random.default_rng(0), targets=["absent:printer"])
+    sensing = grid_sensing(world, load_sensing_model("default"))
+    backend = GridBackend(world, sensing, np.random.default_rng(0))
+    some = world.objects[0]
+    assert backend.object_room(some.name) == some.room
+    assert backend.object_room(world.target.name) is None
