@@ -75,6 +75,16 @@ class MissionSettings(SearchSettings):
     fixed_kb: bool = False
 
 
+@dataclass(frozen=True)
+class AnswerRates:
+    """A simulated human's probabilities of a correct, "I do not know" and wrong answer (the
+    scenario's ``[human.answers]``; they must sum to one)."""
+
+    correct: Probability = 0.7
+    unknown: Probability = 0.2
+    wrong: Probability = 0.1
+
+
 # settings a run or trial may set over its scenario's; None there means "the scenario's"
 RUN_OVERRIDES = (
     "policy",
@@ -89,3 +99,4 @@ RUN_OVERRIDES = (
 RUN_SETTINGS = ("absent_at_time_limit", "fixed_kb", "reask_tv")
 
 DEFAULTS = MissionSettings()
+ANSWER_DEFAULTS = AnswerRates()

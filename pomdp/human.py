@@ -26,6 +26,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from asppomdp.settings import ANSWER_DEFAULTS
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.vs_pomdp import entropy
 
@@ -91,9 +92,9 @@ def choose_question(
 class HumanRates:
     """Probabilities of a correct, "I do not know" and wrong answer (they must sum to one)."""
 
-    correct: float = 0.7
-    unknown: float = 0.2
-    wrong: float = 0.1
+    correct: float = ANSWER_DEFAULTS.correct
+    unknown: float = ANSWER_DEFAULTS.unknown
+    wrong: float = ANSWER_DEFAULTS.wrong
 
     def __post_init__(self) -> None:
         p = (self.correct, self.unknown, self.wrong)

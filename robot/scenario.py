@@ -20,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from asppomdp.errors import FloorPlanError, ScenarioError, dotted_key
 from asppomdp.grid import Cell, distance_field
-from asppomdp.settings import SearchSettings
+from asppomdp.settings import ANSWER_DEFAULTS, DEFAULTS, SearchSettings
 from reasoning.hierarchy import ClassHierarchy, HierarchyError
 from robot.expectations import Expectation, ExpectTable, check_expectations
 from robot.floorplan import FloorPlan
@@ -78,15 +78,16 @@ class _TargetSpec(_Model):
 
 
 class _Answers(_Model):
-    correct: float = Field(default=0.7, ge=0, le=1)
-    unknown: float = Field(default=0.2, ge=0, le=1)
-    wrong: float = Field(default=0.1, ge=0, le=1)
+    correct: float = Field(default=ANSWER_DEFAULTS.correct, ge=0, le=1)
+    unknown: float = Field(default=ANSWER_DEFAULTS.unknown, ge=0, le=1)
+    wrong: float = Field(default=ANSWER_DEFAULTS.wrong, ge=0, le=1)
 
 
 class _HumanSection(_Model):
-    presence_prob: float = Field(default=0.5, ge=0, le=1)
+    # the defaults are the mission's (asppomdp.settings)
+    presence_prob: float = Field(default=DEFAULTS.human_presence_prob, ge=0, le=1)
     answers: _Answers = _Answers()
-    entropy_threshold: float = Field(default=0.6, ge=0, le=1)
+    entropy_threshold: float = Field(default=DEFAULTS.entropy_threshold, ge=0, le=1)
 
 
 class _SensingSection(_Model):

@@ -86,3 +86,24 @@ def test_the_declared_bounds_are_what_a_scenario_is_checked_against(search, mess
     """The bounds in the declaration's annotations refuse a bad [search] value, naming it."""
     with pytest.raises(ScenarioError, match=message):
         _office(**search)
+
+
+def test_a_scenario_without_human_settings_gets_the_declared_defaults():
+    """[human] left out: presence, entropy threshold and answer rates are the declaration's,
+    and the simulated human's rates default to the same."""
+    from asppomdp.settings import ANSWER_DEFAULTS
+    from pomdp.human import HumanRates
+
+    raw = tomllib.loads(resolve_scenario_path("office").read_text(encoding="utf-8"))
+    raw.pop("human", None)
+    human = parse_scenario(raw, "office.toml").human
+    assert (human.presence_prob, human.entropy_threshold) == (
+        DEFAULTS.human_presence_prob, DEFAULTS.entropy_threshold
+    )  # fmt: skip
+    assert (human.p_correct, human.p_unknown, human.p_wrong) == (
+        ANSWER_DEFAULTS.correct, ANSWER_DEFAULTS.unknown, ANSWER_DEFAULTS.wrong
+    )  # fmt: skip
+    rates = HumanRates()
+    assert (rates.correct, rates.unknown, rates.wrong) == (
+        human.p_correct, human.p_unknown, human.p_wrong
+    )  # fmt: skip
