@@ -14,13 +14,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Annotated, Literal
+from typing import Annotated
 
 from pydantic import Field
 
-PolicyName = Literal["info-gain", "lookahead", "heuristic", "random"]
-MergeName = Literal["bayesian", "none", "trust", "dirichlet"]
-ExistenceName = Literal["paper", "exact", "off"]
+from asppomdp.names import ExistenceName, MergeName, PolicyName
+
 Probability = Annotated[float, Field(ge=0, le=1)]
 
 

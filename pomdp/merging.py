@@ -26,14 +26,15 @@ prior's room factor, and observations commute with that factor.
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Protocol, get_args
 
 import numpy as np
 import numpy.typing as npt
 
+from asppomdp.names import MergeName
 from pomdp.grid_model import FloatArray, SearchGrid
 
-MERGER_NAMES = ("bayesian", "none", "trust", "dirichlet")
+MERGER_NAMES: tuple[str, ...] = get_args(MergeName)  # declared once, in asppomdp.names
 
 
 def _room_prior(room_prior: npt.ArrayLike, grid: SearchGrid) -> FloatArray:

@@ -14,6 +14,10 @@ of an inaccessible room; actions with unreachable viewpoints are never chosen.
   both outcomes of each.
 - ``heuristic``: the paper's robot baseline, greedy: the nearest cell whose belief is within
   ``tolerance`` (relative) of the highest, looked at from its nearest viewpoint.
+- ``greedy``: another reading of "greedy action choices": the look of highest immediate reward
+  whatever the drive to it costs, the reward being the expected entropy reduction ``I(a)``
+  (``reward="entropy"``, the paper's VS reward; ``info-gain`` divides it by the time) or the
+  probability of detecting the target ``Σ_{s∈Λ(a)} p(D|s,a) B(s)`` (``reward="detection"``).
 - ``random``: a uniformly drawn target cell, looked at from its nearest viewpoint.
 
 Ties are broken with the one generator handed to :func:`make_policy`.
@@ -21,16 +25,17 @@ Ties are broken with the one generator handed to :func:`make_policy`.
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+from typing import Any, Protocol, get_args
 
 import numpy as np
 
 from asppomdp.grid import Cell
+from asppomdp.names import PolicyName
 from pomdp.grid_model import FloatArray, IntArray
 from pomdp.visibility import VSAction
 from pomdp.vs_pomdp import VSPomdp
 
-POLICY_NAMES = ("info-gain", "lookahead", "heuristic", "random")
+POLICY_NAMES: tuple[str, ...] = get_args(PolicyName)  # declared once, in asppomdp.settings
 
 
 class NoActionError(RuntimeError):
@@ -147,6 +152,21 @@ class HeuristicPolicy:
         return ctx.action(_pick_best(-times, self.rng, high))
 
 
+class GreedyPolicy:
+    name = "greedy"
+
+    def __init__(self, rng: np.random.Generator, reward: str = "entropy") -> None:
+        if reward not in ("entropy", "detection"):
+            raise ValueError(f"reward must be 'entropy' or 'detection', not {reward!r}")
+        self.rng = rng
+        self.reward = reward
+
+    def choose(self, belief: FloatArray, robot_cell: Cell, ctx: VSPomdp) -> VSAction:
+        times = ctx.action_times(robot_cell)
+        gain = ctx.info_gain(belief) if self.reward == "entropy" else ctx.p_detection(belief)
+        return ctx.action(_pick_best(np.where(np.isfinite(times), gain, -np.inf), self.rng))
+
+
 class RandomPolicy:
     name = "random"
 
@@ -166,6 +186,7 @@ def make_policy(name: str, rng: np.random.Generator, **options: Any) -> Policy:
         "info-gain": InfoGainPolicy,
         "lookahead": LookaheadPolicy,
         "heuristic": HeuristicPolicy,
+        "greedy": GreedyPolicy,
         "random": RandomPolicy,
     }
     if name not in classes:

@@ -26,13 +26,14 @@ import numpy as np
 import numpy.typing as npt
 
 from asppomdp.grid import Cell
+from asppomdp.names import ExistenceName
 from pomdp.existence import ExistenceTracker
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.merging import Merger, make_merger
 from pomdp.sensing import SensingModel
 from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
 
-ExistenceMode = Literal["paper", "exact", "off"]
+ExistenceMode = ExistenceName
 
 
 class SearchState:

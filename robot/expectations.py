@@ -25,6 +25,7 @@ import clingo
 from pydantic import BaseModel, ConfigDict, Field
 
 from asppomdp.errors import KBError, ScenarioError
+from asppomdp.names import MergeName, PolicyName
 from reasoning.facts import is_constant, parse_atom
 from reasoning.signature import FLUENT_ARITY, FLUENTS
 
@@ -46,8 +47,8 @@ class ExpectTable(BaseModel):
     sim: Literal["grid", "bullet"]
     seeds: Any
     target: str | None = None
-    policy: Literal["info-gain", "lookahead", "heuristic", "random"] | None = None
-    merge: Literal["bayesian", "none", "trust", "dirichlet"] | None = None
+    policy: PolicyName | None = None
+    merge: MergeName | None = None
     outcome: Literal["found", "absent", "timeout"] | None = None
     max_error_cells: int | None = Field(default=None, ge=0)
     max_time_units: float | None = Field(default=None, gt=0)

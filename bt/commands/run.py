@@ -7,8 +7,9 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import IO
+from typing import IO, get_args
 
+from asppomdp.names import ExistenceName, MergeName, PolicyName
 from bt.commands._common import add_json_flag, print_json
 
 
@@ -18,9 +19,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--sim", choices=("bullet", "grid"), default="bullet")
     p.add_argument("--seed", type=int, help="RNG seed (default: the scenario's)")
     p.add_argument("--target", help="target object, or absent:<class> (default: the scenario's)")
-    p.add_argument("--policy", choices=("info-gain", "lookahead", "heuristic", "random"))
-    p.add_argument("--merge", choices=("bayesian", "none", "trust", "dirichlet"))
-    p.add_argument("--existence", choices=("paper", "exact", "off"))
+    p.add_argument("--policy", choices=get_args(PolicyName))
+    p.add_argument("--merge", choices=get_args(MergeName))
+    p.add_argument("--existence", choices=get_args(ExistenceName))
     p.add_argument(
         "--knowledge", type=float, metavar="FRACTION", help="override knowledge.fraction"
     )

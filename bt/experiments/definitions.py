@@ -16,13 +16,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, get_args
 
+from asppomdp.names import MergeName
 from bt.experiments.trials import TrialSpec
 
 KNOWLEDGE_LEVELS = tuple(round(0.1 * i, 1) for i in range(11))
 ENTROPY_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(11))
-MERGERS = ("bayesian", "none", "trust", "dirichlet")
+MERGERS: tuple[str, ...] = get_args(MergeName)
 
 
 @dataclass(frozen=True)

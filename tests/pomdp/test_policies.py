@@ -110,3 +110,22 @@ def test_deeper_lookahead_chooses_a_reachable_action():
     assert PARTIAL.room_index[a.target_cell] in (1, 2)
     with pytest.raises(ValueError):
         make_policy("lookahead", np.random.default_rng(0), depth=0)
+
+
+@pytest.mark.parametrize("reward", ["entropy", "detection"])
+def test_greedy_takes_the_best_look_whatever_the_drive(reward):
+    """Greedy maximises the immediate reward of the look alone: it is the action of highest
+    entropy reduction (or detection probability) among the reachable ones, however far."""
+    g = office()
+    vs = VSPomdp(g, SENSING)
+    rng = np.random.default_rng(4)
+    robot = (0, 0)
+    times = vs.action_times(robot)
+    for _ in range(5):
+        b = rng.dirichlet(np.ones(g.n_states) * 0.3)
+        a = make_policy("greedy", np.random.default_rng(0), reward=reward).choose(b, robot, vs)
+        score = vs.info_gain(b) if reward == "entropy" else vs.p_detection(b)
+        best = np.max(np.where(np.isfinite(times), score, -np.inf))
+        assert score[a.index] == pytest.approx(best)
+    with pytest.raises(ValueError, match="reward"):
+        make_policy("greedy", rng, reward="speed")
