@@ -62,10 +62,14 @@ from reasoning.signature import (
     Kind,
 )
 
-#: Steps a KB keeps ground behind its horizon (:meth:`KnowledgeBase._slide`): a solve and a
-#: ground step cost clasp and gringo work over the whole ground program, so without a window
-#: a tell at step 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
-WINDOW = 8
+#: The most steps a KB keeps ground (:meth:`KnowledgeBase._slide`): a solve and a ground step
+#: cost clasp and gringo work over the whole ground program, so without a window a tell at step
+#: 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
+WINDOW = 16
+#: Steps a slide keeps ground: the horizon's (read and told at by the next batch) and the new
+#: one. Keeping 2 of 16 cost 3.8 ms a step at a mission's pace, keeping 8 of 16 5.3 ms
+#: (benchmarks/kb.py, steps 31-130, same process).
+KEEP = 2
 
 
 class Report(NamedTuple):
@@ -455,20 +459,19 @@ class KnowledgeBase:
 
     def _slide(self, horizon: int, keep_from: int | None = None) -> None:
         """Before grounding new steps up to ``horizon``: when the ground steps would span more
-        than twice the window, start a new program at the last ``window`` steps (at most right
-        after the current horizon, and not after ``keep_from``, the first step of facts being
-        told), carrying what the step before it left. Only when that drops at least a window of
-        steps. A tell, retraction or read before the window grounds the whole history again
-        (:meth:`_whole`)."""
+        than the window, start a new program at the newest steps (the current horizon and the
+        new ones: :data:`KEEP`; not after ``keep_from``, the first step of facts being told),
+        carrying what the step before it left. A tell, retraction or read before the window
+        grounds the whole history again (:meth:`_whole`)."""
         program, window = self._program, self._window
         if window is None or horizon <= program.horizon:
             return
-        if horizon - program.start + 1 <= 2 * window:
+        if horizon - program.start + 1 <= window:
             return
-        start = min(horizon - window + 1, program.horizon + 1)
+        start = min(horizon - min(KEEP, window) + 1, program.horizon + 1)
         if keep_from is not None:
             start = min(start, keep_from)
-        if start - program.start < window:
+        if start <= program.start:
             return
         carried = program.carried_state(start - 1, self._assumptions())
         kept = [sym for sym in self._active if sym.arguments[1].number >= start]

@@ -82,7 +82,7 @@ def run_script(seed: int, window: int | None, steps: int = 40) -> list:
 
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(seed=st.integers(0, 2**31 - 1), window=st.sampled_from([1, 2, 3, 8]))
+@given(seed=st.integers(0, 2**31 - 1), window=st.sampled_from([1, 2, 3, 5, 16]))
 def test_a_windowed_kb_answers_as_the_whole_history_does(seed: int, window: int) -> None:
     """Same reads, conflicts, retractions, facts and final answer set (compared as sorted
     sets), with and without a window."""
@@ -90,14 +90,16 @@ def test_a_windowed_kb_answers_as_the_whole_history_does(seed: int, window: int)
 
 
 def test_the_window_bounds_the_ground_program() -> None:
-    """After 60 steps a windowed KB grounds at most twice its window; the whole-history KB
-    grounds all of them. A read before the window grounds the history again, and is right."""
+    """After 60 steps a windowed KB grounds at most its window of steps (having slid many
+    times); the whole-history KB grounds all of them. A read before the window grounds the
+    history again, and is right."""
     windowed, whole = make(4), make(None)
     for kb in (windowed, whole):
         for step in range(2, 62):
             kb.tell(holds_in("printer2", ROOMS[step % 4], step))
             kb.known_locations(step)
-    assert windowed._program.horizon - windowed._program.start + 1 <= 8
+    assert windowed._program.horizon - windowed._program.start + 1 <= 4
+    assert windowed._program.start > 50
     assert whole._program.start == 1
     assert windowed.known_locations(5) == whole.known_locations(5) == {
         "printer1": "lab", "scanner1": "office", "printer2": ROOMS[1]
