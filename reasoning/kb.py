@@ -461,8 +461,9 @@ class KnowledgeBase:
         """Before grounding new steps up to ``horizon``: when the ground steps would span more
         than the window, start a new program at the newest steps (the current horizon and the
         new ones: :data:`KEEP`; not after ``keep_from``, the first step of facts being told),
-        carrying what the step before it left. A tell, retraction or read before the window
-        grounds the whole history again (:meth:`_whole`)."""
+        carrying what the step before it left; only when that drops half a window or more. A
+        tell, retraction or read before the window grounds the whole history again
+        (:meth:`_whole`)."""
         program, window = self._program, self._window
         if window is None or horizon <= program.horizon:
             return
@@ -471,8 +472,8 @@ class KnowledgeBase:
         start = min(horizon - min(KEEP, window) + 1, program.horizon + 1)
         if keep_from is not None:
             start = min(start, keep_from)
-        if start <= program.start:
-            return
+        if start <= program.start or start - program.start < window // 2:
+            return  # not worth a new program (a jump over steps from a short history)
         carried = program.carried_state(start - 1, self._assumptions())
         kept = [sym for sym in self._active if sym.arguments[1].number >= start]
         tellable = (program.tellable_objects, program.tellable_classes)
