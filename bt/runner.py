@@ -218,7 +218,8 @@ def run_mission(
         run.mission.backend = recorder.watch(run.mission.backend)
         writer = TraceWriter(trace, run.tree.root, world=recorder.header())
     snapshot = py_trees.visitors.SnapshotVisitor()
-    run.tree.visitors.append(snapshot)
+    if writer is not None:  # what the trace needs of each tick (a visitor runs on every node)
+        run.tree.visitors.append(snapshot)
     ticks = 0
     try:
         while (
