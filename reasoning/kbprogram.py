@@ -176,8 +176,8 @@ class _Made(dict[Hashable, clingo.Symbol]):
         return sym
 
 
-_FLUENTS_MADE = _Made(50_000)
-_HOLDS_MADE = _Made(200_000)
+_FLUENTS_MADE = _Made(20_000)
+_HOLDS_MADE = _Made(50_000)  # ~16 MB full
 
 
 class KBProgram:
