@@ -62,7 +62,8 @@ def test_merging_bayesian_is_at_least_as_good_as_each_baseline_at_five_cells():
     "rule) took 33.8 units at threshold 0.0, 31.0 at 0.9 and 24.2 at 1.0 (never asking is "
     "fastest); the 200-trial run (seeds 0-199) has 39.9, 31.0 [28.0, 34.0] and 36.6 [33.1, "
     "40.1], an optimum at 0.9 but no wide flat one: the gain from answers is small against a "
-    "question's 2 units (docs/EXPERIMENTS.md, H2)",
+    "question's 2 units (docs/EXPERIMENTS.md, H2); at 5000 trials (seeds 0-4999) the claim "
+    "holds: 40.2, 31.2 [30.6, 31.7] and 34.1 [33.5, 34.8], with a narrow optimum",
     strict=False,
 )
 def test_h2_both_extremes_of_the_threshold_cost_time():
