@@ -50,7 +50,7 @@ from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
 from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, KBJournal, utc_now
-from reasoning.kbprogram import KBProgram, Statics, StepAtom
+from reasoning.kbprogram import Carried, KBProgram, Statics, StepAtom
 from reasoning.signature import (
     FLUENTS,
     HOLDS,
@@ -413,13 +413,11 @@ class KnowledgeBase:
             objects, classes = self._split_tellable(
                 n for fl in late for n in self._tellable_names(fl)
             )
-            program.build(
+            self._rebuild(
                 max(horizon, program.horizon),
                 (program.tellable_objects | objects, program.tellable_classes | classes),
-                [*map(self._external, self._active), *externals],
+                extra=externals,
             )
-            for sym in self._active:
-                program.set_told(self._external(sym), None)
         else:
             self._slide(horizon, keep_from=min(fl.step for fl in fluents))
             program.ground_to(horizon, facts=externals)
@@ -475,14 +473,8 @@ class KnowledgeBase:
         if start <= program.start or start - program.start < window // 2:
             return  # not worth a new program (a jump over steps from a short history)
         carried = program.carried_state(start - 1, self._assumptions())
-        kept = [sym for sym in self._active if sym.arguments[1].number >= start]
         tellable = (program.tellable_objects, program.tellable_classes)
-        program.build(
-            program.horizon, tellable, map(self._external, kept), start=start, carried=carried
-        )
-        for sym in kept:
-            program.set_told(self._external(sym), None)
-        self._changed()
+        self._rebuild(program.horizon, tellable, start=start, carried=carried)
 
     def _whole(self) -> None:
         """Ground the whole history again (steps 1.. with every told fact), if a window starts
@@ -490,10 +482,24 @@ class KnowledgeBase:
         program = self._program
         if program.start == 1:
             return
-        tellable = (program.tellable_objects, program.tellable_classes)
-        program.build(program.horizon, tellable, map(self._external, self._active))
-        for sym in self._active:
-            program.set_told(self._external(sym), None)
+        self._rebuild(program.horizon, (program.tellable_objects, program.tellable_classes))
+
+    def _rebuild(
+        self,
+        horizon: int,
+        tellable: tuple[Iterable[str], Iterable[str]],
+        *,
+        start: int = 1,
+        carried: Iterable[Carried] = (),
+        extra: Sequence[clingo.Symbol] = (),
+    ) -> None:
+        """A new program over steps ``start``..``horizon`` with the externals of the told facts
+        of those steps (and ``extra`` ones, about to be told), each told one free again."""
+        kept = [sym for sym in self._active if sym.arguments[1].number >= start]
+        facts = [*map(self._external, kept), *extra]
+        self._program.build(horizon, tellable, facts, start=start, carried=carried)
+        for sym in kept:
+            self._program.set_told(self._external(sym), None)
         self._changed()
 
     def _resolve(self) -> list[Conflict]:

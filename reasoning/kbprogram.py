@@ -280,14 +280,13 @@ class KBProgram:
         number, F = clingo.Number(step), clingo.Function
         candidates: list[tuple[Carried, clingo.Symbol]] = []
         for pred, kind in CARRIED_KINDS:
-            if pred in (HOLDS, "-" + HOLDS):
-                name, positive = HOLDS, pred == HOLDS
-            else:
-                name, positive = pred, True
+            if pred in (HOLDS, "-" + HOLDS):  # the step's holds atoms, as every read builds them
+                candidates += [((pred, sym.arguments[0]), sym) for _, sym in
+                               self.step_symbols(step, kind)]  # fmt: skip
+                continue
             # observed_not(in(O,R)) comes from told "not here" facts: the wide in/2 list
             source = self._fluents_of((kind[0], False) if pred == OBSERVED_NOT else kind)
-            for _, fluent in source:
-                candidates.append(((pred, fluent), F(name, [fluent, number], positive)))
+            candidates += [((pred, fl), F(pred, [fl, number])) for _, fl in source]
         found: list[list[Carried]] = []
 
         def on_model(model: clingo.Model) -> None:

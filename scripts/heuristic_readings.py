@@ -20,22 +20,17 @@ import sys
 from pathlib import Path
 
 from bt.experiments import EXPERIMENTS
-from bt.experiments.trials import TrialSpec, progress_lines, run_pool, run_trial
+from bt.experiments.trials import TrialSpec, progress_lines, run_options, run_pool, run_trial
 
 
 def _greedy_detection(spec: TrialSpec) -> dict:
     """A trial whose VS policy is greedy on the detection probability (a policy option the
     trial spec does not carry, so it is set on the mission after the run is built)."""
-    from bt.runner import RunOptions, build_run, run_mission
+    from bt.runner import build_run, run_mission
     from pomdp.policies import make_policy
     from robot.scenario import load_scenario
 
-    shared = {f.name for f in dataclasses.fields(RunOptions)} & {
-        f.name for f in dataclasses.fields(TrialSpec)
-    }
-    run = build_run(
-        load_scenario(spec.scenario), RunOptions(**{n: getattr(spec, n) for n in shared})
-    )
+    run = build_run(load_scenario(spec.scenario), run_options(spec))
     run.mission.policy = make_policy("greedy", run.mission.streams.policy, reward="detection")
     doc = run_mission(run)
     return {**dataclasses.asdict(spec), "success": doc["success"], "time_units": doc["time_units"],

@@ -135,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
     by_name: dict[str, list[dict]] = {name: [] for name in names}
     for row in rows:
         by_name[row["experiment"]].append(row)
-    meta = {"seed0": args.seed, "executor": args.executor, "jobs": args.jobs}
+    meta = _meta(args)
     if done:
         meta["resumed_trials"] = len(done)  # the wall time is this invocation's
     if args.name != "all":
@@ -162,12 +162,17 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _meta(args: argparse.Namespace) -> dict:
+    """What every summary of a run records of how it ran."""
+    return {"seed0": args.seed, "executor": args.executor, "jobs": args.jobs}
+
+
 def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) -> int:
     """``--report-done``: the results of every experiment the checkpoint holds whole; the
     checkpoint is left as it is (the run may still be going)."""
     from bt.experiments.checkpoint import spec_key
 
-    meta = {"seed0": args.seed, "executor": args.executor, "jobs": args.jobs, "partial_run": True}
+    meta = {**_meta(args), "partial_run": True}
     entries = []
     for exp, trials, specs in plan:
         keys = [spec_key(s) for s in specs]

@@ -14,9 +14,12 @@ import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, fields
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from asppomdp.errors import AspPomdpError
+
+if TYPE_CHECKING:
+    from bt.runner import RunOptions
 from asppomdp.settings import DEFAULTS
 
 T = TypeVar("T")
@@ -64,20 +67,24 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     if spec.mode == "asp":
         row.update(_asp_only(spec))
         return row
-    from bt.runner import RunOptions, build_run, run_mission
+    from bt.runner import build_run, run_mission
     from robot.scenario import load_scenario
 
-    scenario = load_scenario(spec.scenario)
-    # a trial's settings are the run options of the same names
-    shared = {f.name for f in fields(RunOptions)} & {f.name for f in fields(TrialSpec)}
-    opts = RunOptions(**{name: getattr(spec, name) for name in shared})
-    run = build_run(scenario, opts)
+    run = build_run(load_scenario(spec.scenario), run_options(spec))
     doc = run_mission(run)
     true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
     row.update({k: doc.get(k) for k in ROW_KEYS if k in doc})
     row["true_room"] = true_room
     row["asp_rank"] = None
     return row
+
+
+def run_options(spec: TrialSpec) -> RunOptions:
+    """The run options of a trial: its settings are the options of the same names."""
+    from bt.runner import RunOptions
+
+    shared = {f.name for f in fields(RunOptions)} & {f.name for f in fields(TrialSpec)}
+    return RunOptions(**{name: getattr(spec, name) for name in shared})
 
 
 def _asp_only(spec: TrialSpec) -> dict[str, Any]:
