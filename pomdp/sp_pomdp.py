@@ -26,11 +26,11 @@ from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
-from scipy.special import entr
 
 from pomdp.grid_model import FloatArray
 from pomdp.pbvi import AlphaPolicy, solve_pbvi
 from pomdp.sensing import REGION_STATES, OperatorModel, SPSensing
+from pomdp.sp_kernels import bisect_increments, lookahead_values
 from pomdp.vs_pomdp import VSObservation
 
 
@@ -142,11 +142,6 @@ def _solve_cached(cfg: SPConfig) -> AlphaPolicy:
 NON_TARGET_STATES = REGION_STATES[1:]  # distractor, other, empty
 
 
-def _h(p: npt.ArrayLike) -> FloatArray:
-    """``-p ln p`` elementwise, 0 at 0 (and below: rounding)."""
-    return np.asarray(entr(np.maximum(p, 0.0)), dtype=np.float64)
-
-
 @dataclass(frozen=True)
 class SceneContext:
     """What is known of one scene before any operator runs, region by region.
@@ -235,15 +230,7 @@ def sibling_evidence(
     odds = lr * p / np.maximum(1.0 - p, 1e-300)
     target = odds / (1.0 + odds)
     # one bisection per region, run side by side: the increment whose 1 - Π(1 - q) hits target
-    lo, hi = np.full(n_r, -60.0), np.full(n_r, 60.0)
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        qq = 1.0 / (1.0 + np.exp(-(logit + mid[r_of])))
-        got = -np.expm1(np.bincount(r_of, np.log1p(-np.minimum(qq, 1 - 1e-15)), n_r))
-        low = got < target
-        lo = np.where(low, mid, lo)
-        hi = np.where(low, hi, mid)
-    out[cells] = 0.5 * (lo + hi)[r_of]
+    out[cells] = bisect_increments(r_of, logit, target, n_r, 60)[r_of]
     return out
 
 
@@ -334,13 +321,6 @@ class SceneProcessor:
     def done(self) -> bool:
         return self.decision is not None
 
-    def _terminal(self, region_max: FloatArray, none: FloatArray) -> FloatArray:
-        """Best terminal value given the largest region belief and the 'not here' belief."""
-        cfg = self.cfg
-        declare = region_max * (cfg.reward_found - cfg.false_alarm) + cfg.false_alarm
-        not_here = none * (cfg.reward_not_here - cfg.miss) + cfg.miss
-        return np.maximum(declare, not_here)
-
     def _prepare(self) -> None:
         """What the controller's lookahead needs of the scene and not of the belief: per apply
         action ``a = o * n_r + r``, its region, p(z | state) and cost."""
@@ -352,6 +332,7 @@ class SceneProcessor:
         self._PT = np.ascontiguousarray(zs[:, :, 0])
         self._RX = np.ascontiguousarray(zs[:, :, 1:])  # (A, Z, 3)
         self._cost = np.repeat([o.cost_units for o in cfg.operators], n_r).astype(float)
+        self._rewards = np.array([cfg.reward_found, cfg.false_alarm, cfg.reward_not_here, cfg.miss])
 
     def _max_excluding(self, B: FloatArray) -> FloatArray:
         """``M[r1, r2]``: the largest region belief outside regions ``r1`` and ``r2``."""
@@ -383,7 +364,7 @@ class SceneProcessor:
         terminal reward would pay the controller for putting its decision off.
 
         Only unapplied pairs are expanded (an applied one is worth ``-inf`` and a repeat tells
-        nothing), over arrays ``(first action, its output, second action, its output)``.
+        nothing), in the compiled loops of :func:`pomdp.sp_kernels.lookahead_values`.
         """
         cfg = self.cfg
         n_r = cfg.n_regions
@@ -399,62 +380,11 @@ class SceneProcessor:
         u = np.flatnonzero(~applied)
         if u.size == 0:
             return q
-        reg = self._reg[u]
-        PT, RX, cost = self._PT[u], self._RX[u], self._cost[u]
-        w = self._w[reg]  # (U, 3)
-        S = np.maximum(np.einsum("azx,ax->az", RX, w), 1e-12)  # p(z | target not in r)
-        Br = B[reg][:, None]
-        F1 = PT / S
-        scale1 = 1.0 + Br * (F1 - 1.0)
-        P1 = Br * PT + (1.0 - Br) * S
-        b1_r = Br * F1 / scale1
-        M = self._max_excluding(B)
-        others1 = M[reg, reg][:, None] / scale1
-        T1 = self._terminal(np.maximum(b1_r, others1), bn / scale1)
-        kappa = self.info_value
-        hb = _h(b)
-        H0 = float(hb.sum())
-        hr = hb[reg][:, None]
-        log1 = np.log(scale1)
-        H1 = _h(b1_r) + (H0 - hr + (1.0 - Br) * log1) / scale1  # (U, Z)
-        if self.steps + 1 < cfg.max_operator_steps and u.size > 1:
-            same = reg[:, None] == reg[None, :]  # (U, U)
-            W1 = w[:, None, :] * RX / S[:, :, None]  # (U, Z, 3): region state after z
-            # p(z2 | target not in r2) after (a, z1): updated where a's region is r2's
-            S2 = np.where(
-                same[:, None, :, None],
-                np.einsum("aex,bzx->aebz", W1, RX),
-                S[None, None, :, :],
-            )
-            S2 = np.maximum(S2, 1e-12)
-            s1 = scale1[:, :, None, None]
-            B2 = np.where(
-                same[:, None, :, None], b1_r[:, :, None, None], B[reg][None, None, :, None] / s1
-            )
-            PT2 = PT[None, None, :, :]
-            F2 = PT2 / S2
-            scale2 = 1.0 + B2 * (F2 - 1.0)
-            P2 = B2 * PT2 + (1.0 - B2) * S2
-            ss = s1 * scale2
-            b12_r2 = B2 * F2 / scale2
-            b12_r1 = np.where(same[:, None, :, None], 0.0, b1_r[:, :, None, None] / scale2)
-            rest = M[reg[:, None], reg[None, :]][:, None, :, None] / ss
-            T2 = self._terminal(np.maximum(np.maximum(b12_r2, b12_r1), rest), bn / ss)
-            b_r1 = Br[:, :, None, None]
-            b_r2 = B[reg][None, None, :, None]
-            hr1 = hr[:, :, None, None]
-            h2 = np.where(same[:, None, :, None], 0.0, hb[reg][None, None, :, None])
-            mass = np.where(same[:, None, :, None], 1.0 - b_r1, 1.0 - b_r1 - b_r2)
-            H12 = _h(b12_r2) + _h(b12_r1) + (H0 - hr1 - h2 + mass * np.log(ss)) / ss
-            gain2 = H1[:, :, None] - (P2 * H12).sum(axis=3)
-            Q2 = -cost[None, None, :] + kappa * gain2 + (P2 * T2).sum(axis=3)
-            idx = np.arange(u.size)
-            Q2[idx, :, idx] = -np.inf  # the same pair again
-            V1 = np.maximum(T1, Q2.max(axis=2))
-        else:
-            V1 = T1
-        gain1 = H0 - (P1 * H1).sum(axis=1)
-        q[u] = -cost + kappa * gain1 + (P1 * V1).sum(axis=1)
+        second = self.steps + 1 < cfg.max_operator_steps and u.size > 1
+        q[u] = lookahead_values(
+            self._reg[u], self._PT[u], self._RX[u], self._cost[u], self._w, b,
+            self._max_excluding(B), float(self.info_value), self._rewards, second,
+        )  # fmt: skip
         return q
 
     def next_action(self) -> SPAction:
@@ -463,6 +393,9 @@ class SceneProcessor:
         values = self.action_values()
         if self.steps >= self.cfg.max_operator_steps:
             values[: self.cfg.n_apply] = -np.inf
+        # Plans tie ("a then b" is worth "b then a"; regions alike are worth the same) and the
+        # first maximum as computed, rounding included, goes: tie rules that look further
+        # (cheapest first, most informative first, last index) measured no better.
         action = self.describe(int(np.argmax(values)))
         if action.terminal:
             self._decide(action)

@@ -116,7 +116,7 @@ def _brute_q(sp, a):
     """Two-step expectimax with entropy rewards by explicit copies and updates."""
     import copy
 
-    from pomdp.sp_pomdp import _h
+    from scipy.special import entr
 
     cfg = sp.cfg
     n_r = cfg.n_regions
@@ -138,7 +138,7 @@ def _brute_q(sp, a):
         return c
 
     def ent(p):
-        return float(_h(p._marginal).sum())
+        return float(entr(p._marginal).sum())
 
     cost = lambda a: cfg.operators[a // n_r].cost_units  # noqa: E731
     k = sp.info_value
