@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 
 import clingo
 
@@ -101,23 +102,29 @@ def check_atom(atom: object) -> Fluent:
     """Take a told atom apart, refusing anything that is not ``[-]holds(F, I)`` of DESIGN 5."""
     if not isinstance(atom, clingo.Symbol):
         raise KBError(f"told fact {atom!r} is not a clingo symbol")
-    text = str(atom)
+    return _check_symbol(atom)
+
+
+@lru_cache(maxsize=1 << 16)
+def _check_symbol(atom: clingo.Symbol) -> Fluent:
+    # A pure function of the symbol (a KB checks the same atoms at every tell and read, and each
+    # look at a clingo symbol's parts is a call into the library), so it is cached.
     if atom.type != clingo.SymbolType.Function or atom.name != HOLDS or len(atom.arguments) != 2:
-        raise KBError(f"told fact {text!r} is not holds(F, I) or -holds(F, I)")
+        raise KBError(f"told fact {str(atom)!r} is not holds(F, I) or -holds(F, I)")
     fluent, step = atom.arguments
     if step.type != clingo.SymbolType.Number or step.number < 1:
-        raise KBError(f"told fact {text!r}: the step is not an integer >= 1")
+        raise KBError(f"told fact {str(atom)!r}: the step is not an integer >= 1")
     if (
         fluent.type != clingo.SymbolType.Function
         or not fluent.positive
         or FLUENT_ARITY.get(fluent.name) != len(fluent.arguments)
     ):
-        raise KBError(f"told fact {text!r}: the fluent is not {_FLUENT_LIST}")
+        raise KBError(f"told fact {str(atom)!r}: the fluent is not {_FLUENT_LIST}")
     args = []
     for arg in fluent.arguments:
         if arg.type != clingo.SymbolType.Function or arg.arguments or not arg.positive:
-            raise KBError(f"told fact {text!r}: {str(arg)!r} is not an ASP constant")
-        constant(arg.name, f"in told fact {text!r}, name")
+            raise KBError(f"told fact {str(atom)!r}: {str(arg)!r} is not an ASP constant")
+        constant(arg.name, f"in told fact {str(atom)!r}, name")
         args.append(arg.name)
     return Fluent(fluent.name, tuple(args), step.number, not atom.positive)
 
