@@ -453,7 +453,7 @@ class KnowledgeBase:
         start = self._program.start
         if start == 1:
             return list(self._active)
-        return [sym for sym in self._active if sym.arguments[1].number >= start]
+        return [sym for sym in self._active if check_atom(sym).step >= start]
 
     def _slide(self, horizon: int, keep_from: int | None = None) -> None:
         """Before grounding new steps up to ``horizon``: when the ground steps would span more
@@ -495,7 +495,7 @@ class KnowledgeBase:
     ) -> None:
         """A new program over steps ``start``..``horizon`` with the externals of the told facts
         of those steps (and ``extra`` ones, about to be told), each told one free again."""
-        kept = [sym for sym in self._active if sym.arguments[1].number >= start]
+        kept = [sym for sym in self._active if check_atom(sym).step >= start]
         facts = [*map(self._external, kept), *extra]
         self._program.build(horizon, tellable, facts, start=start, carried=carried)
         for sym in kept:
