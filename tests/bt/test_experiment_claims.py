@@ -59,7 +59,7 @@ def test_merging_bayesian_is_at_least_as_good_as_each_baseline_at_five_cells():
 @pytest.mark.slow
 @pytest.mark.xfail(
     reason="measured false at this size: 24 trials a point (seeds 1000-1023, the paper's asking "
-    "rule) took 33.8 units at threshold 0.0, 31.0 at 0.9 and 24.2 at 1.0 (never asking is "
+    "rule) took 38.0 units at threshold 0.0, 33.7 at 0.9 and 29.4 at 1.0 (never asking is "
     "fastest); the 200-trial run (seeds 0-199) has 39.9, 31.0 [28.0, 34.0] and 36.6 [33.1, "
     "40.1], an optimum at 0.9 but no wide flat one: the gain from answers is small against a "
     "question's 2 units (docs/EXPERIMENTS.md, H2); at 5000 trials (seeds 0-4999) the claim "

@@ -30,10 +30,10 @@ def test_grid_mission_localizes_target(name):
 
 @pytest.mark.xfail(
     reason="measured false with the calibrated sensor: on the grid with limit 400, an absent "
-    "printer (printer6) ends 'absent' in 7 of seeds 0-11 (28 of 0-39); seeds 1, 3, 5, 9 and 10 "
-    "claim a cell after 109, 61, 27, 33 and 15 units: 9 and 10 cells holding siblings (printer1; "
-    "printer2 and printer5), 3 and 5 cells of laptops and of desktops with a printer, 1 an empty "
-    "one (false positives of the calibrated operators)",
+    "printer (printer6) ends 'absent' in 9 of seeds 0-11 (31 of 0-39); seeds 4, 5 and 9 claim a "
+    "cell after 42.8, 27.0 and 33.5 units: 9 and 5 cells holding siblings (printer1 with a "
+    "camera; printer3 with two desktops and a projector), 4 a router's (false positives of the "
+    "calibrated operators)",
     strict=True,
 )
 def test_absent_target_ends_absent_early():
