@@ -1,9 +1,10 @@
 """Compiled loops of the SP controller (numba): the two-step lookahead and the sibling bisection.
 
-Both compute exactly what their array forms in :mod:`pomdp.sp_pomdp` describe, element by
-element; the array forms built arrays of ``(first action, output, second action, output)`` and
-ran 60 bisection rounds through ``bincount``, and most of their time went on NumPy's per-call
-overhead for arrays of a few thousand elements. Compiled once per machine (``cache=True``).
+:meth:`pomdp.sp_pomdp.SceneProcessor.action_values` and :func:`pomdp.sp_pomdp.sibling_evidence`
+say what is computed; these loops compute it element by element. They replaced NumPy forms that
+built arrays of ``(first action, output, second action, output)`` and ran 60 bisection rounds
+through ``bincount``, whose time went mostly on NumPy's per-call overhead for arrays of a few
+thousand elements (the values agree to 1e-14). Compiled once per machine (``cache=True``).
 """
 
 from __future__ import annotations
@@ -23,8 +24,10 @@ def _h(p: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def _terminal(region_max: float, none: float, found: float, alarm: float, here: float,
-              miss: float) -> float:  # fmt: skip
+def _terminal(
+    region_max: float, none: float, found: float, alarm: float, here: float, miss: float
+) -> float:
+    """The best terminal value: declare the likeliest region or say 'not here'."""
     declare = region_max * (found - alarm) + alarm
     not_here = none * (here - miss) + miss
     return declare if declare > not_here else not_here
