@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from asppomdp.errors import AspPomdpError
+from asppomdp.jsonio import plain
 from bt.experiments.trials import TrialSpec
 
 FILE = "checkpoint.jsonl"
@@ -97,7 +98,7 @@ class Checkpoint:
         # the row repeats the spec's fields: keep only what the trial added or changed
         own = {k: v for k, v in row.items() if k not in fields_ or fields_[k] != v}
         line = {"spec": fields_, "row": own}
-        self._fh.write(json.dumps(line, default=_plain) + "\n")
+        self._fh.write(json.dumps(line, default=plain) + "\n")
         self._fh.flush()
 
     def close(self) -> None:
@@ -121,9 +122,3 @@ def ordered(
     rows = dict(done)
     rows.update((spec_key(s), r) for s, r in zip(remaining, new, strict=True))
     return [rows[spec_key(s)] for s in specs]
-
-
-def _plain(obj: Any) -> Any:
-    if hasattr(obj, "item"):  # a numpy scalar
-        return obj.item()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
