@@ -334,20 +334,6 @@ class SceneProcessor:
         self._cost = np.repeat([o.cost_units for o in cfg.operators], n_r).astype(float)
         self._rewards = np.array([cfg.reward_found, cfg.false_alarm, cfg.reward_not_here, cfg.miss])
 
-    def _max_excluding(self, B: FloatArray) -> FloatArray:
-        """``M[r1, r2]``: the largest region belief outside regions ``r1`` and ``r2``."""
-        n_r = B.size
-        if n_r < 2:
-            return np.zeros((n_r, n_r))
-        order = np.argsort(-B)
-        top = np.append(B[order[:3]], [0.0, 0.0])
-        M = np.full((n_r, n_r), top[0])
-        i0, i1 = int(order[0]), int(order[1])
-        M[i0, :] = top[1]
-        M[:, i0] = top[1]
-        M[i0, i1] = M[i1, i0] = top[2]
-        return M
-
     def action_values(self) -> FloatArray:
         """Q of every action at the current belief (``-inf`` for pairs already applied).
 
@@ -382,8 +368,8 @@ class SceneProcessor:
             return q
         second = self.steps + 1 < cfg.max_operator_steps and u.size > 1
         q[u] = lookahead_values(
-            self._reg[u], self._PT[u], self._RX[u], self._cost[u], self._w, b,
-            self._max_excluding(B), float(self.info_value), self._rewards, second,
+            u, self._reg, self._PT, self._RX, self._cost, self._w, b, float(self.info_value),
+            self._rewards, second,
         )  # fmt: skip
         return q
 

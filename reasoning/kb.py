@@ -450,7 +450,10 @@ class KnowledgeBase:
 
     def _in_window(self) -> list[clingo.Symbol]:
         """The told atoms of the ground steps (those before a window are carried state)."""
-        start = self._program.start
+        return self._told_from(self._program.start)
+
+    def _told_from(self, start: int) -> list[clingo.Symbol]:
+        """The told atoms of steps ``start`` and later."""
         if start == 1:
             return list(self._active)
         return [sym for sym in self._active if check_atom(sym).step >= start]
@@ -495,7 +498,7 @@ class KnowledgeBase:
     ) -> None:
         """A new program over steps ``start``..``horizon`` with the externals of the told facts
         of those steps (and ``extra`` ones, about to be told), each told one free again."""
-        kept = [sym for sym in self._active if check_atom(sym).step >= start]
+        kept = self._told_from(start)
         facts = [*map(self._external, kept), *extra]
         self._program.build(horizon, tellable, facts, start=start, carried=carried)
         for sym in kept:

@@ -17,10 +17,10 @@ from dataclasses import asdict, dataclass, fields
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from asppomdp.errors import AspPomdpError
+from asppomdp.settings import DEFAULTS
 
 if TYPE_CHECKING:
     from bt.runner import RunOptions
-from asppomdp.settings import DEFAULTS
 
 T = TypeVar("T")
 R = TypeVar("R")

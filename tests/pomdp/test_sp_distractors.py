@@ -9,6 +9,7 @@ import pytest
 from pomdp.sensing import REGION_STATES, OperatorModel, RateTable, SPSensing
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPAction, SPConfig
 from pomdp.vs_pomdp import VSObservation, VSPomdp
+from tests.pomdp.sp_brute import brute_q
 from tests.pomdp.worlds import PARAMETRIC, office
 
 EDGES = (0.0, 2.5, 4.0)
@@ -112,54 +113,6 @@ def test_not_here_without_operators_moves_the_vs_belief_less_than_a_feature_nega
     assert after_neg[cells].sum() < b[cells].sum()
 
 
-def _brute_q(sp, a):
-    """Two-step expectimax with entropy rewards by explicit copies and updates."""
-    import copy
-
-    from scipy.special import entr
-
-    cfg = sp.cfg
-    n_r = cfg.n_regions
-
-    def terminal(p):
-        b = p._marginal
-        return max(float(np.max(b[:n_r])) * (cfg.reward_found - cfg.false_alarm) + cfg.false_alarm,
-                   b[n_r] * (cfg.reward_not_here - cfg.miss) + cfg.miss)  # fmt: skip
-
-    def p_z(p, a, z):
-        o, r = divmod(a, n_r)
-        rt = p._rates[o, r]
-        pt, pn = (rt[0], rt[1:]) if z else (1 - rt[0], 1 - rt[1:])
-        return p._marginal[r] * pt + (1 - p._marginal[r]) * float(p._w[r] @ pn)
-
-    def child(p, a, z):
-        c = copy.deepcopy(p)
-        c.update(sp.describe(a), z)
-        return c
-
-    def ent(p):
-        return float(entr(p._marginal).sum())
-
-    cost = lambda a: cfg.operators[a // n_r].cost_units  # noqa: E731
-    k = sp.info_value
-    total = -cost(a) + k * ent(sp)
-    for z in (True, False):
-        pz = p_z(sp, a, z)
-        c = child(sp, a, z)
-        best = terminal(c)
-        for a2 in range(cfg.n_apply):
-            if a2 == a or divmod(a2, n_r) in sp.applied:
-                continue
-            q2 = -cost(a2) + k * ent(c)
-            for z2 in (True, False):
-                p2 = p_z(c, a2, z2)
-                cc = child(c, a2, z2)
-                q2 += p2 * (-k * ent(cc) + terminal(cc))
-            best = max(best, q2)
-        total += pz * (-k * ent(c) + best)
-    return total
-
-
 def test_two_step_values_match_a_brute_force_expectimax():
     prior = np.r_[np.random.default_rng(3).dirichlet(np.ones(9)) * 0.5, 0.5]
     ctx = SceneContext(np.linspace(1.0, 3.5, 9), np.tile([0.3, 0.3, 0.4], (9, 1)))
@@ -167,7 +120,7 @@ def test_two_step_values_match_a_brute_force_expectimax():
     sp.update(sp.describe(4), True)  # colour fired on region 4
     q = sp.action_values()
     for a in (2 * 9 + 4, 9 + 4, 0, 2 * 9 + 7):
-        assert q[a] == pytest.approx(_brute_q(sp, a), rel=1e-9, abs=1e-9)
+        assert q[a] == pytest.approx(brute_q(sp, a), rel=1e-9, abs=1e-9)
 
 
 def test_sibling_evidence_moves_each_region_to_its_posterior():

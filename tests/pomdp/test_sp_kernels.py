@@ -1,18 +1,17 @@
-"""The SP controller's compiled loops against closed forms and explicit updates (the two-step
-lookahead's brute-force check is in test_sp_distractors.py)."""
+"""The SP controller's compiled loops against closed forms and explicit updates
+(``tests.pomdp.sp_brute``; the two-step check is in test_sp_distractors.py)."""
 
 from __future__ import annotations
 
-import copy
 from dataclasses import replace
 
 import numpy as np
 import pytest
-from scipy.special import entr
 
 from pomdp.sensing import load_sensing_model
 from pomdp.sp_kernels import bisect_increments
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
+from tests.pomdp.sp_brute import brute_q
 
 
 def test_bisection_of_one_cell_regions_is_the_logit_difference():
@@ -34,30 +33,6 @@ def test_bisection_of_a_shared_region_hits_its_target():
     assert 1.0 - np.prod(1.0 - moved) == pytest.approx(0.7, abs=1e-12)
 
 
-def _one_step_brute(sp: SceneProcessor, a: int) -> float:
-    """-cost + info_value * expected entropy reduction + expected best terminal value, by copies
-    of the processor updated with each output."""
-    cfg = sp.cfg
-    n_r = cfg.n_regions
-    o, r = divmod(a, n_r)
-    rt = sp._rates[o, r]
-
-    def terminal(p: SceneProcessor) -> float:
-        b = p._marginal
-        declare = float(b[:n_r].max()) * (cfg.reward_found - cfg.false_alarm) + cfg.false_alarm
-        return max(declare, b[n_r] * (cfg.reward_not_here - cfg.miss) + cfg.miss)
-
-    h0 = float(entr(sp._marginal).sum())
-    total = -cfg.operators[o].cost_units + sp.info_value * h0
-    for z in (True, False):
-        pt, pn = (rt[0], rt[1:]) if z else (1 - rt[0], 1 - rt[1:])
-        pz = sp._marginal[r] * pt + (1 - sp._marginal[r]) * float(sp._w[r] @ pn)
-        child = copy.deepcopy(sp)
-        child.update(sp.describe(a), z)
-        total += pz * (-sp.info_value * float(entr(child._marginal).sum()) + terminal(child))
-    return total
-
-
 def test_one_step_values_match_explicit_updates():
     """With one operator step left the lookahead stops after the first pair: its values are the
     one-step expectimax of explicit updates, for every unapplied pair."""
@@ -71,4 +46,19 @@ def test_one_step_values_match_explicit_updates():
     assert q[4] == -np.inf
     for a in range(cfg.n_apply):
         if a != 4:
-            assert q[a] == pytest.approx(_one_step_brute(sp, a), rel=1e-9, abs=1e-9)
+            assert q[a] == pytest.approx(brute_q(sp, a, depth=1), rel=1e-9, abs=1e-9)
+
+
+def test_two_step_values_weigh_the_likeliest_region_outside_the_plan():
+    """The belief in three regions: a plan on two of them may end declaring the third, so its
+    value rests on the largest belief outside the regions the plan looks at (the likeliest,
+    the second or the third). Every pair's two-step value matches explicit updates."""
+    sensing = load_sensing_model("default")
+    cfg = SPConfig.from_sensing(sensing.sp)
+    prior = np.r_[np.full(9, 0.01), 0.09]
+    prior[7], prior[2], prior[5] = 0.4, 0.3, 0.15
+    ctx = SceneContext(np.linspace(0.8, 3.6, 9), np.tile([0.25, 0.35, 0.4], (9, 1)))
+    sp = SceneProcessor(cfg, prior, ctx)
+    q = sp.action_values()
+    for a in range(cfg.n_apply):
+        assert q[a] == pytest.approx(brute_q(sp, a), rel=1e-9, abs=1e-9)
