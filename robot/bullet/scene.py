@@ -3,8 +3,10 @@
 ``region_of_cells`` projects cell centres, raised to ``object_height_m``, through the camera;
 a cell counts as seen when it projects inside the image, lies within ``range_m`` and the
 rendered depth at its pixel is not much nearer than the cell (a wall in between hides it).
-Operators run on the rendered RGB and depth only; an instance-level operator (``features``)
-uses the instance model of ``target_name`` when one is named.
+Operators run on the rendered RGB and depth only. Class-level ones see the region's padded
+box; an instance-level operator (``features``) uses the instance model of ``target_name`` when
+one is named, and matches the class-colour blobs whose centroid lies in that box on the whole
+image (an object near the camera is larger than a region and is cut by the box's edge).
 
 ``recognise`` names objects from the image, never the segmentation mask (ground truth, for
 calibration labels only): the saturated pixels' blobs (black label rows bridged, at most
@@ -41,7 +43,16 @@ from robot.vision.appearance import (
     saturated_mask,
     to_hsv,
 )
-from robot.vision.instances import InstanceModel, blobs_of, match_blob, similarity_score
+from robot.vision.instances import (
+    Blob,
+    InstanceModel,
+    blobs_in_box,
+    blobs_of,
+    class_blobs,
+    match_blob,
+    match_blobs,
+    similarity_score,
+)
 from robot.vision.operators import OPERATOR_LEVELS, OperatorConfig, RegionView, apply_operator
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 
@@ -92,6 +103,8 @@ class BulletScene:
         h, w = self.image.rgb.shape[:2]
         self._boxes = region_boxes(h, w, self.config.regions_shape)
         self._views: dict[int, RegionView] = {}
+        self._hsv: npt.NDArray[np.uint8] | None = None
+        self._class_blobs: dict[str, list[Blob]] = {}  # class -> its colour blobs, whole image
 
     @property
     def regions_shape(self) -> tuple[int, int]:
@@ -138,20 +151,34 @@ class BulletScene:
         n = self._boxes.shape[0]
         if not 0 <= region < n:
             raise ValueError(f"region {region} outside 0..{n - 1}")
-        instance = None
         if (
             target_name is not None
             and self.instance_models is not None
             and OPERATOR_LEVELS.get(operator) == "instance"
         ):
-            instance = self.instance_models(target_name, target_class)
+            return self._match_instance(region, self.instance_models(target_name, target_class))
         return apply_operator(
-            operator,
-            self._view(region),
-            self.models(target_class),
-            self.operator_config,
-            instance,
+            operator, self._view(region), self.models(target_class), self.operator_config
         )
+
+    def _match_instance(self, region: int, model: InstanceModel) -> OperatorResult:
+        """The instance operator on ``region``: the class-colour blobs of the whole image whose
+        centroid lies in the region's padded box, each matched on the whole image, so an object
+        near the camera, larger than a region or cut by its edge, is matched whole."""
+        icfg = self.operator_config.instance
+        if model.cls not in self._class_blobs:
+            hsv = self._whole_hsv()
+            self._class_blobs[model.cls] = class_blobs(
+                hsv, self.image.depth_m, model.hist, icfg, self.config.max_recognise_blobs
+            )
+        blobs = blobs_in_box(self._class_blobs[model.cls], self.region_box(region))
+        score = match_blobs(np.ascontiguousarray(self._whole_hsv()[..., 2]), blobs, model, icfg)
+        return OperatorResult(score >= 0.5, score)
+
+    def _whole_hsv(self) -> npt.NDArray[np.uint8]:
+        if self._hsv is None:
+            self._hsv = to_hsv(self.image.rgb)
+        return self._hsv
 
     def _cell_of(self, u: float, v: float, depth_m: float) -> Cell | None:
         """The map cell of pixel ``(u, v)`` at ``depth_m`` along the optical axis."""
@@ -172,7 +199,7 @@ class BulletScene:
         if self.instance_models is None or not self.candidates:
             return []
         cfg = self.config
-        hsv = to_hsv(self.image.rgb)
+        hsv = self._whole_hsv()
         sat = saturated_mask(hsv, self.operator_config.foreground).astype(np.uint8)
         # cv2's stubs type every result as MatLike; an opening keeps its input's dtype (uint8)
         sat = cast(npt.NDArray[np.uint8], cv2.morphologyEx(sat, cv2.MORPH_OPEN, _KERNEL))

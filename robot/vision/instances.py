@@ -122,10 +122,12 @@ def class_blobs(
     depth_m: npt.NDArray[np.float32],
     hist: npt.NDArray[np.float32],
     cfg: InstanceConfig,
+    limit: int | None = None,
 ) -> list[Blob]:
-    """The largest blobs of pixels matching ``hist`` (back-projection), biggest first."""
+    """The largest blobs of pixels matching ``hist`` (back-projection), biggest first, at most
+    ``limit`` (default ``cfg.max_blobs``)."""
     hit = colour_hits(hsv, hist, cfg.backprojection_min, cfg.foreground)
-    return blobs_of(hit, depth_m, cfg.min_blob_px, cfg.max_blobs)
+    return blobs_of(hit, depth_m, cfg.min_blob_px, cfg.max_blobs if limit is None else limit)
 
 
 def blobs_of(
@@ -212,7 +214,19 @@ def match_instance(
     cfg = cfg or InstanceConfig()
     hsv = to_hsv(rgb) if hsv is None else hsv
     blobs = class_blobs(hsv, depth_m, model.hist, cfg)
+    return match_blobs(np.ascontiguousarray(hsv[..., 2]), blobs, model, cfg)
+
+
+def match_blobs(
+    grey: npt.NDArray[np.uint8], blobs: Sequence[Blob], model: InstanceModel, cfg: InstanceConfig
+) -> float:
+    """Score in [0, 1] of the best of ``blobs`` as ``model``'s instance (0 with no blob)."""
     if not blobs:
         return 0.0
-    grey = np.ascontiguousarray(hsv[..., 2])
     return similarity_score(max(match_blob(grey, b, model, cfg) for b in blobs), cfg)
+
+
+def blobs_in_box(blobs: Sequence[Blob], box: tuple[int, int, int, int]) -> list[Blob]:
+    """The blobs whose pixel centroid lies in ``box`` ``(row0, row1, col0, col1)``."""
+    r0, r1, c0, c1 = box
+    return [b for b in blobs if r0 <= b.centroid_uv[1] < r1 and c0 <= b.centroid_uv[0] < c1]

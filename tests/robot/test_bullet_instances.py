@@ -16,18 +16,19 @@ from robot.bullet.studio import appearance_model, instance_model
 from robot.vision.operators import OPERATOR_LEVELS, RegionView, apply_operator
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 from robot.world import PlacedObject
-from tests.robot.bullet_worlds import small_world
+from tests.robot.bullet_worlds import small_plan, small_world
 
 CLASSES = list(CLASS_STYLES)
 
 
-def shot(studio, name: str, cls: str, distance_m: float, yaw: float):
-    body = studio.place(cls, variant_of(name), distance_m, 0.0, yaw, name)
+def shot(studio, name: str, cls: str, distance_m: float, yaw: float, bearing: float = 0.0):
+    body = studio.place(cls, variant_of(name), distance_m, bearing, yaw, name)
     img = studio.render()
     studio.remove(body)
     ys, xs = np.nonzero(img.body == body)
-    region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), 240, 320, (3, 3))[0])
-    r0, r1, c0, c1 = padded_box(region_boxes(240, 320, (3, 3))[region], 240, 320, 0.2)
+    h, w = img.rgb.shape[:2]
+    region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
+    r0, r1, c0, c1 = padded_box(region_boxes(h, w, (3, 3))[region], h, w, 0.2)
     return img, RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1])
 
 
@@ -118,3 +119,26 @@ def test_recogniser_names_a_visible_object_without_the_mask():
         seen = blind.seen_objects()
         assert [s.name for s in seen] == ["printer1"]
         assert seen[0].confidence == 0.42 and seen[0].cls == "printer"
+
+
+@pytest.mark.parametrize("cls", ["desktop", "monitor"])
+@pytest.mark.parametrize("bearing", [0.0, 0.25])
+def test_features_matches_a_near_object_whole_though_it_overflows_its_region(studio, cls, bearing):
+    """At 0.7 m an object runs past its region's padded box (its bottom is cut by the image's
+    edge too): matched on the region's crop alone its label scores under 0.5, but the scene's
+    operator matches the class blobs centred in the region on the whole image, fires on the
+    named object and not on a sibling."""
+    name, sibling = f"{cls}1", f"{cls}2"
+    img, view = shot(studio, name, cls, 0.7, studio.heading + 0.4, bearing)
+    ys, xs = np.nonzero(img.body >= 0)
+    h, w = img.rgb.shape[:2]
+    region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
+    cropped = apply_operator(
+        "features", view, appearance_model(cls), None, instance_model(name, cls)
+    )
+    assert cropped.score < 0.5
+    scene = BulletScene(
+        img, small_plan(), (), frozenset(), appearance_model, instance_models=instance_model
+    )
+    assert scene.apply("features", region, cls, name).detected
+    assert not scene.apply("features", region, cls, sibling).detected

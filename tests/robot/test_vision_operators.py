@@ -41,7 +41,8 @@ def test_each_operator_detects_its_class_at_1_5_m(studio, cls):
     img = studio.render()
     studio.remove(body)
     ys, xs = np.nonzero(img.body == body)
-    region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), 240, 320, (3, 3))[0])
+    h, w = img.rgb.shape[:2]
+    region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
     view = region_view(img, region)
     model = appearance_model(cls)
     for op in OPERATORS:
