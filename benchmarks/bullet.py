@@ -4,9 +4,10 @@ On the bundled office (world seed 7, fifty objects), DIRECT mode:
 
 - ``steps_per_s``: physics steps per wall-clock second while the robot drives (controller
   included);
-- ``render_ms_320x240``: one RGB + depth + segmentation render (TinyRenderer), mean;
+- ``render_ms``: one RGB + depth + segmentation render (TinyRenderer) at the camera's
+  ``image_px`` (width, height), mean;
 - ``ops_ms_per_scene``: every operator (colour, shape, features) on every region (3x3) of one
-  320x240 scene for the target (features instance-level, for the target's name), mean over
+  scene for the target (features instance-level, for the target's name), mean over
   scenes; aim <= 20 ms;
 - ``recognise_ms_per_scene``: ``seen_objects`` (the image-only recogniser), mean over scenes,
   instance models fitted beforehand;
@@ -74,7 +75,8 @@ def measure(repeats: int) -> dict[str, object]:
     n = len(LOOKS) * 9
     return {
         "steps_per_s": round(steps / wall),
-        "render_ms_320x240": round(render_ms, 2),
+        "render_ms": round(render_ms, 2),
+        "image_px": [backend.camera.width_px, backend.camera.height_px],
         "ops_ms_per_scene": round(float(np.mean(scene_ms)), 2),
         "recognise_ms_per_scene": round(float(np.mean(rec_ms)), 2),
         "drive_sim_to_wall": round(sim / wall, 1),

@@ -22,8 +22,8 @@ _BODY_BITS = (1 << 24) - 1
 class CameraConfig:
     """Pinhole camera settings; ``range_m`` bounds what the sensing model calls "in view"."""
 
-    width_px: int = 320
-    height_px: int = 240
+    width_px: int = 480
+    height_px: int = 360
     horizontal_fov_deg: float = 60.0
     near_m: float = 0.05
     far_m: float = 12.0

@@ -3,10 +3,19 @@
 ``region_of_cells`` projects cell centres, raised to ``object_height_m``, through the camera;
 a cell counts as seen when it projects inside the image, lies within ``range_m`` and the
 rendered depth at its pixel is not much nearer than the cell (a wall in between hides it).
-Operators run on the rendered RGB and depth only. Class-level ones see the region's padded
-box; an instance-level operator (``features``) uses the instance model of ``target_name`` when
-one is named, and matches the class-colour blobs whose centroid lies in that box on the whole
-image (an object near the camera is larger than a region and is cut by the box's edge).
+Operators run on the rendered RGB and depth only, and answer for the map cells of their
+region: ``colour`` and the instance-level ``features`` take the class-colour blobs of the whole
+image that stand in the region's cells (a blob's centroid back-projected at its median depth,
+and the region that cell projects into, as missions and calibration labels map cells to
+regions), so an object near the camera, larger than a region, counts whole, and one off its
+cell's centre answers for its cell's region, not for the next one its pixels spill into.
+``features`` matches the instance model of ``target_name`` (when one is named) on the whole
+image round each such blob; ``colour`` scores the largest. ``shape`` sees the region's padded
+box.
+Operators and the recogniser are depth-gated: pixels whose point lies beyond the camera's
+``range_m`` (measured as ``region_of_cells`` measures cells, plus ``range_slack_cells``) are
+blanked to a wall grey first, so an object the sensing model counts out of view cannot fire an
+operator for a region whose cells are nearer.
 
 ``recognise`` names objects from the image, never the segmentation mask (ground truth, for
 calibration labels only): the saturated pixels' blobs (black label rows bridged, at most
@@ -46,7 +55,6 @@ from robot.vision.appearance import (
 from robot.vision.instances import (
     Blob,
     InstanceModel,
-    blobs_in_box,
     blobs_of,
     class_blobs,
     match_blob,
@@ -57,6 +65,26 @@ from robot.vision.operators import OPERATOR_LEVELS, OperatorConfig, RegionView, 
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 
 _KERNEL = np.ones((3, 3), np.uint8)
+
+
+#: What a pixel beyond the camera's range is set to: unsaturated and not dark, so neither a
+#: class's colour nor object-like (the walls' and floor's kind of grey).
+BLANK_GREY = 150
+
+
+def beyond_range(image: CameraImage, slack_m: float = 0.0) -> npt.NDArray[np.bool_]:
+    """Pixels whose rendered point lies farther than ``range_m + slack_m`` from the camera,
+    measured on the floor plane as :meth:`BulletScene.region_of_cells` measures cells."""
+    cam = image.config
+    depth = image.depth_m.astype(np.float64)
+    h, w = depth.shape
+    f = cam.focal_px
+    v, u = np.mgrid[0:h, 0:w]
+    left, up = (w / 2 - u) * depth / f, (h / 2 - v) * depth / f
+    rot = image.world_from_camera.rotation
+    dx = rot[0, 0] * depth + rot[0, 1] * left + rot[0, 2] * up
+    dy = rot[1, 0] * depth + rot[1, 1] * left + rot[1, 2] * up
+    return np.hypot(dx, dy) > cam.range_m + slack_m
 
 
 def default_confidence(distance_m: float) -> float:
@@ -82,9 +110,10 @@ class SceneConfig:
     object_height_m: float = 0.1
     region_pad_frac: float = 0.2
     occlusion_slack_cells: float = 0.75
-    min_seen_px: int = 30
+    min_seen_px: int = 68
     max_recognise_blobs: int = 6
     min_class_overlap: float = 0.15
+    range_slack_cells: float = 0.5
 
 
 @dataclass
@@ -104,7 +133,11 @@ class BulletScene:
         self._boxes = region_boxes(h, w, self.config.regions_shape)
         self._views: dict[int, RegionView] = {}
         self._hsv: npt.NDArray[np.uint8] | None = None
-        self._class_blobs: dict[str, list[Blob]] = {}  # class -> its colour blobs, whole image
+        # what the operators and the recogniser see: pixels beyond the camera's range blanked
+        far = beyond_range(self.image, self.config.range_slack_cells * self.floorplan.cell_size_m)
+        self._rgb = np.where(far[..., None], np.uint8(BLANK_GREY), self.image.rgb)
+        # class -> its colour blobs on the whole image, with the region each stands in
+        self._class_blobs: dict[str, list[tuple[Blob, int]]] = {}
 
     @property
     def regions_shape(self) -> tuple[int, int]:
@@ -139,7 +172,7 @@ class BulletScene:
         if region not in self._views:
             r0, r1, c0, c1 = self.region_box(region)
             self._views[region] = RegionView.of(
-                self.image.rgb[r0:r1, c0:c1], self.image.depth_m[r0:r1, c0:c1]
+                self._rgb[r0:r1, c0:c1], self.image.depth_m[r0:r1, c0:c1]
             )
         return self._views[region]
 
@@ -157,27 +190,53 @@ class BulletScene:
             and OPERATOR_LEVELS.get(operator) == "instance"
         ):
             return self._match_instance(region, self.instance_models(target_name, target_class))
+        if operator == "colour":
+            return self._colour(region, target_class)
         return apply_operator(
             operator, self._view(region), self.models(target_class), self.operator_config
         )
 
     def _match_instance(self, region: int, model: InstanceModel) -> OperatorResult:
-        """The instance operator on ``region``: the class-colour blobs of the whole image whose
-        centroid lies in the region's padded box, each matched on the whole image, so an object
-        near the camera, larger than a region or cut by its edge, is matched whole."""
+        """The instance operator on ``region``: the class-colour blobs of the whole image that
+        stand in the region's cells, each matched on the whole image, so an object near the
+        camera, larger than a region or cut by its edge, is matched whole. A blob stands where
+        its centroid, back-projected at its median depth, falls on the map: in the region that
+        cell projects into (:meth:`region_of_cells`, as missions and calibration labels map
+        cells to regions), or in none."""
+        mine = self._blobs_in(region, model.cls)
         icfg = self.operator_config.instance
-        if model.cls not in self._class_blobs:
-            hsv = self._whole_hsv()
-            self._class_blobs[model.cls] = class_blobs(
-                hsv, self.image.depth_m, model.hist, icfg, self.config.max_recognise_blobs
-            )
-        blobs = blobs_in_box(self._class_blobs[model.cls], self.region_box(region))
-        score = match_blobs(np.ascontiguousarray(self._whole_hsv()[..., 2]), blobs, model, icfg)
+        score = match_blobs(np.ascontiguousarray(self._whole_hsv()[..., 2]), mine, model, icfg)
         return OperatorResult(score >= 0.5, score)
+
+    def _colour(self, region: int, cls: str) -> OperatorResult:
+        """Colour on ``region``: the largest class-colour blob standing in the region's cells
+        (as :meth:`_match_instance` places blobs); ``score = area / (2 * min_blob_px)``."""
+        mine = self._blobs_in(region, cls)
+        if not mine:
+            return OperatorResult(False, 0.0)
+        area = max(b.area_px for b in mine)
+        score = min(1.0, area / (2.0 * self.operator_config.min_blob_px))
+        return OperatorResult(score >= 0.5, score)
+
+    def _blobs_in(self, region: int, cls: str) -> list[Blob]:
+        """``cls``'s colour blobs on the whole image that stand in ``region``'s cells."""
+        if cls not in self._class_blobs:
+            blobs = class_blobs(
+                self._whole_hsv(), self.image.depth_m, self.models(cls).hist,
+                self.operator_config.instance, self.config.max_recognise_blobs,
+            )  # fmt: skip
+            self._class_blobs[cls] = [(b, self._region_of_blob(b)) for b in blobs]
+        return [b for b, r in self._class_blobs[cls] if r == region]
+
+    def _region_of_blob(self, blob: Blob) -> int:
+        cell = self._cell_of(*blob.centroid_uv, blob.depth_m)
+        if cell is None:
+            return -1
+        return int(self.region_of_cells(np.array([cell]))[0])
 
     def _whole_hsv(self) -> npt.NDArray[np.uint8]:
         if self._hsv is None:
-            self._hsv = to_hsv(self.image.rgb)
+            self._hsv = to_hsv(self._rgb)
         return self._hsv
 
     def _cell_of(self, u: float, v: float, depth_m: float) -> Cell | None:

@@ -11,9 +11,9 @@ for each, the templates from the reference distance nearest the blob's depth, an
 ones (another set of yaws), are rescaled to that depth and slid over a window round the blob
 (masked ``TM_CCOEFF_NORMED`` on HSV value, which gives black cells the same contrast on every
 hue, so body brightness cancels and the layout of the black label cells decides). A blob
-narrower than ``min_instance_px`` pixels (the 0.15 m label tag face-on at 2.6 m for the 277 px
-focal length, 3 px a cell) is too small to resolve a label cell and is not matched: the operator
-then scores 0 rather than guess.
+narrower than ``min_instance_px`` pixels (the 0.15 m label tag face-on at 3.9 m for the camera's
+416 px focal length, 480x360 at 60 degrees, 3 px a cell) is too small to resolve a label cell
+and is not matched: the operator then scores 0 rather than guess.
 """
 
 from __future__ import annotations
@@ -27,18 +27,18 @@ import numpy.typing as npt
 
 from robot.vision.appearance import ForegroundConfig, View, colour_hits, foreground_mask, to_hsv
 
-_BRIDGE = np.ones((9, 5), np.uint8)  # joins a body split by a row of black label cells
+_BRIDGE = np.ones((13, 7), np.uint8)  # joins a body split by a row of black label cells
 # Black label cells render at value 0 whatever the light; dark grey trim stays above 25.
 LABEL_BLACK_MAX = 15
 
 
 @dataclass(frozen=True)
 class InstanceConfig:
-    """Matching thresholds (pixel counts for a 320x240 image)."""
+    """Matching thresholds (pixel counts for the 480x360 camera image)."""
 
     foreground: ForegroundConfig = field(default_factory=ForegroundConfig)
     backprojection_min: int = 40
-    min_blob_px: int = 30
+    min_blob_px: int = 68
     min_instance_px: int = 16
     max_blobs: int = 3
     similarity_floor: float = 0.5
@@ -224,9 +224,3 @@ def match_blobs(
     if not blobs:
         return 0.0
     return similarity_score(max(match_blob(grey, b, model, cfg) for b in blobs), cfg)
-
-
-def blobs_in_box(blobs: Sequence[Blob], box: tuple[int, int, int, int]) -> list[Blob]:
-    """The blobs whose pixel centroid lies in ``box`` ``(row0, row1, col0, col1)``."""
-    r0, r1, c0, c1 = box
-    return [b for b in blobs if r0 <= b.centroid_uv[1] < r1 and c0 <= b.centroid_uv[0] < c1]

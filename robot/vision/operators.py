@@ -51,11 +51,11 @@ _KERNEL = np.ones((3, 3), np.uint8)
 
 @dataclass(frozen=True)
 class OperatorConfig:
-    """Thresholds shared by the operators (pixel counts are for a 320x240 image)."""
+    """Thresholds shared by the operators (pixel counts are for the 480x360 camera image)."""
 
     foreground: ForegroundConfig = field(default_factory=ForegroundConfig)
     backprojection_min: int = 40
-    min_blob_px: int = 30
+    min_blob_px: int = 68
     shape_scale: float = 0.35
     shape_feature_weights: tuple[float, ...] = (2.0, 1.5, 2.0, 2.0)
     similarity_floor: float = 0.6

@@ -28,14 +28,6 @@ def test_grid_mission_localizes_target(name):
     assert doc["time_units"] > 0 and doc["path_length_m"] > 0
 
 
-@pytest.mark.xfail(
-    reason="measured false with the calibrated sensor: on the grid with limit 400, an absent "
-    "printer (printer6) ends 'absent' in 9 of seeds 0-11 (31 of 0-39); seeds 4, 5 and 9 claim a "
-    "cell after 42.8, 27.0 and 33.5 units: 9 and 5 cells holding siblings (printer1 with a "
-    "camera; printer3 with two desktops and a projector), 4 a router's (false positives of the "
-    "calibrated operators)",
-    strict=True,
-)
 def test_absent_target_ends_absent_early():
     """An absent target ends `absent` well before the time limit, on every seed."""
     for seed in range(12):

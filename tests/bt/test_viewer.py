@@ -38,15 +38,15 @@ def replay_text(trace: Path, tick: int, capsys: pytest.CaptureFixture[str]) -> s
 
 
 def ticks_of(trace: Path) -> dict[str, int]:
-    """Ticks worth looking at: the first, one with an operator in a scene, a later scene, the
-    last."""
+    """Ticks worth looking at: the first, one with an operator in the first scene, the last
+    with an operator (a later scene), the last."""
     t = load_trace(trace)
     with_ops = [x["tick"] for x in t.ticks if "operators" in x.get("viewer", {})]
     assert len(with_ops) >= 3, "the mission should run operators on several ticks"
     return {
         "first": t.ticks[0]["tick"],
         "scene": with_ops[0],
-        "later": with_ops[len(with_ops) // 2],
+        "later": with_ops[-1],  # the last scene's: the map has moved since the first scene
         "last": t.ticks[-1]["tick"],
     }
 

@@ -11,12 +11,12 @@ from robot.bullet.assets import variant_of
 from robot.bullet.backend import BulletBackend
 from robot.bullet.labels import label_code
 from robot.bullet.models import CLASS_STYLES
-from robot.bullet.scene import BulletScene
+from robot.bullet.scene import BulletScene, beyond_range
 from robot.bullet.studio import appearance_model, instance_model
 from robot.vision.operators import OPERATOR_LEVELS, RegionView, apply_operator
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 from robot.world import PlacedObject
-from tests.robot.bullet_worlds import small_plan, small_world
+from tests.robot.bullet_worlds import small_world
 
 CLASSES = list(CLASS_STYLES)
 
@@ -29,7 +29,7 @@ def shot(studio, name: str, cls: str, distance_m: float, yaw: float, bearing: fl
     h, w = img.rgb.shape[:2]
     region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
     r0, r1, c0, c1 = padded_box(region_boxes(h, w, (3, 3))[region], h, w, 0.2)
-    return img, RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1])
+    return img, RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1]), region
 
 
 def test_label_codes_are_reproducible_and_differ_between_names():
@@ -67,7 +67,7 @@ def test_features_fires_on_target_and_not_on_siblings(studio, cls):
     hits, false_hits, colour = [], [], []
     for i, target in enumerate(siblings):
         for yaw in (0.4, 2.0):
-            _, view = shot(studio, target, cls, 1.6, yaw + i)
+            _, view, _ = shot(studio, target, cls, 1.6, yaw + i)
             for name in siblings:
                 res = apply_operator(
                     "features", view, appearance_model(cls), None, instance_model(name, cls)
@@ -80,8 +80,8 @@ def test_features_fires_on_target_and_not_on_siblings(studio, cls):
 
 
 def test_features_does_not_fire_when_the_object_is_tiny(studio):
-    """At 5 m a printer is ~12 px wide, under the 16 px the label needs: score 0."""
-    _, view = shot(studio, "printer1", "printer", 5.0, 0.4)
+    """At 8.5 m a printer is ~13 px wide, under the 16 px the label needs: score 0."""
+    _, view, _ = shot(studio, "printer1", "printer", 8.5, 0.4)
     res = apply_operator(
         "features", view, appearance_model("printer"), None, instance_model("printer1", "printer")
     )
@@ -122,23 +122,77 @@ def test_recogniser_names_a_visible_object_without_the_mask():
 
 
 @pytest.mark.parametrize("cls", ["desktop", "monitor"])
-@pytest.mark.parametrize("bearing", [0.0, 0.25])
+@pytest.mark.parametrize("bearing", [-0.25, 0.25])
 def test_features_matches_a_near_object_whole_though_it_overflows_its_region(studio, cls, bearing):
     """At 0.7 m an object runs past its region's padded box (its bottom is cut by the image's
     edge too): matched on the region's crop alone its label scores under 0.5, but the scene's
-    operator matches the class blobs centred in the region on the whole image, fires on the
-    named object and not on a sibling."""
+    operator matches the class blobs standing in the region's cells on the whole image, fires on
+    the named object and not on a sibling."""
     name, sibling = f"{cls}1", f"{cls}2"
-    img, view = shot(studio, name, cls, 0.7, studio.heading + 0.4, bearing)
-    ys, xs = np.nonzero(img.body >= 0)
-    h, w = img.rgb.shape[:2]
-    region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
+    img, _, _ = shot(studio, name, cls, 0.7, studio.heading + 0.4, bearing)
+    scene = BulletScene(
+        img,
+        studio.world.floorplan,
+        (),
+        frozenset(),
+        appearance_model,
+        instance_models=instance_model,
+    )
+    cell = studio.world.floorplan.xy_to_cell(*studio.xy_at(0.7, bearing))
+    region = int(scene.region_of_cells(np.array([cell]))[0])
+    r0, r1, c0, c1 = scene.region_box(region)
+    view = RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1])
     cropped = apply_operator(
         "features", view, appearance_model(cls), None, instance_model(name, cls)
     )
     assert cropped.score < 0.5
-    scene = BulletScene(
-        img, small_plan(), (), frozenset(), appearance_model, instance_models=instance_model
-    )
     assert scene.apply("features", region, cls, name).detected
     assert not scene.apply("features", region, cls, sibling).detected
+
+
+def test_operators_do_not_fire_beyond_the_cameras_range(studio):
+    """A printer 5.5 m away (beyond the 4 m range, half a cell of slack) is blanked before any
+    operator looks, so neither colour nor features fires for its region; at 3 m both do. The
+    rendered image itself is left as it was."""
+    fired = {}
+    for d in (3.0, 5.5):
+        body = studio.place(
+            "printer", variant_of("printer1"), d, 0.0, studio.heading + 0.4, "printer1"
+        )
+        img = studio.render()
+        studio.remove(body)
+        ys, xs = np.nonzero(img.body == body)
+        h, w = img.rgb.shape[:2]
+        region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
+        scene = BulletScene(
+            img,
+            studio.world.floorplan,
+            (),
+            frozenset(),
+            appearance_model,
+            instance_models=instance_model,
+        )
+        fired[d] = [
+            scene.apply(op, region, "printer", "printer1").detected for op in ("colour", "features")
+        ]
+        assert beyond_range(img, 0.5)[ys, xs].mean() == (1.0 if d > 4.5 else 0.0)
+    assert fired == {3.0: [True, True], 5.5: [False, False]}
+
+
+@pytest.mark.parametrize("bearing", [-0.3, 0.3])
+def test_features_answers_for_the_region_of_the_objects_cell(studio, bearing):
+    """A printer 1 m away but 0.3 rad off the axis stands in the cell straight ahead, whose centre
+    projects into the middle region, while its pixels lie mostly in a side region: colour and
+    features answer for the region of the cell it stands in (as missions and calibration map
+    cells to regions), not for the one its pixels fall in."""
+    plan = studio.world.floorplan
+    cell = plan.xy_to_cell(*studio.xy_at(1.0, bearing))
+    img, _, pixels = shot(studio, "printer1", "printer", 1.0, studio.heading + 0.4, bearing)
+    scene = BulletScene(
+        img, plan, (), frozenset(), appearance_model, instance_models=instance_model
+    )
+    own = int(scene.region_of_cells(np.array([cell]))[0])
+    assert (own, pixels) == (4, 3 if bearing > 0 else 5)
+    for op in ("colour", "features"):
+        assert scene.apply(op, own, "printer", "printer1").detected, op
+        assert not scene.apply(op, pixels, "printer", "printer1").detected, op

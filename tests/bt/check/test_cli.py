@@ -71,12 +71,14 @@ def test_json_document(tmp_path, capsys):
 
 def test_min_success_is_a_share_of_the_seeds(tmp_path, capsys):
     """A bound that one seed in two misses passes at min_success 0.5 and fails above it."""
-    _, doc = check_json([str(write_world(tmp_path, PASSING)), "--no-artifacts"], capsys)
+    two = '\n[[expect]]\nsim = "grid"\nseeds = [1, 4]\noutcome = "found"\n'  # 4.3 and 6.3 units
+    _, doc = check_json([str(write_world(tmp_path, two)), "--no-artifacts"], capsys)
     t1, t2 = (r["time_units"] for r in doc["expectations"][0]["runs"])
+    assert t1 != t2
     bound = (t1 + t2) / 2  # between the two seeds' times: one run meets it, one does not
     for share, want in ((0.5, 0), (0.6, 1)):
         table = (
-            f'\n[[expect]]\nsim = "grid"\nseeds = [1, 2]\nmax_time_units = {bound}\n'
+            f'\n[[expect]]\nsim = "grid"\nseeds = [1, 4]\nmax_time_units = {bound}\n'
             f"min_success = {share}\n"
         )
         world = write_world(tmp_path, table, name=f"share{share}.toml")

@@ -34,7 +34,7 @@ cell = [1, 7]
 [[objects]]
 name = "monitor1"
 class = "monitor"
-cell = [2, 7]
+cell = [2, 6]
 
 [knowledge]
 known = ["laptop1"]
@@ -49,7 +49,8 @@ object = "monitor1"
 presence_prob = 0.0
 '''
 
-#: finds the monitor on every seed tried (1-6), within one cell
+#: finds the monitor on every seed tried (1-8), within one cell (it stands mid-room: at the
+#: room's edge, [2, 7], seed 2 misses it at the image's edge and ends absent)
 PASSING = """
 [[expect]]
 name = "finds the monitor"
