@@ -170,8 +170,8 @@ def test_time_ratios_use_trials_both_strategies_solved():
 @pytest.mark.xfail(
     reason="measured false: the paper's robot baselines took ~1.6x (POMDP only) and ~2.4x "
     "(heuristic) our time; here, over trials both solved, PyBullet 30 trials a target with random "
-    "starts gave 1.51x and 1.05x (benchmarks/results/robot-baselines-30-protocol, the 320x240 "
-    "camera), the grid 4 a target 1.27x and 0.88x (the 480x360 camera's sensing model): greedy "
+    "starts gave 1.80x and 1.00x (benchmarks/results/robot-baselines-30-480; 1.51x and 1.05x "
+    "with the 320x240 camera), the grid 4 a target 1.27x and 0.88x: greedy "
     "looks at the likeliest cell from its nearest viewpoint are "
     "about as fast as information gain per unit time with the binary D/not-D channel. Other "
     "readings of 'greedy' (scripts/heuristic_readings.py, grid, 8 a target, "
