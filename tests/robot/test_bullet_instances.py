@@ -22,6 +22,8 @@ CLASSES = list(CLASS_STYLES)
 
 
 def shot(studio, name: str, cls: str, distance_m: float, yaw: float, bearing: float = 0.0):
+    """Render ``name`` alone at ``distance_m`` and ``bearing``: the image, the padded crop of the
+    region its pixels' centroid falls in, that region, and its pixel mask."""
     body = studio.place(cls, variant_of(name), distance_m, bearing, yaw, name)
     img = studio.render()
     studio.remove(body)
@@ -29,7 +31,16 @@ def shot(studio, name: str, cls: str, distance_m: float, yaw: float, bearing: fl
     h, w = img.rgb.shape[:2]
     region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
     r0, r1, c0, c1 = padded_box(region_boxes(h, w, (3, 3))[region], h, w, 0.2)
-    return img, RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1]), region
+    view = RegionView.of(img.rgb[r0:r1, c0:c1], img.depth_m[r0:r1, c0:c1])
+    return img, view, region, img.body == body
+
+
+def studio_scene(studio, img) -> BulletScene:
+    """A scene of a studio render, on the studio's floor plan, with the studio's models."""
+    return BulletScene(
+        img, studio.world.floorplan, (), frozenset(), appearance_model,
+        instance_models=instance_model,
+    )  # fmt: skip
 
 
 def test_label_codes_are_reproducible_and_differ_between_names():
@@ -67,7 +78,7 @@ def test_features_fires_on_target_and_not_on_siblings(studio, cls):
     hits, false_hits, colour = [], [], []
     for i, target in enumerate(siblings):
         for yaw in (0.4, 2.0):
-            _, view, _ = shot(studio, target, cls, 1.6, yaw + i)
+            _, view, _, _ = shot(studio, target, cls, 1.6, yaw + i)
             for name in siblings:
                 res = apply_operator(
                     "features", view, appearance_model(cls), None, instance_model(name, cls)
@@ -81,7 +92,7 @@ def test_features_fires_on_target_and_not_on_siblings(studio, cls):
 
 def test_features_does_not_fire_when_the_object_is_tiny(studio):
     """At 8.5 m a printer is ~13 px wide, under the 16 px the label needs: score 0."""
-    _, view, _ = shot(studio, "printer1", "printer", 8.5, 0.4)
+    _, view, _, _ = shot(studio, "printer1", "printer", 8.5, 0.4)
     res = apply_operator(
         "features", view, appearance_model("printer"), None, instance_model("printer1", "printer")
     )
@@ -129,15 +140,8 @@ def test_features_matches_a_near_object_whole_though_it_overflows_its_region(stu
     operator matches the class blobs standing in the region's cells on the whole image, fires on
     the named object and not on a sibling."""
     name, sibling = f"{cls}1", f"{cls}2"
-    img, _, _ = shot(studio, name, cls, 0.7, studio.heading + 0.4, bearing)
-    scene = BulletScene(
-        img,
-        studio.world.floorplan,
-        (),
-        frozenset(),
-        appearance_model,
-        instance_models=instance_model,
-    )
+    img, _, _, _ = shot(studio, name, cls, 0.7, studio.heading + 0.4, bearing)
+    scene = studio_scene(studio, img)
     cell = studio.world.floorplan.xy_to_cell(*studio.xy_at(0.7, bearing))
     region = int(scene.region_of_cells(np.array([cell]))[0])
     r0, r1, c0, c1 = scene.region_box(region)
@@ -156,26 +160,12 @@ def test_operators_do_not_fire_beyond_the_cameras_range(studio):
     rendered image itself is left as it was."""
     fired = {}
     for d in (3.0, 5.5):
-        body = studio.place(
-            "printer", variant_of("printer1"), d, 0.0, studio.heading + 0.4, "printer1"
-        )
-        img = studio.render()
-        studio.remove(body)
-        ys, xs = np.nonzero(img.body == body)
-        h, w = img.rgb.shape[:2]
-        region = int(region_of_pixels(np.array([[xs.mean(), ys.mean()]]), h, w, (3, 3))[0])
-        scene = BulletScene(
-            img,
-            studio.world.floorplan,
-            (),
-            frozenset(),
-            appearance_model,
-            instance_models=instance_model,
-        )
+        img, _, region, mask = shot(studio, "printer1", "printer", d, studio.heading + 0.4)
+        scene = studio_scene(studio, img)
         fired[d] = [
             scene.apply(op, region, "printer", "printer1").detected for op in ("colour", "features")
         ]
-        assert beyond_range(img, 0.5)[ys, xs].mean() == (1.0 if d > 4.5 else 0.0)
+        assert beyond_range(img, 0.5)[mask].mean() == (1.0 if d > 4.5 else 0.0)
     assert fired == {3.0: [True, True], 5.5: [False, False]}
 
 
@@ -187,10 +177,8 @@ def test_features_answers_for_the_region_of_the_objects_cell(studio, bearing):
     cells to regions), not for the one its pixels fall in."""
     plan = studio.world.floorplan
     cell = plan.xy_to_cell(*studio.xy_at(1.0, bearing))
-    img, _, pixels = shot(studio, "printer1", "printer", 1.0, studio.heading + 0.4, bearing)
-    scene = BulletScene(
-        img, plan, (), frozenset(), appearance_model, instance_models=instance_model
-    )
+    img, _, pixels, _ = shot(studio, "printer1", "printer", 1.0, studio.heading + 0.4, bearing)
+    scene = studio_scene(studio, img)
     own = int(scene.region_of_cells(np.array([cell]))[0])
     assert (own, pixels) == (4, 3 if bearing > 0 else 5)
     for op in ("colour", "features"):
