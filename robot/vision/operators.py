@@ -17,6 +17,10 @@ All work on whole arrays (OpenCV and numpy), never pixel by pixel. Each returns 
   rescaled by the ratio of their depth to the blob's depth, matched around each blob by masked
   normalised squared difference (colour and layout);
   with similarity ``1 - sqdiff``, ``score = (sim - floor) / (2 * (threshold - floor))`` clipped.
+
+These functions see one region's crop. A mission's PyBullet scene runs ``colour`` and the
+instance-level ``features`` on the whole image instead, over the class-colour blobs that stand
+in the region's map cells (:class:`robot.bullet.scene.BulletScene`), with the same scores.
 """
 
 from __future__ import annotations
