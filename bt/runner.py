@@ -107,9 +107,10 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
     regions = sensing.sp.regions
     shape = plan.shape
     by_vp: dict[tuple[Cell, int], int] = {}
-    for k in range(acts.n_actions):
-        vr, vc = acts.viewpoints[k]
-        by_vp.setdefault(((int(vr), int(vc)), int(acts.target_states[k])), k)
+    # plain ints from .tolist(): indexing the arrays one action at a time cost ~2 ms a mission
+    pairs = zip(acts.viewpoints.tolist(), acts.target_states.tolist())
+    for k, ((vr, vc), state) in enumerate(pairs):
+        by_vp.setdefault(((vr, vc), state), k)
 
     def view(viewpoint: Cell, look_at: Cell) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         state = int(truth.state_of_cell[look_at]) if truth.state_mask[look_at] else -1
