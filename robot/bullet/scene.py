@@ -49,6 +49,7 @@ from robot.vision.appearance import (
     HIST_BINS,
     HIST_RANGES,
     AppearanceModel,
+    colour_hits,
     saturated_mask,
     to_hsv,
 )
@@ -56,12 +57,17 @@ from robot.vision.instances import (
     Blob,
     InstanceModel,
     blobs_of,
-    class_blobs,
     match_blob,
     match_blobs,
     similarity_score,
 )
-from robot.vision.operators import OPERATOR_LEVELS, OperatorConfig, RegionView, apply_operator
+from robot.vision.operators import (
+    OPERATOR_LEVELS,
+    OperatorConfig,
+    RegionView,
+    apply_operator,
+    colour_result,
+)
 from robot.vision.regions import padded_box, region_boxes, region_of_pixels
 
 _KERNEL = np.ones((3, 3), np.uint8)
@@ -79,7 +85,7 @@ def beyond_range(image: CameraImage, slack_m: float = 0.0) -> npt.NDArray[np.boo
     depth = image.depth_m.astype(np.float64)
     h, w = depth.shape
     f = cam.focal_px
-    v, u = np.mgrid[0:h, 0:w]
+    v, u = np.arange(h)[:, None], np.arange(w)[None, :]
     left, up = (w / 2 - u) * depth / f, (h / 2 - v) * depth / f
     rot = image.world_from_camera.rotation
     dx = rot[0, 0] * depth + rot[0, 1] * left + rot[0, 2] * up
@@ -133,6 +139,7 @@ class BulletScene:
         self._boxes = region_boxes(h, w, self.config.regions_shape)
         self._views: dict[int, RegionView] = {}
         self._hsv: npt.NDArray[np.uint8] | None = None
+        self._value: npt.NDArray[np.uint8] | None = None
         # what the operators and the recogniser see: pixels beyond the camera's range blanked
         far = beyond_range(self.image, self.config.range_slack_cells * self.floorplan.cell_size_m)
         self._rgb = np.where(far[..., None], np.uint8(BLANK_GREY), self.image.rgb)
@@ -204,27 +211,29 @@ class BulletScene:
         cell projects into (:meth:`region_of_cells`, as missions and calibration labels map
         cells to regions), or in none."""
         mine = self._blobs_in(region, model.cls)
-        icfg = self.operator_config.instance
-        score = match_blobs(np.ascontiguousarray(self._whole_hsv()[..., 2]), mine, model, icfg)
+        score = match_blobs(self._whole_value(), mine, model, self.operator_config.instance)
         return OperatorResult(score >= 0.5, score)
 
     def _colour(self, region: int, cls: str) -> OperatorResult:
         """Colour on ``region``: the largest class-colour blob standing in the region's cells
-        (as :meth:`_match_instance` places blobs); ``score = area / (2 * min_blob_px)``."""
+        (as :meth:`_match_instance` places blobs), scored as the crop operator scores it."""
         mine = self._blobs_in(region, cls)
         if not mine:
             return OperatorResult(False, 0.0)
-        area = max(b.area_px for b in mine)
-        score = min(1.0, area / (2.0 * self.operator_config.min_blob_px))
-        return OperatorResult(score >= 0.5, score)
+        return colour_result(max(b.area_px for b in mine), self.operator_config)
 
     def _blobs_in(self, region: int, cls: str) -> list[Blob]:
-        """``cls``'s colour blobs on the whole image that stand in ``region``'s cells."""
+        """``cls``'s colour blobs on the whole image that stand in ``region``'s cells: pixels
+        colour counts (:class:`OperatorConfig`'s back-projection and foreground), in blobs of at
+        least its ``min_blob_px``, label rows bridged."""
         if cls not in self._class_blobs:
-            blobs = class_blobs(
-                self._whole_hsv(), self.image.depth_m, self.models(cls).hist,
-                self.operator_config.instance, self.config.max_recognise_blobs,
-            )  # fmt: skip
+            ocfg = self.operator_config
+            hit = colour_hits(
+                self._whole_hsv(), self.models(cls).hist, ocfg.backprojection_min, ocfg.foreground
+            )
+            blobs = blobs_of(
+                hit, self.image.depth_m, ocfg.min_blob_px, self.config.max_recognise_blobs
+            )
             self._class_blobs[cls] = [(b, self._region_of_blob(b)) for b in blobs]
         return [b for b, r in self._class_blobs[cls] if r == region]
 
@@ -238,6 +247,12 @@ class BulletScene:
         if self._hsv is None:
             self._hsv = to_hsv(self._rgb)
         return self._hsv
+
+    def _whole_value(self) -> npt.NDArray[np.uint8]:
+        """The HSV value channel, contiguous: the level the instance templates hold."""
+        if self._value is None:
+            self._value = np.ascontiguousarray(self._whole_hsv()[..., 2])
+        return self._value
 
     def _cell_of(self, u: float, v: float, depth_m: float) -> Cell | None:
         """The map cell of pixel ``(u, v)`` at ``depth_m`` along the optical axis."""
@@ -272,7 +287,7 @@ class BulletScene:
         for cls in by_class:
             hist = self.models(cls).hist
             hists[cls] = hist / max(float(hist.sum()), 1e-9)
-        value = np.ascontiguousarray(hsv[..., 2])  # the level the instance templates hold
+        value = self._whole_value()
         icfg = self.operator_config.instance
         out = []
         for blob in blobs:

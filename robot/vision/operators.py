@@ -111,7 +111,12 @@ def detect_colour(view: RegionView, model: AppearanceModel, cfg: OperatorConfig)
     _, blobs = _components(hit, 1, 1)
     if not blobs:
         return NOTHING
-    score = min(1.0, blobs[0][4] / (2.0 * cfg.min_blob_px))
+    return colour_result(blobs[0][4], cfg)
+
+
+def colour_result(area_px: int, cfg: OperatorConfig) -> OperatorResult:
+    """Colour's answer for its largest matching blob: ``score = area / (2 * min_blob_px)``."""
+    score = min(1.0, area_px / (2.0 * cfg.min_blob_px))
     return OperatorResult(score >= 0.5, score)
 
 
