@@ -40,7 +40,9 @@ ENCODING = Path(__file__).with_name("asp") / "kb.lp"
 # --eq=0: equivalence preprocessing only costs time on these stratified programs. Also measured
 # (benchmarks/kb.py, 30 steps), none a gain beyond noise, so left at clasp's defaults:
 # --heuristic=None, --sat-prepro=0, --trans-ext=no, --no-init-moms, --lookahead=no, --backprop,
-# --configuration=trendy/jumpy/tweety/handy, and Control.enable_cleanup=False. The search makes
+# --configuration=trendy/jumpy/tweety/handy. Control.enable_cleanup=False (KBProgram._new_control)
+# is a gain that grows with the program: benchmarks/kb.py's windowed step 3.9 -> 3.2 ms, its
+# whole-history step 20 -> 10 ms, a tell on scale.py's 60x60 floor 55 -> 35 ms. The search makes
 # no choice and meets no conflict; a solve's cost is propagating the whole history, and a ground
 # step's is clasp's and gringo's per-step work over the whole program, so what pays is fewer
 # solves per tell (KBProgram.check) and less Python per read (KBProgram._reader).
@@ -221,6 +223,11 @@ class KBProgram:
         # whatever runs when the GC happens to trigger (the benchmark's timed tell, a mission
         # step) instead of when the KB is dropped or rebuilt.
         ctl = clingo.Control(_CLINGO_ARGS, logger=log, message_limit=20)
+        # No automatic cleanup before each ground: it walks the grounder's whole domain to
+        # drop what the last solve fixed, and on these programs (which no solve simplifies)
+        # it costs more than it saves: a step ground after a solve took 30 -> 15 ms on a
+        # 60x60 floor of 300 objects and 30 rooms; see _CLINGO_ARGS. It changes no answer.
+        ctl.enable_cleanup = False
         ctl.load(str(ENCODING))
         for path in self.rule_files:
             try:
