@@ -329,6 +329,10 @@ def main() -> int:
         help="bundled scenario reported beside the sizes, target drawn per seed ('' for none)",
     )
     args = ap.parse_args()
+    if args.out.suffix.lower() != ".png":
+        ap.error(f"--out {args.out}: the plot is written as PNG; give a .png path")
+    if not args.out.resolve().parent.is_dir():
+        ap.error(f"--out {args.out}: no such folder {args.out.parent}")
     seeds = _seeds(args.seeds)
     load_before = os.getloadavg()[0]
     started = time.perf_counter()
