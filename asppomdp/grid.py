@@ -42,6 +42,30 @@ def neighbours(passable: npt.NDArray[np.bool_], cell: Cell) -> Iterator[tuple[Ce
         yield (nr, nc), cost
 
 
+def step_edges(
+    passable: npt.NDArray[np.bool_],
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+    """Every move :func:`neighbours` yields, for all passable cells at once: flat (row-major)
+    indices of the cell and its neighbour, and the step's cost; in the order of a loop over
+    the cells (row-major) and each one's :func:`neighbours`."""
+    p = np.asarray(passable, dtype=bool)
+    pad = np.pad(p, 1, constant_values=False)
+    rr, cc = np.nonzero(p)
+    width = p.shape[1]
+    src, dst, cost, order = [], [], [], []
+    for k, (dr, dc, c) in enumerate(_STEPS):
+        ok = pad[rr + 1 + dr, cc + 1 + dc]
+        if dr and dc:
+            ok &= pad[rr + 1 + dr, cc + 1] & pad[rr + 1, cc + 1 + dc]
+        src.append(rr[ok] * width + cc[ok])
+        dst.append((rr[ok] + dr) * width + cc[ok] + dc)
+        cost.append(np.full(int(ok.sum()), c))
+        order.append(np.full(int(ok.sum()), k))
+    s, d, w, step = (np.concatenate(a) for a in (src, dst, cost, order))
+    idx = np.lexsort((step, s))
+    return s[idx].astype(np.int64), d[idx].astype(np.int64), w[idx].astype(np.float64)
+
+
 def distance_field(passable: npt.NDArray[np.bool_], start: Cell) -> npt.NDArray[np.float64]:
     """Path length in cells from ``start`` to every cell (``inf`` where unreachable), Dijkstra."""
     dist = np.full(passable.shape, np.inf)

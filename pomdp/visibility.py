@@ -20,6 +20,7 @@ observation model over all actions is two sparse matrices (see :mod:`pomdp.vs_po
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ import numpy.typing as npt
 from scipy import sparse
 from scipy.sparse import csgraph
 
-from asppomdp.grid import Cell, neighbours
+from asppomdp.grid import Cell, step_edges
 from pomdp.grid_model import BoolArray, FloatArray, IntArray, SearchGrid
 from pomdp.sensing import CameraModel, VSSensing
 
@@ -56,8 +57,14 @@ def binary_entropy(p: npt.ArrayLike) -> FloatArray:
     return np.asarray(a + b, dtype=np.float64)
 
 
+@functools.lru_cache(maxsize=8)
 def _ray_offsets(range_cells: float) -> tuple[IntArray, IntArray, FloatArray, FloatArray]:
-    """Cell offsets within range, the cells each ray crosses, distances (cells) and angles."""
+    """Cell offsets within range, the cells each ray crosses, distances (cells) and angles.
+
+    A ray is sampled every :data:`_RAY_STEP_CELLS`; ``crossed[m]`` lists each cell its samples
+    fall in once, padded with the viewpoint's own offset (0, 0) (as is the endpoint, which is
+    no obstacle to itself), so an ``any`` over a row tells whether the ray is blocked. Cached
+    per range; the arrays are read-only."""
     r = math.floor(range_cells)
     dr, dc = np.mgrid[-r : r + 1, -r : r + 1]
     dist = np.hypot(dr, dc)
@@ -71,7 +78,20 @@ def _ray_offsets(range_cells: float) -> tuple[IntArray, IntArray, FloatArray, Fl
     # the endpoints are not obstacles to themselves: send them to (0, 0), the viewpoint
     is_end = np.all(crossed == offs[:, None, :], axis=2)
     crossed[is_end] = 0
+    # each crossed cell once per ray: ~80 samples a ray at the VS range, ~10 distinct cells
+    side = 2 * r + 1
+    codes = np.sort((crossed[..., 0] + r) * side + (crossed[..., 1] + r), axis=1)
+    dup = np.zeros(codes.shape, dtype=bool)
+    dup[:, 1:] = codes[:, 1:] == codes[:, :-1]
+    width = int((~dup).sum(axis=1).max())
+    first = np.argsort(dup, axis=1, kind="stable")[:, :width]  # the distinct codes first
+    codes = np.where(
+        np.take_along_axis(dup, first, 1), r * side + r, np.take_along_axis(codes, first, 1)
+    )
+    crossed = np.stack([codes // side - r, codes % side - r], axis=2)
     angle = np.arctan2(-offs[:, 0], offs[:, 1]).astype(np.float64)
+    for a in (offs, crossed, dist, angle):
+        a.setflags(write=False)
     return offs, crossed, dist.astype(np.float64), angle
 
 
@@ -82,20 +102,14 @@ def _wrap(angle: FloatArray) -> FloatArray:
 class TravelGraph:
     """Shortest driving distances in cells on ``passable``, as :func:`asppomdp.grid.distance_field`.
 
-    The graph is built with :func:`asppomdp.grid.neighbours` (8-connected, no corner cutting) and
+    The graph is built with :func:`asppomdp.grid.step_edges` (8-connected, no corner cutting) and
     searched with scipy's Dijkstra; fields are cached per start cell.
     """
 
     def __init__(self, passable: BoolArray, cache_size: int = 512) -> None:
         self.shape = passable.shape
         self.passable = passable
-        rows, cols, costs = [], [], []
-        w = passable.shape[1]
-        for r, c in np.argwhere(passable):
-            for (nr, nc), cost in neighbours(passable, (int(r), int(c))):
-                rows.append(r * w + c)
-                cols.append(nr * w + nc)
-                costs.append(cost)
+        rows, cols, costs = step_edges(passable)
         n = passable.size
         self._graph = sparse.csr_matrix((costs, (rows, cols)), shape=(n, n))
         self._cache: OrderedDict[int, FloatArray] = OrderedDict()
@@ -143,25 +157,39 @@ class ActionSet:
         vp_cells = np.argwhere(grid.passable & ~inacc)
         vr = vp_cells[:, 0:1] + pad
         vc = vp_cells[:, 1:2] + pad
-        # visible[v, m]: the ray from viewpoint v to offset m crosses no opaque cell
-        blocked = opaque_pad[
-            vr[:, :, None] + crossed[None, :, :, 0], vc[:, :, None] + crossed[None, :, :, 1]
-        ]
-        target_state = state_pad[vr + offs[None, :, 0], vc + offs[None, :, 1]]
-        visible = ~blocked.any(axis=2) & ~opaque_pad[vr + offs[None, :, 0], vc + offs[None, :, 1]]
-        seen_state = visible & (target_state >= 0)
+        # seen[v, m]: offset m from viewpoint v is a state whose ray crosses no opaque cell;
+        # rays are traced only to the offsets that are states (not opaque themselves)
+        end_r, end_c = vr + offs[None, :, 0], vc + offs[None, :, 1]
+        target_state = state_pad[end_r, end_c]
+        cand_v, cand_m = np.nonzero((target_state >= 0) & ~opaque_pad[end_r, end_c])
+        wp = opaque_pad.shape[1]
+        crossed_flat = crossed[:, :, 0] * wp + crossed[:, :, 1]
+        base = (vr * wp + vc)[:, 0]
+        blocked = opaque_pad.ravel()[base[cand_v, None] + crossed_flat[cand_m]].any(axis=1)
+        seen_v, seen_m = cand_v[~blocked], cand_m[~blocked]  # row-major, as np.nonzero
+        seen_state = np.zeros(target_state.shape, dtype=bool)
+        seen_state[seen_v, seen_m] = True
 
         lo, hi = view_distance_cells
         hi = min(hi, range_cells)
         band = (odist >= lo - 1e-9) & (odist <= hi + 1e-9)
         pv, pm = np.nonzero(seen_state & band[None, :])
         heading = oang[pm]
-        bearing = _wrap(oang[None, :] - heading[:, None])
         half_fov = math.radians(camera.horizontal_fov_deg) / 2.0 + 1e-9
         self.half_fov_rad = half_fov
         self.range_m = camera.range_m
-        inview = seen_state[pv] & (np.abs(bearing) <= half_fov)
-        rows_i, cols_m = np.nonzero(inview)
+        # each action's candidates: its viewpoint's seen offsets, in offset order (so the
+        # pairs come row-major, as np.nonzero of an (action, offset) mask gives them)
+        seen_ptr = np.concatenate([[0], np.cumsum(np.bincount(seen_v, minlength=len(vp_cells)))])
+        counts = seen_ptr[pv + 1] - seen_ptr[pv]
+        rows = np.repeat(np.arange(pv.size), counts)
+        first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        cols = seen_m[seen_ptr[pv][rows] + np.arange(rows.size) - first[rows]]
+        # bearing of offset m seen facing offset h: wrap(angle[m] - angle[h]), from a table
+        turn = _wrap(oang[None, :] - oang[:, None])
+        bearing_all = turn.ravel()[pm[rows] * oang.size + cols]
+        keep = np.abs(bearing_all) <= half_fov
+        rows_i, cols_m, bearing_kept = rows[keep], cols[keep], bearing_all[keep]
 
         self.n_actions = int(pv.size)
         self.target_states = target_state[pv, pm].astype(np.int64)
@@ -173,7 +201,7 @@ class ActionSet:
         )
         self.cols = target_state[pv[rows_i], cols_m].astype(np.int64)
         self.distance_m = odist[cols_m] * s
-        self.bearing_rad = bearing[rows_i, cols_m]
+        self.bearing_rad = bearing_kept
         self.p = vs.p_detect(self.distance_m, self.bearing_rad)
         n = grid.n_states
         shape = (self.n_actions, n)

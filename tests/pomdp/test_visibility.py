@@ -86,3 +86,36 @@ def test_regions_partition_the_view():
     reg = acts.region_of_states(40, (3, 3))
     assert np.array_equal(reg >= 0, acts.view_mask(40))
     assert reg.max() < 9
+
+
+def test_viewed_sets_match_a_brute_force_ray_trace():
+    """Λ(a) is every state cell within range and field of view whose ray, sampled every
+    tenth of a cell from the viewpoint's centre, crosses no opaque cell: traced here one ray at
+    a time against the action set's deduplicated, vectorised rays."""
+    g = grid_from_map(
+        ("aaaa#bbbb", "a#aa.bb#b", "aaa...bbb", "aa#a#bbbb", "aaaa#bbbb"),
+        {"a": "left", "b": "right"},
+    )
+    acts = _actions(g, fov=90.0)
+    range_cells = SENSING.camera.range_m / g.cell_size_m
+    n = max(2, math.ceil(range_cells / 0.1))
+    opaque = np.asarray(g.opaque)
+    for k in range(0, acts.n_actions, 7):
+        vr, vc = (int(x) for x in acts.viewpoints[k])
+        expect = set()
+        for s in range(g.n_states):
+            tr, tc = g.cell_of_state(s)
+            dr, dc = tr - vr, tc - vc
+            dist = math.hypot(dr, dc)
+            if dist == 0 or dist > range_cells + 1e-9:
+                continue
+            bearing = (math.atan2(-dr, dc) - acts.headings[k] + math.pi) % (2 * math.pi) - math.pi
+            if abs(bearing) > acts.half_fov_rad:
+                continue
+            cells = {
+                (vr + math.floor(0.5 + t / n * dr), vc + math.floor(0.5 + t / n * dc))
+                for t in range(1, n)
+            } - {(tr, tc)}
+            if not any(opaque[c] for c in cells):
+                expect.add(s)
+        assert set(acts.view_states(k).tolist()) == expect, k
