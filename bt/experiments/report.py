@@ -243,3 +243,69 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def _ci(share: float | None, ci: Sequence[float] | None, digits: int = 3) -> str:
+    if share is None:
+        return "–"
+    text = f"{share:.{digits}f}"
+    return text if ci is None else f"{text} [{ci[0]:.{digits}f}, {ci[1]:.{digits}f}]"
+
+
+def _outcomes(p: dict[str, Any]) -> str:
+    return ", ".join(f"{k} {v}" for k, v in sorted(p["outcomes"].items(), key=lambda kv: -kv[1]))
+
+
+def markdown_table(summary: dict[str, Any]) -> str:
+    """An experiment's summary (:func:`summarise`) as a Markdown table, one row a point: the
+    figures docs/EXPERIMENTS.md gives, with their 95% intervals."""
+    name, points = summary["experiment"], summary["points"]
+    rows: list[list[str]] = []
+    if name == "h1-asp":
+        head = ["knowledge", "top-1", "top-2"]
+        for label, p in points.items():
+            rows.append([f"{float(label):.0%}", _ci(p["top1"], p["top1_ci95"]),
+                         _ci(p["top2"], p["top2_ci95"])])  # fmt: skip
+    elif name == "h3-absent":
+        head = ["strategy", "done within 75 units", "accuracy", "mean time",
+                "present: accuracy (ended absent)",
+                "absent: accuracy, mean time (claimed a cell)"]  # fmt: skip
+        for mode, pool in summary["pooled"].items():
+            pres, absn = points[f"{mode}/present"], points[f"{mode}/absent"]
+            rows.append([
+                mode,
+                _ci(pool["done_within_75"]["share"], pool["done_within_75"]["ci95"]),
+                _ci(pool["success"]["share"], pool["success"]["ci95"]),
+                _ci(pool["time_units_mean"], pool["time_units_ci95"], 1),
+                f"{pres['success']:.3f} ({pres['outcomes'].get('absent', 0)})",
+                f"{absn['success']:.3f}, {absn['time_units_mean']:.1f} "
+                f"({absn['outcomes'].get('found', 0)})",
+            ])  # fmt: skip
+    else:
+        head = {"h1-combined": ["knowledge"], "h2-human": ["threshold"]}.get(name, ["strategy"])
+        head = [*head, "accuracy", "mean time (units)"]
+        if name == "merging":
+            head.insert(1, "share with error ≤ 5 cells")
+        if name == "h2-human":
+            head.append("questions a mission")
+        if name == "robot-baselines":
+            head.append("time over ours (trials both solved)")
+        head.append("outcomes")
+        for label, p in points.items():
+            row = [f"{float(label):.0%}" if name == "h1-combined" else label,
+                   _ci(p["success"], p["success_ci95"]),
+                   _ci(p["time_units_mean"], p["time_units_ci95"], 1)]  # fmt: skip
+            if name == "merging":
+                row.insert(1, _ci(summary["share_error_le_5"][label],
+                                  summary["share_error_le_5_ci95"][label]))  # fmt: skip
+            if name == "h2-human":
+                row.append(f"{p['human_queries_mean']:.1f}")
+            if name == "robot-baselines":
+                ratio = summary["time_ratio_vs_ours"].get(label)
+                both = summary["trials_solved_by_both"].get(label)
+                row.append("–" if ratio is None else f"{ratio:.2f} ({both})")
+            row.append(_outcomes(p))
+            rows.append(row)
+    lines = ["| " + " | ".join(head) + " |", "| " + " | ".join("---" for _ in head) + " |"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)

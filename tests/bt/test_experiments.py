@@ -9,7 +9,7 @@ import pytest
 
 from bt.cli import main
 from bt.experiments import EXPERIMENTS
-from bt.experiments.report import wilson
+from bt.experiments.report import markdown_table, wilson
 from bt.experiments.trials import TrialSpec, execute, run_trial
 from tests.conftest import REPO
 
@@ -89,6 +89,13 @@ def test_experiment_writes_csv_json_and_png(name, tmp_path, capsys):
     assert (out / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
     for point in summary["points"].values():
         assert point["trials"] == 2
+    # docs/EXPERIMENTS.md's table of it: a header, a rule, and one row a point (a strategy)
+    table = markdown_table(summary).splitlines()
+    n_rows = len(summary["pooled"]) if name == "h3-absent" else n_points
+    assert len(table) == 2 + n_rows
+    assert all(line.count("|") == table[0].count("|") for line in table)
+    if name == "h1-combined":
+        assert table[2].startswith("| 0% | ")
 
 
 @pytest.mark.slow
