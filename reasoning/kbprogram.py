@@ -205,6 +205,7 @@ class KBProgram:
         # the fluents each read tests, by kind (_fluents_of); None: to be built again
         self._static_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._absent_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in: set[tuple[str, str]] = set()  # (object, room) of every told in-fact
         self._ctl = self._new_control()
@@ -340,8 +341,8 @@ class KBProgram:
                 told_in.add((args[0].name, args[1].name))
         named_objects, named_classes = named["object"], named["class"]
         if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
-            self._in_fluents = None  # more fluents can hold now: read them too
-            self._forget_steps(("in", False), ("in", True))
+            self._in_fluents = self._absent_fluents = None  # more can hold now: read them too
+            self._forget_steps(("in", False), ("in", True), ("exists", False))
             self._named_objects |= named_objects
             self._named_classes |= named_classes
         if not (told_in <= self._told_in and objects <= self.tellable_objects):
@@ -377,6 +378,11 @@ class KBProgram:
         """Every fluent of ``kind`` that can hold at some step, as ``(key, fluent)``:
 
         * ``exists/2`` of every class and ``accessible/1`` of every room (built once);
+        * for ``-holds(exists(C,R),I)`` without rule files, only the classes at or below a named
+          one (a negative exists-atom comes from a told one, the contrapositive of rule (2)
+          and inertia alone), in every room: the mission reads this kind at every step, and
+          on a 60x60 floor it was 900 of a step's 1,100 candidate symbols while missions tell
+          no absence;
         * ``in/2`` of the objects that can have in-atoms (named by a told external, or of a
           class below one), in every room, for ``-holds(in(O,R),I)``;
         * for ``holds(in(O,R),I)`` without rule files, only the pairs told (a positive in-atom
@@ -385,6 +391,14 @@ class KBProgram:
           every step reads. With rule files, which may derive in-atoms, the first list.
         """
         name, positive = kind
+        if kind == ("exists", False) and not self.rule_files:
+            if self._absent_fluents is None:
+                st = self.statics
+                below = [c for c in st.classes if self._has_tellable_ancestor(c)]
+                self._absent_fluents = _by_kinds(
+                    [("exists", (c, r)) for c in below for r in st.rooms]
+                )
+            return self._absent_fluents.get(kind, [])
         if name != "in":
             if self._static_fluents is None:
                 st = self.statics

@@ -121,3 +121,37 @@ def test_user_rule_files_keep_the_whole_history(tmp_path) -> None:
 def test_window_must_be_positive() -> None:
     with pytest.raises(KBError, match="window"):
         make(0)
+
+
+def _from_answer_set(kb: KnowledgeBase, step: int) -> tuple:
+    """The reads of ``reads`` (bar the last) taken from the whole answer set's atoms."""
+    found: dict[tuple[str, bool], set[tuple[str, ...]]] = {}
+    for sym in kb.symbols(step):
+        if sym.name == "holds" and sym.arguments[1].number == step:
+            fl = sym.arguments[0]
+            found.setdefault((fl.name, sym.positive), set()).add(
+                tuple(a.name for a in fl.arguments)
+            )
+    get = lambda kind: found.get(kind, set())  # noqa: E731
+    return (
+        sorted((o, r) for o, r in get(("in", True))),
+        sorted(get(("exists", False))),
+        sorted(get(("exists", True))),
+        sorted(r for (r,) in get(("accessible", True))),
+        sorted(r for (r,) in get(("accessible", False))),
+    )
+
+
+@pytest.mark.parametrize("seed", [3, 4, 5])
+def test_reads_are_the_answer_sets_atoms(seed: int) -> None:
+    """Each read tests only the atoms that can hold (told pairs for locations, classes at or
+    below a told one for absences): what it returns is every such atom of the answer set, also
+    after the window slides and for a superclass told absent long before."""
+    rng = np.random.default_rng(seed)
+    kb = make(6)
+    kb.tell(holds_exists("electronics", "hall", 2, negated=True))
+    for step in range(3, 25):
+        kb.tell(random_fact(rng, step))
+        for at in {step, int(rng.integers(1, step + 1))}:
+            got = reads(kb, at)[:5]
+            assert got == _from_answer_set(kb, at), at
