@@ -394,9 +394,9 @@ class KBProgram:
         if kind == ("exists", False) and not self.rule_files:
             if self._absent_fluents is None:
                 st = self.statics
-                below = [c for c in st.classes if self._has_tellable_ancestor(c)]
+                under = [c for c in st.classes if self._has_tellable_ancestor(c)]
                 self._absent_fluents = _by_kinds(
-                    [("exists", (c, r)) for c in below for r in st.rooms]
+                    [("exists", (c, r)) for c in under for r in st.rooms]
                 )
             return self._absent_fluents.get(kind, [])
         if name != "in":
