@@ -178,18 +178,19 @@ class ActionSet:
         half_fov = math.radians(camera.horizontal_fov_deg) / 2.0 + 1e-9
         self.half_fov_rad = half_fov
         self.range_m = camera.range_m
-        # each action's candidates: its viewpoint's seen offsets, in offset order (so the
-        # pairs come row-major, as np.nonzero of an (action, offset) mask gives them)
-        seen_ptr = np.concatenate([[0], np.cumsum(np.bincount(seen_v, minlength=len(vp_cells)))])
-        counts = seen_ptr[pv + 1] - seen_ptr[pv]
+        # Λ(a) of each action: the offsets within the field of view of its heading (a table
+        # over heading and offset, in offset order) that its viewpoint sees; the pairs come
+        # row-major, as np.nonzero of an (action, offset) mask gives them
+        turn = _wrap(oang[None, :] - oang[:, None])  # turn[h, m]: bearing of m facing h
+        fov_h, fov_m = np.nonzero(np.abs(turn) <= half_fov)
+        fov_ptr = np.concatenate([[0], np.cumsum(np.bincount(fov_h, minlength=oang.size))])
+        counts = fov_ptr[pm + 1] - fov_ptr[pm]
         rows = np.repeat(np.arange(pv.size), counts)
         first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        cols = seen_m[seen_ptr[pv][rows] + np.arange(rows.size) - first[rows]]
-        # bearing of offset m seen facing offset h: wrap(angle[m] - angle[h]), from a table
-        turn = _wrap(oang[None, :] - oang[:, None])
-        bearing_all = turn.ravel()[pm[rows] * oang.size + cols]
-        keep = np.abs(bearing_all) <= half_fov
-        rows_i, cols_m, bearing_kept = rows[keep], cols[keep], bearing_all[keep]
+        cols = fov_m[fov_ptr[pm][rows] + np.arange(rows.size) - first[rows]]
+        keep = seen_state[pv[rows], cols]
+        rows_i, cols_m = rows[keep], cols[keep]
+        bearing_kept = turn[pm[rows_i], cols_m]
 
         self.n_actions = int(pv.size)
         self.target_states = target_state[pv, pm].astype(np.int64)
