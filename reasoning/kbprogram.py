@@ -227,8 +227,12 @@ class KBProgram:
         # No automatic cleanup before each ground: it walks the grounder's whole domain to
         # drop what the last solve fixed, and on these programs (which no solve simplifies)
         # it costs more than it saves: a step ground after a solve took 30 -> 15 ms on a
-        # 60x60 floor of 300 objects and 30 rooms; see _CLINGO_ARGS. It changes no answer.
-        ctl.enable_cleanup = False
+        # 60x60 floor of 300 objects and 30 rooms; see _CLINGO_ARGS. It changes no answer of
+        # the KB's own program (1,214 answer sets of random tell scripts, with and without a
+        # window, identical). With rule files it stays on: their cautious consequences then
+        # lost atoms (clingo 5.8: -holds(in(printer1,lab),2) after printer1 was told in the
+        # office at step 2, tests/bt/test_cli_kb.py).
+        ctl.enable_cleanup = bool(self.rule_files)
         ctl.load(str(ENCODING))
         for path in self.rule_files:
             try:
