@@ -50,6 +50,11 @@ def constant(name: object, what: str = "name") -> clingo.Symbol:
     return clingo.Function(name)
 
 
+#: atoms built here from checked parts -> taken apart (bounded: emptied when full)
+_BUILT: dict[clingo.Symbol, Fluent] = {}
+_BUILT_LIMIT = 1 << 16
+
+
 def _step(step: object) -> clingo.Symbol:
     if isinstance(step, bool) or not isinstance(step, int) or step < 1:
         raise KBError(f"step {step!r} is not an integer >= 1")
@@ -60,21 +65,30 @@ def _holds(fluent: clingo.Symbol, step: int, negated: bool) -> clingo.Symbol:
     return clingo.Function(HOLDS, [fluent, _step(step)], not negated)
 
 
+def _built(name: str, args: tuple[str, ...], step: int, negated: bool) -> clingo.Symbol:
+    """A told atom of checked parts, remembered as taken apart (:func:`check_atom` then needs
+    no look at its parts, each a call into the library: ~0.1 ms an atom on a new floor)."""
+    sym = _holds(clingo.Function(name, [constant(a, w) for a, w in zip(args, FLUENTS[name])]),
+                 step, negated)  # fmt: skip
+    if len(_BUILT) >= _BUILT_LIMIT:
+        _BUILT.clear()
+    _BUILT[sym] = Fluent(name, args, step, negated)
+    return sym
+
+
 def holds_in(obj: str, room: str, step: int, *, negated: bool = False) -> clingo.Symbol:
     """``holds(in(obj, room), step)`` (or ``-holds(...)``: the object is known not to be there)."""
-    fluent = clingo.Function("in", [constant(obj, "object"), constant(room, "room")])
-    return _holds(fluent, step, negated)
+    return _built("in", (obj, room), step, negated)
 
 
 def holds_exists(cls: str, room: str, step: int, *, negated: bool = False) -> clingo.Symbol:
     """``holds(exists(cls, room), step)``; negated: looked in ``room`` and saw no ``cls``."""
-    fluent = clingo.Function("exists", [constant(cls, "class"), constant(room, "room")])
-    return _holds(fluent, step, negated)
+    return _built("exists", (cls, room), step, negated)
 
 
 def holds_accessible(room: str, step: int, *, negated: bool = False) -> clingo.Symbol:
     """``holds(accessible(room), step)``; negated: the room's door was found closed."""
-    return _holds(clingo.Function("accessible", [constant(room, "room")]), step, negated)
+    return _built("accessible", (room,), step, negated)
 
 
 def negate(atom: clingo.Symbol) -> clingo.Symbol:
@@ -102,7 +116,8 @@ def check_atom(atom: object) -> Fluent:
     """Take a told atom apart, refusing anything that is not ``[-]holds(F, I)`` of DESIGN 5."""
     if not isinstance(atom, clingo.Symbol):
         raise KBError(f"told fact {atom!r} is not a clingo symbol")
-    return _check_symbol(atom)
+    built = _BUILT.get(atom)
+    return built if built is not None else _check_symbol(atom)
 
 
 @lru_cache(maxsize=1 << 16)
