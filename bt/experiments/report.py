@@ -286,6 +286,8 @@ def markdown_table(summary: dict[str, Any]) -> str:
         head = [*head, "accuracy", "mean time (units)"]
         if name == "merging":
             head.insert(1, "share with error ≤ 5 cells")
+        if name == "h1-combined":
+            head.append("SPL")
         if name == "h2-human":
             head.append("questions a mission")
         if name == "robot-baselines":
@@ -298,6 +300,8 @@ def markdown_table(summary: dict[str, Any]) -> str:
             if name == "merging":
                 row.insert(1, _ci(summary["share_error_le_5"][label],
                                   summary["share_error_le_5_ci95"][label]))  # fmt: skip
+            if name == "h1-combined":
+                row.append("–" if p["spl_mean"] is None else f"{p['spl_mean']:.2f}")
             if name == "h2-human":
                 row.append(f"{p['human_queries_mean']:.1f}")
             if name == "robot-baselines":
