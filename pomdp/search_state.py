@@ -120,8 +120,8 @@ class SearchState:
         """Time units a nat of information is worth now: look ``k``'s time from
         ``robot_cell`` over its expected information (clipped to [1, 50]); the SP runs an
         operator when what it teaches beats that rate."""
-        gain = float(self.vs.info_gain(self.belief)[k])
-        t = float(self.vs.action_times(robot_cell)[k])
+        gain = self.vs.info_gain_of(self.belief, k)
+        t = self.vs.action_time_of(robot_cell, k)
         if not np.isfinite(t) or gain <= 1e-9:
             return 50.0
         return float(np.clip(t / gain, 1.0, 50.0))

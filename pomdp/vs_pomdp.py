@@ -23,6 +23,7 @@ a question to a human costs ``question_units`` (2).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -144,6 +145,22 @@ class VSPomdp:
         p_d = self.epsilon * total + self.actions.delta_p @ belief
         cond = self._h_eps * total + self.actions.delta_h @ belief
         return np.maximum(binary_entropy(p_d) - cond, 0.0)
+
+    def info_gain_of(self, belief: FloatArray, k: int) -> float:
+        """``info_gain(belief)[k]`` alone: one row of each matrix (the same sums, in the same
+        order), not every action's."""
+        total = float(belief.sum())
+        row = slice(k, k + 1)
+        p_d = self.epsilon * total + self.actions.delta_p[row] @ belief
+        cond = self._h_eps * total + self.actions.delta_h[row] @ belief
+        return float(np.maximum(binary_entropy(p_d) - cond, 0.0)[0])
+
+    def action_time_of(self, robot_cell: Cell, k: int) -> float:
+        """``action_times(robot_cell)[k]`` alone."""
+        if self.taken[k]:
+            return math.inf
+        flat = self.actions.viewpoint_flat[k : k + 1]
+        return float(self.time.action_time(self.actions.travel.distances_from(robot_cell)[flat])[0])
 
     def action_times(self, robot_cell: Cell) -> FloatArray:
         """Time units of every action from ``robot_cell`` (``inf`` for unreachable viewpoints
