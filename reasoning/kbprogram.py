@@ -203,7 +203,7 @@ class KBProgram:
         self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         self._cautious_mode: bool | None = None  # the solve configuration set last
         # the fluents each read tests, by kind (_fluents_of); None: to be built again
-        self._static_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._static_fluents: dict[str, dict[Kind, list[tuple[StepAtom, clingo.Symbol]]]] = {}
         self._in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._absent_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
@@ -381,7 +381,8 @@ class KBProgram:
     def _fluents_of(self, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
         """Every fluent of ``kind`` that can hold at some step, as ``(key, fluent)``:
 
-        * ``exists/2`` of every class and ``accessible/1`` of every room (built once);
+        * ``exists/2`` of every class and ``accessible/1`` of every room (each built once, when
+          first read);
         * for ``-holds(exists(C,R),I)`` without rule files, only the classes at or below a named
           one (a negative exists-atom comes from a told one, the contrapositive of rule (2)
           and inertia alone), in every room: the mission reads this kind at every step, and
@@ -404,13 +405,16 @@ class KBProgram:
                 )
             return self._absent_fluents.get(kind, [])
         if name != "in":
-            if self._static_fluents is None:
+            made = self._static_fluents.get(name)
+            if made is None:  # built per fluent: a mission reads no exists/2 but absences
                 st = self.statics
-                self._static_fluents = _by_kinds(
-                    [("exists", (c, r)) for c in st.classes for r in st.rooms]
-                    + [("accessible", (r,)) for r in st.rooms]
+                args = (
+                    [(c, r) for c in st.classes for r in st.rooms]
+                    if name == "exists"
+                    else [(r,) for r in st.rooms]
                 )
-            return self._static_fluents.get(kind, [])
+                made = self._static_fluents[name] = _by_kinds([(name, a) for a in args])
+            return made.get(kind, [])
         if positive and not self.rule_files:
             if self._told_in_fluents is None:
                 pairs = set(self._told_in) | {
@@ -443,9 +447,11 @@ class KBProgram:
             made = _HOLDS_MADE
             cached = []
             for key, fl in self._fluents_of(kind):
-                sym = made.get((fl, step, pos))
+                # keyed by the atom's names (the key holds the polarity), not by the fluent's
+                # symbol: hashing a clingo symbol is a call into the library
+                sym = made.get((key, step))
                 if sym is None:
-                    sym = made.put((fl, step, pos), F(HOLDS, [fl, number], pos))
+                    sym = made.put((key, step), F(HOLDS, [fl, number], pos))
                 cached.append((key, sym))
             self._step_symbols[(step, kind)] = cached
         return cached
