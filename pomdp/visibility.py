@@ -90,9 +90,10 @@ def _ray_offsets(range_cells: float) -> tuple[IntArray, IntArray, FloatArray, Fl
     )
     crossed = np.stack([codes // side - r, codes % side - r], axis=2)
     angle = np.arctan2(-offs[:, 0], offs[:, 1]).astype(np.float64)
+    dist = dist.astype(np.float64)
     for a in (offs, crossed, dist, angle):
         a.setflags(write=False)
-    return offs, crossed, dist.astype(np.float64), angle
+    return offs, crossed, dist, angle
 
 
 def _wrap(angle: FloatArray) -> FloatArray:
@@ -190,7 +191,6 @@ class ActionSet:
         cols = fov_m[fov_ptr[pm][rows] + np.arange(rows.size) - first[rows]]
         keep = seen_state[pv[rows], cols]
         rows_i, cols_m = rows[keep], cols[keep]
-        bearing_kept = turn[pm[rows_i], cols_m]
 
         self.n_actions = int(pv.size)
         self.target_states = target_state[pv, pm].astype(np.int64)
@@ -202,7 +202,7 @@ class ActionSet:
         )
         self.cols = target_state[pv[rows_i], cols_m].astype(np.int64)
         self.distance_m = odist[cols_m] * s
-        self.bearing_rad = bearing_kept
+        self.bearing_rad = turn[pm[rows_i], cols_m]
         self.p = vs.p_detect(self.distance_m, self.bearing_rad)
         n = grid.n_states
         shape = (self.n_actions, n)
