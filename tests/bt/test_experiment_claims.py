@@ -58,13 +58,14 @@ def test_merging_bayesian_is_at_least_as_good_as_each_baseline_at_five_cells():
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    reason="measured false at this size: 24 trials a point (seeds 1000-1023, the paper's asking "
-    "rule, the 480x360 camera's sensing model) took 21.2 units at threshold 0.0, 15.9 at 0.9 and "
-    "14.2 at 1.0 (never asking is fastest); the 200-trial run (seeds 0-199) has 26.5 [23.6, "
-    "29.4], 19.9 [17.9, 21.9] and 20.3 [18.2, 22.4], an optimum at 0.9 that never asking nearly "
-    "matches: with the sharper sensor the gain from answers is small against a question's 2 "
-    "units (docs/EXPERIMENTS.md, H2); at 5000 trials with the 320x240 camera's model (seeds "
-    "0-4999) the claim held: 40.2, 31.2 [30.6, 31.7] and 34.1 [33.5, 34.8], a narrow optimum",
+    reason="measured false: 24 trials a point (seeds 1000-1023, the paper's asking rule, the "
+    "480x360 camera's sensing model) took 21.2 units at threshold 0.0, 15.9 at 0.9 and 14.2 at "
+    "1.0 (never asking is fastest); at the paper's 5000 trials (seeds 0-4999, "
+    "docs/figures/runs/h2-human-5000.json) 24.1 [23.6, 24.6], 19.1 [18.7, 19.5] and 19.4 "
+    "[19.0, 19.8]: asking at every chance costs 5.0 units [4.7, 5.3] over 0.9 (paired by seed), "
+    "never asking 0.34 [-0.08, 0.76], not a cost at 95%: with the sharper sensor answers save "
+    "little against a question's 2 units (docs/EXPERIMENTS.md, H2 and its regimes); with the "
+    "320x240 camera's model the claim held at 5000 trials (40.2, 31.2, 34.1)",
     strict=False,
 )
 def test_h2_both_extremes_of_the_threshold_cost_time():
