@@ -101,3 +101,19 @@ def test_a_view_taken_is_not_offered_again():
     assert np.isinf(after[10]) and np.isfinite(before[10])
     others = [k for k in same_cell if k != 10 and np.isfinite(before[k])]
     assert others and np.isfinite(after[others]).all()
+
+
+def test_one_actions_gain_and_time_are_the_vectors_entries():
+    """info_gain_of and action_time_of give exactly (bit for bit) the entries of info_gain and
+    action_times, taken views included: the SP's time value of a nat reads one action only."""
+    g = office()
+    vs = VSPomdp(g, PARAMETRIC)
+    rng = np.random.default_rng(5)
+    b = rng.dirichlet(np.ones(g.n_states) * 0.3)
+    robot = vs.action(3).viewpoint_cell
+    vs.mark_taken(vs.action(40).viewpoint_cell, vs.action(40).target_cell)
+    gain, times = vs.info_gain(b), vs.action_times(robot)
+    for k in (0, 3, 40, *rng.integers(vs.actions.n_actions, size=20).tolist()):
+        assert vs.info_gain_of(b, int(k)) == gain[k]
+        assert vs.action_time_of(robot, int(k)) == times[k]
+    assert np.isinf(vs.action_time_of(robot, 40))
