@@ -9,7 +9,9 @@ times, in ms, medians over ``--runs`` runs (default 25):
 * ``ground_solve_ms``: build the KB (statics, steps 1..30, every fact) and solve it, reading
   the known locations at step 30;
 * ``incremental_ms``: tell one fact at a new step (31) and solve again (the tell's conflict
-  check), then read the locations at step 31;
+  check), then read the locations at step 31. The 30 steps before it span more than the
+  window, so this tell also slides it (a new program over the newest steps, carrying the
+  state before them): the worst case of a mission's tell, not its pace;
 * ``steps``: a mission's pace, a tell at each new step and a read, for steps 31..130 (the
   window's slides included): ``per_step_ms`` its mean, ``p95_ms``, ``last10_ms`` the mean of
   the last ten (flat with a window, growing without), for the default window and, as the
