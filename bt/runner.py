@@ -106,21 +106,10 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
     acts = vs.actions
     regions = sensing.sp.regions
     shape = plan.shape
-    # the first action of each (viewpoint, target state), found by binary search: a dict of
-    # every action's pair cost ~40 ms a build on a 60x60 floor
-    n_states, width = truth.n_states, shape[1]
-    keys, first = np.unique(acts.viewpoint_flat * n_states + acts.target_states, return_index=True)
-
-    def action_of(viewpoint: Cell, state: int) -> int | None:
-        if state < 0:
-            return None
-        key = (viewpoint[0] * width + viewpoint[1]) * n_states + state
-        i = int(np.searchsorted(keys, key))
-        return int(first[i]) if i < keys.size and keys[i] == key else None
 
     def view(viewpoint: Cell, look_at: Cell) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         state = int(truth.state_of_cell[look_at]) if truth.state_mask[look_at] else -1
-        k = action_of(viewpoint, state)
+        k = acts.action_at(viewpoint, state)
         if k is None:  # the line of sight is blocked in the true world (a closed door)
             return (
                 np.zeros(shape, bool),

@@ -263,6 +263,25 @@ class ActionSet:
     def actions_for_target(self, state: int) -> IntArray:
         return np.flatnonzero(self.target_states == state)
 
+    @functools.cached_property
+    def _view_keys(self) -> tuple[IntArray, IntArray]:
+        """Each action's (viewpoint, target state) as one sorted key, and the action of each."""
+        keys = self.viewpoint_flat * self.grid.n_states + self.target_states
+        order = np.argsort(keys, kind="stable")
+        return keys[order], order
+
+    def action_at(self, viewpoint: Cell, state: int) -> int | None:
+        """The action looking from ``viewpoint`` at state ``state``, or None (no such view: a
+        blocked line of sight, a cell out of range). There is at most one: an action is one
+        (viewpoint, offset) pair, and an offset from a viewpoint is one cell."""
+        if not 0 <= state < self.grid.n_states:
+            return None
+        keys, order = self._view_keys
+        key = (int(viewpoint[0]) * self.grid.shape[1] + int(viewpoint[1])) * self.grid.n_states
+        key += state
+        i = int(np.searchsorted(keys, key))
+        return int(order[i]) if i < keys.size and keys[i] == key else None
+
     def region_of_states(
         self, k: int, regions: tuple[int, int], camera: CameraModel | None = None
     ) -> IntArray:

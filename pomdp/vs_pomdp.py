@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from scipy import sparse
 
 from asppomdp.grid import Cell
 from pomdp.grid_model import BoolArray, FloatArray, SearchGrid
@@ -141,19 +142,22 @@ class VSPomdp:
 
     def info_gain(self, belief: FloatArray) -> FloatArray:
         """Expected entropy reduction I(a) of every action (module docstring), nats."""
-        total = float(belief.sum())
-        p_d = self.epsilon * total + self.actions.delta_p @ belief
-        cond = self._h_eps * total + self.actions.delta_h @ belief
-        return np.maximum(binary_entropy(p_d) - cond, 0.0)
+        return self._gain(belief, self.actions.delta_p, self.actions.delta_h)
 
     def info_gain_of(self, belief: FloatArray, k: int) -> float:
         """``info_gain(belief)[k]`` alone: one row of each matrix (the same sums, in the same
         order), not every action's."""
+        a = self.actions
+        return float(self._gain(belief, a.delta_p[k : k + 1], a.delta_h[k : k + 1])[0])
+
+    def _gain(
+        self, belief: FloatArray, delta_p: sparse.csr_matrix, delta_h: sparse.csr_matrix
+    ) -> FloatArray:
+        """I(a) over the actions of the rows of ``delta_p`` and ``delta_h``."""
         total = float(belief.sum())
-        row = slice(k, k + 1)
-        p_d = self.epsilon * total + self.actions.delta_p[row] @ belief
-        cond = self._h_eps * total + self.actions.delta_h[row] @ belief
-        return float(np.maximum(binary_entropy(p_d) - cond, 0.0)[0])
+        p_d = self.epsilon * total + delta_p @ belief
+        cond = self._h_eps * total + delta_h @ belief
+        return np.maximum(binary_entropy(p_d) - cond, 0.0)
 
     def action_time_of(self, robot_cell: Cell, k: int) -> float:
         """``action_times(robot_cell)[k]`` alone."""
@@ -172,10 +176,9 @@ class VSPomdp:
         """Record that the view from ``viewpoint`` at ``target_cell`` was taken."""
         if not self.grid.state_mask[target_cell]:
             return
-        s = self.grid.state_index(target_cell)
-        vp = np.asarray(viewpoint)
-        hit = (self.actions.target_states == s) & np.all(self.actions.viewpoints == vp, axis=1)
-        self.taken |= hit
+        k = self.actions.action_at(viewpoint, self.grid.state_index(target_cell))
+        if k is not None:
+            self.taken[k] = True
 
     def action(self, k: int) -> VSAction:
         return self.actions.action(k)

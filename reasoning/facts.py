@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from functools import lru_cache
 
 import clingo
 
@@ -50,9 +49,17 @@ def constant(name: object, what: str = "name") -> clingo.Symbol:
     return clingo.Function(name)
 
 
-#: atoms built here from checked parts -> taken apart (bounded: emptied when full)
-_BUILT: dict[clingo.Symbol, Fluent] = {}
-_BUILT_LIMIT = 1 << 16
+#: checked told atoms -> taken apart: a KB checks the same atoms at every tell and read, and
+#: atoms built here are known checked (bounded: emptied when full)
+_CHECKED: dict[clingo.Symbol, Fluent] = {}
+_CHECKED_LIMIT = 1 << 16
+
+
+def _remember(sym: clingo.Symbol, fluent: Fluent) -> Fluent:
+    if len(_CHECKED) >= _CHECKED_LIMIT:
+        _CHECKED.clear()
+    _CHECKED[sym] = fluent
+    return fluent
 
 
 def _step(step: object) -> clingo.Symbol:
@@ -70,9 +77,7 @@ def _built(name: str, args: tuple[str, ...], step: int, negated: bool) -> clingo
     no look at its parts, each a call into the library: ~0.1 ms an atom on a new floor)."""
     sym = _holds(clingo.Function(name, [constant(a, w) for a, w in zip(args, FLUENTS[name])]),
                  step, negated)  # fmt: skip
-    if len(_BUILT) >= _BUILT_LIMIT:
-        _BUILT.clear()
-    _BUILT[sym] = Fluent(name, args, step, negated)
+    _remember(sym, Fluent(name, args, step, negated))
     return sym
 
 
@@ -116,14 +121,12 @@ def check_atom(atom: object) -> Fluent:
     """Take a told atom apart, refusing anything that is not ``[-]holds(F, I)`` of DESIGN 5."""
     if not isinstance(atom, clingo.Symbol):
         raise KBError(f"told fact {atom!r} is not a clingo symbol")
-    built = _BUILT.get(atom)
-    return built if built is not None else _check_symbol(atom)
+    known = _CHECKED.get(atom)
+    return known if known is not None else _remember(atom, _check_symbol(atom))
 
 
-@lru_cache(maxsize=1 << 16)
 def _check_symbol(atom: clingo.Symbol) -> Fluent:
-    # A pure function of the symbol (a KB checks the same atoms at every tell and read, and each
-    # look at a clingo symbol's parts is a call into the library), so it is cached.
+    # each look at a clingo symbol's parts is a call into the library: check_atom caches this
     if atom.type != clingo.SymbolType.Function or atom.name != HOLDS or len(atom.arguments) != 2:
         raise KBError(f"told fact {str(atom)!r} is not holds(F, I) or -holds(F, I)")
     fluent, step = atom.arguments

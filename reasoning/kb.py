@@ -112,9 +112,6 @@ class KnowledgeBase:
         self._window = None if self._program.rule_files else window
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
-        # the same atoms (same order) -> their steps: filtering by step without hashing a
-        # clingo symbol (a call into the library) or taking it apart again for each one
-        self._active_step: dict[clingo.Symbol, int] = {}
         self._lost: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
         self._seq = 0
         self._conflicts: list[Conflict] = []
@@ -248,7 +245,7 @@ class KnowledgeBase:
             return False
         if fl.step < self._program.start:
             self._whole()  # the fact's step is before the window: ground the history again
-        reports = self._pop_active(sym)
+        reports = self._active.pop(sym)
         self._program.set_told(self._external(sym), False)
         self._changed()
         if self._log is not None:
@@ -433,7 +430,6 @@ class KnowledgeBase:
         fact = ToldFact(sym, source, confidence, self._seq, added_at)
         if sym not in self._active:
             self._active[sym] = []
-            self._active_step[sym] = check_atom(sym).step
             self._program.set_told(self._external(sym), None)
             self._changed()
         self._active[sym].append(fact)
@@ -460,11 +456,7 @@ class KnowledgeBase:
         """The told atoms of steps ``start`` and later."""
         if start == 1:
             return list(self._active)
-        return [sym for sym, step in self._active_step.items() if step >= start]
-
-    def _pop_active(self, sym: clingo.Symbol) -> list[ToldFact]:
-        del self._active_step[sym]
-        return self._active.pop(sym)
+        return [sym for sym in self._active if check_atom(sym).step >= start]
 
     def _slide(self, horizon: int, keep_from: int | None = None) -> None:
         """Before grounding new steps up to ``horizon``: when the ground steps would span more
@@ -545,7 +537,7 @@ class KnowledgeBase:
                 + ", ".join(str(p) for p in program.rule_files)
             ) from None
         for c in conflicts:
-            self._lost.append((self._pop_active(c.retracted.atom), c.reason))
+            self._lost.append((self._active.pop(c.retracted.atom), c.reason))
         self._conflicts.extend(conflicts)
         if conflicts:
             self._changed()

@@ -398,10 +398,9 @@ class KBProgram:
         name, positive = kind
         if kind == ("exists", False) and not self.rule_files:
             if self._absent_fluents is None:
-                st = self.statics
-                under = [c for c in st.classes if self._has_tellable_ancestor(c)]
+                rooms = self.statics.rooms
                 self._absent_fluents = _by_kinds(
-                    [("exists", (c, r)) for c in under for r in st.rooms]
+                    [("exists", (c, r)) for c in self._classes_under_named() for r in rooms]
                 )
             return self._absent_fluents.get(kind, [])
         if name != "in":
@@ -424,10 +423,14 @@ class KBProgram:
             return self._told_in_fluents.get(kind, [])
         if self._in_fluents is None:
             st = self.statics
-            below = {c for c in st.classes if self._has_tellable_ancestor(c)}
+            below = set(self._classes_under_named())
             objects = [o for o, c in st.objects if o in self._named_objects or c in below]
             self._in_fluents = _by_kinds([("in", (o, r)) for o in objects for r in st.rooms])
         return self._in_fluents.get(kind, [])
+
+    def _classes_under_named(self) -> list[str]:
+        """The classes at or below one named by a told external, in the statics' order."""
+        return [c for c in self.statics.classes if self._has_tellable_ancestor(c)]
 
     def _has_tellable_ancestor(self, cls: str) -> bool:
         parent = self.statics.parent

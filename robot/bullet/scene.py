@@ -32,6 +32,7 @@ a sensing model (a fixed fall-off beyond 2 m).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -43,7 +44,7 @@ import numpy.typing as npt
 
 from asppomdp.grid import Cell
 from robot.backend import OperatorResult, SeenObject
-from robot.bullet.camera import CameraImage, project_points
+from robot.bullet.camera import CameraConfig, CameraImage, project_points
 from robot.floorplan import FloorPlan
 from robot.vision.appearance import (
     HIST_BINS,
@@ -78,15 +79,25 @@ _KERNEL = np.ones((3, 3), np.uint8)
 BLANK_GREY = 150
 
 
+def _camera_frame(
+    u: npt.ArrayLike, v: npt.ArrayLike, depth: npt.ArrayLike, cam: CameraConfig
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Pixel ``(u, v)`` at ``depth`` along the optical axis, back-projected: (forward, left,
+    up) in the camera's frame, metres."""
+    f = cam.focal_px
+    d = np.asarray(depth, dtype=np.float64)
+    left = (cam.width_px / 2 - np.asarray(u)) * d / f
+    up = (cam.height_px / 2 - np.asarray(v)) * d / f
+    return d, left, up
+
+
 def beyond_range(image: CameraImage, slack_m: float = 0.0) -> npt.NDArray[np.bool_]:
     """Pixels whose rendered point lies farther than ``range_m + slack_m`` from the camera,
     measured on the floor plane as :meth:`BulletScene.region_of_cells` measures cells."""
     cam = image.config
-    depth = image.depth_m.astype(np.float64)
-    h, w = depth.shape
-    f = cam.focal_px
+    h, w = image.depth_m.shape
     v, u = np.arange(h)[:, None], np.arange(w)[None, :]
-    left, up = (w / 2 - u) * depth / f, (h / 2 - v) * depth / f
+    depth, left, up = _camera_frame(u, v, image.depth_m, cam)
     rot = image.world_from_camera.rotation
     dx = rot[0, 0] * depth + rot[0, 1] * left + rot[0, 2] * up
     dy = rot[1, 0] * depth + rot[1, 1] * left + rot[1, 2] * up
@@ -140,11 +151,15 @@ class BulletScene:
         self._views: dict[int, RegionView] = {}
         self._hsv: npt.NDArray[np.uint8] | None = None
         self._value: npt.NDArray[np.uint8] | None = None
-        # what the operators and the recogniser see: pixels beyond the camera's range blanked
-        far = beyond_range(self.image, self.config.range_slack_cells * self.floorplan.cell_size_m)
-        self._rgb = np.where(far[..., None], np.uint8(BLANK_GREY), self.image.rgb)
         # class -> its colour blobs on the whole image, with the region each stands in
         self._class_blobs: dict[str, list[tuple[Blob, int]]] = {}
+
+    @functools.cached_property
+    def _rgb(self) -> npt.NDArray[np.uint8]:
+        """What the operators and the recogniser see: pixels beyond the camera's range blanked
+        (computed when one first looks: a scene may be decided without any operator)."""
+        far = beyond_range(self.image, self.config.range_slack_cells * self.floorplan.cell_size_m)
+        return np.where(far[..., None], np.uint8(BLANK_GREY), self.image.rgb)
 
     @property
     def regions_shape(self) -> tuple[int, int]:
@@ -256,11 +271,7 @@ class BulletScene:
 
     def _cell_of(self, u: float, v: float, depth_m: float) -> Cell | None:
         """The map cell of pixel ``(u, v)`` at ``depth_m`` along the optical axis."""
-        cam = self.image.config
-        f = cam.focal_px
-        pt = np.array(
-            [[depth_m, (cam.width_px / 2 - u) * depth_m / f, (cam.height_px / 2 - v) * depth_m / f]]
-        )
+        pt = np.array([_camera_frame(u, v, depth_m, self.image.config)], dtype=np.float64)
         x, y, _ = self.image.world_from_camera.apply(pt)[0]
         rows, cols = self.floorplan.shape
         s = self.floorplan.cell_size_m
