@@ -244,17 +244,12 @@ def _index(summaries: list[dict], wall: float, meta: dict, out: Path) -> dict:
         entry.update({k: s[k] for k in _HEADLINES if k in s})
         entries.append(entry)
     doc = {"experiments": entries, "wall_s": wall, **meta}
+    from bt.experiments.report import markdown_table
+
     lines = [f"# asppomdp experiment all: {len(entries)} experiments in {wall:.0f} s", ""]
-    for e in entries:
+    for s, e in zip(summaries, entries):
         lines += [f"## {e['experiment']}", "", f"Paper: {e['paper']}. "
-                  f"{e['trials_per_point']} trials a point.", ""]  # fmt: skip
-        first = next(iter(e["points"].values()))
-        cols = ["top1", "top2"] if "top1" in first else ["success", "time_units_mean", "spl_mean"]
-        lines.append("| point | trials | " + " | ".join(cols) + " |")
-        lines.append("| --- " * (len(cols) + 2) + "|")
-        for label, p in e["points"].items():
-            vals = [f"{p[c]:.3f}" if p.get(c) is not None else "-" for c in cols]
-            lines.append(f"| {label} | {p['trials']} | " + " | ".join(vals) + " |")
+                  f"{e['trials_per_point']} trials a point.", "", markdown_table(s)]  # fmt: skip
         for k in _HEADLINES:
             if k in e:
                 lines.append(f"\n{k}: `{json.dumps(e[k])}`")

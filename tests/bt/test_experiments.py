@@ -222,6 +222,7 @@ def test_experiment_all_runs_the_six_with_an_index(tmp_path, capsys):
         assert summary["experiment"] == e["experiment"]
         assert (folder / f"{e['experiment']}.png").read_bytes()[:4] == b"\x89PNG"
         assert f"({e['experiment']}/{e['experiment']}.png)" in md
+        assert markdown_table(summary) in md  # the tables docs/EXPERIMENTS.md gives
         assert all(p["trials"] >= 1 for p in e["points"].values())
     robot = next(e for e in index["experiments"] if e["experiment"] == "robot-baselines")
     assert set(robot["time_ratio_vs_ours"]) == {"ours", "pomdp-only", "heuristic"}
