@@ -49,6 +49,7 @@ from robot.floorplan import FloorPlan
 from robot.vision.appearance import (
     HIST_BINS,
     HIST_RANGES,
+    MIN_BLOB_PX,
     AppearanceModel,
     colour_hits,
     saturated_mask,
@@ -127,7 +128,7 @@ class SceneConfig:
     object_height_m: float = 0.1
     region_pad_frac: float = 0.2
     occlusion_slack_cells: float = 0.75
-    min_seen_px: int = 68
+    min_seen_px: int = MIN_BLOB_PX
     max_recognise_blobs: int = 6
     min_class_overlap: float = 0.15
     range_slack_cells: float = 0.5

@@ -26,6 +26,11 @@ import numpy.typing as npt
 
 HIST_BINS = (36, 16)  # hue (OpenCV 0..180), saturation (0..256)
 HIST_RANGES = [0, 180, 0, 256]
+# The thresholds every colour test shares (the operators, the instance matcher and the scene's
+# recogniser), for the 480x360 camera image: a pixel is of a class's colour when its histogram
+# back-projects to at least BACKPROJECTION_MIN, and a blob counts from MIN_BLOB_PX pixels.
+BACKPROJECTION_MIN = 40
+MIN_BLOB_PX = 68
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,15 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from robot.vision.appearance import ForegroundConfig, View, colour_hits, foreground_mask, to_hsv
+from robot.vision.appearance import (
+    BACKPROJECTION_MIN,
+    MIN_BLOB_PX,
+    ForegroundConfig,
+    View,
+    colour_hits,
+    foreground_mask,
+    to_hsv,
+)
 
 _BRIDGE = np.ones((13, 7), np.uint8)  # joins a body split by a row of black label cells
 # Black label cells render at value 0 whatever the light; dark grey trim stays above 25.
@@ -37,8 +45,8 @@ class InstanceConfig:
     """Matching thresholds (pixel counts for the 480x360 camera image)."""
 
     foreground: ForegroundConfig = field(default_factory=ForegroundConfig)
-    backprojection_min: int = 40
-    min_blob_px: int = 68
+    backprojection_min: int = BACKPROJECTION_MIN
+    min_blob_px: int = MIN_BLOB_PX
     min_instance_px: int = 16
     max_blobs: int = 3
     similarity_floor: float = 0.5

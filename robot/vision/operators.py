@@ -36,6 +36,8 @@ import numpy.typing as npt
 
 from robot.backend import OperatorResult
 from robot.vision.appearance import (
+    BACKPROJECTION_MIN,
+    MIN_BLOB_PX,
     AppearanceModel,
     ForegroundConfig,
     colour_hits,
@@ -58,8 +60,8 @@ class OperatorConfig:
     """Thresholds shared by the operators (pixel counts are for the 480x360 camera image)."""
 
     foreground: ForegroundConfig = field(default_factory=ForegroundConfig)
-    backprojection_min: int = 40
-    min_blob_px: int = 68
+    backprojection_min: int = BACKPROJECTION_MIN
+    min_blob_px: int = MIN_BLOB_PX
     shape_scale: float = 0.35
     shape_feature_weights: tuple[float, ...] = (2.0, 1.5, 2.0, 2.0)
     similarity_floor: float = 0.6
