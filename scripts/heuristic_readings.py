@@ -1,13 +1,19 @@
 """The robot baselines' heuristic under several readings of "a heuristic policy that makes
 greedy action choices" (paper §4.1), on the grid backend with the robot-baselines protocol.
 
-The readings: ``heuristic`` (the experiment's: the nearest cell whose belief is within 10% of
-the highest), ``greedy`` (the look of most immediate entropy reduction, the paper's VS reward,
-whatever the drive costs) and ``greedy-detection`` (the look most likely to detect the target,
-whatever the drive costs); ``pomdp-only`` beside them. Each time ratio is over the trials that
-both that strategy and ours localized (as the experiment computes it). Prints JSON.
+Three action choices, each on two beliefs: the POMDP's alone (as the experiment's heuristic
+and POMDP-only baselines) and merged with the ASP prior (``+asp``, as ours):
 
-    python scripts/heuristic_readings.py [--trials 8] [--jobs 2] [--out FILE]
+- ``heuristic``: the nearest cell whose belief is within 10% of the highest, from its nearest
+  viewpoint (the experiment's);
+- ``greedy``: the look of most immediate entropy reduction, the paper's VS reward, whatever
+  the drive costs;
+- ``greedy-detection``: the look most likely to detect the target, whatever the drive costs.
+
+``ours`` and ``pomdp-only`` are the experiment's. Each time ratio is over the trials that both
+that strategy and ours localized (as the experiment computes it). Prints JSON.
+
+    python scripts/heuristic_readings.py [--trials 30] [--jobs 2] [--out FILE]
 """
 
 from __future__ import annotations
@@ -21,6 +27,16 @@ from pathlib import Path
 
 from bt.experiments import EXPERIMENTS
 from bt.experiments.trials import TrialSpec, progress_lines, run_options, run_pool, run_trial
+
+# point -> (policy, merge); greedy-detection's reward is set on the mission (see _run)
+READINGS: dict[str, tuple[str, str]] = {
+    "heuristic": ("heuristic", "none"),
+    "heuristic+asp": ("heuristic", "bayesian"),
+    "greedy": ("greedy", "none"),
+    "greedy+asp": ("greedy", "bayesian"),
+    "greedy-detection": ("greedy", "none"),
+    "greedy-detection+asp": ("greedy", "bayesian"),
+}
 
 
 def _greedy_detection(spec: TrialSpec) -> dict:
@@ -38,20 +54,21 @@ def _greedy_detection(spec: TrialSpec) -> dict:
 
 
 def _run(spec: TrialSpec) -> dict:
-    return _greedy_detection(spec) if spec.point == "greedy-detection" else run_trial(spec)
+    return _greedy_detection(spec) if spec.point.startswith("greedy-detection") else run_trial(spec)
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--trials", type=int, default=8, help="trials a target (default 8)")
+    ap.add_argument("--trials", type=int, default=30, help="trials a target (default 30)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", type=Path)
     args = ap.parse_args()
     exp = EXPERIMENTS["robot-baselines"]
     specs = [dataclasses.replace(s, sim="grid") for s in exp.specs(args.trials, 0)]
-    heur = [s for s in specs if s.point == "heuristic"]
-    specs += [dataclasses.replace(s, point="greedy", policy="greedy") for s in heur]
-    specs += [dataclasses.replace(s, point="greedy-detection", policy="greedy") for s in heur]
+    base = [s for s in specs if s.point == "heuristic"]
+    specs = [s for s in specs if s.point != "heuristic"]
+    for point, (policy, merge) in READINGS.items():
+        specs += [dataclasses.replace(s, point=point, policy=policy, merge=merge) for s in base]
     rows = run_pool(_run, specs, args.jobs, progress_lines("readings", len(specs)))
     by: dict[str, dict] = {}
     for r in rows:

@@ -113,13 +113,20 @@ def _h3_absent(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
     return points
 
 
+# The paper's robot baselines' time over ours (§4.1: "≈ 1.6 times", "≈ 2.4 for the heuristic")
+ROBOT_PAPER_RATIOS = {"ours": 1.0, "pomdp-only": 1.6, "heuristic": 2.4}
+
+
 def _robot_baselines(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
-    # the paper's robot trials had no time limit; max_steps still bounds a mission
+    # the paper's robot trials had no time limit; max_steps still bounds a mission.  Both
+    # baselines act on the POMDP's beliefs alone: the paper finds the heuristic slower than
+    # POMDP beliefs alone (2.4x against 1.6x), which no reading of it given the ASP prior is
+    # (docs/EXPERIMENTS.md, robot baselines; scripts/heuristic_readings.py)
     common = replace(base, human_presence_prob=0.0, existence="off", time_limit_units=1e9)
     return [
         ("ours", replace(common, policy="info-gain", merge="bayesian")),
         ("pomdp-only", replace(common, policy="info-gain", merge="none")),
-        ("heuristic", replace(common, policy="heuristic", merge="bayesian")),
+        ("heuristic", replace(common, policy="heuristic", merge="none")),
     ]
 
 

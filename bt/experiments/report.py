@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from bt.experiments.definitions import Experiment
+from bt.experiments.definitions import ROBOT_PAPER_RATIOS, Experiment
 
 
 def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -230,10 +230,18 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
         ax.set_ylim(0, 1.02)
     else:  # robot-baselines
         ratios = summary.get("time_ratio_vs_ours", {})
-        names = list(ratios)
-        ax.bar(names, [ratios[n] or 0 for n in names], color="tab:blue")
+        names = [n for n in summary["points"] if n in ratios]  # the experiment's order
+        ax.bar(names, [ratios[n] or 0 for n in names], color="tab:blue", label="measured")
+        paper = [(i, ROBOT_PAPER_RATIOS[n]) for i, n in enumerate(names) if n in ROBOT_PAPER_RATIOS]
+        if paper:
+            xs, ys = zip(*paper)
+            ax.scatter(xs, ys, marker="_", s=900, color="tab:red", zorder=3,
+                       label="the paper (§4.1)")  # fmt: skip
+        top = max([1.0, *(ratios[n] or 0 for n in names), *(v for _, v in paper)])
+        ax.set_ylim(0, 1.25 * top)
+        ax.legend(fontsize=7, loc="upper left", markerscale=0.4)
         ax.axhline(1.0, color="grey", lw=0.8)
-        ax.set_ylabel("time relative to ours")
+        ax.set_ylabel("time relative to ours (trials both solved)")
     ax.set_xlabel(exp.x_label)
     ax.set_title(f"{exp.name}: {exp.what}", fontsize=8)
     ax.grid(alpha=0.3)

@@ -175,15 +175,13 @@ def test_time_ratios_use_trials_both_strategies_solved():
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    reason="measured false: the paper's robot baselines took ~1.6x (POMDP only) and ~2.4x "
-    "(heuristic) our time; here, over trials both solved, PyBullet 30 trials a target with random "
-    "starts gave 1.80x and 1.00x (benchmarks/results/robot-baselines-30-480; 1.51x and 1.05x "
-    "with the 320x240 camera), the grid 4 a target 1.27x and 0.88x: greedy "
-    "looks at the likeliest cell from its nearest viewpoint are "
-    "about as fast as information gain per unit time with the binary D/not-D channel. Other "
-    "readings of 'greedy' (scripts/heuristic_readings.py, grid, 8 a target, "
-    "benchmarks/results/heuristic-readings-grid-8.json): the look of most immediate entropy "
-    "reduction 1.35x, the look most likely to detect 1.70x, whatever the drive costs",
+    reason="measured false on the grid: the paper's robot baselines took ~1.6x (POMDP only) and "
+    "~2.4x (heuristic) our time; over trials both solved the grid gave 1.27x and 1.16x at 4 "
+    "trials a target (this test), 1.50x and 1.71x at 30 "
+    "(benchmarks/results/heuristic-readings-grid-30.json), while PyBullet, the experiment's "
+    "backend, gave 1.80x and 2.15x at 30 (docs/figures/runs/robot-baselines-30.json). On the "
+    "same 30-a-target trials the baselines drive further in PyBullet than on the grid (POMDP "
+    "only 68.4 m against 54.0, heuristic 52.3 against 42.3) and ours less (36.4 against 39.0)",
     strict=False,
 )
 def test_baselines_take_longer_than_ours_by_the_papers_factors():
