@@ -7,6 +7,7 @@ Writes ``trials.csv`` (one row per trial), ``summary.json`` and ``NAME.png`` int
 experiment's files go to ``OUT/NAME/``, and ``OUT/index.json`` and ``OUT/index.md`` list
 them with their headline figures and the wall time. ``--trials`` sets the trials per point of
 the grid experiments; ``--robot-trials`` those of robot-baselines (30 a target by default).
+``--sim grid|bullet`` runs every trial on one backend instead of each experiment's own.
 
 Each finished trial is appended to ``OUT/checkpoint.jsonl`` as it ends
 (:mod:`bt.experiments.checkpoint`): a run that is stopped (a killed job, a closed laptop) goes on
@@ -21,6 +22,7 @@ import json
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from bt.commands._common import add_json_flag, print_json
@@ -40,6 +42,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the first trial")
     p.add_argument("--scenario", help="scenario file or bundled name (default: office)")
     p.add_argument("--targets", help="comma-separated target objects (robot-baselines)")
+    p.add_argument("--sim", choices=("grid", "bullet"), help="run every trial on this backend "
+                   "(default: each experiment's own: PyBullet for robot-baselines, the grid for "
+                   "the others), e.g. robot-baselines on the grid in seconds, or a few trials of "
+                   "a grid experiment in PyBullet to check the grid against it")  # fmt: skip
     p.add_argument("--out", metavar="DIR", help="result folder")
     p.add_argument("--resume", action="store_true", help="go on with the stopped run in --out "
                    "(its checkpoint.jsonl): run only the trials it lacks")  # fmt: skip
@@ -83,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
             trials = _count(args.trials, exp.default_trials, "--trials")
         load_scenario(args.scenario or exp.scenario)  # refuse a bad scenario before any trial
         specs = exp.specs(trials, args.seed, args.scenario, targets)
+        if args.sim is not None:
+            specs = [replace(s, sim=args.sim) for s in specs]
         plan.append((exp, trials, specs))
     stamp = time.strftime("%Y%m%d-%H%M%S")
     label = "all" if args.name == "all" else names[0]

@@ -97,6 +97,7 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
         "experiment": exp.name,
         "what": exp.what,
         "paper": exp.paper,
+        "sim": "+".join(sorted({str(r.get("sim", exp.sim)) for r in rows})) or exp.sim,
         "points": points,
     }
     if exp.name == "robot-baselines":
@@ -243,7 +244,9 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
         ax.axhline(1.0, color="grey", lw=0.8)
         ax.set_ylabel("time relative to ours (trials both solved)")
     ax.set_xlabel(exp.x_label)
-    ax.set_title(f"{exp.name}: {exp.what}", fontsize=8)
+    sim = summary.get("sim", exp.sim)
+    backend = "" if sim == exp.sim else f" (on the {sim} backend)"
+    ax.set_title(f"{exp.name}: {exp.what}{backend}", fontsize=8)
     ax.grid(alpha=0.3)
     if ax.get_legend() is None and ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7, loc="best")

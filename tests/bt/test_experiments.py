@@ -111,6 +111,28 @@ def test_robot_baselines_on_pybullet(tmp_path, capsys):
     ratios = summary["time_ratio_vs_ours"]
     assert ratios["ours"] == pytest.approx(1.0)
     assert set(ratios) == {"ours", "pomdp-only", "heuristic"}
+    assert summary["sim"] == "bullet"
+
+
+def test_sim_runs_an_experiment_on_the_other_backend(tmp_path, capsys):
+    """--sim grid runs robot-baselines' trials on the grid: the same trials (seeds, targets,
+    strategies) as on PyBullet, their rows and summary saying which backend ran them."""
+    out = tmp_path / "rb"
+    argv = ["experiment", "robot-baselines", "--trials", "2", "--jobs", "1", "--scenario",
+            TWO_ROOMS, "--targets", "monitor1", "--json"]  # fmt: skip
+    assert main([*argv, "--sim", "grid", "--out", str(out)]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["sim"] == "grid"
+    with open(out / "trials.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert {r["sim"] for r in rows} == {"grid"}
+    assert sorted((r["point"], r["seed"]) for r in rows) == sorted(
+        (p, s) for p in ("ours", "pomdp-only", "heuristic") for s in ("0", "1")
+    )
+    assert {r["policy"] for r in rows if r["point"] == "heuristic"} == {"heuristic"}
+    assert main([*argv, "--sim", "gazebo", "--out", str(tmp_path / "x")]) == 2
+    assert "gazebo" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
 
 
 def test_bad_experiment_input_exits_2(capsys, tmp_path):
