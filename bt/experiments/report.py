@@ -172,6 +172,56 @@ def write_csv(path: Path, rows: Sequence[dict[str, Any]]) -> None:
             w.writerow(r)
 
 
+def read_trials(path: Path) -> list[dict[str, Any]]:
+    """The rows of a run's ``trials.csv`` (or a gzipped copy, ``.csv.gz``), with ``success``
+    as a bool and ``time_units`` as a float; the other fields stay text."""
+    import gzip
+
+    opener = gzip.open if path.suffix == ".gz" else open
+    with opener(path, "rt", newline="", encoding="utf-8") as fh:
+        rows: list[dict[str, Any]] = list(csv.DictReader(fh))
+    for r in rows:
+        r["success"] = r.get("success") == "True"
+        r["time_units"] = float(r["time_units"]) if r.get("time_units") else None
+    return rows
+
+
+def paired_runs(a: Sequence[dict[str, Any]], b: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """Two runs of one experiment compared trial by trial, paired on (point, seed, target):
+    e.g. the grid and PyBullet (``asppomdp experiment NAME --sim bullet``) on the same trials.
+
+    Per point: the paired trials, each run's successes, how many trials both score alike and
+    end with the same outcome, each run's mean time and the mean paired difference (b - a)
+    with its 95% interval; ``unpaired`` counts the trials only one run holds."""
+
+    def key(r: dict[str, Any]) -> tuple[str, str, str]:
+        return (str(r["point"]), str(r["seed"]), str(r["target"]))
+
+    ka, kb = {key(r): r for r in a}, {key(r): r for r in b}
+    both = [k for k in ka if k in kb]
+    points: dict[str, Any] = {}
+    for label in dict.fromkeys(k[0] for k in both):
+        ks = [k for k in both if k[0] == label]
+        ra, rb = [ka[k] for k in ks], [kb[k] for k in ks]
+        timed = [(x["time_units"], y["time_units"]) for x, y in zip(ra, rb)
+                 if x["time_units"] is not None and y["time_units"] is not None]  # fmt: skip
+        points[label] = {
+            "trials": len(ks),
+            "success": [sum(x["success"] for x in ra), sum(y["success"] for y in rb)],
+            "success_agree": sum(x["success"] == y["success"] for x, y in zip(ra, rb)),
+            "outcome_agree": sum(x.get("outcome") == y.get("outcome") for x, y in zip(ra, rb)),
+            "time_units_mean": [_mean([t for t, _ in timed]), _mean([t for _, t in timed])],
+            "time_diff_mean": _mean([u - t for t, u in timed]),
+            "time_diff_ci95": _mean_ci95([u - t for t, u in timed]),
+        }
+    return {
+        "points": points,
+        "trials": len(both),
+        "success_agree": sum(p["success_agree"] for p in points.values()),
+        "unpaired": [len(ka) - len(both), len(kb) - len(both)],
+    }
+
+
 def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any], path: Path):
     import matplotlib
 

@@ -253,3 +253,54 @@ def test_robot_trials_is_only_for_all(capsys, tmp_path):
     assert code == 2
     assert "--robot-trials" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+
+
+def test_paired_runs_compare_two_runs_trial_by_trial(tmp_path, capsys):
+    """Two runs of one experiment pair on (point, seed, target): a trial scored differently,
+    a longer time and a trial only one run holds each show, and gzipped trials read alike."""
+    import gzip
+    import subprocess
+    import sys
+
+    from bt.experiments.report import paired_runs, read_trials
+
+    out = tmp_path / "a"
+    argv = ["experiment", "robot-baselines", "--trials", "2", "--jobs", "1", "--scenario",
+            TWO_ROOMS, "--targets", "monitor1", "--sim", "grid", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    capsys.readouterr()
+    rows = read_trials(out / "trials.csv")
+    same = paired_runs(rows, rows)
+    assert same["trials"] == 6 and same["success_agree"] == 6 and same["unpaired"] == [0, 0]
+    assert all(p["time_diff_mean"] == 0.0 for p in same["points"].values())
+
+    with open(out / "trials.csv", newline="") as fh:
+        raw = list(csv.DictReader(fh))
+    changed = [dict(r) for r in raw if not (r["point"] == "ours" and r["seed"] == "1")]
+    flip = next(r for r in changed if r["point"] == "heuristic" and r["seed"] == "0")
+    flip["success"] = str(flip["success"] != "True")
+    flip["time_units"] = str(float(flip["time_units"]) + 5.0)
+    b = tmp_path / "b.trials.csv.gz"
+    with gzip.open(b, "wt", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(raw[0]))
+        w.writeheader()
+        w.writerows(changed)
+    doc = paired_runs(rows, read_trials(b))
+    assert doc["unpaired"] == [1, 0] and doc["trials"] == 5
+    assert doc["points"]["ours"]["trials"] == 1
+    heur = doc["points"]["heuristic"]
+    assert heur["success_agree"] == 1
+    assert heur["time_diff_mean"] == pytest.approx(2.5)  # +5 on one of two trials
+
+    assert doc["success_agree"] == 4
+
+    def compare(*paths):
+        cmd = [sys.executable, "scripts/compare_runs.py", *map(str, paths)]
+        return subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, check=False)
+
+    done = compare(out, b)
+    assert done.returncode == 0, done.stderr
+    assert "4 of 5 paired trials scored alike; unpaired 1 in A, 0 in B" in done.stdout
+    assert "| heuristic | 2 |" in done.stdout
+    missing = compare(out, tmp_path / "nowhere")
+    assert missing.returncode == 2 and "nowhere" in missing.stderr
