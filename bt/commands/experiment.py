@@ -240,6 +240,8 @@ _HEADLINES = ("time_ratio_vs_ours", "share_error_le_5", "share_done_within_75")
 def _index(summaries: list[dict], wall: float, meta: dict, out: Path) -> dict:
     """``index.json`` and ``index.md`` for ``experiment all``: every experiment's points, its
     headline figures and files, and the whole run's wall time."""
+    from bt.experiments.report import markdown_table
+
     entries = []
     for s in summaries:
         entry = {
@@ -252,8 +254,6 @@ def _index(summaries: list[dict], wall: float, meta: dict, out: Path) -> dict:
         entry.update({k: s[k] for k in _HEADLINES if k in s})
         entries.append(entry)
     doc = {"experiments": entries, "wall_s": wall, **meta}
-    from bt.experiments.report import markdown_table
-
     lines = [f"# asppomdp experiment all: {len(entries)} experiments in {wall:.0f} s", ""]
     for s, e in zip(summaries, entries):
         lines += [f"## {e['experiment']}", "", f"Paper: {e['paper']}. "

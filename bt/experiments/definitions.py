@@ -120,8 +120,9 @@ ROBOT_PAPER_RATIOS = {"ours": 1.0, "pomdp-only": 1.6, "heuristic": 2.4}
 def _robot_baselines(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
     # the paper's robot trials had no time limit; max_steps still bounds a mission.  Both
     # baselines act on the POMDP's beliefs alone: the paper finds the heuristic slower than
-    # POMDP beliefs alone (2.4x against 1.6x), which no reading of it given the ASP prior is
-    # (docs/EXPERIMENTS.md, robot baselines; scripts/heuristic_readings.py)
+    # POMDP beliefs alone (2.4x against 1.6x); given the ASP prior, the greedy choices we
+    # measured took 1.05-1.60x our time, without it 1.71-2.84x (docs/EXPERIMENTS.md, robot
+    # baselines; scripts/heuristic_readings.py)
     common = replace(base, human_presence_prob=0.0, existence="off", time_limit_units=1e9)
     return [
         ("ours", replace(common, policy="info-gain", merge="bayesian")),
