@@ -304,3 +304,27 @@ def test_paired_runs_compare_two_runs_trial_by_trial(tmp_path, capsys):
     assert "| heuristic | 2 |" in done.stdout
     missing = compare(out, tmp_path / "nowhere")
     assert missing.returncode == 2 and "nowhere" in missing.stderr
+
+
+def test_false_detections_counts_what_absent_target_looks_said():
+    """scripts/false_detections.py: on absent targets every "detected" look is false; the
+    totals add up over the trials, and an unknown point is refused with exit 2."""
+    import subprocess
+    import sys
+
+    def script(*args):
+        cmd = [sys.executable, "scripts/false_detections.py", *args]
+        return subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, check=False)
+
+    done = script("--sim", "grid", "--seeds", "0-2")
+    assert done.returncode == 0, done.stderr
+    doc = json.loads(done.stdout)
+    rows = doc["rows"]
+    assert [r["seed"] for r in rows] == [0, 1, 2] and doc["trials"] == 3
+    assert doc["looks"] == sum(r["looks"] for r in rows) > 0
+    assert doc["false_detections"] == sum(r["false_detections"] for r in rows)
+    assert all(r["outcome"] in ("absent", "timeout", "found") for r in rows)
+    # "not here" raises the belief in absence, look by look
+    assert all(r["absence_log_odds_per_negative"] > 0 for r in rows)
+    bad = script("--point", "exact/nowhere", "--seeds", "0-0")
+    assert bad.returncode == 2 and "exact/nowhere" in bad.stderr

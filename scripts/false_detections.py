@@ -1,0 +1,116 @@
+"""False detections on absent targets, the grid against PyBullet, on the same trials.
+
+    python scripts/false_detections.py [--sim grid|bullet] [--seeds 0-39] [--point exact/absent]
+
+Runs the ``h3-absent`` trials of one point (default ``exact/absent``: the target named but not
+in the world, Bayes over cells and absence) on one backend and counts, per trial, the looks
+whose scene said "detected": every one is false, as the target is not there. Prints JSON: per
+trial the outcome, looks, false detections and the mean change in the log-odds of absence over
+the looks that said "not here"; and the totals. Whether false detections are spread over many
+trials or gathered in a few (a sibling that looks like the target from every side) is what
+decides whether a run of them ends in a claim; docs/EXPERIMENTS.md compares the two backends.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import sys
+from collections import Counter
+from typing import Any
+
+from bt.experiments import EXPERIMENTS
+from bt.experiments.trials import run_options
+from bt.mission import Mission
+from bt.runner import build_run, run_mission
+from robot.scenario import load_scenario
+
+
+def _log_odds(p: float) -> float:
+    p = min(max(p, 1e-300), 1.0 - 1e-16)
+    return math.log(p / (1.0 - p))
+
+
+class LookLog:
+    """A mission hook: per look, whether its scene said "detected", and p(absent) before and
+    after its update (the one of the tick the look's update ran in: the prior is merged on
+    the first tick, and only a look's update moves p(absent) in H3, whose KB is fixed)."""
+
+    def __init__(self, mission: Mission) -> None:
+        self.mission = mission
+        self.before = mission.p_absent
+        self.looks: list[tuple[bool, float, float]] = []
+
+    def before_tick(self, _tree: object) -> None:
+        self.before = self.mission.p_absent
+
+    def after_look(self, mission: Mission) -> None:
+        assert mission.scene is not None
+        detected = mission.scene.observation(mission.config.sharpen).detected
+        self.looks.append((bool(detected), self.before, mission.p_absent))
+
+
+def trial(spec: Any, sim: str) -> dict[str, Any]:
+    run = build_run(load_scenario(spec.scenario), run_options(dataclasses.replace(spec, sim=sim)))
+    log = LookLog(run.mission)
+    run.mission.hooks = (*run.mission.hooks, log)
+    run.tree.add_pre_tick_handler(log.before_tick)
+    doc = run_mission(run)
+    negatives = [_log_odds(b) - _log_odds(a) for det, a, b in log.looks if not det]
+    return {
+        "seed": spec.seed,
+        "target": doc["target"],
+        "outcome": doc["outcome"],
+        "looks": len(log.looks),
+        "false_detections": sum(det for det, _, _ in log.looks),
+        "absence_log_odds_per_negative": (
+            round(sum(negatives) / len(negatives), 5) if negatives else None
+        ),
+    }
+
+
+def _seeds(text: str) -> range:
+    lo, _, hi = text.partition("-")
+    return range(int(lo), int(hi or lo) + 1)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sim", choices=("grid", "bullet"), default="grid")
+    ap.add_argument("--seeds", default="0-39", help="first-last (default 0-39)")
+    ap.add_argument("--point", default="exact/absent", help="an h3-absent point")
+    args = ap.parse_args(argv)
+    seeds = _seeds(args.seeds)
+    exp = EXPERIMENTS["h3-absent"]
+    specs = [s for s in exp.specs(seeds.stop, 0) if s.point == args.point and s.seed in seeds]
+    if not specs:
+        print(f"--point: no h3-absent point {args.point!r}", file=sys.stderr)
+        return 2
+    rows = []
+    for i, spec in enumerate(specs, 1):
+        rows.append(trial(spec, args.sim))
+        print(f"[false-detections] {args.sim} {i}/{len(specs)}", file=sys.stderr)
+    looks = sum(r["looks"] for r in rows)
+    false = sum(r["false_detections"] for r in rows)
+    doc = {
+        "sim": args.sim,
+        "point": args.point,
+        "trials": len(rows),
+        "looks": looks,
+        "false_detections": false,
+        "per_look": round(false / max(1, looks), 5),
+        "trials_with_false_detections": sum(r["false_detections"] > 0 for r in rows),
+        "false_detections_per_trial": dict(
+            sorted(Counter(r["false_detections"] for r in rows).items())
+        ),
+        "outcomes": dict(Counter(r["outcome"] for r in rows)),
+        "rows": rows,
+    }
+    print(json.dumps(doc, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
