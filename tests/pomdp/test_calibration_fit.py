@@ -120,3 +120,35 @@ def test_document_is_the_schema_dumped_in_its_order(fitted):
     assert list(doc) == ["version", "source", "camera", "vs", "sp", "recogniser", "fit", "heldout"]
     assert list(doc["camera"]) == list(CAMERA)
     assert validate_sensing_document(json.loads(json.dumps(doc))).document() == doc
+
+
+@pytest.mark.xfail(
+    reason="measured false: fit_rates clips each bin at half a count of that bin's own views "
+    "(0.5 / (n + 1 + SHRINK)), so a bin no view fell in gets 0.1 and a bin of 50 views 0.009, "
+    "whatever the state's other views say; in the shipped model (pomdp/data/sensing_default."
+    "json) colour and features never fired on the 980 other-class and 6,170 empty regions of "
+    "its 900 training views, nor features on the 491 regions holding a sibling, and the grid "
+    "samples 0.01% to 10% there (docs/EXPERIMENTS.md, the grid against PyBullet)",
+    strict=True,
+)
+def test_a_bin_without_views_borrows_its_states_rate():
+    """'Sparse bins borrow from their neighbours' evidence' (the module's docstring): an
+    operator that never fired on thousands of empty regions is not given a 10% false-positive
+    rate in a distance bin no view happened to fall in."""
+    from pomdp.calibration import fit_rates
+
+    rng = np.random.default_rng(5)
+    records = []
+    for v in range(400):
+        regions = []
+        for _ in range(9):
+            d = float(rng.choice([rng.uniform(0.2, 0.9), rng.uniform(2.1, 3.9)]))  # not 1-2 m
+            ops = {"colour": False, "features": False}
+            regions.append({"state": "empty", "distance_m": d, "n_cells": 3,
+                            "cells_distance_m": d, "ops": ops})  # fmt: skip
+        records.append({"view": v, "target_region": -1, "regions": regions})
+    empty = np.array(fit_rates(records)["colour"]["rates"]["empty"])
+    counts = np.array(fit_rates(records)["colour"]["counts"]["empty"])
+    assert counts[0, 1] == 0 and counts[0, 0] > 1000  # 1.0-1.5 m: no view; 0-1 m: many
+    assert empty[0, 0] < 0.001  # where thousands of views never saw it fire
+    assert empty[0, 1] < 0.01  # and where none looked, its state's evidence decides
