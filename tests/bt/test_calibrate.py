@@ -140,3 +140,24 @@ def test_refit_rejects_a_file_without_records(tmp_path):
     path.write_text('{"hello": 1}\n')
     with pytest.raises(Exception, match="--records"):
         refit(path, tmp_path / "out.json")
+
+
+def test_the_shipped_model_is_the_fit_of_its_records(tmp_path):
+    """pomdp/data/sensing_default.json is what fitting its own calibration records gives
+    (benchmarks/results/calibration/, gzipped): the fitting code and the shipped model cannot
+    drift apart unseen. Changing the fit means refitting and shipping the result."""
+    import gzip
+    from importlib import resources
+
+    from bt.calibrate import refit
+    from tests.conftest import REPO
+
+    src = REPO / "benchmarks" / "results" / "calibration" / "sensing_default.records.jsonl.gz"
+    records = tmp_path / "sensing_default.records.jsonl"
+    records.write_bytes(gzip.decompress(src.read_bytes()))
+    doc = refit(records, tmp_path / "refit.json", plot=False)
+    shipped = json.loads(
+        resources.files("pomdp").joinpath("data", "sensing_default.json").read_text()
+    )
+    for key in ("camera", "vs", "sp", "recogniser"):
+        assert doc[key] == shipped[key], key
