@@ -1,6 +1,7 @@
 """False detections on absent targets, the grid against PyBullet, on the same trials.
 
     python scripts/false_detections.py [--sim grid|bullet] [--seeds 0-39] [--point exact/absent]
+                                       [--jobs 1]
 
 Runs the ``h3-absent`` trials of one point (default ``exact/absent``: the target named but not
 in the world, Bayes over cells and absence) on one backend and counts, per trial, the looks
@@ -22,7 +23,7 @@ from collections import Counter
 from typing import Any
 
 from bt.experiments import EXPERIMENTS
-from bt.experiments.trials import run_options
+from bt.experiments.trials import progress_lines, run_options, run_pool
 from bt.mission import Mission
 from bt.runner import build_run, run_mission
 from robot.scenario import load_scenario
@@ -52,8 +53,9 @@ class LookLog:
         self.looks.append((bool(detected), self.before, mission.p_absent))
 
 
-def trial(spec: Any, sim: str) -> dict[str, Any]:
-    run = build_run(load_scenario(spec.scenario), run_options(dataclasses.replace(spec, sim=sim)))
+def trial(spec: Any) -> dict[str, Any]:
+    """One trial of ``spec`` (on its own backend), with its looks counted."""
+    run = build_run(load_scenario(spec.scenario), run_options(spec))
     log = LookLog(run.mission)
     run.mission.hooks = (*run.mission.hooks, log)
     run.tree.add_pre_tick_handler(log.before_tick)
@@ -81,17 +83,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sim", choices=("grid", "bullet"), default="grid")
     ap.add_argument("--seeds", default="0-39", help="first-last (default 0-39)")
     ap.add_argument("--point", default="exact/absent", help="an h3-absent point")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     args = ap.parse_args(argv)
     seeds = _seeds(args.seeds)
     exp = EXPERIMENTS["h3-absent"]
-    specs = [s for s in exp.specs(seeds.stop, 0) if s.point == args.point and s.seed in seeds]
+    specs = [dataclasses.replace(s, sim=args.sim) for s in exp.specs(seeds.stop, 0)
+             if s.point == args.point and s.seed in seeds]  # fmt: skip
     if not specs:
         print(f"--point: no h3-absent point {args.point!r}", file=sys.stderr)
         return 2
-    rows = []
-    for i, spec in enumerate(specs, 1):
-        rows.append(trial(spec, args.sim))
-        print(f"[false-detections] {args.sim} {i}/{len(specs)}", file=sys.stderr)
+    rows = run_pool(
+        trial, specs, args.jobs, progress_lines(f"false-detections {args.sim}", len(specs))
+    )
     looks = sum(r["looks"] for r in rows)
     false = sum(r["false_detections"] for r in rows)
     doc = {
