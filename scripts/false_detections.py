@@ -22,10 +22,12 @@ import sys
 from collections import Counter
 from typing import Any
 
+from asppomdp.errors import ScenarioError
 from bt.experiments import EXPERIMENTS
 from bt.experiments.trials import progress_lines, run_options, run_pool
 from bt.mission import Mission
 from bt.runner import build_run, run_mission
+from robot.expectations import parse_seeds
 from robot.scenario import load_scenario
 
 
@@ -73,11 +75,6 @@ def trial(spec: Any) -> dict[str, Any]:
     }
 
 
-def _seeds(text: str) -> range:
-    lo, _, hi = text.partition("-")
-    return range(int(lo), int(hi or lo) + 1)
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sim", choices=("grid", "bullet"), default="grid")
@@ -85,9 +82,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--point", default="exact/absent", help="an h3-absent point")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     args = ap.parse_args(argv)
-    seeds = _seeds(args.seeds)
+    try:
+        seeds, _ = parse_seeds(args.seeds, "--seeds", "seeds")
+    except ScenarioError as exc:
+        print(exc, file=sys.stderr)
+        return 2
     exp = EXPERIMENTS["h3-absent"]
-    specs = [dataclasses.replace(s, sim=args.sim) for s in exp.specs(seeds.stop, 0)
+    specs = [dataclasses.replace(s, sim=args.sim) for s in exp.specs(max(seeds) + 1, 0)
              if s.point == args.point and s.seed in seeds]  # fmt: skip
     if not specs:
         print(f"--point: no h3-absent point {args.point!r}", file=sys.stderr)

@@ -198,10 +198,12 @@ def paired_runs(a: Sequence[dict[str, Any]], b: Sequence[dict[str, Any]]) -> dic
         return (str(r["point"]), str(r["seed"]), str(r["target"]))
 
     ka, kb = {key(r): r for r in a}, {key(r): r for r in b}
-    both = [k for k in ka if k in kb]
+    by_point: dict[str, list[tuple[str, str, str]]] = {}
+    for k in ka:
+        if k in kb:
+            by_point.setdefault(k[0], []).append(k)
     points: dict[str, Any] = {}
-    for label in dict.fromkeys(k[0] for k in both):
-        ks = [k for k in both if k[0] == label]
+    for label, ks in by_point.items():
         ra, rb = [ka[k] for k in ks], [kb[k] for k in ks]
         timed = [(x["time_units"], y["time_units"]) for x, y in zip(ra, rb)
                  if x["time_units"] is not None and y["time_units"] is not None]  # fmt: skip
@@ -214,11 +216,12 @@ def paired_runs(a: Sequence[dict[str, Any]], b: Sequence[dict[str, Any]]) -> dic
             "time_diff_mean": _mean([u - t for t, u in timed]),
             "time_diff_ci95": _mean_ci95([u - t for t, u in timed]),
         }
+    both = sum(len(ks) for ks in by_point.values())
     return {
         "points": points,
-        "trials": len(both),
+        "trials": both,
         "success_agree": sum(p["success_agree"] for p in points.values()),
-        "unpaired": [len(ka) - len(both), len(kb) - len(both)],
+        "unpaired": [len(ka) - both, len(kb) - both],
     }
 
 
