@@ -16,6 +16,8 @@ numbers mean is in :mod:`pomdp.sensing`'s docstring. Schema (versions 1 and 2)::
                                             "other": ..., "empty": ...}}, ...}},
      "recogniser"?: {"distance_edges_m": [...], "correct": [n], "confused": [n],
                      "precision": [n]},
+     "resemblance"?: {"method"?, "scale", "share", "rates": [...],
+                      "pairs": {target: {other: rate}}},
      "fit"?: {...}, "heldout"?: {...}}
 
 ``fit`` and ``heldout`` are calibration's report (kept, never read); other unknown keys are
@@ -195,6 +197,19 @@ class RecogniserDoc(_Section):
         return self
 
 
+class ResemblanceDoc(_Section):
+    """How often the instance operator, looking for ``target``, says "yes" to ``other``, a
+    sibling of its class (:mod:`pomdp.sensing`'s docstring): ``pairs[target][other]`` as the
+    studio measured it, ``scale`` turning it into a mission view's rate, and, for a pair the
+    table does not hold, the share of measured pairs that resemble at all and their rates."""
+
+    method: Annotated[str, Strict()] = ""
+    scale: Probability
+    share: Probability
+    rates: list[Probability]
+    pairs: dict[str, dict[str, Probability]]
+
+
 def _count(n: int, what: str, got: int) -> str:
     return f"expected {n} {what} (one a distance bin), got {got}"
 
@@ -215,6 +230,7 @@ class SensingDocument(_Section):
     vs: VSDoc
     sp: SPDoc
     recogniser: RecogniserDoc | None = None
+    resemblance: ResemblanceDoc | None = None
     fit: dict[str, Any] | None = None  # how calibration fitted it: reported, never read
     heldout: dict[str, Any] | None = None  # calibration's held-out check: reported, never read
 

@@ -8,8 +8,12 @@ Each view stands on an action's viewpoint cell, facing its target cell. The view
 with probability 0.5, an object whose cell is in the action's viewed set Λ(a) (so positives are
 common; the action is drawn uniformly among those whose Λ(a) holds an object); with probability
 0.2, an object out of view whose class has a sibling in view (the scenes where class-level
-operators mislead; the action drawn among those where this can happen); otherwise any object,
-the action drawn uniformly among all. A case no action allows falls back to the last.
+operators mislead; the action drawn among those where this can happen); with probability
+0.15, a name (present out of view, or the class's absent target) that an object in view
+resembles (the scenes where the instance operator misleads: its studio rate on the pair is
+above 0, :mod:`robot.bullet.resemblance`, measured first for every name the worlds give a
+class); otherwise any object, the action drawn uniformly among all. A case no action allows
+falls back to the last.
 :func:`robot.calibration.record_views` renders and records;
 :func:`pomdp.calibration.fit_sensing_model` fits, holding out the last quarter of the worlds.
 The same seed gives the same JSON file (timings are kept out of the fit's input).
@@ -20,11 +24,12 @@ from __future__ import annotations
 import json
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy import sparse
 
 from asppomdp.errors import AspPomdpError
@@ -34,14 +39,16 @@ from pomdp.vs_pomdp import VSPomdp
 from robot.bullet.camera import CameraConfig
 from robot.calibration import ViewSpec, record_views, without_timing
 from robot.generator import build_world
-from robot.scenario import load_scenario
-from robot.world import World
+from robot.scenario import Scenario, generated_name, load_scenario
+from robot.world import PlacedObject, World
 
 DEFAULT_WORLDS = 8
 DEFAULT_VIEWS_PER_WORLD = 150
 P_TARGET_IN_VIEW = 0.5
 P_SIBLING_ONLY = 0.2
+P_RESEMBLING = 0.15
 RECORDS_SUFFIX = ".records.jsonl"
+RESEMBLANCE_KEY = "resemblance_records"  # the records' meta line carries the studio's pairs
 
 Progress = Callable[[int, int], None]
 
@@ -72,11 +79,45 @@ def _eligible_actions(vs: VSPomdp, obj_state: np.ndarray, obj_cls: list[str]) ->
     }
 
 
+def class_names(scenario: Scenario, worlds: Sequence[World]) -> dict[str, list[str]]:
+    """Per primary class, the names ``worlds`` give its objects and the name its absent
+    target takes (:func:`robot.generator.build_world`'s rule)."""
+    out: dict[str, set[str]] = {c: set() for c in scenario.hierarchy.primary}
+    for world in worlds:
+        names = {o.name for o in world.objects}
+        for o in world.objects:
+            out.setdefault(o.cls, set()).add(o.name)
+        for cls in scenario.hierarchy.primary:
+            n = 1 + sum(1 for o in world.objects if o.cls == cls)
+            while generated_name(cls, n) in names:
+                n += 1
+            out[cls].add(generated_name(cls, n))
+    return {c: sorted(v) for c, v in sorted(out.items()) if v}
+
+
+def _resembling(
+    objects: Sequence[PlacedObject],
+    names: Mapping[str, Sequence[str]],
+    pairs: Mapping[str, Mapping[str, float]],
+) -> list[list[str]]:
+    """Per object, the names of its class that resemble it (studio rate above 0)."""
+    return [
+        [t for t in names.get(o.cls, ()) if t != o.name and pairs.get(t, {}).get(o.name, 0.0) > 0]
+        for o in objects
+    ]
+
+
 def draw_views(
-    world: World, vs: VSPomdp, n_views: int, rng: np.random.Generator
+    world: World,
+    vs: VSPomdp,
+    n_views: int,
+    rng: np.random.Generator,
+    names: Mapping[str, Sequence[str]] | None = None,
+    pairs: Mapping[str, Mapping[str, float]] | None = None,
 ) -> tuple[list[ViewSpec], list[dict[str, Any]]]:
     """``n_views`` views drawn as the module docstring says, and per view what the VS action
-    says of it (``action``, ``case`` drawn, ``target_in_action_view``).
+    says of it (``action``, ``case`` drawn, ``target_in_action_view``). ``names`` (per class)
+    and ``pairs`` (studio rates, ``pairs[target][other]``) enable the ``resembling`` case.
 
     A case is drawn first, then an action uniformly among those where the case can happen
     (any action for ``any``), then the target uniformly among the case's candidates."""
@@ -92,6 +133,8 @@ def draw_views(
         dtype=np.int64,
     )
     eligible = _eligible_actions(vs, obj_state, [o.cls for o in objects])
+    resembling = _resembling(objects, names or {}, pairs or {})
+    eligible["resembling"] = _resembling_actions(vs, objects, obj_state, resembling)
     views, extra = [], []
     for _ in range(n_views):
         u = float(rng.random())
@@ -100,11 +143,19 @@ def draw_views(
             case = "in_view"
         elif u < P_TARGET_IN_VIEW + P_SIBLING_ONLY:
             case = "sibling_only"
+        elif u < P_TARGET_IN_VIEW + P_SIBLING_ONLY + P_RESEMBLING:
+            case = "resembling"
         if eligible[case].size == 0:
             case = "any"
         k = int(eligible[case][int(rng.integers(eligible[case].size))])
         a = acts.action(k)
         in_view = np.isin(obj_state, acts.view_states(k)) & (obj_state >= 0)
+        if case == "resembling":
+            named = _resembling_names(objects, in_view, resembling)
+            t_name, t_cls = named[int(rng.integers(len(named)))]
+            views.append(ViewSpec(a.viewpoint_cell, a.target_cell, t_name, t_cls, state_cells))
+            extra.append({"action": k, "case": case, "target_in_action_view": False})
+            continue
         if case == "in_view":
             cands = [int(i) for i in np.flatnonzero(in_view)]
         elif case == "sibling_only":
@@ -121,24 +172,77 @@ def draw_views(
     return views, extra
 
 
+def _resembling_names(
+    objects: Sequence[PlacedObject],
+    in_view: npt.NDArray[np.bool_],
+    resembling: Sequence[Sequence[str]],
+) -> list[tuple[str, str]]:
+    """The ``(name, class)`` targets out of view that an object in view resembles."""
+    idx = [int(i) for i in np.flatnonzero(in_view)]
+    shown = {objects[i].name for i in idx}
+    return sorted({(t, objects[i].cls) for i in idx for t in resembling[i] if t not in shown})
+
+
+def _resembling_actions(
+    vs: VSPomdp,
+    objects: Sequence[PlacedObject],
+    obj_state: npt.NDArray[np.int64],
+    resembling: Sequence[Sequence[str]],
+) -> npt.NDArray[np.int64]:
+    """The actions whose Λ(a) holds an object that a name out of it resembles."""
+    acts = vs.actions
+    if not any(resembling):
+        return np.zeros(0, dtype=np.int64)
+    out = []
+    for k in range(acts.n_actions):
+        in_view = np.isin(obj_state, acts.view_states(k)) & (obj_state >= 0)
+        if _resembling_names(objects, in_view, resembling):
+            out.append(k)
+    return np.asarray(out, dtype=np.int64)
+
+
+def collect_resemblance(
+    seed: int, worlds: int, scenario: str = "office", progress: Progress | None = None
+) -> list[dict[str, Any]]:
+    """The studio's resemblance records (:func:`robot.bullet.resemblance.
+    resemblance_records`) for every name the calibration's worlds give a class."""
+    from robot.bullet.resemblance import resemblance_records
+
+    scen = load_scenario(scenario)
+    built = [
+        build_world(scen, np.random.default_rng(s), knowledge_fraction=0.0)
+        for s in world_seeds(seed, worlds)
+    ]
+    return resemblance_records(class_names(scen, built), CameraConfig(), progress)
+
+
 def collect_records(
     seed: int,
     worlds: int,
     views_per_world: int,
     scenario: str = "office",
     progress: Progress | None = None,
+    pair_records: Sequence[Mapping[str, Any]] = (),
 ) -> list[dict[str, Any]]:
-    """Render and record ``worlds * views_per_world`` views; ``progress(done, total)``."""
+    """Render and record ``worlds * views_per_world`` views; ``progress(done, total)``.
+    ``pair_records`` (:func:`collect_resemblance`) enable the ``resembling`` case."""
+    from pomdp.calibration import studio_pairs
+
     scen = load_scenario(scenario)
     sensing = load_sensing_model()
     total = worlds * views_per_world
+    pairs = studio_pairs(pair_records)
+    names: dict[str, set[str]] = {}
+    for r in pair_records:
+        names.setdefault(str(r["cls"]), set()).update((str(r["target"]), str(r["other"])))
+    by_class = {c: sorted(v) for c, v in names.items()}
     out: list[dict[str, Any]] = []
     for w, wseed in enumerate(world_seeds(seed, worlds)):
         rng = np.random.default_rng(wseed)
         world = build_world(scen, rng, knowledge_fraction=0.0)
         plan = world.floorplan
         vs = VSPomdp(search_grid(plan, plan.opaque), sensing)
-        views, extra = draw_views(world, vs, views_per_world, rng)
+        views, extra = draw_views(world, vs, views_per_world, rng, by_class, pairs)
         done = len(out)
 
         def tick(i: int, _n: int, done: int = done) -> None:
@@ -246,9 +350,11 @@ def fit_and_write(
     train, heldout, held = split_by_world(clean, heldout_fraction)
     if not train:
         raise AspPomdpError("calibrate: no training records (more worlds are needed)")
+    pair_records = meta.get(RESEMBLANCE_KEY) or []
+    meta = {k: v for k, v in meta.items() if k != RESEMBLANCE_KEY}
     meta = {**meta, "heldout_fraction": heldout_fraction, "heldout_worlds": held}
     try:
-        doc = fit_sensing_model(train, heldout, meta)
+        doc = fit_sensing_model(train, heldout, meta, pair_records)
     except ValueError as exc:  # too few views of some kind: the user asked for too few
         raise AspPomdpError(f"{exc}; render more views (--samples, --worlds)") from exc
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -310,8 +416,12 @@ def calibrate(
 
     Returns the fitted document (``load_sensing_model``'s schema)."""
     t0 = time.perf_counter()
-    records = collect_records(seed, worlds, views_per_world, scenario, stderr_progress(quiet))
+    pairs = collect_resemblance(seed, worlds, scenario, stderr_progress(quiet, "studio names"))
+    records = collect_records(
+        seed, worlds, views_per_world, scenario, stderr_progress(quiet), pairs
+    )
     meta = calibration_meta(seed, worlds, views_per_world, scenario, CameraConfig(), records)
+    meta[RESEMBLANCE_KEY] = pairs
     write_records(records_path(out), records, meta)
     doc = fit_and_write(out, records, meta, heldout_fraction, plot)
     if not quiet:
@@ -342,7 +452,9 @@ __all__ = [
     "DEFAULT_VIEWS_PER_WORLD",
     "DEFAULT_WORLDS",
     "calibrate",
+    "class_names",
     "collect_records",
+    "collect_resemblance",
     "draw_views",
     "read_records",
     "refit",

@@ -130,11 +130,14 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
         return ops[operator].p_positive_at(state, distance_m, bearing_deg)
 
     rec = sensing.recogniser
+    res = sensing.resemblance
     return GridSensing(
         view=view,
         p_positive=p_positive,
         regions_shape=regions,
         recogniser=None if rec is None else rec.rates,
+        resemblance=None if res is None else res.p_positive,
+        instance_operators=frozenset(o.name for o in sensing.sp.operators if o.level == "instance"),
     )
 
 

@@ -12,7 +12,8 @@ What is fitted, and how:
   bearing from the camera axis (``bearing_edges_deg``: objects near the image's edge are cut by
   it): the rate of positive outputs, shrunk with ``SHRINK`` pseudo-counts toward the state's
   rate at that distance, itself shrunk toward the state's pooled rate (sparse bins borrow from
-  their neighbours' evidence), and kept off 0 and 1 by half a count. ``tpr`` / ``fpr`` summarise
+  their neighbours' evidence), and kept off 0 and 1 by half a count of the state's views.
+  ``tpr`` / ``fpr`` summarise
   them (target regions / every other region, as calibration met them).
 - **The VS detection model of the whole SP pipeline**: each view's recorded outputs are replayed
   through :class:`pomdp.sp_pomdp.SceneProcessor` with the fitted rates, exactly as a mission runs
@@ -20,6 +21,12 @@ What is fitted, and how:
   ``D`` is the SP declaring a region. ``p(D|d,θ) = p_max·exp(-½((d−μ)/σ)²)·exp(-½(θ/σ_θ)²)`` is
   fitted by Bernoulli maximum likelihood to the views with the target in the scene; ``ε`` is the
   rate of ``D`` in views without it (siblings in view included).
+- **Resemblance** (:func:`fit_resemblance`): per ordered pair of siblings, the share of the
+  other's studio views on which the target's instance matcher said "yes"
+  (:mod:`robot.bullet.resemblance`'s records), and the ``scale`` that turns it into a mission
+  view's rate: ``(k + 0.5) / (Σ x + 1)`` over the training regions holding a sibling that
+  resembles (``x`` = studio rate × the operator's rate on the target there, ``k`` the times
+  it fired), the rate of a Poisson count with half a count's prior.
 - **The recogniser**: per distance bin, the share of visible non-target objects named right
   (``correct``), named as another object (``confused``), and the precision of its names.
 - **Held-out check**: the model fitted on some worlds predicts, on the others, the pipeline's
@@ -49,11 +56,12 @@ from asppomdp.sensing_schema import (
     OperatorDoc,
     RatesDoc,
     RecogniserDoc,
+    ResemblanceDoc,
     SensingDocument,
     SPDoc,
     VSDoc,
 )
-from pomdp.sensing import CameraModel, sp_sensing_from
+from pomdp.sensing import CameraModel, RateTable, Resemblance, sp_sensing_from
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 
 DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
@@ -137,7 +145,10 @@ def fit_rates(
             pooled = (k.sum() + 0.5) / (n.sum() + 1.0)
             by_d = (k.sum(axis=0) + SHRINK * pooled) / (n.sum(axis=0) + SHRINK)
             r = (k + SHRINK * by_d[None, :]) / (n + SHRINK)
-            r = np.clip(r, 0.5 / (n + 1.0 + SHRINK), 1.0 - 0.5 / (n + 1.0 + SHRINK))
+            # Half a count of the state's views keeps a rate off 0 and 1: a bin no view fell
+            # in takes its state's evidence, not a bound of its own empty count.
+            bound = 0.5 / (n.sum() + 1.0)
+            r = np.clip(r, bound, 1.0 - bound)
             rates[state] = [[round(float(v), 4) for v in row] for row in r]
             counts[state] = [[int(v) for v in row] for row in n]
             if state == "target":
@@ -154,6 +165,82 @@ def fit_rates(
             "counts": counts,
         }
     return out
+
+
+def studio_pairs(pair_records: Sequence[Record]) -> dict[str, dict[str, float]]:
+    """``pairs[target][other]``: the share of ``other``'s studio views on which ``target``'s
+    instance matcher said "yes" (4 decimals)."""
+    pairs: dict[str, dict[str, float]] = {}
+    for r in pair_records:
+        n = sum(int(v) for v in r["views"])
+        rate = sum(int(k) for k in r["positives"]) / n if n else 0.0
+        pairs.setdefault(str(r["target"]), {})[str(r["other"])] = round(rate, 4)
+    return pairs
+
+
+def fit_resemblance(
+    pair_records: Sequence[Record],
+    train: Sequence[Record],
+    fitted: Mapping[str, Mapping[str, Any]],
+    edges: Sequence[float] = DISTANCE_EDGES_M,
+    bearing_edges: Sequence[float] = BEARING_EDGES_DEG,
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The ``resemblance`` section (module docstring) and what its scale was fitted on.
+
+    ``pair_records`` are :func:`robot.bullet.resemblance.resemblance_records`' (``target``,
+    ``other``, ``views`` and ``positives`` per reference distance); ``fitted`` is
+    :func:`fit_rates`' output, whose instance-level operator's target rates weigh each
+    exposure."""
+    if not pair_records:
+        raise ValueError("calibration: no resemblance records")
+    pairs = studio_pairs(pair_records)
+    measured = [v for row in pairs.values() for v in row.values()]
+    resembling = sorted(v for v in measured if v > 0)
+    lookup = Resemblance(1.0, len(resembling) / len(measured), tuple(resembling), pairs)
+    ops = [name for name, f in fitted.items() if f.get("level") == "instance"]
+    xs: list[float] = []
+    fired = 0
+    if ops:
+        rates = fitted[ops[0]]["rates"]
+        table = RateTable(
+            tuple(edges),
+            tuple(tuple(tuple(row) for row in rates[s]) for s in REGION_STATES),
+            tuple(bearing_edges),
+        )
+        for rec in train:
+            for reg, th in zip(rec["regions"], _region_bearings(rec)):
+                if reg["state"] != "distractor" or ops[0] not in reg["ops"]:
+                    continue
+                x = max(
+                    (
+                        lookup.p_positive(rec["target"], name, table.rate_at("target", d, th))
+                        for name, d in reg.get("siblings") or []
+                    ),
+                    default=0.0,
+                )
+                if x > 0:
+                    xs.append(x)
+                    fired += bool(reg["ops"][ops[0]])
+    scale = (fired + 0.5) / (sum(xs) + 1.0)
+    if xs:
+        scale = min(scale, 1.0 / max(xs))
+    section = {
+        "method": "share of the other's studio views on which the target's instance matcher "
+        "said yes; scale: Poisson rate with half a count over resembling siblings in the "
+        "training views",
+        "scale": round(min(scale, 1.0), 4),
+        "share": round(lookup.share, 4),
+        "rates": resembling,
+        "pairs": {t: dict(sorted(row.items())) for t, row in sorted(pairs.items())},
+    }
+    report = {
+        "pairs": len(measured),
+        "resembling_pairs": len(resembling),
+        "exposures": len(xs),
+        "expected_at_scale_1": round(sum(xs), 3),
+        "fired": fired,
+    }
+    return section, report
 
 
 def clutter_prior(records: Sequence[Record]) -> npt.NDArray[np.float64]:
@@ -317,7 +404,10 @@ def fit_recogniser(
 
 
 def fit_sensing_model(
-    train: Sequence[Record], heldout: Sequence[Record], meta: Mapping[str, Any]
+    train: Sequence[Record],
+    heldout: Sequence[Record],
+    meta: Mapping[str, Any],
+    pair_records: Sequence[Record] = (),
 ) -> dict[str, Any]:
     """The sensing-model document, built as a :class:`~asppomdp.sensing_schema.SensingDocument`
     (version 2) and dumped.
@@ -378,7 +468,12 @@ def fit_sensing_model(
         "clutter_prior": [[round(float(v), 4) for v in row] for row in p_state],
         **{k: v for k, v in meta.items() if k not in ("camera", "regions", "source")},
     }
-    held = {"heldout": heldout_check(vs, heldout, cfg, p_state)} if heldout else {}
+    optional: dict[str, Any] = {}  # sections given only when fitted (document() drops unset)
+    if pair_records:
+        section, fit["resemblance"] = fit_resemblance(pair_records, train, fitted)
+        optional["resemblance"] = ResemblanceDoc.model_validate(section)
+    if heldout:
+        optional["heldout"] = heldout_check(vs, heldout, cfg, p_state)
     doc = SensingDocument(
         version=2,
         source=str(meta.get("source", "calibrate")),
@@ -389,7 +484,7 @@ def fit_sensing_model(
             {k: v for k, v in recogniser.items() if k != "counts"}
         ),
         fit=fit,
-        **held,
+        **optional,
     )
     return doc.document()
 

@@ -25,6 +25,19 @@ rate at which an object at a distance in bin ``b`` is named right, ``confused[b]
 which it is given the name of a same-class sibling, and ``precision[b]`` the share of names
 given at that distance that were right (the confidence of a recognised object).
 
+The optional **resemblance** is what the instance-level operator makes of a target's
+siblings. Siblings differ by the code of their labels, and two codes drawn from two names can
+be close: the operator, looking for one, then says "yes" to the other from most sides, in
+every view of it. So this is a property of the pair, not of a view. ``pairs[target][other]``
+is the share of ``other``'s studio views on which ``target``'s matcher said "yes"
+(:mod:`robot.bullet.resemblance`); in a mission's view the operator fires on a region holding
+``other`` at ``scale * pairs[target][other] * p_target``, where ``p_target`` is its calibrated
+rate on the target itself at that distance and bearing. A pair the table does not hold (a
+scenario's own names) gets a rate drawn once from its names: with probability ``share`` one of
+``rates``, the measured rates of pairs that resemble, else 0. The grid backend samples this
+(:mod:`robot.grid`); the SP-POMDP, which does not know which sibling a region holds, reasons
+with the calibrated ``distractor`` rates.
+
 The camera's ``height_m`` and ``pitch_deg`` (downwards) place the pinhole that maps cells to
 image regions on the grid backend (defaults: the robot's URDF, 0.485 m and 15°).
 
@@ -43,6 +56,8 @@ from __future__ import annotations
 import bisect
 import json
 import math
+import zlib
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from importlib import resources
@@ -249,6 +264,36 @@ class RecogniserModel:
 
 
 @dataclass(frozen=True)
+class Resemblance:
+    """How often the instance operator, looking for one object, says "yes" to a sibling of
+    its class (module docstring): a property of the pair, the same in every view and world."""
+
+    scale: float
+    share: float
+    rates: tuple[float, ...]
+    pairs: Mapping[str, Mapping[str, float]]
+
+    def studio_rate(self, target: str, other: str) -> float:
+        """The studio's rate for the pair; a pair it did not measure gets one drawn from the
+        measured pairs' distribution by the pair's names (the same draw every time), as the
+        labels themselves are drawn from their names."""
+        row = self.pairs.get(target)
+        if row is not None and other in row:
+            return row[other]
+        if target == other or not self.rates:
+            return 0.0
+        u = zlib.crc32(f"{target}\x00{other}".encode()) / 2.0**32
+        if u >= self.share:
+            return 0.0
+        return self.rates[min(int(u / self.share * len(self.rates)), len(self.rates) - 1)]
+
+    def p_positive(self, target: str, other: str, p_target: float) -> float:
+        """The operator's rate on a region holding ``other`` where it would fire on
+        ``target`` itself at ``p_target``: ``scale * studio_rate * p_target``."""
+        return min(1.0, self.scale * self.studio_rate(target, other) * p_target)
+
+
+@dataclass(frozen=True)
 class SPSensing:
     regions: tuple[int, int]
     operators: tuple[OperatorModel, ...]
@@ -266,6 +311,7 @@ class SensingModel:
     source: str = "parametric-default"
     path: str = ""
     recogniser: RecogniserModel | None = None
+    resemblance: Resemblance | None = None
 
 
 def load_sensing_model(path_or_name: str = DEFAULT_NAME) -> SensingModel:
@@ -316,7 +362,13 @@ def sensing_model_from(doc: SensingDocument, label: str = "") -> SensingModel:
         recogniser = RecogniserModel(
             tuple(r.distance_edges_m), tuple(r.correct), tuple(r.confused), tuple(r.precision)
         )
-    return SensingModel(camera, vs, sp_sensing_from(doc.sp), doc.source, label, recogniser)
+    resemblance = None
+    if doc.resemblance is not None:
+        m = doc.resemblance
+        resemblance = Resemblance(m.scale, m.share, tuple(sorted(m.rates)), m.pairs)
+    return SensingModel(
+        camera, vs, sp_sensing_from(doc.sp), doc.source, label, recogniser, resemblance
+    )
 
 
 def sp_sensing_from(doc: SPDoc) -> SPSensing:

@@ -282,6 +282,9 @@ def record_view(
     states, dists = _label_regions(
         n_regions, obj_region, obj_dist, objects, view.target, view.target_class
     )
+    siblings = [
+        i for i, o in enumerate(objects) if o.cls == view.target_class and o.name != view.target
+    ]
     regions = []
     t_ops = time.perf_counter()
     for r in range(n_regions):
@@ -299,6 +302,11 @@ def record_view(
                 "distance_m": dists[r] if states[r] != "empty" else mean_cells,
                 "n_cells": int(in_r.sum()),
                 "cells_distance_m": mean_cells,
+                # the target's siblings standing in the region: what the instance operator
+                # may mistake for the target (pomdp.calibration.fit_resemblance)
+                "siblings": [
+                    [objects[i].name, _r(obj_dist[i])] for i in siblings if obj_region[i] == r
+                ],
                 "ops": ops,
                 "scores": scores,
             }

@@ -12,7 +12,12 @@ layer builds it from ``pomdp``'s sensing model, since ``robot`` never imports ``
   ``target`` (the target's cell projects there), ``distractor`` (else an object of the target's
   class), ``other`` (else any object) or ``empty``, at the distance and bearing of the nearest
   such object (the mean of the region's cells, when empty). Operator ``o`` on region ``r`` is
-  positive with the calibrated ``p_positive(o, state, distance, bearing)``; the answer is drawn
+  positive with the calibrated ``p_positive(o, state, distance, bearing)``. An instance-level
+  operator looking for a named target, on a region holding its siblings, fires as PyBullet's
+  does on a sibling whose label resembles the target's: with the sensing's ``resemblance`` of
+  each sibling (at its own distance and bearing) besides the ``distractor`` rate, so a sibling
+  that looks like the target is mistaken for it in view after view, and one that does not,
+  never (:mod:`pomdp.sensing`). The answer is drawn
   once per (operator, region) of one view (viewpoint and look-at cell) and repeated if asked
   again, in this scene or a later one from the same view, as one image gives one answer.
 - Non-target objects in view are named by the calibrated recogniser: at distance ``d`` an
@@ -55,13 +60,17 @@ class GridSensing:
     Λ) for a camera at ``viewpoint`` facing ``look_at``.
     ``p_positive(operator, region_state, distance_m, bearing_deg)`` is the operator's positive
     rate;
-    ``recogniser(distance_m)`` gives ``(correct, confused, precision)`` or is ``None``.
+    ``recogniser(distance_m)`` gives ``(correct, confused, precision)`` or is ``None``;
+    ``resemblance(target, other, p_target)`` is an ``instance_operators`` operator's rate on
+    sibling ``other`` where it fires on ``target`` at ``p_target``, or is ``None``.
     """
 
     view: ViewFn
     p_positive: Callable[[str, str, float, float], float]
     regions_shape: tuple[int, int] = (3, 3)
     recogniser: Callable[[float], tuple[float, float, float]] | None = None
+    resemblance: Callable[[str, str, float], float] | None = None
+    instance_operators: frozenset[str] = frozenset()
 
 
 class GridNavigation:
@@ -123,8 +132,11 @@ class GridScene:
         self._in_view, self._p, self._regions = s.view(viewpoint, look_at)
         # one view, one image: the same view again gives the same answers and names
         memo = backend.view_memo.setdefault((viewpoint, look_at), {})
-        self._answers: dict[tuple[str, int, str], OperatorResult] = memo.setdefault("ops", {})
+        self._answers: dict[tuple[str, int, str, str | None], OperatorResult] = memo.setdefault(
+            "ops", {}
+        )
         self._states: dict[str, list[tuple[str, float, float]]] = {}
+        self._siblings: dict[str, list[list[tuple[str, float, float]]]] = {}
         if "seen" not in memo:
             memo["seen"] = self._recognise()
         self._seen: list[SeenObject] = memo["seen"]
@@ -156,6 +168,7 @@ class GridScene:
         n = self.regions_shape[0] * self.regions_shape[1]
         rank = {"target": 0, "distractor": 1, "other": 2}
         best: list[tuple[int, float, float]] = [(3, math.inf, 0.0)] * n
+        siblings: list[list[tuple[str, float, float]]] = [[] for _ in range(n)]
         target = self._b.world.target
         seen = [o for o in self._b.world.objects if self._in_view[o.cell]]
         dist, bearing = self._place([o.cell for o in seen])
@@ -168,6 +181,8 @@ class GridScene:
                 kind = "other"
             r = int(self._regions[o.cell])
             best[r] = min(best[r], (rank[kind], float(d), float(th)))
+            if kind == "distractor":
+                siblings[r].append((o.name, float(d), float(th)))
         cells = np.argwhere(self._in_view)
         regs = self._regions[cells[:, 0], cells[:, 1]]
         cell_dist, cell_bearing = self._place(cells)
@@ -180,16 +195,29 @@ class GridScene:
                 th = float(cell_bearing[mine].mean()) if mine.any() else 0.0
             out.append((names[k], d, th))
         self._states[target_class] = out
+        self._siblings[target_class] = siblings
         return out
 
     def apply(
         self, operator: str, region: int, target_class: str, target_name: str | None = None
     ) -> OperatorResult:
-        key = (operator, region, target_class)
+        key = (operator, region, target_class, target_name)
         if key in self._answers:
             return self._answers[key]
         state, d, th = self.region_states(target_class)[region]
-        p = float(self._b.sensing.p_positive(operator, state, d, th))
+        s = self._b.sensing
+        p = float(s.p_positive(operator, state, d, th))
+        if (
+            state == "distractor"
+            and target_name is not None
+            and s.resemblance is not None
+            and operator in s.instance_operators
+        ):
+            miss = 1.0 - p
+            for name, d_o, th_o in self._siblings[target_class][region]:
+                p_target = float(s.p_positive(operator, "target", d_o, th_o))
+                miss *= 1.0 - s.resemblance(target_name, name, p_target)
+            p = 1.0 - miss
         detected = bool(self._b.rng.random() < p)
         score = float(np.clip(p if detected else 1.0 - p, 0.0, 1.0))
         self._answers[key] = OperatorResult(detected, score)
