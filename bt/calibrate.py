@@ -202,7 +202,11 @@ def _resembling_actions(
 
 
 def collect_resemblance(
-    seed: int, worlds: int, scenario: str = "office", progress: Progress | None = None
+    seed: int,
+    worlds: int,
+    scenario: str = "office",
+    progress: Progress | None = None,
+    jobs: int = 1,
 ) -> list[dict[str, Any]]:
     """The studio's resemblance records (:func:`robot.bullet.resemblance.
     resemblance_records`) for every name the calibration's worlds give a class."""
@@ -213,7 +217,7 @@ def collect_resemblance(
         build_world(scen, np.random.default_rng(s), knowledge_fraction=0.0)
         for s in world_seeds(seed, worlds)
     ]
-    return resemblance_records(class_names(scen, built), CameraConfig(), progress)
+    return resemblance_records(class_names(scen, built), CameraConfig(), progress, jobs)
 
 
 def collect_records(
@@ -411,17 +415,25 @@ def calibrate(
     plot: bool = True,
     quiet: bool = False,
     scenario: str = "office",
+    jobs: int = 1,
+    resemblance: bool = True,
 ) -> dict[str, Any]:
-    """Render, record and fit; write ``out`` (JSON, indent 1), its PNG and its records JSONL.
+    """Render, record and fit; write ``out`` (JSON, indent 1), its PNG and its records JSONL;
+    with ``resemblance``, the studio's sibling resemblance first (:func:`collect_resemblance`,
+    ``jobs`` processes), carried in the records' meta line.
 
     Returns the fitted document (``load_sensing_model``'s schema)."""
     t0 = time.perf_counter()
-    pairs = collect_resemblance(seed, worlds, scenario, stderr_progress(quiet, "studio names"))
+    pairs: list[dict[str, Any]] = []
+    if resemblance:
+        studio = stderr_progress(quiet, "studio names")
+        pairs = collect_resemblance(seed, worlds, scenario, studio, jobs)
     records = collect_records(
         seed, worlds, views_per_world, scenario, stderr_progress(quiet), pairs
     )
     meta = calibration_meta(seed, worlds, views_per_world, scenario, CameraConfig(), records)
-    meta[RESEMBLANCE_KEY] = pairs
+    if pairs:
+        meta[RESEMBLANCE_KEY] = pairs
     write_records(records_path(out), records, meta)
     doc = fit_and_write(out, records, meta, heldout_fraction, plot)
     if not quiet:

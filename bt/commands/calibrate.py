@@ -43,6 +43,19 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="refit from a saved .records.jsonl without rendering",
     )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        metavar="N",
+        help="worker processes for the studio's resemblance renders (default 1; same file)",
+    )
+    p.add_argument(
+        "--no-resemblance",
+        action="store_true",
+        help="skip the studio's sibling resemblance (the model then has no resemblance "
+        "section, and the grid backend's instance operator treats every sibling alike)",
+    )
     p.add_argument("--no-plot", action="store_true", help="do not write the PNG plot")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -64,6 +77,8 @@ def check_args(args: argparse.Namespace) -> None:
         if not args.records.is_file():
             raise AspPomdpError(f"--records: no such file: {args.records}")
         return
+    if args.jobs < 1:
+        raise AspPomdpError(f"--jobs: need at least 1, got {args.jobs}")
     if args.worlds is not None and args.worlds < 2:
         raise AspPomdpError(f"--worlds: need at least 2 (one is held out), got {args.worlds}")
     if args.samples is not None and args.samples < MIN_SAMPLES:
@@ -89,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
             views_per_world=views_per_world(args.samples, worlds, DEFAULT_VIEWS_PER_WORLD),
             plot=not args.no_plot,
             quiet=False,
+            jobs=args.jobs,
+            resemblance=not args.no_resemblance,
         )
     summary = {k: v for k, v in doc.items() if k in ("version", "source", "camera", "vs", "sp")}
     summary["out"] = str(args.out)

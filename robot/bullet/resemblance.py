@@ -17,6 +17,7 @@ into the sensing model's ``resemblance`` section.
 
 from __future__ import annotations
 
+import multiprocessing
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -27,54 +28,71 @@ from robot.bullet.studio import INSTANCE_DISTANCES_M, _studio, instance_model, i
 from robot.vision.appearance import to_hsv
 from robot.vision.instances import InstanceConfig, class_blobs, match_blobs
 
-RESEMBLANCE_THRESHOLD = 0.5  # the operator's "detected" (its score's threshold)
+THRESHOLD = 0.5  # the operator's "detected" (its score's threshold)
 
 
 def resemblance_records(
     names_by_class: Mapping[str, Sequence[str]],
     camera: CameraConfig | None = None,
     progress: Callable[[int, int], None] | None = None,
+    jobs: int = 1,
 ) -> list[dict[str, Any]]:
     """One record per ordered pair of distinct names of a class: ``target``, ``other``,
     ``cls``, and per reference distance the views of ``other`` and those the target's
-    matcher said "detected" on (``distances_m``, ``views``, ``positives``)."""
+    matcher said "detected" on (``distances_m``, ``views``, ``positives``). ``jobs`` worker
+    processes share the classes (the records are the same whatever their number)."""
     cam = camera or CameraConfig()
-    cfg = InstanceConfig()
-    total = sum(len(v) for v in names_by_class.values())
+    tasks = [(cls, sorted(set(names)), cam) for cls, names in sorted(names_by_class.items())]
+    total = sum(len(names) for _, names, _ in tasks)
     done = 0
     out: list[dict[str, Any]] = []
-    for cls, names in sorted(names_by_class.items()):
-        names = sorted(set(names))
-        models = {n: instance_model(n, cls, cam) for n in names}
-        hist = next(iter(models.values())).hist if models else None
-        for other in names:
-            views = instance_views(_studio(cam), other, cls)
-            per_view = len(views) // len(INSTANCE_DISTANCES_M)
-            hits: dict[str, list[int]] = {t: [0] * len(INSTANCE_DISTANCES_M) for t in names}
-            for i, view in enumerate(views):
-                hsv = to_hsv(view.rgb)
-                grey = np.ascontiguousarray(hsv[..., 2])
-                assert hist is not None
-                blobs = class_blobs(hsv, view.depth_m, hist, cfg)
-                for t in names:
-                    if t != other:
-                        score = match_blobs(grey, blobs, models[t], cfg)
-                        hits[t][i // per_view] += score >= RESEMBLANCE_THRESHOLD
-            for t in names:
-                if t != other:
-                    out.append({
-                        "target": t,
-                        "other": other,
-                        "cls": cls,
-                        "distances_m": list(INSTANCE_DISTANCES_M),
-                        "views": [per_view] * len(INSTANCE_DISTANCES_M),
-                        "positives": hits[t],
-                    })  # fmt: skip
-            done += 1
-            if progress is not None:
-                progress(done, total)
+
+    def take(records: list[dict[str, Any]], n_names: int) -> None:
+        nonlocal done
+        out.extend(records)
+        done += n_names
+        if progress is not None:
+            progress(done, total)
+
+    if jobs <= 1:
+        for task in tasks:
+            take(_class_records(task), len(task[1]))
+    else:
+        ctx = multiprocessing.get_context("spawn")  # PyBullet clients do not survive a fork
+        with ctx.Pool(min(jobs, len(tasks))) as pool:
+            for task, records in zip(tasks, pool.imap(_class_records, tasks)):
+                take(records, len(task[1]))
     out.sort(key=lambda r: (r["cls"], r["target"], r["other"]))
     return out
 
 
-__all__ = ["RESEMBLANCE_THRESHOLD", "resemblance_records"]
+def _class_records(task: tuple[str, list[str], CameraConfig]) -> list[dict[str, Any]]:
+    """:func:`resemblance_records` of one class: each name's views rendered once, matched
+    against every other name's model."""
+    cls, names, cam = task
+    cfg = InstanceConfig()
+    models = {n: instance_model(n, cls, cam) for n in names}
+    out: list[dict[str, Any]] = []
+    for other in names:
+        views = instance_views(_studio(cam), other, cls)
+        per_view = len(views) // len(INSTANCE_DISTANCES_M)
+        hits = {t: [0] * len(INSTANCE_DISTANCES_M) for t in names if t != other}
+        for i, view in enumerate(views):
+            hsv = to_hsv(view.rgb)
+            grey = np.ascontiguousarray(hsv[..., 2])
+            blobs = class_blobs(hsv, view.depth_m, models[other].hist, cfg)
+            for t, counts in hits.items():
+                counts[i // per_view] += match_blobs(grey, blobs, models[t], cfg) >= THRESHOLD
+        for t, counts in hits.items():
+            out.append({
+                "target": t,
+                "other": other,
+                "cls": cls,
+                "distances_m": list(INSTANCE_DISTANCES_M),
+                "views": [per_view] * len(INSTANCE_DISTANCES_M),
+                "positives": counts,
+            })  # fmt: skip
+    return out
+
+
+__all__ = ["THRESHOLD", "resemblance_records"]

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from bt.calibrate import (
+    class_names,
     collect_records,
     draw_views,
     read_records,
@@ -65,6 +66,37 @@ def test_views_come_from_the_action_set_deterministically():
     assert 0.35 < cases["in_view"] / 200 < 0.65 and cases["sibling_only"] > 15
 
 
+def test_class_names_hold_each_class_objects_and_its_absent_targets_name():
+    """The studio measures every name a calibration world can search for: the objects', and
+    the name an absent target of the class is given (one past the class's objects)."""
+    world, _ = _office(1)
+    names = class_names(load_scenario("office"), [world])
+    assert names["camera"] == ["camera1", "camera2", "camera3", "camera4", "camera5", "camera6"]
+    assert set(names) == set(load_scenario("office").hierarchy.primary)
+
+
+def test_resembling_views_search_for_a_name_an_object_in_view_resembles():
+    """The ``resembling`` case looks for a name (here an absent one) that an object standing
+    in Λ(a) resembles, from an action whose view does not hold it; without resemblance
+    there is no such case."""
+    world, vs = _office(1)
+    names = class_names(load_scenario("office"), [world])
+    pairs = {"camera6": {"camera1": 0.5}, "laptop2": {"laptop4": 0.25}}  # target -> other
+    views, extra = draw_views(world, vs, 300, np.random.default_rng(5), names, pairs)
+    mine = [(v, e) for v, e in zip(views, extra) if e["case"] == "resembling"]
+    assert 20 < len(mine) < 75  # 15% of 300
+    where = {o.name: o.cell for o in world.objects}
+    for v, e in mine:
+        assert v.target in ("camera6", "laptop2") and not e["target_in_action_view"]
+        other = {"camera6": "camera1", "laptop2": "laptop4"}[v.target]
+        in_view = set(map(int, vs.actions.view_states(e["action"])))
+        assert int(vs.grid.state_of_cell[where[other]]) in in_view
+        if v.target in where:
+            assert int(vs.grid.state_of_cell[where[v.target]]) not in in_view
+    _, plain = draw_views(world, vs, 300, np.random.default_rng(5))
+    assert not any(e["case"] == "resembling" for e in plain)
+
+
 def test_split_holds_out_the_last_worlds():
     """The last quarter of the worlds (at least one) is held out, whole."""
     recs = [{"world": w, "view": i} for w in range(8) for i in range(3)]
@@ -99,7 +131,8 @@ def test_cli_writes_json_png_records_and_refits(tmp_path, capsys):
     """``calibrate --json`` writes the model, its PNG and its records; the same seed gives the
     same JSON; ``--records`` refits to the same document without rendering."""
     a, b, c = tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json"
-    args = ["calibrate", "--samples", "60", "--worlds", "2", "--seed", "1", "--json"]
+    args = ["calibrate", "--samples", "60", "--worlds", "2", "--seed", "1", "--json",
+            "--no-resemblance"]  # fmt: skip
     assert main([*args, "--out", str(a)]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["out"] == str(a)
@@ -159,5 +192,5 @@ def test_the_shipped_model_is_the_fit_of_its_records(tmp_path):
     shipped = json.loads(
         resources.files("pomdp").joinpath("data", "sensing_default.json").read_text()
     )
-    for key in ("camera", "vs", "sp", "recogniser"):
+    for key in ("camera", "vs", "sp", "recogniser", "resemblance"):
         assert doc[key] == shipped[key], key

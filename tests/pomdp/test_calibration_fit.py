@@ -122,15 +122,6 @@ def test_document_is_the_schema_dumped_in_its_order(fitted):
     assert validate_sensing_document(json.loads(json.dumps(doc))).document() == doc
 
 
-@pytest.mark.xfail(
-    reason="measured false: fit_rates clips each bin at half a count of that bin's own views "
-    "(0.5 / (n + 1 + SHRINK)), so a bin no view fell in gets 0.1 and a bin of 50 views 0.009, "
-    "whatever the state's other views say; in the shipped model (pomdp/data/sensing_default."
-    "json) colour and features never fired on the 980 other-class and 6,170 empty regions of "
-    "its 900 training views, nor features on the 491 regions holding a sibling, and the grid "
-    "samples 0.01% to 10% there (docs/EXPERIMENTS.md, the grid against PyBullet)",
-    strict=True,
-)
 def test_a_bin_without_views_borrows_its_states_rate():
     """'Sparse bins borrow from their neighbours' evidence' (the module's docstring): an
     operator that never fired on thousands of empty regions is not given a 10% false-positive
@@ -152,3 +143,39 @@ def test_a_bin_without_views_borrows_its_states_rate():
     assert counts[0, 1] == 0 and counts[0, 0] > 1000  # 1.0-1.5 m: no view; 0-1 m: many
     assert empty[0, 0] < 0.001  # where thousands of views never saw it fire
     assert empty[0, 1] < 0.01  # and where none looked, its state's evidence decides
+
+
+def _pair(target, other, positives, views=12):
+    return {"target": target, "other": other, "cls": "camera", "distances_m": [1.0, 1.6, 2.2],
+            "views": [views] * 3, "positives": positives}  # fmt: skip
+
+
+def test_resemblance_is_the_studio_rate_scaled_to_what_mission_views_saw():
+    """The section holds each pair's studio rate, the share and rates of resembling pairs,
+    and a scale fitted from the training regions that hold a resembling sibling: where the
+    instance operator fired on a fifth of them, scale x studio rate x its rate on the target
+    comes out near a fifth."""
+    from pomdp.calibration import fit_rates, fit_resemblance
+
+    rng = np.random.default_rng(3)
+    train = []
+    for v in range(600):
+        target = {"state": "target", "distance_m": 1.5, "n_cells": 2, "cells_distance_m": 1.5,
+                  "ops": {"features": True}}  # fmt: skip
+        sib = {"state": "distractor", "distance_m": 1.5, "n_cells": 2, "cells_distance_m": 1.5,
+               "siblings": [["camera1" if v % 2 else "camera2", 1.5]],
+               "ops": {"features": bool(v % 2 and rng.random() < 0.2)}}  # fmt: skip
+        train.append({"view": v, "target": "camera6", "target_region": 0,
+                      "target_bearing_deg": 0.0, "regions": [target, sib]})  # fmt: skip
+    fitted = fit_rates(train)
+    fitted["features"]["level"] = "instance"
+    pairs = [_pair("camera6", "camera1", [6, 6, 8]), _pair("camera6", "camera2", [0, 0, 0]),
+             _pair("camera1", "camera6", [1, 0, 0]), _pair("camera2", "camera6", [0, 0, 0])]  # fmt: skip
+    section, report = fit_resemblance(pairs, train, fitted)
+    assert section["pairs"]["camera6"] == {"camera1": 0.5556, "camera2": 0.0}
+    assert section["share"] == 0.5 and section["rates"] == [0.0278, 0.5556]
+    assert report["exposures"] == 300  # only camera1 resembles camera6
+    fired = sum(r["regions"][1]["ops"]["features"] for r in train)
+    assert report["fired"] == fired
+    p_target = np.array(fitted["features"]["rates"]["target"]).max()
+    assert section["scale"] * 0.5556 * p_target == pytest.approx(fired / 300, abs=0.01)

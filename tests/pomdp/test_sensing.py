@@ -125,7 +125,36 @@ def _v2_doc():
         "confused": [0.05, 0.1],
         "precision": [0.95, 0.7],
     }
+    doc["resemblance"] = {
+        "scale": 0.5,
+        "share": 0.25,
+        "rates": [0.5, 0.1],
+        "pairs": {"camera6": {"camera1": 0.5, "camera2": 0.0}},
+    }
     return doc
+
+
+def test_resemblance_reads_the_studio_table_and_draws_unmeasured_pairs_from_its_names(tmp_path):
+    """A measured pair has its studio rate (scaled by the operator's rate on the target); a pair
+    the table does not hold gets a rate drawn from its names: the same every time, and over
+    many pairs, a share ``share`` resembling, at the measured rates."""
+    p = tmp_path / "v2.json"
+    p.write_text(json.dumps(_v2_doc()))
+    res = load_sensing_model(str(p)).resemblance
+    assert res is not None and res.rates == (0.1, 0.5)
+    assert res.studio_rate("camera6", "camera1") == 0.5
+    assert res.studio_rate("camera6", "camera2") == 0.0
+    assert res.p_positive("camera6", "camera1", 0.8) == pytest.approx(0.5 * 0.5 * 0.8)
+    drawn = [res.studio_rate(f"mug{i}", f"mug{i + 1}") for i in range(20000)]
+    assert drawn == [res.studio_rate(f"mug{i}", f"mug{i + 1}") for i in range(20000)]
+    assert set(drawn) == {0.0, 0.1, 0.5}
+    assert np.mean([r > 0 for r in drawn]) == pytest.approx(0.25, abs=0.01)
+    assert res.studio_rate("mug1", "mug1") == 0.0
+    assert load_sensing_model(str(tmp_path / "v2.json")).resemblance == res
+    doc = _v2_doc()
+    del doc["resemblance"]
+    p.write_text(json.dumps(doc))
+    assert load_sensing_model(str(p)).resemblance is None
 
 
 def test_version_2_rates_by_region_state_and_distance(tmp_path):
@@ -189,6 +218,9 @@ def test_camera_regions_follow_the_pitched_pinhole():
          "less than or equal to 1, got 1.5"),
         ("recogniser.correct", [0.8, 1.01], "recogniser.correct[1]", "less than or equal to 1"),
         ("recogniser.confused", [0.1], "recogniser.confused", "expected 2 probabilities"),
+        ("resemblance.pairs.camera6.camera1", 1.5, "resemblance.pairs.camera6.camera1",
+         "less than or equal to 1"),
+        ("resemblance.scale", "high", "resemblance.scale", "number"),
     ],
 )  # fmt: skip
 def test_errors_name_the_file_and_the_exact_key(tmp_path, path, value, key, says):

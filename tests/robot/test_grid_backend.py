@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 
 import numpy as np
@@ -10,7 +11,7 @@ import pytest
 from bt.runner import grid_sensing
 from pomdp.sensing import load_sensing_model
 from robot.generator import build_world
-from robot.grid import GridBackend
+from robot.grid import GridBackend, GridScene
 from robot.scenario import load_scenario
 
 
@@ -135,3 +136,61 @@ def test_object_room_is_the_worlds_truth_and_none_for_an_absent_object():
     some = world.objects[0]
     assert backend.object_room(some.name) == some.room
     assert backend.object_room(world.target.name) is None
+
+
+def _sibling_view(backend):
+    """A view from a free cell two or three cells from a sibling of the target, facing it,
+    whose region holding the sibling is a distractor region; with the sibling's name."""
+    world = backend.world
+    plan = world.floorplan
+    cls = world.target.cls
+    for sib in (o for o in world.objects if o.cls == cls and o.name != world.target.name):
+        r0, c0 = sib.cell
+        for dr, dc in itertools.product(range(-3, 4), repeat=2):
+            vp = (r0 + dr, c0 + dc)
+            inside = 0 <= vp[0] < plan.shape[0] and 0 <= vp[1] < plan.shape[1]
+            if not (2 <= abs(dr) + abs(dc) <= 3 and inside and plan.passable[vp]):
+                continue
+            scene = GridScene(backend, vp, sib.cell)
+            region = int(scene.region_of_cells(np.array([sib.cell]))[0])
+            if region >= 0 and scene.region_states(cls)[region][0] == "distractor":
+                return vp, sib, region
+    raise AssertionError("no view of a sibling")
+
+
+def test_the_instance_operator_mistakes_a_resembling_sibling_view_after_view(office_backend):
+    """Looking for the target by name, ``features`` fires on a region holding a sibling that
+    resembles it at the resemblance's rate, in image after image; on one that does not, at
+    the calibrated distractor rate only. Class-level ``colour`` is not affected."""
+    backend, _ = office_backend
+    vp, sib, region = _sibling_view(backend)
+    target, cls = backend.world.target.name, backend.world.target.cls
+    plain = backend.sensing
+    seen = []
+
+    def resemblance(t, other, p_target):
+        seen.append((t, other))
+        return 0.8 * p_target if other == sib.name else 0.0
+
+    def rate(sensing, op):
+        backend.sensing = sensing
+        hits = 0
+        for _ in range(1500):
+            backend.view_memo.clear()
+            hits += GridScene(backend, vp, sib.cell).apply(op, region, cls, target).detected
+        return hits / 1500
+
+    scene = GridScene(backend, vp, sib.cell)
+    _, d, th = scene.region_states(cls)[region]
+    p_dis = plain.p_positive("features", "distractor", d, th)
+    p_tgt = plain.p_positive("features", "target", d, th)
+    assert rate(plain, "features") == pytest.approx(p_dis, abs=0.02)  # no resemblance known
+    alike = dataclasses.replace(
+        plain, resemblance=resemblance, instance_operators=frozenset({"features"})
+    )
+    expected = 1 - (1 - p_dis) * (1 - 0.8 * p_tgt)
+    assert p_tgt > 0.3 and rate(alike, "features") == pytest.approx(expected, abs=0.04)
+    assert (target, sib.name) in seen
+    assert rate(alike, "colour") == pytest.approx(rate(plain, "colour"), abs=0.04)
+    unlike = dataclasses.replace(alike, resemblance=lambda t, o, p: 0.0)
+    assert rate(unlike, "features") == pytest.approx(p_dis, abs=0.02)
