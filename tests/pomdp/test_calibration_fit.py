@@ -169,8 +169,12 @@ def test_resemblance_is_the_studio_rate_scaled_to_what_mission_views_saw():
                       "target_bearing_deg": 0.0, "regions": [target, sib]})  # fmt: skip
     fitted = fit_rates(train)
     fitted["features"]["level"] = "instance"
-    pairs = [_pair("camera6", "camera1", [6, 6, 8]), _pair("camera6", "camera2", [0, 0, 0]),
-             _pair("camera1", "camera6", [1, 0, 0]), _pair("camera2", "camera6", [0, 0, 0])]  # fmt: skip
+    pairs = [
+        _pair("camera6", "camera1", [6, 6, 8]),
+        _pair("camera6", "camera2", [0, 0, 0]),
+        _pair("camera1", "camera6", [1, 0, 0]),
+        _pair("camera2", "camera6", [0, 0, 0]),
+    ]
     section, report = fit_resemblance(pairs, train, fitted)
     assert section["pairs"]["camera6"] == {"camera1": 0.5556, "camera2": 0.0}
     assert section["share"] == 0.5 and section["rates"] == [0.0278, 0.5556]
