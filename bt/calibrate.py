@@ -34,6 +34,7 @@ from scipy import sparse
 
 from asppomdp.errors import AspPomdpError
 from bt.mission import search_grid
+from pomdp.calibration import RESEMBLING_CASE
 from pomdp.sensing import load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
 from robot.bullet.camera import CameraConfig
@@ -134,7 +135,7 @@ def draw_views(
     )
     eligible = _eligible_actions(vs, obj_state, [o.cls for o in objects])
     resembling = _resembling(objects, names or {}, pairs or {})
-    eligible["resembling"] = _resembling_actions(vs, objects, obj_state, resembling)
+    eligible[RESEMBLING_CASE] = _resembling_actions(vs, objects, obj_state, resembling)
     views, extra = [], []
     for _ in range(n_views):
         u = float(rng.random())
@@ -144,13 +145,13 @@ def draw_views(
         elif u < P_TARGET_IN_VIEW + P_SIBLING_ONLY:
             case = "sibling_only"
         elif u < P_TARGET_IN_VIEW + P_SIBLING_ONLY + P_RESEMBLING:
-            case = "resembling"
+            case = RESEMBLING_CASE
         if eligible[case].size == 0:
             case = "any"
         k = int(eligible[case][int(rng.integers(eligible[case].size))])
         a = acts.action(k)
         in_view = np.isin(obj_state, acts.view_states(k)) & (obj_state >= 0)
-        if case == "resembling":
+        if case == RESEMBLING_CASE:
             named = _resembling_names(objects, in_view, resembling)
             t_name, t_cls = named[int(rng.integers(len(named)))]
             views.append(ViewSpec(a.viewpoint_cell, a.target_cell, t_name, t_cls, state_cells))

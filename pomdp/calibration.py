@@ -68,6 +68,7 @@ DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
 BEARING_EDGES_DEG = (0.0, 10.0, 20.0, 180.0)
 RECOGNISER_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
 SHRINK = 4.0
+RESEMBLING_CASE = "resembling"  # bt.calibrate's case of views drawn to meet a resembling sibling
 SCENE_PRIOR_IN = 0.5
 OPERATOR_COST_UNITS = {"colour": 0.05, "shape": 0.10, "features": 0.20}
 OPERATOR_LEVELS = {"colour": "class", "shape": "class", "features": "instance"}
@@ -414,9 +415,18 @@ def fit_sensing_model(
 
     ``meta`` carries ``camera`` (the :class:`~asppomdp.sensing_schema.CameraDoc` fields),
     ``regions`` ``[rows, cols]``, ``source`` and anything else to report under ``fit``.
+
+    Views drawn to meet a resembling sibling (case ``resembling``, :mod:`bt.calibrate`) are
+    many more than a mission meets: they fit the resemblance's scale only, and everything
+    else is fitted on the other views.
     """
     if not train:
         raise ValueError("calibration: no training records")
+    all_train = train
+    train = [r for r in all_train if r.get("case") != RESEMBLING_CASE]
+    heldout = [r for r in heldout if r.get("case") != RESEMBLING_CASE]
+    if not train:
+        raise ValueError("calibration: no training records besides resembling views")
     regions = tuple(int(x) for x in meta.get("regions", (3, 3)))
     assert len(regions) == 2
     fitted = fit_rates(train)
@@ -459,6 +469,7 @@ def fit_sensing_model(
         "method": "operator rates by region state and distance (shrunk counts); VS curve by "
         "Bernoulli maximum likelihood (scipy L-BFGS-B) on SP-pipeline replays",
         "train_views": len(train),
+        "resembling_views": len(all_train) - len(train),
         "heldout_views": len(heldout),
         "neg_log_likelihood": fit_vs["neg_log_likelihood"],
         "pipeline": _pipeline_summary(outcomes),
@@ -470,7 +481,7 @@ def fit_sensing_model(
     }
     optional: dict[str, Any] = {}  # sections given only when fitted (document() drops unset)
     if pair_records:
-        section, fit["resemblance"] = fit_resemblance(pair_records, train, fitted)
+        section, fit["resemblance"] = fit_resemblance(pair_records, all_train, fitted)
         optional["resemblance"] = ResemblanceDoc.model_validate(section)
     if heldout:
         optional["heldout"] = heldout_check(vs, heldout, cfg, p_state)
