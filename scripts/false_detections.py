@@ -7,9 +7,11 @@ Runs the ``h3-absent`` trials of one point (default ``exact/absent``: the target
 in the world, Bayes over cells and absence) on one backend and counts, per trial, the looks
 whose scene said "detected": every one is false, as the target is not there. Prints JSON: per
 trial the outcome, looks, false detections and the mean change in the log-odds of absence over
-the looks that said "not here"; and the totals. Whether false detections are spread over many
-trials or gathered in a few (a sibling that looks like the target from every side) is what
-decides whether a run of them ends in a claim; docs/EXPERIMENTS.md compares the two backends.
+the looks that said "not here", and what each false detection's region held (a sibling, by
+name, other objects, or nothing; by cell projection, as calibration labels regions); and the
+totals. Whether false detections are spread over many trials or gathered in a few (a sibling
+that looks like the target from every side) is what decides whether a run of them ends in a
+claim; docs/EXPERIMENTS.md compares the two backends.
 """
 
 from __future__ import annotations
@@ -21,6 +23,8 @@ import math
 import sys
 from collections import Counter
 from typing import Any
+
+import numpy as np
 
 from asppomdp.errors import ScenarioError
 from bt.experiments import EXPERIMENTS
@@ -41,8 +45,10 @@ class LookLog:
     after its update (the one of the tick the look's update ran in: the prior is merged on
     the first tick, and only a look's update moves p(absent) in H3, whose KB is fixed)."""
 
-    def __init__(self, mission: Mission) -> None:
+    def __init__(self, mission: Mission, world: Any) -> None:
         self.mission = mission
+        self.world = world
+        self.declared: list[str] = []  # per false detection, what its region holds
         self.before = mission.p_absent
         self.looks: list[tuple[bool, float, float]] = []
 
@@ -53,12 +59,36 @@ class LookLog:
         assert mission.scene is not None
         detected = mission.scene.observation(mission.config.sharpen).detected
         self.looks.append((bool(detected), self.before, mission.p_absent))
+        if detected:
+            region, _ = mission.scene.sp.result()
+            self.declared.append(self.truth(region))
+
+    def truth(self, region: int | None) -> str:
+        """What the declared region holds, labelled by cell projection as calibration labels
+        regions: ``sibling:<name>`` (the nearest of the target's class), ``other`` or
+        ``empty``."""
+        world = self.world
+        here = [
+            o
+            for o, r in zip(world.objects, self.scene_regions(world))
+            if region is not None and int(r) == region
+        ]
+        cls = world.target.cls
+        sibs = sorted(o.name for o in here if o.cls == cls)
+        if sibs:
+            return f"sibling:{sibs[0]}"
+        return "other" if here else "empty"
+
+    def scene_regions(self, world: Any) -> Any:
+        assert self.mission.scene is not None
+        cells = np.array([o.cell for o in world.objects], dtype=np.int64).reshape(-1, 2)
+        return self.mission.scene.scene.region_of_cells(cells)
 
 
 def trial(spec: Any) -> dict[str, Any]:
     """One trial of ``spec`` (on its own backend), with its looks counted."""
     run = build_run(load_scenario(spec.scenario), run_options(spec))
-    log = LookLog(run.mission)
+    log = LookLog(run.mission, run.world)
     run.mission.hooks = (*run.mission.hooks, log)
     run.tree.add_pre_tick_handler(log.before_tick)
     doc = run_mission(run)
@@ -69,6 +99,7 @@ def trial(spec: Any) -> dict[str, Any]:
         "outcome": doc["outcome"],
         "looks": len(log.looks),
         "false_detections": sum(det for det, _, _ in log.looks),
+        "declared": log.declared,
         "absence_log_odds_per_negative": (
             round(sum(negatives) / len(negatives), 5) if negatives else None
         ),
@@ -110,6 +141,9 @@ def main(argv: list[str] | None = None) -> int:
             sorted(Counter(r["false_detections"] for r in rows).items())
         ),
         "outcomes": dict(Counter(r["outcome"] for r in rows)),
+        "declared_regions": dict(
+            sorted(Counter(d.split(":")[0] for r in rows for d in r["declared"]).items())
+        ),
         "rows": rows,
     }
     print(json.dumps(doc, indent=1))

@@ -69,9 +69,9 @@ def test_a_revision_takes_the_refresh_branch_on_the_next_step():
     """When a step told the KB something (objects seen, an answer), the next step's "KB
     unchanged?" fails and the tree re-queries, regenerates and re-merges before it asks and
     selects; a step after one that told nothing leaves the branch untouched (the office, seed
-    1). Statuses persist across ticks, so each step is judged on the tick it starts: the tick
+    2). Statuses persist across ticks, so each step is judged on the tick it starts: the tick
     that visits "Select VS action"."""
-    run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=1))
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=2))
     root = run.tree.root
     snapshot = py_trees.visitors.SnapshotVisitor()
     run.tree.visitors.append(snapshot)

@@ -52,9 +52,9 @@ def test_lookahead_values_of_terminal_actions_are_their_rewards():
 def test_target_in_scene_is_declared():
     """With the target in region 2 and operators drawn from the model's own rates (region 2
     holds the target, the others other objects or nothing, all at 2 m, one answer per pair),
-    the controller declares region 2 whenever feature matching fired there, and hardly ever
-    declares another region. (The shipped model's feature matching fires on about half the
-    targets at 2 m: more hits than that would need evidence the sensor does not give.)"""
+    the controller declares region 2 whenever an operator fired there, and hardly ever
+    declares another region. (Which operator it relies on is the model's: the shipped one's
+    colour almost never fires on other objects or nothing, so a colour hit often suffices.)"""
     cfg = CALIBRATED
     rng = np.random.default_rng(0)
     hits = fired = wrong = 0
@@ -72,6 +72,6 @@ def test_target_in_scene_is_declared():
         region = sp.result()[0]
         hits += region == 2
         wrong += region not in (2, None)
-        fired += any(o == 2 and r == 2 and z for (o, r), z in sp.applied.items())
+        fired += any(r == 2 and z for (_, r), z in sp.applied.items())
     assert fired >= 20 and hits >= 0.85 * fired
     assert wrong <= 5
