@@ -184,3 +184,22 @@ def test_features_answers_for_the_region_of_the_objects_cell(studio, bearing):
     for op in ("colour", "features"):
         assert scene.apply(op, own, "printer", "printer1").detected, op
         assert not scene.apply(op, pixels, "printer", "printer1").detected, op
+
+
+@pytest.mark.slow
+def test_the_studio_measures_which_siblings_the_instance_matcher_mistakes():
+    """camera6's label is close to camera1's and far from camera5's: the studio's records say
+    camera6's matcher takes camera1 for it in over a third of camera1's views and camera5 in
+    none, each ordered pair once, views counted per reference distance."""
+    from robot.bullet.resemblance import resemblance_records
+    from robot.bullet.studio import INSTANCE_DISTANCES_M, INSTANCE_YAWS
+
+    recs = resemblance_records({"camera": ["camera6", "camera1", "camera5"]})
+    pairs = {(r["target"], r["other"]): r for r in recs}
+    assert len(recs) == 6 and len(pairs) == 6 and all(t != o for t, o in pairs)
+    one = pairs[("camera6", "camera1")]
+    assert one["distances_m"] == list(INSTANCE_DISTANCES_M)
+    assert one["views"] == [INSTANCE_YAWS] * len(INSTANCE_DISTANCES_M)
+    rate = {k: sum(r["positives"]) / sum(r["views"]) for k, r in pairs.items()}
+    assert rate[("camera6", "camera1")] > 0.35
+    assert rate[("camera6", "camera5")] == 0.0 and rate[("camera5", "camera6")] == 0.0
