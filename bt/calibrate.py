@@ -48,6 +48,7 @@ DEFAULT_VIEWS_PER_WORLD = 150
 P_TARGET_IN_VIEW = 0.5
 P_SIBLING_ONLY = 0.2
 P_RESEMBLING = 0.15
+MISSION_SEED_BASE = 100_000  # missions' looks: seeds no experiment or benchmark uses
 RECORDS_SUFFIX = ".records.jsonl"
 RESEMBLANCE_KEY = "resemblance_records"  # the records' meta line carries the studio's pairs
 
@@ -418,10 +419,14 @@ def calibrate(
     scenario: str = "office",
     jobs: int = 1,
     resemblance: bool = True,
+    mission_looks: int = 0,
 ) -> dict[str, Any]:
     """Render, record and fit; write ``out`` (JSON, indent 1), its PNG and its records JSONL;
     with ``resemblance``, the studio's sibling resemblance first (:func:`collect_resemblance`,
-    ``jobs`` processes), carried in the records' meta line.
+    ``jobs`` processes), carried in the records' meta line; with ``mission_looks``, that many
+    PyBullet missions' looks at siblings (:func:`bt.mission_looks.collect_mission_looks`, seeds
+    from ``MISSION_SEED_BASE``, apart from every experiment's) join the records for the
+    resemblance's scale.
 
     Returns the fitted document (``load_sensing_model``'s schema)."""
     t0 = time.perf_counter()
@@ -432,7 +437,15 @@ def calibrate(
     records = collect_records(
         seed, worlds, views_per_world, scenario, stderr_progress(quiet), pairs
     )
+    if pairs and mission_looks:
+        from bt.mission_looks import collect_mission_looks
+
+        first = MISSION_SEED_BASE + 1000 * seed
+        records += collect_mission_looks(
+            range(first, first + mission_looks), scenario, jobs, stderr_progress(quiet, "missions")
+        )
     meta = calibration_meta(seed, worlds, views_per_world, scenario, CameraConfig(), records)
+    meta["mission_looks"] = mission_looks if pairs else 0
     if pairs:
         meta[RESEMBLANCE_KEY] = pairs
     write_records(records_path(out), records, meta)

@@ -24,9 +24,10 @@ What is fitted, and how:
 - **Resemblance** (:func:`fit_resemblance`): per ordered pair of siblings, the share of the
   other's studio views on which the target's instance matcher said "yes"
   (:mod:`robot.bullet.resemblance`'s records), and the ``scale`` that turns it into a mission
-  view's rate: ``(k + 0.5) / (Σ x + 1)`` over the training regions holding a sibling that
-  resembles (``x`` = studio rate × the operator's rate on the target there, ``k`` the times
-  it fired), the rate of a Poisson count with half a count's prior.
+  view's rate: ``(k + 0.5) / (Σ x + 1)`` over the training regions, and the regions of
+  missions' own looks (:mod:`bt.mission_looks`), holding a sibling that resembles (``x`` =
+  studio rate × the operator's rate on the target there, ``k`` the times it fired), the rate
+  of a Poisson count with half a count's prior.
 - **The recogniser**: per distance bin, the share of visible non-target objects named right
   (``correct``), named as another object (``confused``), and the precision of its names.
 - **Held-out check**: the model fitted on some worlds predicts, on the others, the pipeline's
@@ -69,6 +70,8 @@ BEARING_EDGES_DEG = (0.0, 10.0, 20.0, 180.0)
 RECOGNISER_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
 SHRINK = 4.0
 RESEMBLING_CASE = "resembling"  # bt.calibrate's case of views drawn to meet a resembling sibling
+MISSION_CASE = "mission"  # bt.mission_looks' records of missions' own looks at siblings
+RESEMBLANCE_ONLY = (RESEMBLING_CASE, MISSION_CASE)
 SCENE_PRIOR_IN = 0.5
 OPERATOR_COST_UNITS = {"colour": 0.05, "shape": 0.10, "features": 0.20}
 OPERATOR_LEVELS = {"colour": "class", "shape": "class", "features": "instance"}
@@ -417,14 +420,15 @@ def fit_sensing_model(
     ``regions`` ``[rows, cols]``, ``source`` and anything else to report under ``fit``.
 
     Views drawn to meet a resembling sibling (case ``resembling``, :mod:`bt.calibrate`) are
-    many more than a mission meets: they fit the resemblance's scale only, and everything
-    else is fitted on the other views.
+    many more than a mission meets, and missions' own looks at siblings (case ``mission``,
+    :mod:`bt.mission_looks`) record those regions only: both fit the resemblance's scale, and
+    everything else is fitted on the other views.
     """
     if not train:
         raise ValueError("calibration: no training records")
     all_train = train
-    train = [r for r in all_train if r.get("case") != RESEMBLING_CASE]
-    heldout = [r for r in heldout if r.get("case") != RESEMBLING_CASE]
+    train = [r for r in all_train if r.get("case") not in RESEMBLANCE_ONLY]
+    heldout = [r for r in heldout if r.get("case") not in RESEMBLANCE_ONLY]
     if not train:
         raise ValueError("calibration: no training records besides resembling views")
     regions = tuple(int(x) for x in meta.get("regions", (3, 3)))
@@ -469,7 +473,8 @@ def fit_sensing_model(
         "method": "operator rates by region state and distance (shrunk counts); VS curve by "
         "Bernoulli maximum likelihood (scipy L-BFGS-B) on SP-pipeline replays",
         "train_views": len(train),
-        "resembling_views": len(all_train) - len(train),
+        "resembling_views": sum(r.get("case") == RESEMBLING_CASE for r in all_train),
+        "mission_looks": sum(r.get("case") == MISSION_CASE for r in all_train),
         "heldout_views": len(heldout),
         "neg_log_likelihood": fit_vs["neg_log_likelihood"],
         "pipeline": _pipeline_summary(outcomes),

@@ -56,6 +56,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="skip the studio's sibling resemblance (the model then has no resemblance "
         "section, and the grid backend's instance operator treats every sibling alike)",
     )
+    p.add_argument(
+        "--mission-looks",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also run N PyBullet missions and fit the resemblance's scale on their own looks "
+        "at siblings too (default 0; the shipped model: 40)",
+    )
     p.add_argument("--no-plot", action="store_true", help="do not write the PNG plot")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -77,6 +85,8 @@ def check_args(args: argparse.Namespace) -> None:
         if not args.records.is_file():
             raise AspPomdpError(f"--records: no such file: {args.records}")
         return
+    if args.mission_looks < 0:
+        raise AspPomdpError(f"--mission-looks: need at least 0, got {args.mission_looks}")
     if args.jobs < 1:
         raise AspPomdpError(f"--jobs: need at least 1, got {args.jobs}")
     if args.worlds is not None and args.worlds < 2:
@@ -106,6 +116,7 @@ def run(args: argparse.Namespace) -> int:
             quiet=False,
             jobs=args.jobs,
             resemblance=not args.no_resemblance,
+            mission_looks=args.mission_looks,
         )
     summary = {k: v for k, v in doc.items() if k in ("version", "source", "camera", "vs", "sp")}
     summary["out"] = str(args.out)
