@@ -38,8 +38,10 @@ class LookRecorder:
         ops = mission.sp_config.operators
         self.instance = [(i, o.name) for i, o in enumerate(ops) if o.level == "instance"]
         self.records: list[dict[str, Any]] = []
+        self.looks = 0
 
     def after_look(self, mission: Mission) -> None:
+        self.looks += 1
         scene = mission.scene
         if scene is None or not self.instance:
             return
@@ -65,6 +67,7 @@ class LookRecorder:
                 continue
             mine = np.flatnonzero(region == r)
             regions.append({
+                "region": r,
                 "state": "distractor",
                 "distance_m": round(float(dist[mine].min()), 4),
                 "siblings": [[sibs[i].name, round(float(dist[i]), 4)] for i in mine],
@@ -81,7 +84,7 @@ class LookRecorder:
                 "world": -1,
                 "seed": self.seed,
                 "case": MISSION_CASE,
-                "look": len(self.records),
+                "look": self.looks - 1,
                 "target": target.name,
                 "target_class": target.cls,
                 "target_region": -1,
