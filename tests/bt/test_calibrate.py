@@ -159,6 +159,8 @@ def test_cli_writes_json_png_records_and_refits(tmp_path, capsys):
         (["--worlds", "20", "--samples", "12"], "--samples"),
         (["--records", "/nonexistent/r.jsonl"], "--records"),
         (["--records", "/nonexistent/r.jsonl", "--samples", "40"], "--samples"),
+        (["--mission-looks", "-1"], "--mission-looks"),
+        (["--jobs", "0"], "--jobs"),
     ],
 )
 def test_cli_rejects_bad_values(argv, flag, capsys):

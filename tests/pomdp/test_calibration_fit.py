@@ -185,9 +185,11 @@ def test_resemblance_is_the_studio_rate_scaled_to_what_mission_views_saw():
     assert section["scale"] * 0.5556 * p_target == pytest.approx(fired / 300, abs=0.01)
 
 
-def test_views_drawn_to_meet_resembling_siblings_fit_the_resemblance_alone(fitted):
+@pytest.mark.parametrize("case", ["resembling", "mission"])
+def test_views_drawn_to_meet_resembling_siblings_fit_the_resemblance_alone(fitted, case):
     """Calibration draws some views to meet a resembling sibling, far more often than a
-    mission does: they fit the resemblance's scale, and nothing else in the model moves."""
+    mission does, and records missions' own looks at siblings: they fit the resemblance's
+    scale, and nothing else in the model moves."""
     doc, train = fitted
     extra = []
     for r in _records(100, 9):
@@ -195,11 +197,11 @@ def test_views_drawn_to_meet_resembling_siblings_fit_the_resemblance_alone(fitte
             if reg["state"] == "distractor":
                 reg["siblings"] = [["camera1", reg["distance_m"]]]
                 reg["ops"]["features"] = True
-        extra.append({**r, "case": "resembling", "target": "camera6"})
+        extra.append({**r, "case": case, "target": "camera6"})
     pairs = [_pair("camera6", "camera1", [6, 6, 8]), _pair("camera1", "camera6", [0, 0, 0])]
     meta = {"camera": CAMERA, "regions": [3, 3], "source": "synthetic"}
     both = fit_sensing_model([*train, *extra], _records(120, 2), meta, pairs)
     for key in ("vs", "sp", "recogniser", "heldout"):
         assert both[key] == doc[key], key
-    assert both["fit"]["resembling_views"] == 100
+    assert both["fit"]["resembling_views" if case == "resembling" else "mission_looks"] == 100
     assert both["fit"]["resemblance"]["fired"] > 50 and both["resemblance"]["scale"] > 0.5
