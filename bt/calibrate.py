@@ -34,7 +34,7 @@ from scipy import sparse
 
 from asppomdp.errors import AspPomdpError
 from bt.mission import search_grid
-from pomdp.calibration import RESEMBLING_CASE
+from pomdp.calibration import RESEMBLING_CASE, studio_pairs
 from pomdp.sensing import load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
 from robot.bullet.camera import CameraConfig
@@ -232,8 +232,6 @@ def collect_records(
 ) -> list[dict[str, Any]]:
     """Render and record ``worlds * views_per_world`` views; ``progress(done, total)``.
     ``pair_records`` (:func:`collect_resemblance`) enable the ``resembling`` case."""
-    from pomdp.calibration import studio_pairs
-
     scen = load_scenario(scenario)
     sensing = load_sensing_model()
     total = worlds * views_per_world

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from bt.mission_looks import LookRecorder
 from bt.runner import RunOptions, build_run, run_mission
 from robot.scenario import load_scenario
@@ -42,3 +44,15 @@ def test_each_look_records_the_instance_operators_answers_on_sibling_regions():
         for reg in r["regions"]:
             assert answers[r["look"]][reg["region"]] == reg["ops"]["features"]
     json.dumps(rec.records)
+
+
+@pytest.mark.slow
+def test_calibration_collects_pybullet_missions_looks_in_seed_order():
+    """collect_mission_looks runs one PyBullet mission a seed (an absent target for an even
+    seed) and returns their records, each naming its seed."""
+    from bt.mission_looks import collect_mission_looks
+
+    recs = collect_mission_looks([100000])
+    assert recs and {r["seed"] for r in recs} == {100000}
+    assert all(r["case"] == "mission" and r["regions"] for r in recs)
+    assert [r["look"] for r in recs] == sorted(r["look"] for r in recs)
