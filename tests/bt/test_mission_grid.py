@@ -23,8 +23,9 @@ OFFICE_MISCLAIM = pytest.mark.xfail(
     reason="measured false with the sensing model calibrated with resemblance (069bbfe and "
     "after): the office's default mission (seed 0, printer3 at [8, 5]) claims [8, 3], two "
     "cells off, in 13.3 units: one scene's declared region holds both cells and the belief "
-    "before it favoured [8, 3] (0.084 against 0.024); over benchmarks/mission.py's 40 seeds 37 "
-    "succeed (0.925; 0.975 with the previous model), the three failures ending 'absent'",
+    "before it favoured [8, 3] (0.084 against 0.024); over benchmarks/mission.py's 40 seeds 36 "
+    "succeed (0.90; 0.975 with the previous model): three end 'absent' and one claims a "
+    "resembling sibling's cell (seed 4, projector2's for projector1)",
     strict=True,
 )
 
