@@ -204,14 +204,16 @@ def test_two_ticks_render_differently(grid_run):
 @needs_chromium
 def test_play_steps_through_the_ticks(grid_run, tmp_path):
     """Pressing play advances the tick at the chosen rate (8 ticks/s: 16 ticks in 2 s of the
-    browser's virtual time, a few fewer if loading took some of it)."""
+    browser's virtual time, a few fewer if loading took some of it, and one more when the
+    budget's end falls on an interval's: measured 17 in one of three runs on a loaded
+    machine)."""
     html = (grid_run / "viewer.html").read_text(encoding="utf-8")
     click = '<script>document.getElementById("play").click();</script></body>'
     page = tmp_path / "play.html"
     page.write_text(html.replace("</body>", click), encoding="utf-8")
     first = ticks_of(grid_run / "trace.jsonl")["first"]
     dom = load_page(page, f"tick={first}", budget_ms=2000).dom
-    assert 10 <= int(body_attrs(dom)["data-tick"] or 0) - first <= 16
+    assert 10 <= int(body_attrs(dom)["data-tick"] or 0) - first <= 17
     assert text(dom, "play") == "pause" and body_attrs(dom)["data-errors"] == "0"
 
 
