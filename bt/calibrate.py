@@ -61,12 +61,20 @@ def world_seeds(seed: int, worlds: int) -> list[int]:
     return [int(k.generate_state(1, np.uint64)[0] >> np.uint64(1)) for k in kids]
 
 
+def _view_matrix(vs: VSPomdp) -> sparse.csr_matrix:
+    """Actions × states: 1 where the state is in the action's Λ(a)."""
+    acts = vs.actions
+    rows = np.repeat(np.arange(acts.n_actions), np.diff(acts.indptr))
+    return sparse.csr_matrix(
+        (np.ones(rows.size), (rows, acts.cols)), shape=(acts.n_actions, vs.grid.n_states)
+    )
+
+
 def _eligible_actions(vs: VSPomdp, obj_state: np.ndarray, obj_cls: list[str]) -> dict[str, Any]:
     """Per case, the actions it may draw: ``in_view`` those whose Λ(a) holds an object,
     ``sibling_only`` those whose Λ(a) holds an object of a class with a member out of it."""
     acts, n = vs.actions, vs.grid.n_states
-    rows = np.repeat(np.arange(acts.n_actions), np.diff(acts.indptr))
-    view = sparse.csr_matrix((np.ones(rows.size), (rows, acts.cols)), shape=(acts.n_actions, n))
+    view = _view_matrix(vs)
     on_states = obj_state >= 0
     any_obj = np.bincount(obj_state[on_states], minlength=n).astype(np.float64)
     sib = np.zeros(acts.n_actions, dtype=bool)
@@ -193,13 +201,16 @@ def _resembling_actions(
 ) -> npt.NDArray[np.int64]:
     """The actions whose Λ(a) holds an object that a name out of it resembles."""
     acts = vs.actions
-    if not any(resembling):
+    held = (obj_state >= 0) & np.array([bool(r) for r in resembling], dtype=bool)
+    if not held.any():
         return np.zeros(0, dtype=np.int64)
+    # only actions that see a resembled object can qualify; then the names must lie out of view
+    seen = _view_matrix(vs) @ np.bincount(obj_state[held], minlength=vs.grid.n_states)
     out = []
-    for k in range(acts.n_actions):
-        in_view = np.isin(obj_state, acts.view_states(k)) & (obj_state >= 0)
+    for k in np.flatnonzero(seen > 0):
+        in_view = np.isin(obj_state, acts.view_states(int(k))) & (obj_state >= 0)
         if _resembling_names(objects, in_view, resembling):
-            out.append(k)
+            out.append(int(k))
     return np.asarray(out, dtype=np.int64)
 
 
