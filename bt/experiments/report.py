@@ -40,7 +40,7 @@ def _median(values: Sequence[float | None]) -> float | None:
     return round(float(np.median(v)), 6) if v else None
 
 
-def _mean_ci95(values: Sequence[float | None]) -> list[float] | None:
+def mean_ci95(values: Sequence[float | None]) -> list[float] | None:
     """A normal 95% interval of the mean (None below two values)."""
     v = np.array([float(x) for x in values if x is not None])
     if v.size < 2:
@@ -76,7 +76,7 @@ def summarise_point(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     out.update(
         {
             "time_units_mean": _mean([r["time_units"] for r in rows]),
-            "time_units_ci95": _mean_ci95([r["time_units"] for r in rows]),
+            "time_units_ci95": mean_ci95([r["time_units"] for r in rows]),
             "time_units_median": _median([r["time_units"] for r in rows]),
             "spl_mean": _mean([r["spl"] for r in rows]),
             "error_cells_mean": _mean([r["error_cells"] for r in rows]),
@@ -122,7 +122,7 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
                 "done_within_75": _share([r["time_units"] <= 75 for r in rs]),
                 "success": _share([bool(r["success"]) for r in rs]),
                 "time_units_mean": _mean([r["time_units"] for r in rs]),
-                "time_units_ci95": _mean_ci95([r["time_units"] for r in rs]),
+                "time_units_ci95": mean_ci95([r["time_units"] for r in rs]),
             }
             for mode, rs in pooled.items()
         }
@@ -214,7 +214,7 @@ def paired_runs(a: Sequence[dict[str, Any]], b: Sequence[dict[str, Any]]) -> dic
             "outcome_agree": sum(x.get("outcome") == y.get("outcome") for x, y in zip(ra, rb)),
             "time_units_mean": [_mean([t for t, _ in timed]), _mean([t for _, t in timed])],
             "time_diff_mean": _mean([u - t for t, u in timed]),
-            "time_diff_ci95": _mean_ci95([u - t for t, u in timed]),
+            "time_diff_ci95": mean_ci95([u - t for t, u in timed]),
         }
     both = sum(len(ks) for ks in by_point.values())
     return {

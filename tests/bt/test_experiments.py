@@ -9,7 +9,7 @@ import pytest
 
 from bt.cli import main
 from bt.experiments import EXPERIMENTS
-from bt.experiments.report import markdown_table, wilson
+from bt.experiments.report import markdown_table, wilson, write_csv
 from bt.experiments.trials import TrialSpec, execute, run_trial
 from tests.conftest import REPO
 
@@ -328,3 +328,42 @@ def test_false_detections_counts_what_absent_target_looks_said():
     assert all(r["absence_log_odds_per_negative"] > 0 for r in rows)
     bad = script("--point", "exact/nowhere", "--seeds", "0-0")
     assert bad.returncode == 2 and "exact/nowhere" in bad.stderr
+
+
+def test_paired_points_pairs_cases_seeds_and_targets(tmp_path):
+    """scripts/paired_points.py: B − A over the trials both points ran, H3's strategies
+    paired case by case; a point no trial holds is refused with exit 2."""
+    import subprocess
+    import sys
+
+    sys.path.insert(0, str(REPO / "scripts"))
+    from paired_points import paired_points
+
+    def row(point, seed, success, time):
+        return {"point": point, "seed": str(seed), "target": f"t{seed}",
+                "success": success, "time_units": time}  # fmt: skip
+
+    rows = [row("paper/present", 0, True, 10.0), row("paper/absent", 0, True, 40.0),
+            row("off/present", 0, True, 12.0), row("off/absent", 0, False, 100.0),
+            row("paper/present", 1, False, 30.0), row("off/present", 1, True, 20.0),
+            row("off/absent", 2, True, 100.0)]  # fmt: skip
+    doc = paired_points(rows, "off", "paper")
+    assert doc["pairs"] == 3  # off/absent seed 2 has no paper trial
+    assert doc["success"] == [2, 2] and doc["only_a_solved"] == 1 and doc["only_b_solved"] == 1
+    assert doc["success_diff"] == 0.0
+    assert doc["time_diff"] == pytest.approx((-2.0 - 60.0 + 10.0) / 3, abs=1e-3)
+    with pytest.raises(ValueError, match="'none'"):
+        paired_points(rows, "off", "none")
+
+    path = tmp_path / "trials.csv"
+    write_csv(path, rows)
+
+    def script(*args):
+        cmd = [sys.executable, "scripts/paired_points.py", *args]
+        return subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, check=False)
+
+    done = script(str(tmp_path), "off", "paper")
+    assert done.returncode == 0, done.stderr
+    assert "3 pairs; successes off 2, paper 2" in done.stdout
+    bad = script(str(path), "off", "none")
+    assert bad.returncode == 2 and "'none'" in bad.stderr
