@@ -27,6 +27,10 @@ from robot.scenario import MAX_OBJECTS_PER_CELL, Scenario, generated_name
 from robot.world import PlacedObject, Target, World
 
 
+def _has_room(cells: list[Cell], load: Counter[Cell]) -> bool:
+    return any(load[c] < MAX_OBJECTS_PER_CELL for c in cells)
+
+
 def _free_cell(cells: list[Cell], load: Counter[Cell], rng: np.random.Generator) -> Cell | None:
     free = [c for c in cells if load[c] < MAX_OBJECTS_PER_CELL]
     if not free:
@@ -103,7 +107,7 @@ def build_world(
                     room = others[int(rng.integers(len(others)))]
                 cell = _free_cell(cells_by_room[room], load, rng)
                 if cell is None:  # home full: any room with space, drawn uniformly
-                    spare = [r for r in rooms if _free_cell(cells_by_room[r], load, rng)]
+                    spare = [r for r in rooms if _has_room(cells_by_room[r], load)]
                     room = spare[int(rng.integers(len(spare)))]
                     cell = _free_cell(cells_by_room[room], load, rng)
                     assert cell is not None

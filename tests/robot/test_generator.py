@@ -83,3 +83,22 @@ def test_drawn_targets_come_from_the_same_generator(office):
     a = build_world(office, np.random.default_rng(4), targets=["absent:*"]).target
     b = build_world(office, np.random.default_rng(4), targets=["absent:*"]).target
     assert a == b and not a.present and a.cls in office.hierarchy.primary
+
+
+def test_full_home_rooms_overflow_into_rooms_with_space(office):
+    """With more objects a class than its home room holds, the rest go to rooms with a free
+    cell; no cell takes more than its share, and the same seed gives the same world."""
+    from dataclasses import replace
+
+    from robot.generator import MAX_OBJECTS_PER_CELL
+
+    crowded = replace(office, generate=replace(office.generate, per_class=30, p_home=1.0))
+    a = build_world(crowded, np.random.default_rng(3))
+    assert a == build_world(crowded, np.random.default_rng(3))
+    assert len(a.objects) == 30 * len(office.hierarchy.primary)
+    per_cell = Counter(o.cell for o in a.objects)
+    assert max(per_cell.values()) <= MAX_OBJECTS_PER_CELL
+    per_room = Counter(o.room for o in a.objects)
+    assert len(per_room) == len(office.floorplan.rooms)  # every room took some overflow
+    for o in a.objects:
+        assert office.floorplan.room_of(o.cell) == o.room
