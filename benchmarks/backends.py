@@ -20,14 +20,8 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from bt.runner import RunOptions, build_run, run_mission
+from robot.expectations import parse_seed_text
 from robot.scenario import load_scenario
-
-
-def _seeds(text: str) -> list[int]:
-    if "-" in text:
-        lo, hi = (int(x) for x in text.split("-", 1))
-        return list(range(lo, hi + 1))
-    return [int(x) for x in text.split(",")]
 
 
 def _claimed_sibling(run_doc: dict[str, Any], world: Any) -> bool:
@@ -80,7 +74,7 @@ def main() -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--scenario", default="office")
     args = ap.parse_args()
-    seeds = _seeds(args.seeds)
+    seeds = list(parse_seed_text(args.seeds))
     out: dict[str, Any] = {"scenario": args.scenario, "seeds": args.seeds}
     per: dict[str, list[dict[str, Any]]] = {}
     for sim in ("grid", "bullet"):

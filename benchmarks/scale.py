@@ -54,18 +54,13 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
+from robot.expectations import parse_seed_text
+
 DEFAULT_SIZES = "15x15/4/50,25x25/8/100,41x56/20/200,60x60/30/300"
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_PNG = REPO / "benchmarks" / "results" / "scale.png"
 TIME_LIMIT_RULE = "100 units x rows x cols / 225 (the office's 100 units on 15x15)"
 TELLS = 10
-
-
-def _seeds(text: str) -> list[int]:
-    if "-" in text:
-        lo, hi = (int(x) for x in text.split("-", 1))
-        return list(range(lo, hi + 1))
-    return [int(x) for x in text.split(",")]
 
 
 def _sizes(text: str, seeds: list[int]) -> list[dict[str, Any]]:
@@ -333,7 +328,7 @@ def main() -> int:
         ap.error(f"--out {args.out}: the plot is written as PNG; give a .png path")
     if not args.out.resolve().parent.is_dir():
         ap.error(f"--out {args.out}: no such folder {args.out.parent}")
-    seeds = _seeds(args.seeds)
+    seeds = list(parse_seed_text(args.seeds))
     load_before = os.getloadavg()[0]
     started = time.perf_counter()
     rows = [_in_fresh_process(task) for task in _sizes(args.sizes, seeds)]

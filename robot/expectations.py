@@ -136,6 +136,17 @@ def parse_seeds(value: Any, source: str, key: str) -> tuple[tuple[int, ...], str
     raise ScenarioError(source, key, 'give a list of seeds or a range like "100-119"')
 
 
+def parse_seed_text(text: str, source: str = "--seeds") -> tuple[int, ...]:
+    """A command line's seeds, ``100-119`` or ``1,2,3`` (:func:`parse_seeds`' checks)."""
+    if "-" in text:
+        return parse_seeds(text.replace(" ", ""), source, "seeds")[0]
+    try:
+        seeds = [int(s) for s in text.split(",")]
+    except ValueError:
+        raise ScenarioError(source, "seeds", f"{text!r} is not 1,2,3 or 100-119") from None
+    return parse_seeds(seeds, source, "seeds")[0]
+
+
 def parse_kb_atom(text: str, source: str, key: str, names: Mapping[str, Collection[str]]) -> KBAtom:
     """Read one ``kb_holds`` atom; ``names`` maps ``object``, ``class`` and ``room`` to the
     scenario's names, which a fluent's arguments must be."""

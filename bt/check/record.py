@@ -47,7 +47,7 @@ from bt.check.runs import (
     judge_run,
     load_files,
 )
-from robot.expectations import Expectation, check_target, parse_seeds
+from robot.expectations import Expectation, check_target, parse_seed_text, parse_seeds
 from robot.scenario import parse_scenario
 
 RUN_BOUNDS = ("outcome", "max_error_cells", "max_time_units")
@@ -284,15 +284,10 @@ def rewrite(
 # --------------------------------------------------------------------------- the command
 def parse_seed_option(text: str) -> tuple[Any, str]:
     """``--seeds 100-119`` or ``--seeds 1,2,3``: the value to write and its seeds' text."""
-    if re.fullmatch(r"\s*\d+\s*-\s*\d+\s*", text):
-        parse_seeds(text, "--seeds", "seeds")
+    seeds = parse_seed_text(text)
+    if "-" in text:
         return text.replace(" ", ""), text
-    try:
-        seeds = [int(s) for s in text.split(",")]
-    except ValueError:
-        raise ScenarioError("--seeds", "seeds", f"{text!r} is not 1,2,3 or 100-119") from None
-    parse_seeds(seeds, "--seeds", "seeds")
-    return seeds, text
+    return list(seeds), text
 
 
 def record(

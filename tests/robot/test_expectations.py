@@ -78,3 +78,14 @@ def test_kb_atoms(text, fluent, shown):
     assert atom.fluent is fluent and str(atom.symbol) == shown
     if fluent:
         assert str(atom.holds_at(4)).endswith(",4)") and str(atom.holds_at(4)).count("holds") == 1
+
+
+def test_seed_text_of_a_command_line():
+    """``--seeds``: a range or a list; anything else is a ScenarioError naming the option."""
+    from robot.expectations import parse_seed_text
+
+    assert parse_seed_text("100-102") == (100, 101, 102)
+    assert parse_seed_text("3,1,2") == (3, 1, 2)
+    for bad in ("1,x", "5-2", "1,1", ""):
+        with pytest.raises(ScenarioError, match="--seeds"):
+            parse_seed_text(bad)
