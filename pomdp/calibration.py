@@ -206,11 +206,7 @@ def fit_resemblance(
     fired = 0
     if ops:
         rates = fitted[ops[0]]["rates"]
-        table = RateTable(
-            tuple(edges),
-            tuple(tuple(tuple(row) for row in rates[s]) for s in REGION_STATES),
-            tuple(bearing_edges),
-        )
+        table = RateTable.of(edges, [rates[s] for s in REGION_STATES], bearing_edges)
         for rec in train:
             for reg, th in zip(rec["regions"], _region_bearings(rec)):
                 if reg["state"] != "distractor" or ops[0] not in reg["ops"]:

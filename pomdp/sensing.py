@@ -57,7 +57,7 @@ import bisect
 import json
 import math
 import zlib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from importlib import resources
@@ -178,6 +178,22 @@ class RateTable:
     edges_m: tuple[float, ...]
     rates: tuple[tuple[tuple[float, ...], ...], ...]  # rates[state][bearing bin][distance bin]
     bearing_edges_deg: tuple[float, ...] = (0.0, 180.0)
+
+    @classmethod
+    def of(
+        cls,
+        edges_m: Sequence[float],
+        rates: Sequence[Sequence[Sequence[float]]],
+        bearing_edges_deg: Sequence[float] | None = None,
+    ) -> RateTable:
+        """A table from lists (a model file's, or the fitter's): ``rates[state][bearing
+        bin][distance bin]``, states in :data:`REGION_STATES` order; one bearing bin without
+        ``bearing_edges_deg``."""
+        return cls(
+            tuple(edges_m),
+            tuple(tuple(tuple(row) for row in by_bearing) for by_bearing in rates),
+            tuple(bearing_edges_deg) if bearing_edges_deg is not None else (0.0, 180.0),
+        )
 
     @cached_property
     def _table(self) -> npt.NDArray[np.float64]:
@@ -373,16 +389,11 @@ def sensing_model_from(doc: SensingDocument, label: str = "") -> SensingModel:
 
 def sp_sensing_from(doc: SPDoc) -> SPSensing:
     """The runtime SP model of a validated ``sp`` section (the fitter builds one on its own)."""
-    b_edges = tuple(doc.bearing_edges_deg) if doc.bearing_edges_deg is not None else None
     ops = []
     for name, od in doc.operators.items():
         table = None
         if od.rates is not None:
             assert doc.distance_edges_m is not None  # SPDoc checks it
-            table = RateTable(
-                tuple(doc.distance_edges_m),
-                tuple(tuple(tuple(row) for row in rows) for rows in od.rates.rows()),
-                b_edges or (0.0, 180.0),
-            )
+            table = RateTable.of(doc.distance_edges_m, od.rates.rows(), doc.bearing_edges_deg)
         ops.append(OperatorModel(name, od.tpr, od.fpr, od.cost_units, od.level, table))
     return SPSensing((doc.regions[0], doc.regions[1]), tuple(ops))
