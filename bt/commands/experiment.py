@@ -109,7 +109,10 @@ def run(args: argparse.Namespace) -> int:
     done = checkpoint.load(all_specs) if args.resume else {}
     if args.report_done:
         return _report_done(plan, done, out, args)
-    remaining = [s for s in all_specs if spec_key(s) not in done]
+    # seed by seed, every point of a seed together: a stopped run then holds whole seeds of
+    # every point, which --report-done can summarise as a smaller run (rows are written in
+    # spec order whatever the order they ran in)
+    remaining = sorted((s for s in all_specs if spec_key(s) not in done), key=lambda s: s.seed)
     if done:
         print(f"{label}: resuming, {len(done)} of {len(all_specs)} trials already done",
               file=sys.stderr)  # fmt: skip
@@ -177,7 +180,12 @@ def _meta(args: argparse.Namespace) -> dict:
 
 def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) -> int:
     """``--report-done``: the results of every experiment the checkpoint holds whole; the
-    checkpoint is left as it is (the run may still be going)."""
+    checkpoint is left as it is (the run may still be going).
+
+    An experiment it holds in part is summarised on its first ``k`` trials a point, the
+    longest run of seeds from the first that every point holds (``seeds_done``), in
+    ``partial-K/`` beside where its whole results would go: the same paired design as the
+    whole run, at ``k`` trials a point."""
     from bt.experiments.checkpoint import spec_key
 
     meta = {**_meta(args), "partial_run": True}
@@ -186,10 +194,20 @@ def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) ->
         keys = [spec_key(s) for s in specs]
         have = sum(k in done for k in keys)
         entry: dict = {"experiment": exp.name, "trials": len(keys), "done": have}
+        folder = out / exp.name if args.name == "all" else out
         if have == len(keys):
-            folder = out / exp.name if args.name == "all" else out
             rows = [done[k] for k in keys]
             entry["files"] = _write(exp, rows, folder, trials, args.scenario, meta, None)["files"]
+        elif have:
+            seeds = _whole_seeds(specs, keys, done)
+            entry["seeds_done"] = seeds
+            if seeds:
+                last = min(s.seed for s in specs) + seeds
+                rows = [done[k] for s, k in zip(specs, keys) if s.seed < last]
+                part = {**meta, "of_trials_per_point": trials}
+                written = _write(exp, rows, folder / f"partial-{seeds}", seeds, args.scenario,
+                                 part, None)  # fmt: skip
+                entry["partial_files"] = written["files"]
         entries.append(entry)
     if args.json:
         print_json({"experiments": entries, "out": str(out)})
@@ -197,8 +215,19 @@ def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) ->
         for e in entries:
             state = f"written to {Path(e['files']['summary']).parent}" if "files" in e else (
                 f"{e['trials'] - e['done']} trials to go")  # fmt: skip
+            if "partial_files" in e:
+                where = Path(e["partial_files"]["summary"]).parent
+                state += f"; its first {e['seeds_done']} trials a point written to {where}"
             print(f"{e['experiment']}: {e['done']}/{e['trials']} trials done, {state}")
     return 0
+
+
+def _whole_seeds(specs: list, keys: list[str], done: dict) -> int:
+    """How many seeds from the experiment's first every one of its points holds."""
+    missing = [s.seed for s, k in zip(specs, keys) if k not in done]
+    first = min(s.seed for s in specs)
+    per_point = len({s.seed for s in specs})
+    return min(missing) - first if missing else per_point
 
 
 def _write(

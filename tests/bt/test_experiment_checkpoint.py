@@ -118,3 +118,42 @@ def test_report_done_writes_the_complete_experiments_of_a_stopped_run(tmp_path, 
     assert not (out / "merging").exists()
     assert (out / FILE).read_bytes() == before
     assert main([*argv, "--out", str(out), "--report-done"]) == 2  # needs --resume
+
+
+def test_a_stopped_run_holds_whole_seeds_and_reports_them_as_a_smaller_run(
+    tmp_path, capsys, monkeypatch
+):
+    """Trials run seed by seed, every point of a seed together; ``--report-done`` summarises
+    a run stopped part-way on the seeds every point holds, as a run of that many trials would
+    be, and leaves the checkpoint."""
+    from bt.experiments import trials as trials_mod
+    from bt.experiments.trials import TrialSpec
+
+    out = tmp_path / "run"
+    argv = ["experiment", "merging", "--trials", "3", "--jobs", "1", "--scenario", "apartment"]
+    real, ran = trials_mod.run_trial, []
+
+    def stopped_after_seven(spec):
+        if len(ran) == 7:
+            raise KeyboardInterrupt  # the stop, mid-run
+        ran.append((spec.point, spec.seed))
+        return real(spec)
+
+    monkeypatch.setattr(trials_mod, "run_trial", stopped_after_seven)
+    assert main([*argv, "--out", str(out)]) != 0  # the CLI reports the interruption
+    monkeypatch.undo()
+    capsys.readouterr()
+    base = TrialSpec("merging", "", "apartment", 0)
+    points = [p for p, _ in EXPERIMENTS["merging"].points(base)]
+    assert ran == [(p, s) for s in (0, 1) for p in points][:7]  # seed by seed
+    before = (out / FILE).read_bytes()
+    assert main([*argv, "--out", str(out), "--resume", "--report-done", "--json"]) == 0
+    entry = json.loads(capsys.readouterr().out)["experiments"][0]
+    assert entry["done"] == 7 and entry["seeds_done"] == 1 and "files" not in entry
+    folder = out / "partial-1"
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["trials_per_point"] == 1 and summary["of_trials_per_point"] == 3
+    assert {(r["point"], r["seed"]) for r in _rows(folder)} == {(p, "0") for p in points}
+    assert (out / FILE).read_bytes() == before
+    assert main([*argv, "--out", str(out), "--resume", "--report-done"]) == 0
+    assert "its first 1 trials a point written to" in capsys.readouterr().out
