@@ -1,14 +1,15 @@
 """Two points of one experiment's run compared trial by trial: the paired differences
 docs/EXPERIMENTS.md quotes ("+0.008 [+0.003, +0.012] paired by seed").
 
-    python scripts/paired_points.py TRIALS A B [--json]
+    python scripts/paired_points.py TRIALS A B [--within N] [--json]
 
 ``TRIALS`` is a run's ``trials.csv`` (or ``.csv.gz``), or its folder. ``A`` and ``B`` name points
 (``bayesian``, ``0.9``) or, in H3, strategies: ``paper`` takes ``paper/present`` and
 ``paper/absent`` together, each paired with the same case of ``B``. Trials are paired on
 (case, seed, target); every point of an experiment runs the same trials. Prints, for B − A,
 the mean difference in success and in time units with 95% intervals (normal, over pairs), and
-how many pairs only one of the two solved.
+how many pairs only one of the two solved. ``--within N`` scores a trial by its claim's error
+instead (merging's CDF): a success is a claim within N cells of the target.
 """
 
 from __future__ import annotations
@@ -32,8 +33,17 @@ def _key(row: dict[str, Any], name: str) -> tuple[str, str, str] | None:
     return None
 
 
-def paired_points(rows: list[dict[str, Any]], a: str, b: str) -> dict[str, Any]:
+def _within(row: dict[str, Any], cells: float) -> bool:
+    error = row.get("error_cells")
+    return error not in (None, "") and float(error) <= cells
+
+
+def paired_points(
+    rows: list[dict[str, Any]], a: str, b: str, within: float | None = None
+) -> dict[str, Any]:
     """B − A over the trials both points ran (module docstring)."""
+    if within is not None:
+        rows = [{**r, "success": _within(r, within)} for r in rows]
     ka = {k: r for r in rows if (k := _key(r, a)) is not None}
     kb = {k: r for r in rows if (k := _key(r, b)) is not None}
     both = sorted(set(ka) & set(kb))
@@ -64,6 +74,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("trials", type=Path)
     ap.add_argument("a")
     ap.add_argument("b")
+    ap.add_argument("--within", type=float, help="success: a claim within N cells")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     path = args.trials
@@ -73,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{args.trials}: no trials.csv", file=sys.stderr)
         return 2
     try:
-        doc = paired_points(read_trials(path), args.a, args.b)
+        doc = paired_points(read_trials(path), args.a, args.b, args.within)
     except ValueError as exc:
         print(f"{path}: {exc}", file=sys.stderr)
         return 2

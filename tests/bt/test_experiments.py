@@ -354,6 +354,11 @@ def test_paired_points_pairs_cases_seeds_and_targets(tmp_path):
     assert doc["time_diff"] == pytest.approx((-2.0 - 60.0 + 10.0) / 3, abs=1e-3)
     with pytest.raises(ValueError, match="'none'"):
         paired_points(rows, "off", "none")
+    errors = {"0": "3", "1": "", "2": "0"}  # seed 1's trials claimed nothing
+    for r in rows:
+        r["error_cells"] = errors[r["seed"]] if r["point"].startswith("off") else "9"
+    near = paired_points(rows, "off", "paper", within=5)
+    assert near["success"] == [2, 0] and near["only_a_solved"] == 2
 
     path = tmp_path / "trials.csv"
     write_csv(path, rows)
