@@ -264,6 +264,17 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
             ax.plot(grid, [(errs <= g).mean() for g in grid], "-", label=label)
         ax.set_ylabel("share of trials with error <= x")
         ax.set_ylim(0, 1.02)
+        # where the strategies differ when the error CDFs saturate: how soon each localizes
+        ins = ax.inset_axes((0.42, 0.1, 0.55, 0.5))
+        for i, label in enumerate(labels):
+            mine = [r for r in rows if r["point"] == label]
+            t = np.sort([float(r["time_units"]) for r in mine if r["success"]])
+            ins.step(t, np.arange(1, t.size + 1) / max(1, len(mine)), where="post", lw=1.2,
+                     color=f"C{i}")  # fmt: skip
+        ins.set_title("share localized within t time units", fontsize=6)
+        ins.set_ylim(0, 1.02)
+        ins.tick_params(labelsize=6)
+        ins.grid(alpha=0.3)
     elif exp.name == "h3-absent":
         # the paper's figure: present and absent targets together, one line per strategy (a
         # strategy drawn over another, e.g. exact over off, is dashed)
