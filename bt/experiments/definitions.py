@@ -156,7 +156,8 @@ EXPERIMENTS: dict[str, Experiment] = {
         ),
         Experiment(
             "robot-baselines", "PyBullet: time of POMDP-only and heuristic relative to ours",
-            "~1.6x and ~2.4x", "strategy", _robot_baselines, default_trials=30, sim="bullet",
+            f"~{ROBOT_PAPER_RATIOS['pomdp-only']}x and ~{ROBOT_PAPER_RATIOS['heuristic']}x",
+            "strategy", _robot_baselines, default_trials=30, sim="bullet",
             targets=("printer3", "laptop2", "router4", "camera1", "monitor5"),
         ),
     )
