@@ -198,12 +198,12 @@ def test_time_ratios_use_trials_both_strategies_solved():
 @pytest.mark.slow
 @pytest.mark.xfail(
     reason="measured false on the grid: the paper's robot baselines took ~1.6x (POMDP only) and "
-    "~2.4x (heuristic) our time; over trials both solved the grid gave 1.27x and 1.16x at 4 "
-    "trials a target (this test), 1.50x and 1.71x at 30 "
-    "(benchmarks/results/heuristic-readings-grid-30.json), while PyBullet, the experiment's "
-    "backend, gave 1.80x and 2.15x at 30 (docs/figures/runs/robot-baselines-30.json). On the "
-    "same 30-a-target trials the baselines drive further in PyBullet than on the grid (POMDP "
-    "only 68.4 m against 54.0, heuristic 52.3 against 42.3) and ours less (36.4 against 39.0)",
+    "~2.4x (heuristic) our time. With the sensing model with resemblance, over trials both "
+    "solved, the grid gives 1.36x and 1.45x at 4 trials a target (this test) and 1.56x and "
+    "1.91x at 30 (docs/figures/runs/robot-baselines-30-grid.json; ours drove 39.6 m, POMDP only "
+    "59.6, the heuristic 45.8). PyBullet, the experiment's backend, gave 1.80x and 2.15x at 30 "
+    "on the previous model (docs/figures/runs/robot-baselines-30.json); its rerun on the new "
+    "model is in progress",
     strict=False,
 )
 def test_baselines_take_longer_than_ours_by_the_papers_factors():
