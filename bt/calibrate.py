@@ -70,11 +70,13 @@ def _view_matrix(vs: VSPomdp) -> sparse.csr_matrix:
     )
 
 
-def _eligible_actions(vs: VSPomdp, obj_state: np.ndarray, obj_cls: list[str]) -> dict[str, Any]:
+def _eligible_actions(
+    vs: VSPomdp, view: sparse.csr_matrix, obj_state: np.ndarray, obj_cls: list[str]
+) -> dict[str, Any]:
     """Per case, the actions it may draw: ``in_view`` those whose Λ(a) holds an object,
-    ``sibling_only`` those whose Λ(a) holds an object of a class with a member out of it."""
+    ``sibling_only`` those whose Λ(a) holds an object of a class with a member out of it;
+    ``view`` is :func:`_view_matrix`'s."""
     acts, n = vs.actions, vs.grid.n_states
-    view = _view_matrix(vs)
     on_states = obj_state >= 0
     any_obj = np.bincount(obj_state[on_states], minlength=n).astype(np.float64)
     sib = np.zeros(acts.n_actions, dtype=bool)
@@ -142,9 +144,10 @@ def draw_views(
         [int(grid.state_of_cell[o.cell]) if grid.state_mask[o.cell] else -1 for o in objects],
         dtype=np.int64,
     )
-    eligible = _eligible_actions(vs, obj_state, [o.cls for o in objects])
+    view = _view_matrix(vs)
+    eligible = _eligible_actions(vs, view, obj_state, [o.cls for o in objects])
     resembling = _resembling(objects, names or {}, pairs or {})
-    eligible[RESEMBLING_CASE] = _resembling_actions(vs, objects, obj_state, resembling)
+    eligible[RESEMBLING_CASE] = _resembling_actions(vs, view, objects, obj_state, resembling)
     views, extra = [], []
     for _ in range(n_views):
         u = float(rng.random())
@@ -195,6 +198,7 @@ def _resembling_names(
 
 def _resembling_actions(
     vs: VSPomdp,
+    view: sparse.csr_matrix,
     objects: Sequence[PlacedObject],
     obj_state: npt.NDArray[np.int64],
     resembling: Sequence[Sequence[str]],
@@ -205,7 +209,7 @@ def _resembling_actions(
     if not held.any():
         return np.zeros(0, dtype=np.int64)
     # only actions that see a resembled object can qualify; then the names must lie out of view
-    seen = _view_matrix(vs) @ np.bincount(obj_state[held], minlength=vs.grid.n_states)
+    seen = view @ np.bincount(obj_state[held], minlength=vs.grid.n_states)
     out = []
     for k in np.flatnonzero(seen > 0):
         in_view = np.isin(obj_state, acts.view_states(int(k))) & (obj_state >= 0)

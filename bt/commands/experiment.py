@@ -199,11 +199,10 @@ def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) ->
             rows = [done[k] for k in keys]
             entry["files"] = _write(exp, rows, folder, trials, args.scenario, meta, None)["files"]
         elif have:
-            seeds = _whole_seeds(specs, keys, done)
+            first, seeds = _whole_seeds(specs, keys, done)
             entry["seeds_done"] = seeds
             if seeds:
-                last = min(s.seed for s in specs) + seeds
-                rows = [done[k] for s, k in zip(specs, keys) if s.seed < last]
+                rows = [done[k] for s, k in zip(specs, keys) if s.seed < first + seeds]
                 part = {**meta, "of_trials_per_point": trials}
                 written = _write(exp, rows, folder / f"partial-{seeds}", seeds, args.scenario,
                                  part, None)  # fmt: skip
@@ -222,12 +221,11 @@ def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) ->
     return 0
 
 
-def _whole_seeds(specs: list, keys: list[str], done: dict) -> int:
-    """How many seeds from the experiment's first every one of its points holds."""
+def _whole_seeds(specs: list, keys: list[str], done: dict) -> tuple[int, int]:
+    """The experiment's first seed, and how many seeds from it every one of its points holds."""
     missing = [s.seed for s, k in zip(specs, keys) if k not in done]
     first = min(s.seed for s in specs)
-    per_point = len({s.seed for s in specs})
-    return min(missing) - first if missing else per_point
+    return first, (min(missing) if missing else max(s.seed for s in specs) + 1) - first
 
 
 def _write(
