@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -37,3 +38,16 @@ def pytest_configure(config):
     pm = config.pluginmanager
     if not pm.is_registered(plugin) and not pm.is_blocked("asppomdp"):
         pm.register(plugin, "asppomdp")
+
+
+MAX_WORKERS = 4
+
+
+def pytest_xdist_auto_num_workers(config):
+    """``-n auto``: one worker a core this process may use, at most ``MAX_WORKERS`` (each
+    worker builds PyBullet worlds and, on a cold cache, fits the models it needs itself)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(MAX_WORKERS, cores))

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
 from collections import Counter
 from collections.abc import Callable, Sequence
@@ -36,6 +35,7 @@ from typing import Any
 import tomllib
 
 from asppomdp.errors import AspPomdpError, ScenarioError
+from asppomdp.files import write_atomic
 from bt.check.runs import (
     ExpectResult,
     Plan,
@@ -386,9 +386,7 @@ def _new_expectation(
 def write(recorded: Sequence[Recorded]) -> None:
     """Write each file's new text (through a temporary file beside it, then a rename)."""
     for rec in recorded:
-        tmp = rec.path.with_name(f".{rec.path.name}.recording")
-        tmp.write_text(rec.text, encoding="utf-8")
-        os.replace(tmp, rec.path)
+        write_atomic(rec.path, rec.text)
 
 
 __all__ = ["Recorded", "record", "recorded_bounds", "rewrite", "write"]

@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 from pybullet_utils.bullet_client import BulletClient
 
+from asppomdp.files import write_atomic
 from robot.bullet.assets import cache_dir
 from robot.bullet.models import ObjectModel, label_shape_index, make_model
 
@@ -58,11 +59,11 @@ def label_texture_path(name: str, model: ObjectModel) -> Path:
     key = zlib.crc32(f"{LABEL_FORMAT}|{name}|{rows}|{cols}|{rgb}".encode())
     path = cache_dir() / "labels" / f"{safe}-{key:08x}.png"
     if not path.is_file():
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{zlib.crc32(str(path).encode()):08x}.tmp.png")
         img = label_image(name, rows, cols, rgb)
-        cv2.imwrite(str(tmp), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
-        tmp.replace(path)
+        ok, png = cv2.imencode(".png", cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+        if not ok:  # pragma: no cover - OpenCV encodes any uint8 image as PNG
+            raise RuntimeError(f"OpenCV could not encode the label of {name!r}")
+        write_atomic(path, png.tobytes())
     return path
 
 

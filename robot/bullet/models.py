@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from asppomdp.files import write_atomic
 from robot.bullet.paths import repo_urdf_dir
 
 MAX_FOOTPRINT_M = 0.22
@@ -358,10 +359,9 @@ def write_model(model: ObjectModel, out_dir: Path) -> Path:
             text = trimesh.exchange.obj.export_obj(
                 mesh, include_normals=True, include_color=False, include_texture=False, digits=5
             )
-        (out_dir / f"{stem}_{role}.obj").write_text(text)
-    path = out_dir / f"{stem}.urdf"
-    path.write_text(_urdf_text(model, stem))
-    return path
+        write_atomic(out_dir / f"{stem}_{role}.obj", text)
+    # the URDF last: once it is there, the meshes it names are whole
+    return write_atomic(out_dir / f"{stem}.urdf", _urdf_text(model, stem))
 
 
 def write_models(out_dir: Path, classes: list[str] | None = None) -> list[Path]:

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import hashlib
 import math
-import os
 import pickle
 from functools import cache
 from pathlib import Path
 
+from asppomdp.files import write_atomic
 from robot.backend import Pose2D
 from robot.bullet import labels as labels_module
 from robot.bullet.assets import cache_dir, object_urdf_path, variant_of
@@ -144,10 +144,7 @@ def appearance_model(cls: str, camera: CameraConfig | None = None) -> Appearance
         except (pickle.UnpicklingError, EOFError, AttributeError):
             pass
     model = fit_appearance(cls, class_views(_studio(cam), cls))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.tmp")
-    tmp.write_bytes(pickle.dumps(model))
-    tmp.replace(path)
+    write_atomic(path, pickle.dumps(model))
     return model
 
 
@@ -160,13 +157,6 @@ def _read_cached(path: Path, kind: type, **fields: str) -> object | None:
         return None
     ok = isinstance(model, kind) and all(getattr(model, k) == v for k, v in fields.items())
     return model if ok else None
-
-
-def _write_cached(path: Path, model: object) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.tmp")
-    tmp.write_bytes(pickle.dumps(model))
-    tmp.replace(path)
 
 
 def _instance_cache_path(name: str, cls: str, camera: CameraConfig) -> Path:
@@ -194,7 +184,7 @@ def instance_model(name: str, cls: str, camera: CameraConfig | None = None) -> I
     hist = appearance_model(cls, cam).hist
     views = instance_views(_studio(cam), name, cls)
     model = fit_instance(name, cls, hist, views, INSTANCE_DISTANCES_M)
-    _write_cached(path, model)
+    write_atomic(path, pickle.dumps(model))
     return model
 
 

@@ -123,6 +123,9 @@ class BulletWorld:
         c.setPhysicsEngineParameter(numSolverIterations=self.config.solver_iterations)
         if mode == p.GUI:
             c.configureDebugVisualizer(p.COV_ENABLE_GUI, 0)
+            # the window redraws after every body loaded while rendering is on: build the
+            # office unseen, then show it (the usual PyBullet idiom)
+            c.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 0)
         self.sim_time_s = 0.0
         self.floor = self._build_floor()
         self.walls = self._build_walls()
@@ -139,6 +142,8 @@ class BulletWorld:
         self.body_object: dict[int, PlacedObject] = {}
         for obj in objects:
             self.place_object(obj)
+        if mode == p.GUI:
+            c.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1)
 
     # -- building ------------------------------------------------------------------------
     def add_box(

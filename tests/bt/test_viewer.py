@@ -333,6 +333,7 @@ def _folder_bytes(folder: Path) -> int:
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("viewer-bullet")  # one worker runs their PyBullet mission
 def test_bullet_run_writes_viewer_and_frames(bullet_run):
     """`run --seed 3` writes viewer.html with every scene's camera frame inline, keeps the
     frames as small JPEG files, and its folder stays far under 5 MB."""
@@ -354,6 +355,7 @@ def test_bullet_run_writes_viewer_and_frames(bullet_run):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("viewer-bullet")
 @needs_chromium
 def test_bullet_page_shows_replay_and_the_camera(bullet_run, capsys):
     """At a tick of a scene, the PyBullet run's page shows replay's tree and time_units, the
@@ -374,6 +376,7 @@ def test_bullet_page_shows_replay_and_the_camera(bullet_run, capsys):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("viewer-bullet")  # one worker runs their PyBullet mission
 def test_trace_away_from_its_frames_views_with_a_warning(bullet_run, tmp_path, capsys):
     """A PyBullet trace copied out of its run folder still views; the page says the frames
     are missing and `view` warns on stderr, naming them."""

@@ -12,6 +12,10 @@ import pytest
 
 from tests.conftest import REPO
 
+# one worker runs these: xvfb-run -a picks its display number by looking for a free one, and two
+# started at once can pick the same
+pytestmark = pytest.mark.xdist_group("xvfb")
+
 XVFB_RUN = shutil.which("xvfb-run")
 needs_xvfb = pytest.mark.skipif(
     XVFB_RUN is None,
