@@ -201,9 +201,9 @@ def test_time_ratios_use_trials_both_strategies_solved():
     "~2.4x (heuristic) our time. With the sensing model with resemblance, over trials both "
     "solved, the grid gives 1.36x and 1.45x at 4 trials a target (this test) and 1.56x and "
     "1.91x at 30 (docs/figures/runs/robot-baselines-30-grid.json; ours drove 39.6 m, POMDP only "
-    "59.6, the heuristic 45.8). PyBullet, the experiment's backend, gave 1.80x and 2.15x at 30 "
-    "on the previous model (docs/figures/runs/robot-baselines-30.json), and 1.57x and 1.93x on "
-    "the new model's first 16 trials a target (docs/figures/runs/robot-baselines-partial-16.json)",
+    "59.6, the heuristic 45.8). PyBullet, the experiment's backend, gives 1.58x and 1.95x on "
+    "the same 30 a target (docs/figures/runs/robot-baselines-30.json; 1.80x and 2.15x on the "
+    "previous model)",
     strict=False,
 )
 def test_baselines_take_longer_than_ours_by_the_papers_factors():
