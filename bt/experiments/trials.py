@@ -182,7 +182,8 @@ def run_pool(
 
 def progress_lines(label: str, total: int) -> Callable[[object], None]:
     """An ``on_result`` for a log without a terminal: ``label: n/total trials, s`` on stderr,
-    every 5% and at the end."""
+    every 5% and at the end, with the time left at the rate so far
+    (``h2-human: 11000/55000 trials, 1245 s, about 83 min left``)."""
     t0 = time.perf_counter()
     step = max(1, total // 20)
     done = [0]
@@ -191,10 +192,18 @@ def progress_lines(label: str, total: int) -> Callable[[object], None]:
         done[0] += 1
         if done[0] % step == 0 or done[0] == total:
             elapsed = time.perf_counter() - t0
-            print(f"{label}: {done[0]}/{total} trials, {elapsed:.0f} s", file=sys.stderr,
-                  flush=True)  # fmt: skip
+            print(f"{label}: {done[0]}/{total} trials, {elapsed:.0f} s"
+                  f"{time_left(elapsed, done[0], total)}", file=sys.stderr, flush=True)  # fmt: skip
 
     return line
+
+
+def time_left(elapsed_s: float, done: int, total: int) -> str:
+    """``, about N min left`` (or ``s``) at the rate so far; empty when done or not started."""
+    if done <= 0 or done >= total:
+        return ""
+    left = elapsed_s * (total - done) / done
+    return f", about {left / 60:.0f} min left" if left >= 90 else f", about {left:.0f} s left"
 
 
 def _run_indexed(item: tuple[int, TrialSpec]) -> tuple[int, dict[str, Any]]:

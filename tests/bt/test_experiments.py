@@ -10,7 +10,7 @@ import pytest
 from bt.cli import main
 from bt.experiments import EXPERIMENTS
 from bt.experiments.report import markdown_table, wilson, write_csv
-from bt.experiments.trials import TrialSpec, execute, run_trial
+from bt.experiments.trials import TrialSpec, execute, progress_lines, run_trial, time_left
 from tests.conftest import REPO
 
 TWO_ROOMS = str(REPO / "tests" / "scenarios" / "two_rooms.toml")
@@ -59,6 +59,26 @@ def test_ray_executor_without_ray_is_a_clear_error(monkeypatch, capsys):
     code = main(["experiment", "h1-asp", "--trials", "1", "--executor", "ray", "--json"])
     assert code == 2
     assert "asppomdp[ray]" in capsys.readouterr().err
+
+
+def test_progress_lines_say_the_time_left_at_the_rate_so_far(capsys, monkeypatch):
+    """A line every 5% of the trials, the time left extrapolated from the rate so far, and
+    none at the end."""
+    import bt.experiments.trials as trials
+
+    now = [0.0]
+    monkeypatch.setattr(trials.time, "perf_counter", lambda: now[0])
+    line = progress_lines("h2-human", 40)
+    for _ in range(40):
+        now[0] += 10.0  # 10 s a trial
+        line(None)
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 20
+    assert lines[0] == "h2-human: 2/40 trials, 20 s, about 6 min left"
+    assert lines[-2] == "h2-human: 38/40 trials, 380 s, about 20 s left"
+    assert lines[-1] == "h2-human: 40/40 trials, 400 s"
+    assert time_left(5.0, 0, 10) == "" and time_left(5.0, 10, 10) == ""
+    assert time_left(60.0, 1, 3) == ", about 2 min left"
 
 
 def test_wilson_interval():
