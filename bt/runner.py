@@ -179,6 +179,9 @@ class MissionRun:
 
 
 def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
+    """One mission, ready to tick: its world, backend, KB and tree. A process runs one mission
+    at a time: building one starts py_trees' blackboard afresh (its storage and clients live on
+    the class), so no key of an earlier mission is read, traced or kept."""
     seed = scenario.seed if opts.seed is None else opts.seed
     streams = RandomStreams.from_seed(seed)
     targets = [opts.target] if opts.target else None
@@ -194,6 +197,7 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
     kb = open_mission_kb(scenario, world, opts.kb_path)
     cfg = mission_config(scenario, opts)
     mission = Mission(world, backend, kb, sensing, cfg, streams, mission_hooks(cfg))
+    py_trees.blackboard.Blackboard.clear()
     tree = py_trees.trees.BehaviourTree(build_tree())
     tree.setup(mission=mission)
     return MissionRun(scenario, world, mission, tree, opts, seed)

@@ -56,14 +56,18 @@ def run(args: argparse.Namespace) -> int:
         gui=args.gui,
         time_limit_units=args.time_limit,
     )
+    mission_run = build_run(scenario, opts)
     out_dir = None
     if not args.no_artifacts:
-        stamp = time.strftime("%Y%m%d-%H%M%S")
-        out_dir = Path(args.out) if args.out else Path("runs") / f"{stamp}-{scenario.name}"
-    mission_run = build_run(scenario, opts)
+        if args.out:
+            out_dir = Path(args.out)
+            out_dir.mkdir(parents=True, exist_ok=True)
+        else:
+            out_dir = fresh_run_dir(
+                Path("runs"), f"{time.strftime('%Y%m%d-%H%M%S')}-{scenario.name}"
+            )
     trace_paths = []
     if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
         trace_paths.append(out_dir / "trace.jsonl")
     if args.trace:
         trace_paths.append(Path(args.trace))
@@ -150,3 +154,19 @@ def _print_summary(doc: dict) -> None:
     console.print(table)
     for name, path in doc.get("artifacts", {}).items():
         console.print(f"{name}: {path}")
+
+
+def fresh_run_dir(parent: Path, name: str) -> Path:
+    """A new folder ``parent/name`` made by this run alone: when another run made it first
+    (two runs started in the same second), ``name-2``, ``name-3``, ..."""
+    parent.mkdir(parents=True, exist_ok=True)
+    for k in range(1, 10_000):
+        path = parent / (name if k == 1 else f"{name}-{k}")
+        try:
+            path.mkdir()
+        except FileExistsError:
+            continue
+        return path
+    from asppomdp.errors import AspPomdpError
+
+    raise AspPomdpError(f"{parent}: no free run folder named {name}[-k]")

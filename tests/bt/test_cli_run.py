@@ -30,6 +30,29 @@ def test_run_grid_json_and_artifacts(tmp_path, capsys):
     assert len(trace) == doc["ticks"] + 1
 
 
+def test_runs_started_in_the_same_second_get_folders_of_their_own(tmp_path, capsys, monkeypatch):
+    """Without --out a run makes runs/<timestamp>-<scenario>/ itself; a second run in the same
+    second makes ``-2`` instead of writing into the first one's folder."""
+    import bt.commands.run as run_cmd
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(run_cmd.time, "strftime", lambda fmt: "20261220-020658")
+    argv = ["run", "office", "--sim", "grid", "--seed", "1", "--json"]
+    assert main(argv) == 0 and main(argv) == 0
+    first, second = (
+        tmp_path / "runs" / "20261220-020658-office",
+        tmp_path / "runs" / "20261220-020658-office-2",
+    )
+    assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == [first.name, second.name]
+    # each a whole run's (not two runs' lines interleaved), the same mission traced alike: the
+    # second run reads and traces no blackboard key the first one left
+    for folder in (first, second):
+        assert json.loads((folder / "outcome.json").read_text())["seed"] == 1
+    assert (first / "trace.jsonl").read_bytes() == (second / "trace.jsonl").read_bytes()
+    assert run_cmd.fresh_run_dir(tmp_path / "runs", "x").name == "x"
+    assert run_cmd.fresh_run_dir(tmp_path / "runs", "x").name == "x-2"
+
+
 def test_replay_shows_tree_at_a_tick(tmp_path, capsys):
     """`replay TRACE --tick N` prints the tree with statuses and the blackboard at tick N."""
     out = tmp_path / "run"

@@ -6,7 +6,7 @@ from __future__ import annotations
 import py_trees
 from py_trees.common import Status
 
-from bt.runner import RunOptions, build_run
+from bt.runner import RunOptions, build_run, run_mission
 from robot.scenario import load_scenario
 
 S, F, R, INV = Status.SUCCESS, Status.FAILURE, Status.RUNNING, Status.INVALID
@@ -166,3 +166,19 @@ def test_each_behaviour_writes_what_it_declares_from_what_it_did():
     assert m.kb.revisions - board["kb_revisions"] in (0, 1) and board["kb_step"] <= m.kb.step
     assert board["outcome"] == m.outcome is not None
     assert board["action"]["index"] == m.action.index
+
+
+def test_a_new_mission_starts_a_fresh_blackboard():
+    """Missions run one after another in a process (an experiment's worker runs thousands): a new
+    one neither sees the keys the last one wrote nor keeps its clients."""
+    from py_trees.blackboard import Blackboard
+
+    first = build_run(load_scenario("office"), RunOptions(sim="grid", seed=1))
+    clients = len(Blackboard.clients)
+    run_mission(first)
+    assert "/outcome" in Blackboard.storage
+    second = build_run(load_scenario("office"), RunOptions(sim="grid", seed=1))
+    assert "/outcome" not in Blackboard.storage
+    assert len(Blackboard.clients) == clients  # the first tree's are gone, not added to
+    run_mission(second)
+    assert second.mission.outcome == first.mission.outcome
