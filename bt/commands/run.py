@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 from collections.abc import Sequence
@@ -160,13 +161,10 @@ def fresh_run_dir(parent: Path, name: str) -> Path:
     """A new folder ``parent/name`` made by this run alone: when another run made it first
     (two runs started in the same second), ``name-2``, ``name-3``, ..."""
     parent.mkdir(parents=True, exist_ok=True)
-    for k in range(1, 10_000):
-        path = parent / (name if k == 1 else f"{name}-{k}")
-        try:
+    path, k = parent / name, 1
+    while True:
+        with contextlib.suppress(FileExistsError):
             path.mkdir()
-        except FileExistsError:
-            continue
-        return path
-    from asppomdp.errors import AspPomdpError
-
-    raise AspPomdpError(f"{parent}: no free run folder named {name}[-k]")
+            return path
+        k += 1
+        path = parent / f"{name}-{k}"

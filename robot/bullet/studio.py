@@ -136,13 +136,9 @@ def appearance_model(cls: str, camera: CameraConfig | None = None) -> Appearance
     kept in memory and in the user cache (a pure function of the models, camera and code)."""
     cam = camera or CameraConfig()
     path = _model_cache_path(cls, cam)
-    if path.is_file():
-        try:
-            model = pickle.loads(path.read_bytes())
-            if isinstance(model, AppearanceModel) and model.cls == cls:
-                return model
-        except (pickle.UnpicklingError, EOFError, AttributeError):
-            pass
+    cached = _read_cached(path, AppearanceModel, cls=cls)
+    if isinstance(cached, AppearanceModel):
+        return cached
     model = fit_appearance(cls, class_views(_studio(cam), cls))
     write_atomic(path, pickle.dumps(model))
     return model
