@@ -3,7 +3,7 @@
 Variants: the class home probability ``p_home`` of the generator (0.95 as shipped, 0.8, 0.6),
 the prior's smoothing λ (0.5 as shipped, 0.1, 2.0) and the sensing model (the calibrated one,
 and one whose non-target positive rates, every operator's on distractors, other objects and empty
-regions, are halved). For each, seeded trials of h1-combined at 0%, 50% and 100% knowledge and
+regions, and the scale of resembling siblings' feature matches, are halved). For each, seeded trials of h1-combined at 0%, 50% and 100% knowledge and
 of h3-absent with the paper's existence equations (present and absent targets) and the exact
 variant (absent targets): the same seeds and starts in every variant.
 
@@ -60,6 +60,8 @@ def _half_fp_model(work: Path) -> None:
         op["fpr"] = round(op["fpr"] / 2, 6)
         for state in ("distractor", "other", "empty"):
             op["rates"][state] = [[round(r / 2, 6) for r in row] for row in op["rates"][state]]
+    if doc.get("resemblance") is not None:  # the grid's feature matches on resembling siblings
+        doc["resemblance"]["scale"] = round(doc["resemblance"]["scale"] / 2, 6)
     (work / "sensing_half_fp.json").write_text(json.dumps(doc, indent=1))
 
 
