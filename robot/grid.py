@@ -33,7 +33,7 @@ All randomness comes from the one ``numpy.random.Generator`` passed in.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,6 +49,10 @@ ViewFn = Callable[
     [Cell, Cell],
     tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64], npt.NDArray[np.int64]],
 ]
+
+
+RegionObject = tuple[str, float, float]  # (name, distance m, bearing deg)
+RegionState = tuple[str, float, float]  # (state, distance m, bearing deg)
 
 
 @dataclass(frozen=True)
@@ -71,6 +75,81 @@ class GridSensing:
     recogniser: Callable[[float], tuple[float, float, float]] | None = None
     resemblance: Callable[[str, str, float], float] | None = None
     instance_operators: frozenset[str] = frozenset()
+
+    def rate(
+        self,
+        operator: str,
+        state: str,
+        distance_m: float,
+        bearing_deg: float,
+        siblings: Sequence[RegionObject] = (),
+        target_name: str | None = None,
+    ) -> float:
+        """``operator``'s positive rate on a region in ``state`` decided at ``distance_m`` and
+        ``bearing_deg``: the calibrated rate, and for an instance-level operator looking for
+        ``target_name`` on a sibling's region, each of the region's ``siblings`` (name, distance,
+        bearing) resembling the target at its own place besides (module docstring)."""
+        p = float(self.p_positive(operator, state, distance_m, bearing_deg))
+        if (
+            state == "distractor"
+            and target_name is not None
+            and self.resemblance is not None
+            and operator in self.instance_operators
+        ):
+            miss = 1.0 - p
+            for name, d_o, th_o in siblings:
+                p_target = float(self.p_positive(operator, "target", d_o, th_o))
+                miss *= 1.0 - self.resemblance(target_name, name, p_target)
+            p = 1.0 - miss
+        return p
+
+
+def label_regions(
+    objects: Sequence[tuple[str, str]],
+    object_region: Sequence[int],
+    object_distance_m: npt.ArrayLike,
+    object_bearing_deg: npt.ArrayLike,
+    cell_region: npt.NDArray[np.int64],
+    cell_distance_m: npt.NDArray[np.float64],
+    cell_bearing_deg: npt.NDArray[np.float64],
+    target_name: str,
+    target_class: str,
+    n_regions: int,
+) -> tuple[list[RegionState], list[list[RegionObject]]]:
+    """Each image region's state for a target ``target_name`` of ``target_class`` and the
+    distance and (absolute) bearing of what decides it, and each region's siblings of the
+    target: ``target`` (the target stands there), else ``distractor`` (an object of the class),
+    else ``other`` (any object), at the nearest such object; else ``empty``, at the mean of the
+    region's cells (2 m ahead without any). ``objects`` are the (name, class) of the objects in
+    view, with their regions, distances and bearings; the ``cell_*`` arrays are the viewed
+    cells'. The grid samples operators from these states (:meth:`GridScene.apply`), and
+    :mod:`bt.look_fit` labels any backend's looks with them."""
+    rank = {"target": 0, "distractor": 1, "other": 2}
+    best: list[tuple[int, float, float]] = [(3, math.inf, 0.0)] * n_regions
+    siblings: list[list[RegionObject]] = [[] for _ in range(n_regions)]
+    dist = np.asarray(object_distance_m, dtype=float)
+    bearing = np.asarray(object_bearing_deg, dtype=float)
+    for (name, cls), r, d, th in zip(objects, object_region, dist, bearing):
+        if r < 0:
+            continue
+        if name == target_name:
+            kind = "target"
+        elif cls == target_class:
+            kind = "distractor"
+        else:
+            kind = "other"
+        best[r] = min(best[r], (rank[kind], float(d), float(th)))
+        if kind == "distractor":
+            siblings[r].append((name, float(d), float(th)))
+    names = ("target", "distractor", "other", "empty")
+    out: list[RegionState] = []
+    for r, (k, d, th) in enumerate(best):
+        if k == 3:  # nothing decides it: the region's cells do, on average
+            mine = cell_region == r
+            d = float(cell_distance_m[mine].mean()) if mine.any() else 2.0
+            th = float(cell_bearing_deg[mine].mean()) if mine.any() else 0.0
+        out.append((names[k], d, th))
+    return out, siblings
 
 
 class GridNavigation:
@@ -135,8 +214,8 @@ class GridScene:
         self._answers: dict[tuple[str, int, str, str | None], OperatorResult] = memo.setdefault(
             "ops", {}
         )
-        self._states: dict[str, list[tuple[str, float, float]]] = {}
-        self._siblings: dict[str, list[list[tuple[str, float, float]]]] = {}
+        self._states: dict[str, list[RegionState]] = {}
+        self._siblings: dict[str, list[list[RegionObject]]] = {}
         if "seen" not in memo:
             memo["seen"] = self._recognise()
         self._seen: list[SeenObject] = memo["seen"]
@@ -160,40 +239,28 @@ class GridScene:
         )
         return dist, np.where(dist > 0, np.abs(bearing), 0.0)
 
-    def region_states(self, target_class: str) -> list[tuple[str, float, float]]:
+    def region_states(self, target_class: str) -> list[RegionState]:
         """Per region, its state for a target of ``target_class`` and the distance and bearing
         of what decides it (module docstring)."""
         if target_class in self._states:
             return self._states[target_class]
         n = self.regions_shape[0] * self.regions_shape[1]
-        rank = {"target": 0, "distractor": 1, "other": 2}
-        best: list[tuple[int, float, float]] = [(3, math.inf, 0.0)] * n
-        siblings: list[list[tuple[str, float, float]]] = [[] for _ in range(n)]
-        target = self._b.world.target
         seen = [o for o in self._b.world.objects if self._in_view[o.cell]]
         dist, bearing = self._place([o.cell for o in seen])
-        for o, d, th in zip(seen, dist, bearing):
-            if o.name == target.name:
-                kind = "target"
-            elif o.cls == target_class:
-                kind = "distractor"
-            else:
-                kind = "other"
-            r = int(self._regions[o.cell])
-            best[r] = min(best[r], (rank[kind], float(d), float(th)))
-            if kind == "distractor":
-                siblings[r].append((o.name, float(d), float(th)))
         cells = np.argwhere(self._in_view)
-        regs = self._regions[cells[:, 0], cells[:, 1]]
         cell_dist, cell_bearing = self._place(cells)
-        names = ("target", "distractor", "other", "empty")
-        out = []
-        for r, (k, d, th) in enumerate(best):
-            if k == 3:  # nothing decides it: the region's cells do, on average
-                mine = regs == r
-                d = float(cell_dist[mine].mean()) if mine.any() else 2.0
-                th = float(cell_bearing[mine].mean()) if mine.any() else 0.0
-            out.append((names[k], d, th))
+        out, siblings = label_regions(
+            [(o.name, o.cls) for o in seen],
+            [int(self._regions[o.cell]) for o in seen],
+            dist,
+            bearing,
+            self._regions[cells[:, 0], cells[:, 1]],
+            cell_dist,
+            cell_bearing,
+            self._b.world.target.name,
+            target_class,
+            n,
+        )
         self._states[target_class] = out
         self._siblings[target_class] = siblings
         return out
@@ -205,19 +272,8 @@ class GridScene:
         if key in self._answers:
             return self._answers[key]
         state, d, th = self.region_states(target_class)[region]
-        s = self._b.sensing
-        p = float(s.p_positive(operator, state, d, th))
-        if (
-            state == "distractor"
-            and target_name is not None
-            and s.resemblance is not None
-            and operator in s.instance_operators
-        ):
-            miss = 1.0 - p
-            for name, d_o, th_o in self._siblings[target_class][region]:
-                p_target = float(s.p_positive(operator, "target", d_o, th_o))
-                miss *= 1.0 - s.resemblance(target_name, name, p_target)
-            p = 1.0 - miss
+        sibs = self._siblings[target_class][region]
+        p = self._b.sensing.rate(operator, state, d, th, sibs, target_name)
         detected = bool(self._b.rng.random() < p)
         score = float(np.clip(p if detected else 1.0 - p, 0.0, 1.0))
         self._answers[key] = OperatorResult(detected, score)

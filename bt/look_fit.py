@@ -1,0 +1,172 @@
+"""How well the sensing model predicts a backend's operators on missions' own looks.
+
+Calibration fits the operators' rates on views drawn at random (and missions' looks at
+siblings); a mission's looks are the policy's, from where the robot stopped, at the cells its
+belief favours. :class:`FitRecorder` labels every region an operator was applied to in a look
+as the grid backend labels it (:func:`robot.grid.label_regions`: by cell projection, from the
+robot's pose after the look) and records the operator's answer beside the rate the grid would
+have sampled it with (:meth:`robot.grid.GridSensing.rate`). On the grid the two agree by
+construction, up to chance; on PyBullet they say whether the grid predicts what PyBullet's
+perception does where the policy looks.
+
+:func:`collect_look_fit` runs an experiment's own trials with the recorder, and
+:func:`summarise` turns the records into observed against expected positives per operator and
+region state (and per distance bin of the model), with the z-score of the difference under
+independent Bernoulli answers.
+"""
+
+from __future__ import annotations
+
+import bisect
+import itertools
+import math
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from bt.mission import Mission
+from robot.floorplan import range_bearing
+from robot.grid import GridSensing, label_regions
+
+STATES = ("target", "distractor", "other", "empty")
+
+
+class FitRecorder:
+    """A mission hook: per look, each applied operator's answer and the grid's rate for it."""
+
+    def __init__(self, mission: Mission, sensing: GridSensing, trial: dict[str, Any]) -> None:
+        self.sensing = sensing
+        self.trial = trial
+        self.operators = [o.name for o in mission.sp_config.operators]
+        self.records: list[dict[str, Any]] = []
+        self.looks = 0
+
+    def after_look(self, mission: Mission) -> None:
+        self.looks += 1
+        run = mission.scene
+        if run is None:
+            return
+        target = mission.target
+        world = mission.world
+        objects = list(world.objects)
+        cells = np.array([o.cell for o in objects], dtype=np.int64).reshape(-1, 2)
+        region = run.scene.region_of_cells(cells)
+        pose = mission.backend.robot_pose()
+        plan = world.floorplan
+        dist, bearing = range_bearing((pose.x, pose.y), pose.yaw, plan.cell_centers_xy(cells))
+        seen = run.region >= 0
+        states, siblings = label_regions(
+            [(o.name, o.cls) for o in objects],
+            [int(r) for r in region],
+            dist,
+            np.abs(bearing),
+            run.region[seen],
+            run.distance_m[seen],
+            run.bearing_deg[seen],
+            target.name,
+            target.cls,
+            mission.sp_config.n_regions,
+        )
+        for (k, r), z in sorted(run.sp.applied.items()):
+            op = self.operators[k]
+            state, d, th = states[r]
+            p = self.sensing.rate(op, state, d, th, siblings[r], target.name)
+            self.records.append({
+                **self.trial,
+                "look": self.looks - 1,
+                "operator": op,
+                "region": r,
+                "state": state,
+                "distance_m": round(d, 4),
+                "bearing_deg": round(th, 3),
+                "siblings": [s[0] for s in siblings[r]],
+                "detected": bool(z),
+                "p_model": round(p, 6),
+            })  # fmt: skip
+
+
+def _trial(task: tuple[Any, str]) -> dict[str, Any]:
+    """One trial with the recorder (a process pool's task): its records and outcome."""
+    from bt.experiments.trials import run_options
+    from bt.runner import build_run, grid_sensing, run_mission
+    from robot.scenario import load_scenario
+
+    spec, sim = task
+    run = build_run(load_scenario(spec.scenario), run_options(replace(spec, sim=sim)))
+    trial = {"point": spec.point, "seed": spec.seed, "target": run.world.target.name}
+    rec = FitRecorder(run.mission, grid_sensing(run.world, run.mission.sensing), trial)
+    run.mission.hooks = (*run.mission.hooks, rec)
+    doc = run_mission(run)
+    outcome = {**trial, "success": bool(doc["success"]), "decisions": doc["decisions"],
+               "time_units": float(doc["time_units"]), "looks": rec.looks}  # fmt: skip
+    return {"records": rec.records, "trial": outcome}
+
+
+def collect_look_fit(
+    specs: Sequence[Any],
+    sim: str,
+    jobs: int = 1,
+    on_result: Callable[[dict[str, Any]], None] = lambda _result: None,
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Run ``specs`` (:class:`bt.experiments.trials.TrialSpec`) on ``sim`` with a
+    :class:`FitRecorder` (``on_result`` called as each trial ends, e.g.
+    :func:`bt.experiments.trials.progress_lines`); the look records and the trials' outcomes,
+    in the specs' order."""
+    from bt.experiments.trials import run_pool
+
+    records: list[dict[str, Any]] = []
+    trials: list[dict[str, Any]] = []
+    for out in run_pool(_trial, [(s, sim) for s in specs], jobs, on_result):
+        records.extend(out["records"])
+        trials.append(out["trial"])
+    return records, trials
+
+
+def _cell(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    n = len(rows)
+    yes = sum(r["detected"] for r in rows)
+    p = np.array([r["p_model"] for r in rows], dtype=float)
+    expected = float(p.sum())
+    var = float((p * (1.0 - p)).sum())
+    return {
+        "n": n,
+        "observed": yes,
+        "expected": round(expected, 2),
+        "observed_rate": round(yes / n, 4) if n else None,
+        "expected_rate": round(expected / n, 4) if n else None,
+        "z": round((yes - expected) / math.sqrt(var), 2) if var > 0 else None,
+    }
+
+
+def summarise(
+    records: Iterable[dict[str, Any]], distance_edges_m: Sequence[float] = ()
+) -> dict[str, Any]:
+    """Observed against expected positives per ``operator`` and region ``state``, and, with
+    ``distance_edges_m`` (the model's bins, the last without an upper end), per distance bin
+    of each."""
+    rows = list(records)
+    out: dict[str, Any] = {}
+    for op in sorted({r["operator"] for r in rows}):
+        out[op] = {}
+        for state in STATES:
+            mine = [r for r in rows if r["operator"] == op and r["state"] == state]
+            if not mine:
+                continue
+            cell = _cell(mine)
+            if len(distance_edges_m) > 1:
+                edges = list(distance_edges_m)
+                n_bins = len(edges) - 1
+                labels = [f"{lo:g}-{hi:g}" for lo, hi in itertools.pairwise(edges[:-1])]
+                labels.append(f"{edges[-2]:g}+")  # the model's last bin has no upper end
+                bins: list[list[dict[str, Any]]] = [[] for _ in range(n_bins)]
+                for r in mine:
+                    i = bisect.bisect_right(edges, r["distance_m"]) - 1
+                    bins[min(max(i, 0), n_bins - 1)].append(r)
+                cell["by_distance"] = {lab: _cell(b) for lab, b in zip(labels, bins) if b}
+            out[op][state] = cell
+    return out
+
+
+__all__ = ["STATES", "FitRecorder", "collect_look_fit", "summarise"]
