@@ -1,0 +1,81 @@
+"""The sensing model against a backend's answers on missions' own looks (grid missions here:
+on the grid the recorder must reproduce the very rates the backend sampled with)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from bt.experiments import EXPERIMENTS
+from bt.look_fit import FitRecorder, collect_look_fit, summarise
+from bt.runner import RunOptions, build_run, grid_sensing, run_mission
+from robot.scenario import load_scenario
+
+
+def test_on_the_grid_each_record_is_labelled_and_rated_as_the_backend_sampled_it():
+    """Per look, the recorder's state, distance and rate of every applied operator's region
+    equal what the grid's own scene used to draw the answer (the scene's labels and
+    GridSensing.rate), and the answer is the scene's."""
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", seed=3, target="*"))
+    mission = run.mission
+    sensing = grid_sensing(run.world, mission.sensing)
+    rec = FitRecorder(mission, sensing, {"seed": 3})
+    truth = []
+
+    class Spy:
+        def after_look(self, m):
+            scene = m.scene.scene
+            states = scene.region_states(m.target.cls)
+            ops = [o.name for o in m.sp_config.operators]
+            for (k, r), z in sorted(m.scene.sp.applied.items()):
+                state, d, th = states[r]
+                sibs = scene._siblings[m.target.cls][r]
+                p = m.backend.sensing.rate(ops[k], state, d, th, sibs, m.target.name)
+                truth.append((ops[k], r, state, round(d, 4), z, round(p, 6)))
+
+    mission.hooks = (*mission.hooks, rec, Spy())
+    run_mission(run)
+    got = [
+        (r["operator"], r["region"], r["state"], r["distance_m"], r["detected"], r["p_model"])
+        for r in rec.records
+    ]
+    assert len(got) > 10 and got == truth
+    assert {r["state"] for r in rec.records} >= {"target", "empty"}
+    assert rec.looks == mission.steps
+
+
+def test_the_grid_fits_its_own_model_and_a_wrong_model_is_caught():
+    """On grid missions of the robot baselines the observed positives stay within chance of
+    the expected ones for every operator and state; rating the same looks with features
+    matching at half its rate on the target shows as a large positive z."""
+    specs = [s for s in EXPERIMENTS["robot-baselines"].specs(4, 0) if s.point == "ours"]
+    records, trials = collect_look_fit(specs, "grid")
+    assert len(trials) == len(specs) == 20 and all(t["looks"] > 0 for t in trials)
+    fit = summarise(records, (0.0, 1.0, 2.0, 3.0))
+    for op, states in fit.items():
+        for state, cell in states.items():
+            assert cell["z"] is None or abs(cell["z"]) < 3.5, (op, state, cell)
+    target = fit["features"]["target"]
+    assert target["n"] > 20
+    assert sum(c["n"] for c in target["by_distance"].values()) == target["n"]
+    halved = [
+        {**r, "p_model": r["p_model"] / 2}
+        if r["operator"] == "features" and r["state"] == "target"
+        else r
+        for r in records
+    ]
+    assert summarise(halved)["features"]["target"]["z"] > 3.5
+
+
+def test_summarise_counts_bins_and_scores_the_difference():
+    rows = [
+        {"operator": "colour", "state": "target", "distance_m": d, "detected": z, "p_model": p}
+        for d, z, p in [(0.5, True, 0.9), (1.2, True, 0.8), (5.0, False, 0.5), (9.0, True, 0.5)]
+    ]
+    fit = summarise(rows, (0.0, 1.0, 2.0, 3.0))["colour"]["target"]
+    assert (fit["n"], fit["observed"], fit["expected"]) == (4, 3, 2.7)
+    var = 0.9 * 0.1 + 0.8 * 0.2 + 0.25 + 0.25
+    assert fit["z"] == pytest.approx(round(0.3 / math.sqrt(var), 2))
+    assert {k: v["n"] for k, v in fit["by_distance"].items()} == {"0-1": 1, "1-2": 1, "2+": 2}
+    assert "distractor" not in summarise(rows)["colour"]
