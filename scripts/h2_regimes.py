@@ -14,8 +14,10 @@ a few thresholds under variations of what a question costs and what it is worth:
 
     python scripts/h2_regimes.py --trials 30 --jobs 2 --out docs/figures/h2_regimes
 
-Writes ``h2_regimes.json`` and ``h2_regimes.png`` (mean time and success against the threshold,
-one line per regime) into ``--out``; progress on stderr.
+Writes ``h2_regimes.json`` (per regime and threshold the mean time, success and questions, and
+both extremes' paired cost over the fastest threshold between them), ``h2_regimes.trials.csv``
+and ``h2_regimes.png`` (mean time and success against the threshold, one line per regime) into
+``--out``; progress on stderr.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from bt.experiments.report import mean_ci95, write_csv
 from bt.experiments.trials import progress_lines, run_pool
 
 THRESHOLDS = (0.0, 0.3, 0.6, 0.8, 0.9, 1.0)
@@ -73,6 +76,21 @@ def _trial(job: tuple[str, float, int]) -> dict:
     }
 
 
+def _extremes_paired(rows: list[dict], regime: str) -> dict:
+    """Both extremes of the threshold against the regime's fastest one in between, paired by
+    seed (the thresholds share worlds, starts and humans): the mean time each costs over it
+    with its 95% interval."""
+    times = {h: {x["seed"]: x["time_units"] for x in rows
+                 if x["regime"] == regime and x["threshold"] == h} for h in THRESHOLDS}  # fmt: skip
+    best = min(THRESHOLDS[1:-1], key=lambda h: statistics.fmean(times[h].values()))
+    out: dict = {"best": f"{best:.1f}"}
+    for h in (THRESHOLDS[0], THRESHOLDS[-1]):
+        diff = [times[h][k] - times[best][k] for k in sorted(times[h].keys() & times[best].keys())]
+        out[f"{h:.1f}"] = {"time_diff": round(statistics.fmean(diff), 3),
+                           "time_diff_ci95": mean_ci95(diff)}  # fmt: skip
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=30)
@@ -95,10 +113,12 @@ def main(argv: list[str] | None = None) -> int:
                 "success": round(sum(x["success"] for x in rs) / len(rs), 3),
                 "human_queries_mean": round(statistics.fmean(x["human_queries"] for x in rs), 2),
             }
+        summary["regimes"][r]["paired"] = _extremes_paired(rows, r)
     summary["wall_s"] = round(time.perf_counter() - t0, 1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "h2_regimes.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_csv(out / "h2_regimes.trials.csv", rows)
     _plot(summary, out / "h2_regimes.png")
     print(json.dumps(summary, indent=2))
     return 0
@@ -111,7 +131,8 @@ def _plot(summary: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8))
-    for r, pts in summary["regimes"].items():
+    for r, regime in summary["regimes"].items():
+        pts = {h: p for h, p in regime.items() if h != "paired"}
         hs = [float(h) for h in pts]
         means = [p["time_units_mean"] for p in pts.values()]
         half = [1.96 * p["time_units_sem"] for p in pts.values()]
