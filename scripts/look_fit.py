@@ -36,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--point", default=None, help="only this point's trials")
     ap.add_argument("--trials", type=int, default=2, help="trials a point (the first ones)")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--only", action="append", default=[], metavar="SEED:TARGET",
+                    help="only these trials (repeatable)")  # fmt: skip
     ap.add_argument("--sim", choices=("grid", "bullet"), default="grid")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, required=True)
@@ -45,6 +47,12 @@ def main(argv: list[str] | None = None) -> int:
     if not specs:
         print(f"--point: {args.experiment} has no point {args.point!r}", file=sys.stderr)
         return 2
+    if args.only:
+        only = {tuple(x.split(":", 1)) for x in args.only}
+        specs = [s for s in specs if (str(s.seed), s.target) in only]
+        if len(specs) < len(only):
+            print(f"--only: no such trials among the first {args.trials}", file=sys.stderr)
+            return 2
     from pomdp.sensing import load_sensing_model
     from robot.scenario import load_scenario
 
