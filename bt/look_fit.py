@@ -31,6 +31,7 @@ from robot.floorplan import range_bearing
 from robot.grid import GridSensing, label_regions
 
 STATES = ("target", "distractor", "other", "empty")
+FOOTPRINT_M = 0.22  # the models' largest footprint (robot.bullet.models.MAX_FOOTPRINT_M)
 
 
 class FitRecorder:
@@ -69,10 +70,12 @@ class FitRecorder:
             target.cls,
             mission.sp_config.n_regions,
         )
+        occluders, true_bearing = self._in_front(objects, target.name, pose, plan)
         for (k, r), z in sorted(run.sp.applied.items()):
             op = self.operators[k]
             state, d, th = states[r]
             p = self.sensing.rate(op, state, d, th, siblings[r], target.name)
+            on_target = state == "target"
             self.records.append({
                 **self.trial,
                 "look": self.looks - 1,
@@ -84,7 +87,38 @@ class FitRecorder:
                 "siblings": [s[0] for s in siblings[r]],
                 "detected": bool(z),
                 "p_model": round(p, 6),
+                "occluders": occluders if on_target else [],
+                "target_bearing_deg": true_bearing if on_target else None,
             })  # fmt: skip
+
+    @staticmethod
+    def _in_front(
+        objects: Sequence[Any], target_name: str, pose: Any, plan: Any
+    ) -> tuple[list[str], float | None]:
+        """The objects standing in front of the target from the camera, and the target's own
+        bearing, both from where the objects truly stand (their quadrant in the cell, which the
+        labels by cell centre do not see): an object nearer than the target whose footprint
+        (:data:`FOOTPRINT_M` across) overlaps the target's in bearing."""
+        target = next((o for o in objects if o.name == target_name), None)
+        if target is None:
+            return [], None
+        xy = plan.cell_centers_xy(np.array([o.cell for o in objects], dtype=np.int64))
+        xy = xy + np.array([o.offset_xy(plan.cell_size_m) for o in objects])
+        dist, bearing = range_bearing((pose.x, pose.y), pose.yaw, xy)
+        half = np.degrees(np.arctan2(FOOTPRINT_M / 2, np.maximum(dist, 1e-6)))
+        i = objects.index(target)
+        out = [
+            o.name
+            for j, o in enumerate(objects)
+            if j != i
+            and dist[j] < dist[i]
+            and abs(_wrap_deg(bearing[j] - bearing[i])) < half[i] + half[j]
+        ]
+        return sorted(out), round(float(bearing[i]), 3)
+
+
+def _wrap_deg(a: float) -> float:
+    return (a + 180.0) % 360.0 - 180.0
 
 
 def _trial(task: tuple[Any, str]) -> dict[str, Any]:

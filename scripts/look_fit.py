@@ -77,11 +77,10 @@ def main(argv: list[str] | None = None) -> int:
     doc = {**summary, "trial_outcomes": trials}
     (args.out / "look_fit.json").write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     with gzip.open(args.out / "looks.csv.gz", "wt", newline="", encoding="utf-8") as f:
-        keys = [k for k in records[0] if k != "siblings"] + ["siblings"] if records else []
-        w = csv.DictWriter(f, fieldnames=keys)
+        w = csv.DictWriter(f, fieldnames=list(records[0]) if records else [])
         w.writeheader()
-        for r in records:
-            w.writerow({**r, "siblings": " ".join(r["siblings"])})
+        for r in records:  # name lists as space-separated names
+            w.writerow({k: " ".join(v) if isinstance(v, list) else v for k, v in r.items()})
     _plot(summary, args.out / "look_fit.png")
     print(json.dumps(summary, indent=2))
     return 0
