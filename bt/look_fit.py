@@ -79,6 +79,7 @@ class FitRecorder:
             self.records.append({
                 **self.trial,
                 "look": self.looks - 1,
+                "pose": [round(pose.x, 4), round(pose.y, 4), round(pose.yaw, 5)],
                 "operator": op,
                 "region": r,
                 "state": state,

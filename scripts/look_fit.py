@@ -79,8 +79,9 @@ def main(argv: list[str] | None = None) -> int:
     with gzip.open(args.out / "looks.csv.gz", "wt", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=list(records[0]) if records else [])
         w.writeheader()
-        for r in records:  # name lists as space-separated names
-            w.writerow({k: " ".join(v) if isinstance(v, list) else v for k, v in r.items()})
+        for r in records:  # lists (names, the pose) space-separated
+            w.writerow({k: " ".join(map(str, v)) if isinstance(v, list) else v
+                        for k, v in r.items()})  # fmt: skip
     _plot(summary, args.out / "look_fit.png")
     print(json.dumps(summary, indent=2))
     return 0
