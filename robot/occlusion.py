@@ -1,0 +1,117 @@
+"""How much of an object a camera sees, from where the objects stand: frame edges and objects
+in front.
+
+The grid's labels place an object at its cell's centre; PyBullet renders it where it stands,
+in a quadrant of the cell, with a box of its own size, behind whatever stands nearer. From one
+viewpoint a target cut by the image's edge or hidden behind a nearer object stays so look
+after look, and the operators' answers on it follow (``scripts/visibility_rates.py``).
+
+:func:`visible_fraction` samples the front face of an object's box (as the camera faces it) on a
+small grid of points and counts those inside the camera's field of view and not behind any
+other box on the way: each sight line is tested against the other boxes with the slab method.
+Boxes are axis-aligned in the map frame (the objects stand at multiples of 90°).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Box:
+    """An object's axis-aligned box on the floor: centre ``(x, y)``, half-extents and height."""
+
+    x: float
+    y: float
+    half_x: float
+    half_y: float
+    height: float
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A camera at ``(x, y)``, ``height_m`` above the floor, facing ``yaw`` (rad), pitched
+    ``pitch_deg`` down, with the image's horizontal and vertical fields of view."""
+
+    x: float
+    y: float
+    yaw: float
+    height_m: float = 0.486
+    pitch_deg: float = 15.0
+    horizontal_fov_deg: float = 60.0
+    vertical_fov_deg: float = 46.8
+
+
+def face_points(cam: Camera, box: Box, n_u: int = 7, n_v: int = 5) -> FloatArray:
+    """``n_u x n_v`` points across the box's silhouette as the camera sees it: a vertical
+    rectangle through the box's centre, square to the sight line, as wide as the box's extent
+    across it and as tall as the box (slightly inset from its edges)."""
+    dx, dy = box.x - cam.x, box.y - cam.y
+    d = math.hypot(dx, dy) or 1e-9
+    ux, uy = -dy / d, dx / d  # across the sight line
+    width = abs(ux) * 2 * box.half_x + abs(uy) * 2 * box.half_y
+    s = (np.arange(n_u) + 0.5) / n_u - 0.5
+    z = (np.arange(n_v) + 0.5) / n_v * box.height
+    ss, zz = np.meshgrid(s * width, z)
+    return np.column_stack([box.x + ss.ravel() * ux, box.y + ss.ravel() * uy, zz.ravel()]).astype(
+        np.float64
+    )
+
+
+def in_field_of_view(cam: Camera, points: FloatArray) -> npt.NDArray[np.bool_]:
+    """Whether each ``(x, y, z)`` point projects inside the image."""
+    dx, dy = points[:, 0] - cam.x, points[:, 1] - cam.y
+    fwd = dx * math.cos(cam.yaw) + dy * math.sin(cam.yaw)
+    side = -dx * math.sin(cam.yaw) + dy * math.cos(cam.yaw)
+    up = points[:, 2] - cam.height_m
+    azim = np.degrees(np.arctan2(side, fwd))
+    elev = np.degrees(np.arctan2(up, np.hypot(fwd, side))) + cam.pitch_deg
+    return (
+        (fwd > 0)
+        & (np.abs(azim) <= cam.horizontal_fov_deg / 2)
+        & (np.abs(elev) <= cam.vertical_fov_deg / 2)
+    )
+
+
+def blocked(cam: Camera, points: FloatArray, boxes: list[Box]) -> npt.NDArray[np.bool_]:
+    """Whether each point's sight line from the camera passes through one of ``boxes`` before
+    reaching it (the slab test on segment parameters in (0, 1))."""
+    out = np.zeros(len(points), dtype=bool)
+    if not boxes:
+        return out
+    eye = np.array([cam.x, cam.y, cam.height_m])
+    ray = points - eye  # (n, 3)
+    lo = np.array([[b.x - b.half_x, b.y - b.half_y, 0.0] for b in boxes])  # (m, 3)
+    hi = np.array([[b.x + b.half_x, b.y + b.half_y, b.height] for b in boxes])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / ray[:, None, :]  # (n, 1, 3)
+        t1 = (lo[None, :, :] - eye) * inv
+        t2 = (hi[None, :, :] - eye) * inv
+    # a zero component of the ray: inside the slab means no constraint, outside means a miss
+    zero = ray[:, None, :] == 0.0
+    inside = (eye >= lo[None, :, :]) & (eye <= hi[None, :, :])
+    t_near = np.where(zero, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
+    t_far = np.where(zero, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+    enter = t_near.max(axis=2)
+    leave = t_far.min(axis=2)
+    hit = (enter <= leave) & (leave > 1e-6) & (enter < 1.0 - 1e-6)
+    return np.asarray(hit.any(axis=1))
+
+
+def visible_fraction(cam: Camera, target: Box, others: list[Box]) -> float:
+    """The share of ``target``'s silhouette points the camera sees: inside the image and not
+    behind another box."""
+    pts = face_points(cam, target)
+    ok = in_field_of_view(cam, pts)
+    if ok.any():
+        ok[ok] = ~blocked(cam, pts[ok], others)
+    return float(ok.mean())
+
+
+__all__ = ["Box", "Camera", "blocked", "face_points", "in_field_of_view", "visible_fraction"]

@@ -1,0 +1,70 @@
+"""How much of a box a camera sees: the frame's edges and boxes in front."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robot.occlusion import Box, Camera, blocked, face_points, in_field_of_view, visible_fraction
+
+CAM = Camera(0.0, 0.0, 0.0)  # at the origin, facing +x
+TARGET = Box(2.0, 0.0, 0.1, 0.1, 0.3)
+
+
+def test_a_box_in_plain_view_is_all_seen_and_one_behind_the_camera_not_at_all():
+    assert visible_fraction(CAM, TARGET, []) == 1.0
+    assert visible_fraction(CAM, Box(-2.0, 0.0, 0.1, 0.1, 0.3), []) == 0.0
+
+
+def test_a_box_on_the_frame_edge_is_seen_in_part():
+    """At the horizontal field's half-angle (30 degrees) about half of the face is inside."""
+    y = 2.0 * math.tan(math.radians(30.0))
+    frac = visible_fraction(CAM, Box(2.0, y, 0.1, 0.1, 0.3), [])
+    assert 0.3 < frac < 0.7
+    assert visible_fraction(CAM, Box(2.0, 3.0, 0.1, 0.1, 0.3), []) == 0.0
+
+
+def test_a_taller_box_in_front_hides_the_target_a_flat_one_does_not():
+    tall = Box(1.0, 0.0, 0.15, 0.15, 0.4)
+    flat = Box(1.0, 0.0, 0.15, 0.15, 0.03)
+    aside = Box(1.0, 0.6, 0.15, 0.15, 0.4)
+    behind = Box(3.0, 0.0, 0.3, 0.3, 0.6)
+    assert visible_fraction(CAM, TARGET, [tall]) == 0.0
+    assert visible_fraction(CAM, TARGET, [flat]) > 0.7
+    assert visible_fraction(CAM, TARGET, [aside, behind]) == 1.0
+    half = Box(1.0, 0.05, 0.05, 0.05, 0.4)  # halfway: the sight lines to the target's left half
+    assert 0.2 < visible_fraction(CAM, TARGET, [half]) < 0.8
+
+
+def test_the_face_is_square_to_the_sight_line_and_the_slab_test_agrees_with_a_dense_march():
+    cam = Camera(0.3, -0.2, 0.4)
+    box = Box(2.2, 1.1, 0.12, 0.08, 0.25)
+    pts = face_points(cam, box)
+    assert pts.shape == (35, 3) and in_field_of_view(cam, pts).all()
+    across = pts[:, :2] - [box.x, box.y]
+    sight = np.array([box.x - cam.x, box.y - cam.y])
+    assert np.allclose(across @ sight, 0.0, atol=1e-9)
+    rng = np.random.default_rng(0)
+    boxes = [Box(*rng.uniform([0.8, -0.5], [1.8, 1.5]), 0.1, 0.1, rng.uniform(0.05, 0.5))
+             for _ in range(6)]  # fmt: skip
+    eye = np.array([cam.x, cam.y, cam.height_m])
+    t = np.linspace(0.0, 1.0, 2001)[1:-1]
+    for p, hit in zip(pts, blocked(cam, pts, boxes)):
+        line = eye + t[:, None] * (p - eye)
+        inside = any(_marches_through(line, b) for b in boxes)
+        assert hit == inside, p
+
+
+def _marches_through(line: np.ndarray, b: Box) -> bool:
+    near = (np.abs(line[:, 0] - b.x) <= b.half_x) & (np.abs(line[:, 1] - b.y) <= b.half_y)
+    return bool((near & (line[:, 2] >= 0) & (line[:, 2] <= b.height)).any())
+
+
+def test_fields_of_view_default_to_the_mission_camera():
+    from robot.bullet.camera import CameraConfig
+
+    cfg = CameraConfig()
+    assert CAM.horizontal_fov_deg == cfg.horizontal_fov_deg
+    assert CAM.vertical_fov_deg == pytest.approx(cfg.vertical_fov_deg, abs=0.05)
