@@ -18,6 +18,8 @@ numbers mean is in :mod:`pomdp.sensing`'s docstring. Schema (versions 1 and 2)::
                      "precision": [n]},
      "resemblance"?: {"method"?, "scale", "share", "rates": [...],
                       "pairs": {target: {other: rate}}},
+     "visibility"?: {"method"?, "fraction_edges": [0, ..., 1], "log_odds": {op: [n]},
+                     "boxes_m": {cls: [[x, y, z], ...]}, "views"?},
      "fit"?: {...}, "heldout"?: {...}}
 
 ``fit`` and ``heldout`` are calibration's report (kept, never read); other unknown keys are
@@ -210,6 +212,37 @@ class ResemblanceDoc(_Section):
     pairs: dict[str, dict[str, Probability]]
 
 
+class VisibilityDoc(_Section):
+    """How the operators' answers on the target change with the share of it in view
+    (:mod:`pomdp.sensing`'s docstring): ``log_odds[op][b]`` is added to the log-odds of the
+    operator's calibrated rate on the target when the share seen falls in bin ``b`` of
+    ``fraction_edges`` (the last bin holds 1); ``boxes_m[cls]`` are each model variant's
+    extents ``[x, y, z]`` (m), to stand objects where they stand."""
+
+    method: Annotated[str, Strict()] = ""
+    fraction_edges: BinEdges
+    log_odds: dict[str, list[Number]]
+    boxes_m: dict[str, list[tuple[Positive, Positive, Positive]]]
+    views: Annotated[int, Strict(), Field(ge=0)] = 0
+
+    @model_validator(mode="after")
+    def _one_shift_a_bin(self) -> VisibilityDoc:
+        edges = self.fraction_edges
+        if len(edges) < 2 or edges[0] != 0.0 or edges[-1] < 1.0:
+            raise KeyedValueError("fraction_edges", "expected edges from 0 to at least 1")
+        n = len(edges) - 1
+        for op, shifts in self.log_odds.items():
+            if len(shifts) != n:
+                got = len(shifts)
+                raise KeyedValueError(
+                    f"log_odds.{op}", f"expected {n} numbers (one a fraction bin), got {got}"
+                )
+        for cls, boxes in self.boxes_m.items():
+            if not boxes:
+                raise KeyedValueError(f"boxes_m.{cls}", "expected at least one variant's box")
+        return self
+
+
 def _count(n: int, what: str, got: int) -> str:
     return f"expected {n} {what} (one a distance bin), got {got}"
 
@@ -231,6 +264,7 @@ class SensingDocument(_Section):
     sp: SPDoc
     recogniser: RecogniserDoc | None = None
     resemblance: ResemblanceDoc | None = None
+    visibility: VisibilityDoc | None = None
     fit: dict[str, Any] | None = None  # how calibration fitted it: reported, never read
     heldout: dict[str, Any] | None = None  # calibration's held-out check: reported, never read
 
@@ -284,5 +318,6 @@ __all__ = [
     "SPDoc",
     "SensingDocument",
     "VSDoc",
+    "VisibilityDoc",
     "validate_sensing_document",
 ]

@@ -21,6 +21,7 @@ The same seed gives the same JSON file (timings are kept out of the fit's input)
 
 from __future__ import annotations
 
+import gzip
 import json
 import sys
 import time
@@ -33,6 +34,7 @@ import numpy.typing as npt
 from scipy import sparse
 
 from asppomdp.errors import AspPomdpError
+from asppomdp.sensing_schema import DEFAULT_CAMERA_HEIGHT_M, DEFAULT_CAMERA_PITCH_DEG
 from bt.mission import search_grid
 from pomdp.calibration import RESEMBLING_CASE, studio_pairs
 from pomdp.sensing import load_sensing_model
@@ -305,11 +307,18 @@ def write_records(path: Path, records: list[dict[str, Any]], meta: dict[str, Any
 
 
 def read_records(path: Path) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    """Records and meta from :func:`write_records`'s JSONL (the meta line is optional)."""
+    """Records and meta from :func:`write_records`'s JSONL, or a gzipped copy of it
+    (``.gz``, as the shipped model's records are kept); the meta line is optional."""
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
+        if path.suffix == ".gz":
+            with gzip.open(path, "rt", encoding="utf-8") as fh:
+                lines = fh.read().splitlines()
+        else:
+            lines = path.read_text(encoding="utf-8").splitlines()
     except OSError as exc:
         raise AspPomdpError(f"--records: cannot read {path}: {exc.strerror}") from exc
+    except (EOFError, gzip.BadGzipFile, UnicodeDecodeError) as exc:
+        raise AspPomdpError(f"--records: cannot read {path}: {exc}") from exc
     meta: dict[str, Any] = {}
     records = []
     for i, line in enumerate(lines, 1):
@@ -355,6 +364,54 @@ def stderr_progress(quiet: bool, label: str = "views") -> Progress:
     return report
 
 
+def add_visibility(records: list[dict[str, Any]], meta: dict[str, Any]) -> None:
+    """Give each view of the target the share of it in view (``target_visible_fraction``,
+    :mod:`robot.occlusion`: the camera on the viewpoint cell's centre facing the look-at
+    cell's, as the grid's views are, the objects' boxes where PyBullet stands them), and
+    ``meta`` the model boxes (``boxes_m``) of the classes the worlds hold. The worlds are
+    rebuilt from the records' world seeds (the generator is deterministic in them); records
+    without a world seed, or a meta without its scenario, are left as they are."""
+    from robot.bullet.models import VARIANTS, make_model
+    from robot.occlusion import Camera, object_boxes, target_fraction
+
+    name = meta.get("scenario")
+    cam = meta.get("camera") or {}
+    if not name or name == "unknown" or "width_px" not in cam:
+        return
+    scen = load_scenario(name)
+    image = {
+        "horizontal_fov_deg": cam["horizontal_fov_deg"],
+        "width_px": cam["width_px"],
+        "height_px": cam["height_px"],
+        "height_m": cam.get("height_m", DEFAULT_CAMERA_HEIGHT_M),
+        "pitch_deg": cam.get("pitch_deg", DEFAULT_CAMERA_PITCH_DEG),
+    }
+    extents: dict[str, list[tuple[float, float, float]]] = {}
+
+    def box(cls: str, variant: int) -> tuple[float, float, float]:
+        if cls not in extents:
+            extents[cls] = [make_model(cls, v).box_extents_m for v in range(VARIANTS)]
+        return extents[cls][variant]
+
+    worlds: dict[int, tuple[World, dict[str, Any]]] = {}
+    for rec in records:
+        ws = rec.get("world_seed")
+        if ws is None or not rec.get("target_present") or int(rec.get("target_region", -1)) < 0:
+            continue
+        if ws not in worlds:
+            world = build_world(scen, np.random.default_rng(ws), knowledge_fraction=0.0)
+            worlds[ws] = (world, object_boxes(world.objects, world.floorplan, box))
+        world, boxes = worlds[ws]
+        camera = Camera.facing_cell(
+            world.floorplan, tuple(rec["viewpoint"]), tuple(rec["look_at"]), **image
+        )
+        frac = target_fraction(camera, boxes, rec["target"])
+        if frac is not None:
+            rec["target_visible_fraction"] = round(frac, 4)
+    if extents:
+        meta["boxes_m"] = {c: [[round(x, 4) for x in b] for b in bs] for c, bs in extents.items()}
+
+
 def fit_and_write(
     out: Path,
     records: list[dict[str, Any]],
@@ -366,6 +423,8 @@ def fit_and_write(
     from pomdp.calibration import fit_sensing_model, write_plots
 
     clean = [without_timing(r) for r in records]
+    meta = dict(meta)
+    add_visibility(clean, meta)
     train, heldout, held = split_by_world(clean, heldout_fraction)
     if not train:
         raise AspPomdpError("calibrate: no training records (more worlds are needed)")

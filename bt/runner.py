@@ -30,6 +30,7 @@ from pomdp.sensing import SensingModel, load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
 from robot.generator import build_world
 from robot.grid import GridBackend, GridSensing
+from robot.occlusion import Camera, object_boxes, target_fraction
 from robot.scenario import Scenario
 from robot.world import World
 
@@ -131,6 +132,7 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
 
     rec = sensing.recogniser
     res = sensing.resemblance
+    target_visible, visibility = _visibility(world, sensing)
     return GridSensing(
         view=view,
         p_positive=p_positive,
@@ -138,7 +140,43 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
         recogniser=None if rec is None else rec.rates,
         resemblance=None if res is None else res.p_positive,
         instance_operators=frozenset(o.name for o in sensing.sp.operators if o.level == "instance"),
+        target_visible=target_visible,
+        visibility=visibility,
     )
+
+
+def occlusion_image(sensing: SensingModel) -> dict[str, Any]:
+    """The mission camera's image of ``sensing`` (:meth:`robot.occlusion.Camera.of_image`)."""
+    c = sensing.camera
+    return {
+        "horizontal_fov_deg": c.horizontal_fov_deg,
+        "width_px": c.width_px,
+        "height_px": c.height_px,
+        "height_m": c.height_m,
+        "pitch_deg": c.pitch_deg,
+    }
+
+
+def _visibility(
+    world: World, sensing: SensingModel
+) -> tuple[
+    Callable[[Cell, Cell], float | None] | None, Callable[[str, float, float], float] | None
+]:
+    """The grid's share of the target a view shows (camera on the viewpoint cell's centre,
+    facing the look-at cell's) and the rate it moves, from ``sensing``'s visibility model."""
+    vis = sensing.visibility
+    if vis is None or not world.target.present:
+        return None, None
+    plan = world.floorplan
+    boxes = object_boxes(world.objects, plan, vis.box)
+    name = world.target.name
+
+    image = occlusion_image(sensing)
+
+    def target_visible(viewpoint: Cell, look_at: Cell) -> float | None:
+        return target_fraction(Camera.facing_cell(plan, viewpoint, look_at, **image), boxes, name)
+
+    return target_visible, vis.p_positive
 
 
 def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.Generator,

@@ -60,6 +60,7 @@ from asppomdp.sensing_schema import (
     ResemblanceDoc,
     SensingDocument,
     SPDoc,
+    VisibilityDoc,
     VSDoc,
 )
 from pomdp.sensing import CameraModel, RateTable, Resemblance, sp_sensing_from
@@ -180,6 +181,100 @@ def studio_pairs(pair_records: Sequence[Record]) -> dict[str, dict[str, float]]:
         rate = sum(int(k) for k in r["positives"]) / n if n else 0.0
         pairs.setdefault(str(r["target"]), {})[str(r["other"])] = round(rate, 4)
     return pairs
+
+
+VISIBLE_FRACTION_EDGES = (0.0, 0.25, 0.5, 0.75, 0.999, 1.0)
+VISIBLE_KEY = "target_visible_fraction"  # a record's share of the target in view (bt.calibrate)
+
+
+def _shift_for(logits: npt.NDArray[np.float64], z: npt.NDArray[np.float64]) -> float:
+    """The log-odds shift ``δ`` that makes ``σ(logit + δ)`` expect as many positives as were
+    seen, with half a positive and half a negative at the mean logit besides (a finite shift
+    when every answer agrees): the maximum-likelihood offset, found by bisection."""
+    mean = float(logits.mean())
+
+    def excess(delta: float) -> float:
+        p = 1.0 / (1.0 + np.exp(-(logits + delta)))
+        return float(z.sum() - p.sum()) + 0.5 - 1.0 / (1.0 + math.exp(-(mean + delta)))
+
+    lo, hi = -20.0, 20.0
+    for _ in range(80):
+        mid = (lo + hi) / 2
+        if excess(mid) > 0:
+            lo = mid
+        else:
+            hi = mid
+    return (lo + hi) / 2
+
+
+def fit_visibility(
+    train: Sequence[Record],
+    fitted: Mapping[str, Mapping[str, Any]],
+    boxes_m: Mapping[str, Sequence[Sequence[float]]],
+    edges: Sequence[float] = DISTANCE_EDGES_M,
+    bearing_edges: Sequence[float] = BEARING_EDGES_DEG,
+    fraction_edges: Sequence[float] = VISIBLE_FRACTION_EDGES,
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The ``visibility`` section (:mod:`pomdp.sensing`'s docstring) and its fit's report.
+
+    On every training view of the target whose region is labelled ``target`` and whose
+    record holds the share of the target in view (``target_visible_fraction``), each
+    operator's answer is set beside its fitted rate on the target at the view's distance and
+    bearing (``fitted``, :func:`fit_rates`' output); per bin of the share, the shift of those
+    rates' log-odds that best explains the answers (:func:`_shift_for`)."""
+    tables = {
+        op: RateTable.of(edges, [f["rates"][s] for s in REGION_STATES], bearing_edges)
+        for op, f in fitted.items()
+    }
+    n_bins = len(fraction_edges) - 1
+    rows: dict[str, list[list[tuple[float, bool]]]] = {
+        op: [[] for _ in range(n_bins)] for op in tables
+    }
+    views = 0
+    for rec in train:
+        t = int(rec.get("target_region", -1))
+        frac = rec.get(VISIBLE_KEY)
+        if t < 0 or frac is None or rec["regions"][t]["state"] != "target":
+            continue
+        views += 1
+        reg = rec["regions"][t]
+        d = reg["distance_m"]
+        th = _region_bearings(rec)[t]
+        b = min(max(int(np.searchsorted(fraction_edges, frac, side="right")) - 1, 0), n_bins - 1)
+        for op, z in reg["ops"].items():
+            if op in tables:
+                rows[op][b].append((tables[op].rate_at("target", d, th), bool(z)))
+    if not views:
+        raise ValueError(f"calibration: no training views of the target with {VISIBLE_KEY}")
+    log_odds: dict[str, list[float]] = {}
+    report: dict[str, Any] = {"views": views, "bins": {}}
+    for op, by_bin in rows.items():
+        log_odds[op] = []
+        for b, part in enumerate(by_bin):
+            if not part:
+                log_odds[op].append(0.0)
+                continue
+            p = np.clip(np.array([x for x, _ in part]), 1e-6, 1 - 1e-6)
+            z = np.array([float(y) for _, y in part])
+            delta = _shift_for(np.log(p / (1 - p)), z)
+            log_odds[op].append(round(delta, 4))
+            label = f"{fraction_edges[b]:g}-{fraction_edges[b + 1]:g}"
+            report["bins"].setdefault(label, {})[op] = {
+                "views": len(part),
+                "observed": round(float(z.mean()), 4),
+                "calibrated": round(float(p.mean()), 4),
+                "log_odds": round(delta, 4),
+            }
+    section = {
+        "method": "share of the target's silhouette in the image and not behind a nearer "
+        "object's box (robot.occlusion); per bin, the maximum-likelihood shift of the target "
+        "rates' log-odds on the training views, with half a count at the bin's mean",
+        "fraction_edges": list(fraction_edges),
+        "log_odds": log_odds,
+        "boxes_m": {c: [list(b) for b in bs] for c, bs in sorted(boxes_m.items())},
+        "views": views,
+    }
+    return section, report
 
 
 def fit_resemblance(
@@ -478,12 +573,15 @@ def fit_sensing_model(
         "operator_counts": {name: f["counts"] for name, f in fitted.items()},
         "recogniser_counts": recogniser["counts"],
         "clutter_prior": [[round(float(v), 4) for v in row] for row in p_state],
-        **{k: v for k, v in meta.items() if k not in ("camera", "regions", "source")},
+        **{k: v for k, v in meta.items() if k not in ("camera", "regions", "source", "boxes_m")},
     }
     optional: dict[str, Any] = {}  # sections given only when fitted (document() drops unset)
     if pair_records:
         section, fit["resemblance"] = fit_resemblance(pair_records, all_train, fitted)
         optional["resemblance"] = ResemblanceDoc.model_validate(section)
+    if meta.get("boxes_m") and any(r.get(VISIBLE_KEY) is not None for r in train):
+        section, fit["visibility"] = fit_visibility(train, fitted, meta["boxes_m"])
+        optional["visibility"] = VisibilityDoc.model_validate(section)
     if heldout:
         optional["heldout"] = heldout_check(vs, heldout, cfg, p_state)
     doc = SensingDocument(

@@ -38,6 +38,17 @@ scenario's own names) gets a rate drawn once from its names: with probability ``
 (:mod:`robot.grid`); the SP-POMDP, which does not know which sibling a region holds, reasons
 with the calibrated ``distractor`` rates.
 
+The optional **visibility** is how much of the target a view shows. Calibration's renders
+say that the operators' answers on the target depend on it far more than on distance: an
+object cut by the image's edge or standing behind a nearer one is rarely matched by its label,
+and from one viewpoint it stays so. The share seen is computed from where the objects truly
+stand, their boxes (``boxes_m``, per class and model variant) in their cell quadrants
+(:mod:`robot.occlusion`); ``log_odds[op][b]`` is added to the log-odds of the operator's
+calibrated rate on the target when that share falls in bin ``b`` of ``fraction_edges``, fitted
+by maximum likelihood on calibration's views of the target (:func:`pomdp.calibration.
+fit_visibility`). The grid backend samples this; the SP-POMDP, which cannot see what stands
+in front of a cell it believes in, reasons with the calibrated rates, averaged over the views.
+
 The camera's ``height_m`` and ``pitch_deg`` (downwards) place the pinhole that maps cells to
 image regions on the grid backend (defaults: the robot's URDF, 0.485 m and 15°).
 
@@ -310,6 +321,36 @@ class Resemblance:
 
 
 @dataclass(frozen=True)
+class Visibility:
+    """How an operator's rate on the target moves with the share of the target in view
+    (module docstring): a log-odds shift per bin of that share, and the objects' boxes."""
+
+    fraction_edges: tuple[float, ...]
+    log_odds: Mapping[str, tuple[float, ...]]
+    boxes_m: Mapping[str, tuple[tuple[float, float, float], ...]]
+
+    def shift(self, operator: str, fraction: float) -> float:
+        """The log-odds added to ``operator``'s rate on a target ``fraction`` of which is seen."""
+        row = self.log_odds.get(operator)
+        if row is None:
+            return 0.0
+        return row[_bin_at(self.fraction_edges, fraction)]
+
+    def p_positive(self, operator: str, p_target: float, fraction: float) -> float:
+        """``p_target`` (the calibrated rate at the view's distance and bearing) with the
+        shift of ``fraction`` added to its log-odds."""
+        p = min(max(p_target, 1e-6), 1.0 - 1e-6)
+        z = math.log(p / (1.0 - p)) + self.shift(operator, fraction)
+        return 1.0 / (1.0 + math.exp(-z))
+
+    def box(self, cls: str, variant: int) -> tuple[float, float, float] | None:
+        """Extents ``(x, y, z)`` (m) of ``cls``'s model ``variant``, None for a class the
+        table does not hold."""
+        boxes = self.boxes_m.get(cls)
+        return None if not boxes else boxes[variant % len(boxes)]
+
+
+@dataclass(frozen=True)
 class SPSensing:
     regions: tuple[int, int]
     operators: tuple[OperatorModel, ...]
@@ -328,6 +369,7 @@ class SensingModel:
     path: str = ""
     recogniser: RecogniserModel | None = None
     resemblance: Resemblance | None = None
+    visibility: Visibility | None = None
 
 
 def load_sensing_model(path_or_name: str = DEFAULT_NAME) -> SensingModel:
@@ -382,8 +424,23 @@ def sensing_model_from(doc: SensingDocument, label: str = "") -> SensingModel:
     if doc.resemblance is not None:
         m = doc.resemblance
         resemblance = Resemblance(m.scale, m.share, tuple(sorted(m.rates)), m.pairs)
+    visibility = None
+    if doc.visibility is not None:
+        w = doc.visibility
+        visibility = Visibility(
+            tuple(w.fraction_edges),
+            {op: tuple(v) for op, v in w.log_odds.items()},
+            {c: tuple((b[0], b[1], b[2]) for b in bs) for c, bs in w.boxes_m.items()},
+        )
     return SensingModel(
-        camera, vs, sp_sensing_from(doc.sp), doc.source, label, recogniser, resemblance
+        camera,
+        vs,
+        sp_sensing_from(doc.sp),
+        doc.source,
+        label,
+        recogniser,
+        resemblance,
+        visibility,
     )
 
 

@@ -17,7 +17,11 @@ layer builds it from ``pomdp``'s sensing model, since ``robot`` never imports ``
   does on a sibling whose label resembles the target's: with the sensing's ``resemblance`` of
   each sibling (at its own distance and bearing) besides the ``distractor`` rate, so a sibling
   that looks like the target is mistaken for it in view after view, and one that does not,
-  never (:mod:`pomdp.sensing`). The answer is drawn
+  never (:mod:`pomdp.sensing`). On the target's own region the rate moves with the share of
+  the target the view shows (the sensing's ``visibility``), computed from where the objects
+  truly stand (:mod:`robot.occlusion`: cut by the image's edge, behind a nearer object), so a
+  target hidden from a viewpoint is missed from it look after look, as PyBullet misses it.
+  The answer is drawn
   once per (operator, region) of one view (viewpoint and look-at cell) and repeated if asked
   again, in this scene or a later one from the same view, as one image gives one answer.
 - Non-target objects in view are named by the calibrated recogniser: at distance ``d`` an
@@ -66,7 +70,10 @@ class GridSensing:
     rate;
     ``recogniser(distance_m)`` gives ``(correct, confused, precision)`` or is ``None``;
     ``resemblance(target, other, p_target)`` is an ``instance_operators`` operator's rate on
-    sibling ``other`` where it fires on ``target`` at ``p_target``, or is ``None``.
+    sibling ``other`` where it fires on ``target`` at ``p_target``, or is ``None``;
+    ``target_visible(viewpoint, look_at)`` is the share of the world's target a camera there
+    sees (None when absent), and ``visibility(operator, p, share)`` the operator's rate ``p``
+    on the target moved by that share; both ``None`` without a visibility model.
     """
 
     view: ViewFn
@@ -75,6 +82,8 @@ class GridSensing:
     recogniser: Callable[[float], tuple[float, float, float]] | None = None
     resemblance: Callable[[str, str, float], float] | None = None
     instance_operators: frozenset[str] = frozenset()
+    target_visible: Callable[[Cell, Cell], float | None] | None = None
+    visibility: Callable[[str, float, float], float] | None = None
 
     def rate(
         self,
@@ -84,12 +93,16 @@ class GridSensing:
         bearing_deg: float,
         siblings: Sequence[RegionObject] = (),
         target_name: str | None = None,
+        visible: float | None = None,
     ) -> float:
         """``operator``'s positive rate on a region in ``state`` decided at ``distance_m`` and
-        ``bearing_deg``: the calibrated rate, and for an instance-level operator looking for
-        ``target_name`` on a sibling's region, each of the region's ``siblings`` (name, distance,
-        bearing) resembling the target at its own place besides (module docstring)."""
+        ``bearing_deg``: the calibrated rate, on the target moved by the share of it in view
+        (``visible``), and for an instance-level operator looking for ``target_name`` on a
+        sibling's region, each of the region's ``siblings`` (name, distance, bearing)
+        resembling the target at its own place besides (module docstring)."""
         p = float(self.p_positive(operator, state, distance_m, bearing_deg))
+        if state == "target" and visible is not None and self.visibility is not None:
+            p = self.visibility(operator, p, visible)
         if (
             state == "distractor"
             and target_name is not None
@@ -211,6 +224,8 @@ class GridScene:
         self._in_view, self._p, self._regions = s.view(viewpoint, look_at)
         # one view, one image: the same view again gives the same answers and names
         memo = backend.view_memo.setdefault((viewpoint, look_at), {})
+        self._memo = memo
+        self._look_at = look_at
         self._answers: dict[tuple[str, int, str, str | None], OperatorResult] = memo.setdefault(
             "ops", {}
         )
@@ -238,6 +253,15 @@ class GridScene:
             plan.cell_center_xy(self._vp), self._heading, plan.cell_centers_xy(cells)
         )
         return dist, np.where(dist > 0, np.abs(bearing), 0.0)
+
+    @property
+    def target_visible(self) -> float | None:
+        """The share of the target this view shows, from where the objects truly stand (None
+        without a visibility model, or with the target absent)."""
+        if "visible" not in self._memo:
+            fn = self._b.sensing.target_visible
+            self._memo["visible"] = None if fn is None else fn(self._vp, self._look_at)
+        return self._memo["visible"]
 
     def region_states(self, target_class: str) -> list[RegionState]:
         """Per region, its state for a target of ``target_class`` and the distance and bearing
@@ -273,7 +297,7 @@ class GridScene:
             return self._answers[key]
         state, d, th = self.region_states(target_class)[region]
         sibs = self._siblings[target_class][region]
-        p = self._b.sensing.rate(operator, state, d, th, sibs, target_name)
+        p = self._b.sensing.rate(operator, state, d, th, sibs, target_name, self.target_visible)
         detected = bool(self._b.rng.random() < p)
         score = float(np.clip(p if detected else 1.0 - p, 0.0, 1.0))
         self._answers[key] = OperatorResult(detected, score)

@@ -15,10 +15,16 @@ Boxes are axis-aligned in the map frame (the objects stand at multiples of 90°)
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
+from asppomdp.grid import Cell
+from robot.floorplan import FloorPlan
+from robot.world import PlacedObject, model_variant, object_yaw
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -46,6 +52,30 @@ class Camera:
     pitch_deg: float = 15.0
     horizontal_fov_deg: float = 60.0
     vertical_fov_deg: float = 46.8
+
+    @classmethod
+    def of_image(
+        cls,
+        x: float,
+        y: float,
+        yaw: float,
+        *,
+        horizontal_fov_deg: float,
+        width_px: int,
+        height_px: int,
+        height_m: float,
+        pitch_deg: float,
+    ) -> Camera:
+        """A camera whose vertical field follows from the image's aspect (a pinhole)."""
+        half = math.radians(horizontal_fov_deg) / 2
+        vfov = math.degrees(2 * math.atan(math.tan(half) * height_px / width_px))
+        return cls(x, y, yaw, height_m, pitch_deg, horizontal_fov_deg, vfov)
+
+    @classmethod
+    def facing_cell(cls, plan: FloorPlan, viewpoint: Cell, look_at: Cell, **image: Any) -> Camera:
+        """:meth:`of_image` on ``viewpoint``'s centre, facing ``look_at``'s (the grid's view)."""
+        (vx, vy), (lx, ly) = plan.cell_center_xy(viewpoint), plan.cell_center_xy(look_at)
+        return cls.of_image(vx, vy, math.atan2(ly - vy, lx - vx), **image)
 
 
 def face_points(cam: Camera, box: Box, n_u: int = 7, n_v: int = 5) -> FloatArray:
@@ -114,4 +144,43 @@ def visible_fraction(cam: Camera, target: Box, others: list[Box]) -> float:
     return float(ok.mean())
 
 
-__all__ = ["Box", "Camera", "blocked", "face_points", "in_field_of_view", "visible_fraction"]
+DEFAULT_BOX_M = (0.22, 0.22, 0.3)  # a class without a model's extents: the largest footprint
+
+
+def object_boxes(
+    objects: Sequence[PlacedObject],
+    plan: FloorPlan,
+    extents: Callable[[str, int], tuple[float, float, float] | None],
+) -> dict[str, Box]:
+    """Each object's box where PyBullet stands it: its cell quadrant, the extents of its
+    model variant (``extents(cls, variant)``, :data:`DEFAULT_BOX_M` when None), turned by its
+    yaw (:func:`robot.world.model_variant`, :func:`robot.world.object_yaw`)."""
+    out = {}
+    for o in objects:
+        ex, ey, ez = extents(o.cls, model_variant(o.name)) or DEFAULT_BOX_M
+        if round(object_yaw(o.name) / (math.pi / 2)) % 2:
+            ex, ey = ey, ex
+        x, y = plan.cell_center_xy(o.cell)
+        dx, dy = o.offset_xy(plan.cell_size_m)
+        out[o.name] = Box(x + dx, y + dy, ex / 2, ey / 2, ez)
+    return out
+
+
+def target_fraction(cam: Camera, boxes: Mapping[str, Box], target: str) -> float | None:
+    """:func:`visible_fraction` of ``target`` among ``boxes`` (None if it has no box)."""
+    if target not in boxes:
+        return None
+    return visible_fraction(cam, boxes[target], [b for n, b in boxes.items() if n != target])
+
+
+__all__ = [
+    "DEFAULT_BOX_M",
+    "Box",
+    "Camera",
+    "blocked",
+    "face_points",
+    "in_field_of_view",
+    "object_boxes",
+    "target_fraction",
+    "visible_fraction",
+]

@@ -6,11 +6,25 @@ Objects that share a cell stand in its quadrants: ``slot`` 0..3 is the quadrant
 
 from __future__ import annotations
 
+import math
+import zlib
 from dataclasses import dataclass
 
 from asppomdp.grid import Cell
 from reasoning.hierarchy import ClassHierarchy
 from robot.floorplan import FloorPlan
+
+MODEL_VARIANTS = 3  # models a class comes in (robot.bullet.models)
+
+
+def model_variant(name: str) -> int:
+    """The model variant an object instance uses, a stable function of its name."""
+    return zlib.crc32(name.encode()) % MODEL_VARIANTS
+
+
+def object_yaw(name: str) -> float:
+    """A stable yaw for object ``name`` (rad): a multiple of 90°, as PyBullet stands it."""
+    return float((zlib.crc32(name.encode()) // 7) % 4) * math.pi / 2
 
 
 @dataclass(frozen=True)

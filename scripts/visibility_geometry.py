@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from bt.experiments.report import wilson
-from robot.occlusion import Box, Camera, visible_fraction
+from robot.occlusion import Box, Camera, object_boxes, visible_fraction
 
 BINS = ((0.0, 0.25), (0.25, 0.5), (0.5, 0.75), (0.75, 0.999), (0.999, 1.01))
 
@@ -39,20 +39,8 @@ def _extents(cls: str, variant: int) -> tuple[float, float, float]:
 
 
 def boxes_of(world) -> dict[str, Box]:
-    """Each object's box as PyBullet stands it."""
-    from robot.bullet.assets import variant_of
-    from robot.bullet.world import object_yaw
-
-    plan = world.floorplan
-    out = {}
-    for o in world.objects:
-        ex, ey, ez = _extents(o.cls, variant_of(o.name))
-        if round(object_yaw(o.name) / (math.pi / 2)) % 2:
-            ex, ey = ey, ex
-        x, y = plan.cell_center_xy(o.cell)
-        dx, dy = o.offset_xy(plan.cell_size_m)
-        out[o.name] = Box(x + dx, y + dy, ex / 2, ey / 2, ez)
-    return out
+    """Each object's box as PyBullet stands it, from its model's own extents."""
+    return object_boxes(world.objects, world.floorplan, _extents)
 
 
 def main(argv: list[str] | None = None) -> int:

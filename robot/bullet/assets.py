@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import os
 import sys
-import zlib
 from functools import cache
 from pathlib import Path
 
 from asppomdp.errors import AspPomdpError
 from robot.bullet.paths import repo_urdf_dir
+from robot.world import model_variant
 
 ROBOT_URDF = "robot.urdf"
 
@@ -52,9 +52,7 @@ def _cache_dir() -> Path:
 
 def variant_of(name: str) -> int:
     """The model variant an object instance uses, a stable function of its name."""
-    from robot.bullet.models import VARIANTS  # trimesh, only when a model is needed
-
-    return zlib.crc32(name.encode()) % VARIANTS
+    return model_variant(name)
 
 
 @cache

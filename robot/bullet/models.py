@@ -42,9 +42,10 @@ import trimesh
 
 from asppomdp.files import write_atomic
 from robot.bullet.paths import repo_urdf_dir
+from robot.world import MODEL_VARIANTS
 
 MAX_FOOTPRINT_M = 0.22
-VARIANTS = 3
+VARIANTS = MODEL_VARIANTS
 TRIM_RGBA = (0.18, 0.18, 0.2, 1.0)
 LABEL_RGBA = (1.0, 1.0, 1.0, 1.0)  # the texture's colours show unchanged
 LABEL_ROWS = 2

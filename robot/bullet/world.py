@@ -15,7 +15,6 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
-import zlib
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
@@ -27,7 +26,7 @@ from asppomdp.grid import Cell
 from robot.bullet.assets import object_urdf_path, variant_of
 from robot.bullet.labels import LabelTextures
 from robot.floorplan import FloorPlan
-from robot.world import PlacedObject
+from robot.world import PlacedObject, object_yaw
 
 FLOOR_RGBA = (0.78, 0.78, 0.76, 1.0)
 WALL_RGBA = (0.86, 0.84, 0.8, 1.0)
@@ -84,11 +83,6 @@ class _StdoutOnStderr:
 
 def display_available() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
-def object_yaw(name: str) -> float:
-    """A stable yaw for object ``name``: a multiple of 90°."""
-    return float((zlib.crc32(name.encode()) // 7) % 4) * np.pi / 2
 
 
 class BulletWorld:
