@@ -205,3 +205,37 @@ def test_views_drawn_to_meet_resembling_siblings_fit_the_resemblance_alone(fitte
         assert both[key] == doc[key], key
     assert both["fit"]["resembling_views" if case == "resembling" else "mission_looks"] == 100
     assert both["fit"]["resemblance"]["fired"] > 50 and both["resemblance"]["scale"] > 0.5
+
+
+def test_visibility_shifts_explain_the_answers_in_each_bin_of_the_share_seen():
+    """Views of the target whose matcher never fires when under a quarter of it is seen and
+    fires nine times in ten when all of it is: per bin, the fitted log-odds shift on the
+    calibrated target rate gives back the bin's observed rate (half a count besides), and a
+    bin with no views gets no shift."""
+    from pomdp.calibration import fit_rates, fit_visibility
+
+    rng = np.random.default_rng(5)
+    train = []
+    for v in range(800):
+        frac = 0.1 if v % 4 == 0 else 1.0
+        z = bool(frac == 1.0 and rng.random() < 0.9)
+        target = {"state": "target", "distance_m": 1.5 + (v % 3) * 0.7, "n_cells": 2,
+                  "cells_distance_m": 1.5, "ops": {"features": z}}  # fmt: skip
+        train.append({"view": v, "target": "camera6", "target_region": 0,
+                      "target_bearing_deg": 3.0, "regions": [target],
+                      "target_visible_fraction": frac})  # fmt: skip
+    fitted = fit_rates(train)
+    boxes = {"camera": [[0.1, 0.1, 0.2]] * 3}
+    section, report = fit_visibility(train, fitted, boxes, fraction_edges=(0.0, 0.5, 0.999, 1.0))
+    hidden, middle, whole = section["log_odds"]["features"]
+    assert hidden < -3.0 < 0.0 < whole and middle == 0.0
+    assert section["views"] == 800 and section["boxes_m"] == boxes
+    for label, observed in (("0-0.5", 0.0), ("0.999-1", 0.9)):
+        got = report["bins"][label]["features"]
+        assert got["views"] == (200 if observed == 0.0 else 600)
+        assert got["observed"] == pytest.approx(observed, abs=0.03)
+        calibrated = got["calibrated"]
+        shifted = 1 / (1 + np.exp(-(np.log(calibrated / (1 - calibrated)) + got["log_odds"])))
+        assert shifted == pytest.approx(max(observed, 0.0), abs=0.05)
+    with pytest.raises(ValueError, match="target_visible_fraction"):
+        fit_visibility([{**r, "target_visible_fraction": None} for r in train], fitted, boxes)

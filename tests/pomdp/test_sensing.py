@@ -265,3 +265,45 @@ def test_the_scalar_rate_is_the_vector_rate_everywhere():
                     assert op.p_positive_at(state, float(d), float(th)) == want
         for d in dists:
             assert _bin_at(edges, float(d)) == int(_bin(edges, d))
+
+
+def _visibility_doc():
+    doc = _v2_doc()
+    doc["visibility"] = {
+        "fraction_edges": [0.0, 0.5, 1.0],
+        "log_odds": {"features": [-3.0, 1.0]},
+        "boxes_m": {"camera": [[0.1, 0.12, 0.2], [0.11, 0.12, 0.21]]},
+    }
+    return doc
+
+
+def test_visibility_moves_the_target_rate_in_log_odds_by_the_share_seen(tmp_path):
+    p = tmp_path / "vis.json"
+    p.write_text(json.dumps(_visibility_doc()))
+    vis = load_sensing_model(str(p)).visibility
+    assert vis is not None
+    logit = math.log(0.8 / 0.2)
+    hidden = 1 / (1 + math.exp(-(logit - 3.0)))
+    assert vis.p_positive("features", 0.8, 0.2) == pytest.approx(hidden)
+    assert vis.p_positive("features", 0.8, 1.0) == pytest.approx(1 / (1 + math.exp(-(logit + 1))))
+    assert vis.p_positive("colour", 0.8, 0.0) == pytest.approx(0.8)  # no shifts for colour
+    assert vis.box("camera", 3) == (0.11, 0.12, 0.21) and vis.box("mug", 0) is None
+    assert load_sensing_model(str(tmp_path / "vis.json")).resemblance is not None
+
+
+@pytest.mark.parametrize(
+    ("edit", "key"),
+    [
+        (lambda v: v.update(fraction_edges=[0.2, 1.0]), "visibility.fraction_edges"),
+        (lambda v: v["log_odds"].update(features=[1.0]), "visibility.log_odds.features"),
+        (lambda v: v["boxes_m"].update(camera=[]), "visibility.boxes_m.camera"),
+        (lambda v: v["boxes_m"].update(camera=[[0.1, -1.0, 0.2]]), "visibility.boxes_m.camera"),
+    ],
+)
+def test_a_bad_visibility_section_is_refused_naming_its_key(tmp_path, edit, key):
+    doc = _visibility_doc()
+    edit(doc["visibility"])
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps(doc))
+    with pytest.raises(CalibrationError, match=rf"bad.json: {key}"):
+        load_sensing_model(str(p))

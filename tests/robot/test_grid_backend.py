@@ -194,3 +194,73 @@ def test_the_instance_operator_mistakes_a_resembling_sibling_view_after_view(off
     assert rate(alike, "colour") == pytest.approx(rate(plain, "colour"), abs=0.04)
     unlike = dataclasses.replace(alike, resemblance=lambda t, o, p: 0.0)
     assert rate(unlike, "features") == pytest.approx(p_dis, abs=0.02)
+
+
+def _target_view(backend):
+    """A view of the target from a free cell two or three cells away, with its region."""
+    world = backend.world
+    plan = world.floorplan
+    here = next(o.cell for o in world.objects if o.name == world.target.name)
+    for dr, dc in itertools.product(range(-3, 4), repeat=2):
+        vp = (here[0] + dr, here[1] + dc)
+        inside = 0 <= vp[0] < plan.shape[0] and 0 <= vp[1] < plan.shape[1]
+        if not (2 <= abs(dr) + abs(dc) <= 3 and inside and plan.passable[vp]):
+            continue
+        scene = GridScene(backend, vp, here)
+        region = int(scene.region_of_cells(np.array([here]))[0])
+        if region >= 0 and scene.region_states(world.target.cls)[region][0] == "target":
+            return vp, here, region
+    raise AssertionError("no view of the target")
+
+
+def test_a_hidden_target_is_missed_view_after_view_and_a_whole_one_matched_more(office_backend):
+    """With a visibility model the target's rate follows the share of it the view shows: the
+    grid asks the world's geometry for that share once a view, and draws at the shifted rate;
+    without one, at the calibrated rate."""
+    backend, _ = office_backend
+    vp, here, region = _target_view(backend)
+    cls, name = backend.world.target.cls, backend.world.target.name
+    plain = dataclasses.replace(backend.sensing, target_visible=None, visibility=None)
+    asked = []
+
+    def seen(share):
+        def target_visible(v, look_at):
+            asked.append((v, look_at))
+            return share
+
+        return dataclasses.replace(
+            plain,
+            target_visible=target_visible,
+            visibility=lambda op, p, f: p / 10 if f < 0.5 else min(1.0, p * 1.2),
+        )
+
+    def rate(sensing):
+        backend.sensing = sensing
+        hits = 0
+        for _ in range(1500):
+            backend.view_memo.clear()
+            scene = GridScene(backend, vp, here)
+            hits += scene.apply("features", region, cls, name).detected
+            scene.apply("colour", region, cls, name)
+        return hits / 1500
+
+    _, d, th = GridScene(backend, vp, here).region_states(cls)[region]
+    p = plain.p_positive("features", "target", d, th)
+    assert rate(plain) == pytest.approx(p, abs=0.03)
+    assert rate(seen(0.2)) == pytest.approx(p / 10, abs=0.02)
+    assert rate(seen(1.0)) == pytest.approx(min(1.0, p * 1.2), abs=0.03)
+    assert len(asked) == 3000 and set(asked) == {(vp, here)}  # once a view, not an operator
+
+
+def test_the_shipped_visibility_model_sees_the_world_it_was_given(office_backend):
+    """grid_sensing builds the share from the world's own boxes: within [0, 1] from any view,
+    1 for a target in plain view; an absent target has none."""
+    backend, sensing = office_backend
+    assert sensing.visibility is not None
+    gs = grid_sensing(backend.world, sensing)
+    assert gs.target_visible is not None and gs.visibility is not None
+    vp, here, _ = _target_view(backend)
+    share = gs.target_visible(vp, here)
+    assert share is not None and 0.0 <= share <= 1.0
+    world = build_world(load_scenario("office"), np.random.default_rng(7), targets=["absent:*"])
+    assert grid_sensing(world, sensing).target_visible is None
