@@ -5,9 +5,10 @@ siblings); a mission's looks are the policy's, from where the robot stopped, at 
 belief favours. :class:`FitRecorder` labels every region an operator was applied to in a look
 as the grid backend labels it (:func:`robot.grid.label_regions`: by cell projection, from the
 robot's pose after the look) and records the operator's answer beside the rate the grid would
-have sampled it with (:meth:`robot.grid.GridSensing.rate`). On the grid the two agree by
-construction, up to chance; on PyBullet they say whether the grid predicts what PyBullet's
-perception does where the policy looks.
+have sampled it with (:meth:`robot.grid.GridSensing.rate`; on the target, with the share of it
+seen from the robot's own pose when the model has a visibility section). On the grid the two
+agree by construction, up to chance; on PyBullet they say whether the grid predicts what
+PyBullet's perception does where the policy looks.
 
 :func:`collect_look_fit` runs an experiment's own trials with the recorder, and
 :func:`summarise` turns the records into observed against expected positives per operator and
@@ -27,8 +28,10 @@ from typing import Any
 import numpy as np
 
 from bt.mission import Mission
+from bt.runner import occlusion_image
 from robot.floorplan import range_bearing
 from robot.grid import GridSensing, label_regions
+from robot.occlusion import Camera, object_boxes, target_fraction
 
 STATES = ("target", "distractor", "other", "empty")
 FOOTPRINT_M = 0.22  # the models' largest footprint (robot.bullet.models.MAX_FOOTPRINT_M)
@@ -39,6 +42,14 @@ class FitRecorder:
 
     def __init__(self, mission: Mission, sensing: GridSensing, trial: dict[str, Any]) -> None:
         self.sensing = sensing
+        vis = mission.sensing.visibility
+        world = mission.world
+        self._boxes = (
+            None
+            if vis is None or not mission.target.present
+            else object_boxes(world.objects, world.floorplan, vis.box)
+        )
+        self._image = occlusion_image(mission.sensing)
         self.trial = trial
         self.operators = [o.name for o in mission.sp_config.operators]
         self.records: list[dict[str, Any]] = []
@@ -71,10 +82,14 @@ class FitRecorder:
             mission.sp_config.n_regions,
         )
         occluders, true_bearing = self._in_front(objects, target.name, pose, plan)
+        visible = None
+        if self._boxes is not None:  # the share seen from the robot's own pose
+            cam = Camera.of_image(pose.x, pose.y, pose.yaw, **self._image)
+            visible = target_fraction(cam, self._boxes, target.name)
         for (k, r), z in sorted(run.sp.applied.items()):
             op = self.operators[k]
             state, d, th = states[r]
-            p = self.sensing.rate(op, state, d, th, siblings[r], target.name)
+            p = self.sensing.rate(op, state, d, th, siblings[r], target.name, visible)
             on_target = state == "target"
             self.records.append({
                 **self.trial,
@@ -90,6 +105,7 @@ class FitRecorder:
                 "p_model": round(p, 6),
                 "occluders": occluders if on_target else [],
                 "target_bearing_deg": true_bearing if on_target else None,
+                "visible_fraction": None if visible is None or not on_target else round(visible, 4),
             })  # fmt: skip
 
     @staticmethod

@@ -32,7 +32,9 @@ def test_on_the_grid_each_record_is_labelled_and_rated_as_the_backend_sampled_it
             for (k, r), z in sorted(m.scene.sp.applied.items()):
                 state, d, th = states[r]
                 sibs = scene._siblings[m.target.cls][r]
-                p = m.backend.sensing.rate(ops[k], state, d, th, sibs, m.target.name)
+                p = m.backend.sensing.rate(
+                    ops[k], state, d, th, sibs, m.target.name, scene.target_visible
+                )
                 truth.append((ops[k], r, state, round(d, 4), z, round(p, 6)))
 
     mission.hooks = (*mission.hooks, rec, Spy())
@@ -43,6 +45,9 @@ def test_on_the_grid_each_record_is_labelled_and_rated_as_the_backend_sampled_it
     ]
     assert len(got) > 10 and got == truth
     assert {r["state"] for r in rec.records} >= {"target", "empty"}
+    shares = [r["visible_fraction"] for r in rec.records if r["state"] == "target"]
+    assert shares and all(0.0 <= f <= 1.0 for f in shares)
+    assert all(r["visible_fraction"] is None for r in rec.records if r["state"] != "target")
     assert rec.looks == mission.steps
 
 
