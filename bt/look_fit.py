@@ -34,6 +34,7 @@ from robot.grid import GridSensing, label_regions
 from robot.occlusion import Camera, object_boxes, target_fraction
 
 STATES = ("target", "distractor", "other", "empty")
+VISIBLE_BINS = (0.0, 0.25, 0.5, 0.75, 0.999, 1.01)  # the share of the target seen
 FOOTPRINT_M = 0.22  # the models' largest footprint (robot.bullet.models.MAX_FOOTPRINT_M)
 
 
@@ -196,7 +197,7 @@ def summarise(
 ) -> dict[str, Any]:
     """Observed against expected positives per ``operator`` and region ``state``, and, with
     ``distance_edges_m`` (the model's bins, the last without an upper end), per distance bin
-    of each."""
+    of each; on the target, per bin of the share of it seen where the records hold it."""
     rows = list(records)
     out: dict[str, Any] = {}
     for op in sorted({r["operator"] for r in rows}):
@@ -216,6 +217,13 @@ def summarise(
                     i = bisect.bisect_right(edges, r["distance_m"]) - 1
                     bins[min(max(i, 0), n_bins - 1)].append(r)
                 cell["by_distance"] = {lab: _cell(b) for lab, b in zip(labels, bins) if b}
+            shares = [r for r in mine if r.get("visible_fraction") is not None]
+            if shares:
+                cell["by_visible"] = {}
+                for lo, hi in itertools.pairwise(VISIBLE_BINS):
+                    b = [r for r in shares if lo <= r["visible_fraction"] < hi]
+                    if b:
+                        cell["by_visible"][f"{lo:g}-{min(hi, 1.0):g}"] = _cell(b)
             out[op][state] = cell
     return out
 

@@ -108,3 +108,15 @@ def test_objects_in_front_of_the_target_are_named_from_where_they_truly_stand():
     names, bearing = FitRecorder._in_front([t, front, side, behind], "t", pose, plan)
     assert names == ["f"] and bearing is not None and abs(bearing) < 1.0
     assert FitRecorder._in_front([front, side], "t", pose, plan) == ([], None)
+
+
+def test_summarise_splits_the_target_by_the_share_seen():
+    rows = [
+        {"operator": "features", "state": "target", "distance_m": 2.0, "detected": z,
+         "p_model": p, "visible_fraction": f}
+        for f, z, p in [(0.1, False, 0.05), (0.1, False, 0.05), (1.0, True, 0.9), (0.6, True, 0.3)]
+    ]  # fmt: skip
+    got = summarise(rows)["features"]["target"]["by_visible"]
+    assert {k: (v["n"], v["observed"]) for k, v in got.items()} == {
+        "0-0.25": (2, 0), "0.5-0.75": (1, 1), "0.999-1": (1, 1)
+    }  # fmt: skip
