@@ -216,18 +216,13 @@ def test_time_ratios_use_trials_both_strategies_solved():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    reason="measured false on the grid: the paper's robot baselines took ~1.6x (POMDP only) and "
-    "~2.4x (heuristic) our time. With the sensing model with resemblance, over trials both "
-    "solved, the grid gives 1.36x and 1.45x at 4 trials a target (this test) and 1.56x and "
-    "1.91x at 30 (docs/figures/runs/robot-baselines-30-grid.json; ours drove 39.6 m, POMDP only "
-    "59.6, the heuristic 45.8). PyBullet, the experiment's backend, gives 1.58x and 1.95x on "
-    "the same 30 a target (docs/figures/runs/robot-baselines-30.json; 1.80x and 2.15x on the "
-    "previous model)",
-    strict=False,
-)
 def test_baselines_take_longer_than_ours_by_the_papers_factors():
-    """robot-baselines' claim, on the grid backend (the same sensor model as PyBullet)."""
+    """robot-baselines' claim, on the grid backend (the same sensor model as PyBullet): the
+    paper's POMDP only takes ~1.6x and its heuristic ~2.4x our time. Over trials both solved,
+    the grid gives 1.77x and 1.88x at 4 trials a target (this test) and 1.62x and 1.96x at 30
+    (docs/figures/runs/robot-baselines-30-grid.json); PyBullet, the experiment's backend, 1.58x
+    and 1.95x on the same 30 a target. Until the model knew how much of the target a view shows
+    (9fdd457) this test gave 1.36x and 1.45x and was marked xfail."""
     from dataclasses import replace as dc_replace
 
     from bt.experiments.definitions import EXPERIMENTS
