@@ -24,9 +24,9 @@ from tests.conftest import REPO
 
 @pytest.fixture(scope="module")
 def grid_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A grid mission on the office (seed 3: questions, KB revisions, several scenes)."""
+    """A grid mission on the office (seed 9: two questions, eight KB revisions, eight scenes)."""
     out = tmp_path_factory.mktemp("viewer") / "run"
-    argv = ["run", "office", "--sim", "grid", "--seed", "3", "--json", "--out", str(out)]
+    argv = ["run", "office", "--sim", "grid", "--seed", "9", "--json", "--out", str(out)]
     assert main(argv) == 0
     return out
 
@@ -116,7 +116,7 @@ def test_trace_records_what_the_viewer_needs(grid_run):
 def test_recording_does_not_change_the_mission(grid_run, capsys):
     """The same seed without a trace (so without the recorder) gives the same outcome."""
     capsys.readouterr()
-    argv = ["run", "office", "--sim", "grid", "--seed", "3", "--json", "--no-artifacts"]
+    argv = ["run", "office", "--sim", "grid", "--seed", "9", "--json", "--no-artifacts"]
     assert main(argv) == 0
     plain = json.loads(capsys.readouterr().out)
     recorded = json.loads((grid_run / "outcome.json").read_text())

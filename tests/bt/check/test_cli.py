@@ -9,7 +9,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from bt.cli import main
-from tests.bt.check.worlds import FAILING, PASSING, write_world
+from tests.bt.check.worlds import FAILING, PASSING, WORLD, write_world
 from tests.conftest import REPO
 
 
@@ -71,17 +71,21 @@ def test_json_document(tmp_path, capsys):
 
 def test_min_success_is_a_share_of_the_seeds(tmp_path, capsys):
     """A bound that one seed in two misses passes at min_success 0.5 and fails above it."""
-    two = '\n[[expect]]\nsim = "grid"\nseeds = [1, 4]\noutcome = "found"\n'  # 4.3 and 6.3 units
-    _, doc = check_json([str(write_world(tmp_path, two)), "--no-artifacts"], capsys)
+    # the monitor in the lab's top row: seed 1 finds it in 4.2 units, seed 2 in 5.6
+    moved = WORLD.replace("cell = [2, 6]", "cell = [1, 6]")
+    two = '\n[[expect]]\nsim = "grid"\nseeds = [1, 2]\noutcome = "found"\n'
+    (tmp_path / "two.toml").write_text(moved + two, encoding="utf-8")
+    _, doc = check_json([str(tmp_path / "two.toml"), "--no-artifacts"], capsys)
     t1, t2 = (r["time_units"] for r in doc["expectations"][0]["runs"])
     assert t1 != t2
     bound = (t1 + t2) / 2  # between the two seeds' times: one run meets it, one does not
     for share, want in ((0.5, 0), (0.6, 1)):
         table = (
-            f'\n[[expect]]\nsim = "grid"\nseeds = [1, 4]\nmax_time_units = {bound}\n'
+            f'\n[[expect]]\nsim = "grid"\nseeds = [1, 2]\nmax_time_units = {bound}\n'
             f"min_success = {share}\n"
         )
-        world = write_world(tmp_path, table, name=f"share{share}.toml")
+        world = tmp_path / f"share{share}.toml"
+        world.write_text(moved + table, encoding="utf-8")
         status, doc = check_json([str(world), "--no-artifacts"], capsys)
         assert status == want
         assert doc["expectations"][0]["success"]["met"] == 1

@@ -49,8 +49,7 @@ object = "monitor1"
 presence_prob = 0.0
 '''
 
-#: finds the monitor on every seed tried (1-8), within one cell (it stands mid-room: at the
-#: room's edge, [2, 7], seed 2 misses it at the image's edge and ends absent)
+#: finds the monitor on every seed tried (1-8), within one cell
 PASSING = """
 [[expect]]
 name = "finds the monitor"
