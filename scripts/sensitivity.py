@@ -3,9 +3,10 @@
 Variants: the class home probability ``p_home`` of the generator (0.95 as shipped, 0.8, 0.6),
 the prior's smoothing λ (0.5 as shipped, 0.1, 2.0) and the sensing model (the calibrated one,
 and one whose non-target positive rates, every operator's on distractors, other objects and empty
-regions, and the scale of resembling siblings' feature matches, are halved). For each, seeded trials of h1-combined at 0%, 50% and 100% knowledge and
-of h3-absent with the paper's existence equations (present and absent targets) and the exact
-variant (absent targets): the same seeds and starts in every variant.
+regions, and the scale of resembling siblings' feature matches, are halved). For each, seeded
+trials of h1-combined at 0%, 50% and 100% knowledge and of h3-absent with the paper's existence
+equations (present and absent targets) and the exact variant (absent targets): the same seeds
+and starts in every variant.
 
     python scripts/sensitivity.py --trials 60 --jobs 2 --out docs/figures/sensitivity
 
