@@ -31,11 +31,11 @@ from bt.mission import Mission
 from bt.runner import occlusion_image
 from robot.floorplan import range_bearing
 from robot.grid import GridSensing, label_regions
-from robot.occlusion import Camera, object_boxes, target_fraction
+from robot.occlusion import DEFAULT_BOX_M, Camera, object_boxes, target_fraction
 
 STATES = ("target", "distractor", "other", "empty")
 VISIBLE_BINS = (0.0, 0.25, 0.5, 0.75, 0.999, 1.01)  # the share of the target seen
-FOOTPRINT_M = 0.22  # the models' largest footprint (robot.bullet.models.MAX_FOOTPRINT_M)
+FOOTPRINT_M = DEFAULT_BOX_M[0]  # the models' largest footprint (robot.bullet.models)
 
 
 class FitRecorder:

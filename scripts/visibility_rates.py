@@ -118,11 +118,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     add_visibility(records, meta)
     rows = target_looks(records)
+    share = by_share(rows, VISIBLE_FRACTION_EDGES)
     doc = {"records": str(args.records), "views": len(rows), "by_pixels": by_pixels(rows),
-           "by_share": by_share(rows, VISIBLE_FRACTION_EDGES)}  # fmt: skip
+           "by_share": share}  # fmt: skip
     args.out.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     print(f"{len(rows)} views of the target; operators' rates by the share of it seen:")
-    for b in doc["by_share"]["bins"]:
+    for b in share["bins"]:
         rates = ", ".join(f"{op} {b[op]['rate']:.3f}" for op in b if op not in ("share", "views"))
         print(f"  {b['share'][0]:g}-{b['share'][1]:g}: {b['views']} views, {rates}")
     return 0

@@ -7,7 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from robot.occlusion import Box, Camera, blocked, face_points, in_field_of_view, visible_fraction
+from robot.occlusion import (
+    DEFAULT_BOX_M,
+    Box,
+    Camera,
+    blocked,
+    face_points,
+    in_field_of_view,
+    visible_fraction,
+)
 
 CAM = Camera(0.0, 0.0, 0.0)  # at the origin, facing +x
 TARGET = Box(2.0, 0.0, 0.1, 0.1, 0.3)
@@ -60,6 +68,12 @@ def test_the_face_is_square_to_the_sight_line_and_the_slab_test_agrees_with_a_de
 def _marches_through(line: np.ndarray, b: Box) -> bool:
     near = (np.abs(line[:, 0] - b.x) <= b.half_x) & (np.abs(line[:, 1] - b.y) <= b.half_y)
     return bool((near & (line[:, 2] >= 0) & (line[:, 2] <= b.height)).any())
+
+
+def test_the_default_box_has_the_models_largest_footprint():
+    from robot.bullet.models import MAX_FOOTPRINT_M
+
+    assert DEFAULT_BOX_M[0] == DEFAULT_BOX_M[1] == MAX_FOOTPRINT_M
 
 
 def test_fields_of_view_default_to_the_mission_camera():
