@@ -692,7 +692,8 @@ def camera_fields(camera: CameraModel) -> dict[str, Any]:
 
 def write_plots(doc: Mapping[str, Any], records: Sequence[Record], png_path: Path) -> None:
     """PNG: the pipeline's detection curve (fit, training bins, held-out bins), each operator's
-    rate by region state against distance, and the recogniser's rates."""
+    rate by region state against distance, the operators' rates on the target by the share of
+    it seen (with a visibility fit), and the recogniser's rates."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -701,7 +702,9 @@ def write_plots(doc: Mapping[str, Any], records: Sequence[Record], png_path: Pat
     vs = doc["vs"]
     params = (vs["p_max"], vs["mu_m"], vs["sigma_m"], vs["sigma_bearing_deg"])
     ops = doc["sp"]["operators"]
-    fig, axes = plt.subplots(1, 2 + len(ops), figsize=(4.2 * (2 + len(ops)), 3.8))
+    vis = (doc.get("fit") or {}).get("visibility")
+    n = 2 + len(ops) + (1 if vis else 0)
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8))
     ax = axes[0]
     xs = np.linspace(0.0, float(doc["camera"]["range_m"]) + 0.5, 200)
     for theta in (0.0, 15.0, 25.0):
@@ -728,6 +731,18 @@ def write_plots(doc: Mapping[str, Any], records: Sequence[Record], png_path: Pat
                         label=f"{state}, edge")  # fmt: skip
         ax.set(xlabel="distance (m)", ylabel="p(positive)", ylim=(0, 1),
                title=f"{name} ({op['level']})")  # fmt: skip
+        ax.legend(fontsize=7)
+    if vis:
+        ax = axes[-2]
+        labels = list(vis["bins"])
+        for name in ops:
+            got = [vis["bins"][b].get(name) for b in labels]
+            xs_b = [i for i, g in enumerate(got) if g]
+            (line,) = ax.plot(xs_b, [got[i]["observed"] for i in xs_b], marker="o", label=name)
+            ax.plot(xs_b, [got[i]["calibrated"] for i in xs_b], ls=":", color=line.get_color())
+        ax.set_xticks(range(len(labels)), labels, fontsize=7)
+        ax.set(xlabel="share of the target seen", ylabel="p(positive) on the target", ylim=(0, 1),
+               title="visibility (dotted: rates by distance)")  # fmt: skip
         ax.legend(fontsize=7)
     ax = axes[-1]
     rec = doc.get("recogniser")
