@@ -34,7 +34,7 @@ import numpy.typing as npt
 from scipy import sparse
 
 from asppomdp.errors import AspPomdpError
-from asppomdp.sensing_schema import DEFAULT_CAMERA_HEIGHT_M, DEFAULT_CAMERA_PITCH_DEG
+from asppomdp.sensing_schema import CameraDoc
 from bt.mission import search_grid
 from pomdp.calibration import RESEMBLING_CASE, studio_pairs
 from pomdp.sensing import load_sensing_model
@@ -379,13 +379,7 @@ def add_visibility(records: list[dict[str, Any]], meta: dict[str, Any]) -> None:
     if not name or name == "unknown" or "width_px" not in cam:
         return
     scen = load_scenario(name)
-    image = {
-        "horizontal_fov_deg": cam["horizontal_fov_deg"],
-        "width_px": cam["width_px"],
-        "height_px": cam["height_px"],
-        "height_m": cam.get("height_m", DEFAULT_CAMERA_HEIGHT_M),
-        "pitch_deg": cam.get("pitch_deg", DEFAULT_CAMERA_PITCH_DEG),
-    }
+    camera = CameraDoc.model_validate(cam)  # height and pitch default as the model's do
     extents: dict[str, list[tuple[float, float, float]]] = {}
 
     def box(cls: str, variant: int) -> tuple[float, float, float]:
@@ -402,10 +396,10 @@ def add_visibility(records: list[dict[str, Any]], meta: dict[str, Any]) -> None:
             world = build_world(scen, np.random.default_rng(ws), knowledge_fraction=0.0)
             worlds[ws] = (world, object_boxes(world.objects, world.floorplan, box))
         world, boxes = worlds[ws]
-        camera = Camera.facing_cell(
-            world.floorplan, tuple(rec["viewpoint"]), tuple(rec["look_at"]), **image
+        view = Camera.facing_cell(
+            world.floorplan, tuple(rec["viewpoint"]), tuple(rec["look_at"]), camera
         )
-        frac = target_fraction(camera, boxes, rec["target"])
+        frac = target_fraction(view, boxes, rec["target"])
         if frac is not None:
             rec["target_visible_fraction"] = round(frac, 4)
     if extents:

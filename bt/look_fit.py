@@ -18,7 +18,6 @@ independent Bernoulli answers.
 
 from __future__ import annotations
 
-import bisect
 import itertools
 import math
 from collections.abc import Callable, Iterable, Sequence
@@ -28,13 +27,13 @@ from typing import Any
 import numpy as np
 
 from bt.mission import Mission
-from bt.runner import occlusion_image
+from pomdp.calibration import VISIBLE_FRACTION_EDGES
+from pomdp.sensing import bin_at
 from robot.floorplan import range_bearing
 from robot.grid import GridSensing, label_regions
 from robot.occlusion import DEFAULT_BOX_M, Camera, object_boxes, target_fraction
 
 STATES = ("target", "distractor", "other", "empty")
-VISIBLE_BINS = (0.0, 0.25, 0.5, 0.75, 0.999, 1.01)  # the share of the target seen
 FOOTPRINT_M = DEFAULT_BOX_M[0]  # the models' largest footprint (robot.bullet.models)
 
 
@@ -50,7 +49,7 @@ class FitRecorder:
             if vis is None or not mission.target.present
             else object_boxes(world.objects, world.floorplan, vis.box)
         )
-        self._image = occlusion_image(mission.sensing)
+        self._camera = mission.sensing.camera
         self.trial = trial
         self.operators = [o.name for o in mission.sp_config.operators]
         self.records: list[dict[str, Any]] = []
@@ -85,7 +84,7 @@ class FitRecorder:
         occluders, true_bearing = self._in_front(objects, target.name, pose, plan)
         visible = None
         if self._boxes is not None:  # the share seen from the robot's own pose
-            cam = Camera.of_image(pose.x, pose.y, pose.yaw, **self._image)
+            cam = Camera.of(pose.x, pose.y, pose.yaw, self._camera)
             visible = target_fraction(cam, self._boxes, target.name)
         for (k, r), z in sorted(run.sp.applied.items()):
             op = self.operators[k]
@@ -209,21 +208,23 @@ def summarise(
             cell = _cell(mine)
             if len(distance_edges_m) > 1:
                 edges = list(distance_edges_m)
-                n_bins = len(edges) - 1
                 labels = [f"{lo:g}-{hi:g}" for lo, hi in itertools.pairwise(edges[:-1])]
                 labels.append(f"{edges[-2]:g}+")  # the model's last bin has no upper end
-                bins: list[list[dict[str, Any]]] = [[] for _ in range(n_bins)]
+                bins: list[list[dict[str, Any]]] = [[] for _ in labels]
                 for r in mine:
-                    i = bisect.bisect_right(edges, r["distance_m"]) - 1
-                    bins[min(max(i, 0), n_bins - 1)].append(r)
+                    bins[bin_at(edges, r["distance_m"])].append(r)
                 cell["by_distance"] = {lab: _cell(b) for lab, b in zip(labels, bins) if b}
             shares = [r for r in mine if r.get("visible_fraction") is not None]
             if shares:
-                cell["by_visible"] = {}
-                for lo, hi in itertools.pairwise(VISIBLE_BINS):
-                    b = [r for r in shares if lo <= r["visible_fraction"] < hi]
-                    if b:
-                        cell["by_visible"][f"{lo:g}-{min(hi, 1.0):g}"] = _cell(b)
+                shares_at = VISIBLE_FRACTION_EDGES  # the model's bins of the share seen
+                by_bin: list[list[dict[str, Any]]] = [[] for _ in range(len(shares_at) - 1)]
+                for r in shares:
+                    by_bin[bin_at(shares_at, r["visible_fraction"])].append(r)
+                cell["by_visible"] = {
+                    f"{lo:g}-{hi:g}": _cell(b)
+                    for (lo, hi), b in zip(itertools.pairwise(shares_at), by_bin)
+                    if b
+                }
             out[op][state] = cell
     return out
 

@@ -145,18 +145,6 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
     )
 
 
-def occlusion_image(sensing: SensingModel) -> dict[str, Any]:
-    """The mission camera's image of ``sensing`` (:meth:`robot.occlusion.Camera.of_image`)."""
-    c = sensing.camera
-    return {
-        "horizontal_fov_deg": c.horizontal_fov_deg,
-        "width_px": c.width_px,
-        "height_px": c.height_px,
-        "height_m": c.height_m,
-        "pitch_deg": c.pitch_deg,
-    }
-
-
 def _visibility(
     world: World, sensing: SensingModel
 ) -> tuple[
@@ -171,10 +159,9 @@ def _visibility(
     boxes = object_boxes(world.objects, plan, vis.box)
     name = world.target.name
 
-    image = occlusion_image(sensing)
-
     def target_visible(viewpoint: Cell, look_at: Cell) -> float | None:
-        return target_fraction(Camera.facing_cell(plan, viewpoint, look_at, **image), boxes, name)
+        camera = Camera.facing_cell(plan, viewpoint, look_at, sensing.camera)
+        return target_fraction(camera, boxes, name)
 
     return target_visible, vis.p_positive
 

@@ -63,7 +63,7 @@ from asppomdp.sensing_schema import (
     VisibilityDoc,
     VSDoc,
 )
-from pomdp.sensing import CameraModel, RateTable, Resemblance, sp_sensing_from
+from pomdp.sensing import CameraModel, RateTable, Resemblance, bin_at, sp_sensing_from
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 
 DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
@@ -240,7 +240,7 @@ def fit_visibility(
         reg = rec["regions"][t]
         d = reg["distance_m"]
         th = _region_bearings(rec)[t]
-        b = min(max(int(np.searchsorted(fraction_edges, frac, side="right")) - 1, 0), n_bins - 1)
+        b = bin_at(fraction_edges, frac)
         for op, z in reg["ops"].items():
             if op in tables:
                 rows[op][b].append((tables[op].rate_at("target", d, th), bool(z)))

@@ -168,8 +168,9 @@ def _bin(edges: tuple[float, ...], distance_m: npt.ArrayLike) -> npt.NDArray[np.
     return np.where(np.isnan(d), 0, np.clip(i, 0, n - 1))
 
 
-def _bin_at(edges: tuple[float, ...], x: float) -> int:
-    """:func:`_bin` of one value, without arrays (the grid backend asks one at a time)."""
+def bin_at(edges: Sequence[float], x: float) -> int:
+    """:func:`_bin` of one value, without arrays (the grid backend asks one at a time; the
+    visibility's share bins are read the same way)."""
     if x != x:  # NaN
         return 0
     return min(max(bisect.bisect_right(edges, x) - 1, 0), len(edges) - 2)
@@ -226,8 +227,8 @@ class RateTable:
     def rate_at(self, state: str, distance_m: float, bearing_deg: float = 0.0) -> float:
         """:meth:`rate` at one place, as a float."""
         by_bearing = self.rates[REGION_STATES.index(state)]
-        return by_bearing[_bin_at(self.bearing_edges_deg, abs(bearing_deg))][
-            _bin_at(self.edges_m, distance_m)
+        return by_bearing[bin_at(self.bearing_edges_deg, abs(bearing_deg))][
+            bin_at(self.edges_m, distance_m)
         ]
 
 
@@ -286,7 +287,7 @@ class RecogniserModel:
 
     def rates(self, distance_m: float) -> tuple[float, float, float]:
         """``(correct, confused, precision)`` at ``distance_m``."""
-        b = _bin_at(self.edges_m, distance_m)
+        b = bin_at(self.edges_m, distance_m)
         return self.correct[b], self.confused[b], self.precision[b]
 
 
@@ -334,7 +335,7 @@ class Visibility:
         row = self.log_odds.get(operator)
         if row is None:
             return 0.0
-        return row[_bin_at(self.fraction_edges, fraction)]
+        return row[bin_at(self.fraction_edges, fraction)]
 
     def p_positive(self, operator: str, p_target: float, fraction: float) -> float:
         """``p_target`` (the calibrated rate at the view's distance and bearing) with the

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -40,6 +40,21 @@ class Box:
     height: float
 
 
+class ImageCamera(Protocol):
+    """What :meth:`Camera.of` reads of a camera's description."""
+
+    @property
+    def horizontal_fov_deg(self) -> float: ...
+    @property
+    def width_px(self) -> int: ...
+    @property
+    def height_px(self) -> int: ...
+    @property
+    def height_m(self) -> float: ...
+    @property
+    def pitch_deg(self) -> float: ...
+
+
 @dataclass(frozen=True)
 class Camera:
     """A camera at ``(x, y)``, ``height_m`` above the floor, facing ``yaw`` (rad), pitched
@@ -54,28 +69,22 @@ class Camera:
     vertical_fov_deg: float = 46.8
 
     @classmethod
-    def of_image(
-        cls,
-        x: float,
-        y: float,
-        yaw: float,
-        *,
-        horizontal_fov_deg: float,
-        width_px: int,
-        height_px: int,
-        height_m: float,
-        pitch_deg: float,
-    ) -> Camera:
-        """A camera whose vertical field follows from the image's aspect (a pinhole)."""
-        half = math.radians(horizontal_fov_deg) / 2
-        vfov = math.degrees(2 * math.atan(math.tan(half) * height_px / width_px))
-        return cls(x, y, yaw, height_m, pitch_deg, horizontal_fov_deg, vfov)
+    def of(cls, x: float, y: float, yaw: float, camera: ImageCamera) -> Camera:
+        """A camera described by ``camera`` (its image's size and field, its height and
+        pitch: a sensing model's :class:`~pomdp.sensing.CameraModel` or a calibration's
+        camera section) at ``(x, y)`` facing ``yaw``; the vertical field follows from the
+        image's aspect (a pinhole)."""
+        half = math.radians(camera.horizontal_fov_deg) / 2
+        vfov = math.degrees(2 * math.atan(math.tan(half) * camera.height_px / camera.width_px))
+        return cls(x, y, yaw, camera.height_m, camera.pitch_deg, camera.horizontal_fov_deg, vfov)
 
     @classmethod
-    def facing_cell(cls, plan: FloorPlan, viewpoint: Cell, look_at: Cell, **image: Any) -> Camera:
-        """:meth:`of_image` on ``viewpoint``'s centre, facing ``look_at``'s (the grid's view)."""
+    def facing_cell(
+        cls, plan: FloorPlan, viewpoint: Cell, look_at: Cell, camera: ImageCamera
+    ) -> Camera:
+        """:meth:`of` on ``viewpoint``'s centre, facing ``look_at``'s (the grid's view)."""
         (vx, vy), (lx, ly) = plan.cell_center_xy(viewpoint), plan.cell_center_xy(look_at)
-        return cls.of_image(vx, vy, math.atan2(ly - vy, lx - vx), **image)
+        return cls.of(vx, vy, math.atan2(ly - vy, lx - vx), camera)
 
 
 def face_points(cam: Camera, box: Box, n_u: int = 7, n_v: int = 5) -> FloatArray:
@@ -177,6 +186,7 @@ __all__ = [
     "DEFAULT_BOX_M",
     "Box",
     "Camera",
+    "ImageCamera",
     "blocked",
     "face_points",
     "in_field_of_view",

@@ -84,13 +84,17 @@ def by_pixels(rows: list[dict]) -> dict:
 
 
 def by_share(rows: list[dict], edges: tuple[float, ...]) -> dict:
+    from pomdp.sensing import bin_at
+
     rows = [r for r in rows if r["share"] is not None]
-    bins = []
-    for lo, hi in itertools.pairwise(edges):
-        last = hi == edges[-1]
-        part = [r for r in rows if lo <= r["share"] < hi or (last and r["share"] == hi)]
-        if part:
-            bins.append({"share": [lo, hi], "views": len(part), **_rates(part)})
+    parts: list[list[dict]] = [[] for _ in range(len(edges) - 1)]
+    for r in rows:
+        parts[bin_at(edges, r["share"])].append(r)
+    bins = [
+        {"share": [lo, hi], "views": len(part), **_rates(part)}
+        for (lo, hi), part in zip(itertools.pairwise(edges), parts)
+        if part
+    ]
     rel = []
     for lo, hi in BANDS_M:
         band = [r for r in rows if lo <= r["distance_m"] < hi]
