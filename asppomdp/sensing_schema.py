@@ -216,14 +216,18 @@ class VisibilityDoc(_Section):
     """How the operators' answers on the target change with the share of it in view
     (:mod:`pomdp.sensing`'s docstring): ``log_odds[op][b]`` is added to the log-odds of the
     operator's calibrated rate on the target when the share seen falls in bin ``b`` of
-    ``fraction_edges`` (the last bin holds 1); ``boxes_m[cls]`` are each model variant's
-    extents ``[x, y, z]`` (m), to stand objects where they stand."""
+    ``fraction_edges`` (the last bin holds 1); ``oblique_log_odds[op][b]``, optional, is
+    added as well when the label's obliqueness (degrees, 0 to 45) falls in bin ``b`` of
+    ``oblique_edges_deg``; ``boxes_m[cls]`` are each model variant's extents ``[x, y, z]``
+    (m), to stand objects where they stand."""
 
     method: Annotated[str, Strict()] = ""
     fraction_edges: BinEdges
     log_odds: dict[str, list[Number]]
     boxes_m: dict[str, list[tuple[Positive, Positive, Positive]]]
     views: Annotated[int, Strict(), Field(ge=0)] = 0
+    oblique_edges_deg: BinEdges | None = None
+    oblique_log_odds: dict[str, list[Number]] = {}
 
     @model_validator(mode="after")
     def _one_shift_a_bin(self) -> VisibilityDoc:
@@ -240,6 +244,19 @@ class VisibilityDoc(_Section):
         for cls, boxes in self.boxes_m.items():
             if not boxes:
                 raise KeyedValueError(f"boxes_m.{cls}", "expected at least one variant's box")
+        obl = self.oblique_edges_deg
+        if obl is None:
+            if self.oblique_log_odds:
+                raise KeyedValueError("oblique_edges_deg", "oblique_log_odds needs its edges")
+            return self
+        if len(obl) < 2 or obl[0] != 0.0 or obl[-1] < 45.0:
+            raise KeyedValueError("oblique_edges_deg", "expected edges from 0 to at least 45")
+        for op, shifts in self.oblique_log_odds.items():
+            if len(shifts) != len(obl) - 1:
+                raise KeyedValueError(
+                    f"oblique_log_odds.{op}",
+                    f"expected {len(obl) - 1} numbers (one an obliqueness bin), got {len(shifts)}",
+                )
         return self
 
 

@@ -36,7 +36,7 @@ from scipy import sparse
 from asppomdp.errors import AspPomdpError
 from asppomdp.sensing_schema import CameraDoc
 from bt.mission import search_grid
-from pomdp.calibration import RESEMBLING_CASE, studio_pairs
+from pomdp.calibration import OBLIQUE_KEY, RESEMBLING_CASE, VISIBLE_KEY, studio_pairs
 from pomdp.sensing import load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
 from robot.bullet.camera import CameraConfig
@@ -364,15 +364,19 @@ def stderr_progress(quiet: bool, label: str = "views") -> Progress:
     return report
 
 
-def add_visibility(records: list[dict[str, Any]], meta: dict[str, Any]) -> None:
-    """Give each view of the target the share of it in view (``target_visible_fraction``,
-    :mod:`robot.occlusion`: the camera on the viewpoint cell's centre facing the look-at
-    cell's, as the grid's views are, the objects' boxes where PyBullet stands them), and
-    ``meta`` the model boxes (``boxes_m``) of the classes the worlds hold. The worlds are
-    rebuilt from the records' world seeds (the generator is deterministic in them); records
-    without a world seed, or a meta without its scenario, are left as they are."""
+def add_visibility(
+    records: list[dict[str, Any]], meta: dict[str, Any], oblique: bool = False
+) -> None:
+    """Give each view of the target the share of it in view (``target_visible_fraction``)
+    and, with ``oblique``, its label's obliqueness (``target_oblique_deg``, which the fit then
+    models as well), from :mod:`robot.occlusion` (the
+    camera on the viewpoint cell's centre facing the look-at cell's, as the grid's views are,
+    the objects' boxes where PyBullet stands them), and ``meta`` the model boxes (``boxes_m``)
+    of the classes the worlds hold. The worlds are rebuilt from the records' world seeds (the
+    generator is deterministic in them); records without a world seed, or a meta without its
+    scenario, are left as they are."""
     from robot.bullet.models import VARIANTS, make_model
-    from robot.occlusion import Camera, object_boxes, target_fraction
+    from robot.occlusion import Camera, object_boxes, target_view
 
     name = meta.get("scenario")
     cam = meta.get("camera") or {}
@@ -399,9 +403,11 @@ def add_visibility(records: list[dict[str, Any]], meta: dict[str, Any]) -> None:
         view = Camera.facing_cell(
             world.floorplan, tuple(rec["viewpoint"]), tuple(rec["look_at"]), camera
         )
-        frac = target_fraction(view, boxes, rec["target"])
-        if frac is not None:
-            rec["target_visible_fraction"] = round(frac, 4)
+        seen = target_view(view, boxes, rec["target"])
+        if seen is not None:
+            rec[VISIBLE_KEY] = round(seen.share, 4)
+            if oblique:
+                rec[OBLIQUE_KEY] = round(seen.oblique_deg, 3)
     if extents:
         meta["boxes_m"] = {c: [[round(x, 4) for x in b] for b in bs] for c, bs in extents.items()}
 
@@ -412,13 +418,16 @@ def fit_and_write(
     meta: dict[str, Any],
     heldout_fraction: float = 0.25,
     plot: bool = True,
+    oblique: bool = False,
 ) -> dict[str, Any]:
-    """Fit with :mod:`pomdp.calibration`; write the JSON (and the PNG beside it)."""
+    """Fit with :mod:`pomdp.calibration`; write the JSON (and the PNG beside it). With
+    ``oblique`` the visibility section models the label's obliqueness too
+    (:func:`add_visibility`)."""
     from pomdp.calibration import fit_sensing_model, write_plots
 
     clean = [without_timing(r) for r in records]
     meta = dict(meta)
-    add_visibility(clean, meta)
+    add_visibility(clean, meta, oblique)
     train, heldout, held = split_by_world(clean, heldout_fraction)
     if not train:
         raise AspPomdpError("calibrate: no training records (more worlds are needed)")
@@ -486,13 +495,15 @@ def calibrate(
     jobs: int = 1,
     resemblance: bool = True,
     mission_looks: int = 0,
+    oblique: bool = False,
 ) -> dict[str, Any]:
     """Render, record and fit; write ``out`` (JSON, indent 1), its PNG and its records JSONL;
     with ``resemblance``, the studio's sibling resemblance first (:func:`collect_resemblance`,
     ``jobs`` processes), carried in the records' meta line; with ``mission_looks``, that many
     PyBullet missions' looks at siblings (:func:`bt.mission_looks.collect_mission_looks`, seeds
     from ``MISSION_SEED_BASE``, apart from every experiment's) join the records for the
-    resemblance's scale.
+    resemblance's scale; with ``oblique``, the visibility section models the label's
+    obliqueness (:func:`add_visibility`).
 
     Returns the fitted document (``load_sensing_model``'s schema)."""
     t0 = time.perf_counter()
@@ -515,7 +526,7 @@ def calibrate(
     if pairs:
         meta[RESEMBLANCE_KEY] = pairs
     write_records(records_path(out), records, meta)
-    doc = fit_and_write(out, records, meta, heldout_fraction, plot)
+    doc = fit_and_write(out, records, meta, heldout_fraction, plot, oblique)
     if not quiet:
         t = timing_summary(records)
         print(
@@ -529,15 +540,20 @@ def calibrate(
 
 
 def refit(
-    records_file: Path, out: Path, heldout_fraction: float = 0.25, plot: bool = True
+    records_file: Path,
+    out: Path,
+    heldout_fraction: float = 0.25,
+    plot: bool = True,
+    oblique: bool = False,
 ) -> dict[str, Any]:
-    """Fit again from a saved records JSONL without rendering."""
+    """Fit again from a saved records JSONL without rendering (``oblique``: as
+    :func:`calibrate`'s)."""
     records, meta = read_records(records_file)
     if not meta:
         worlds = len({int(r["world"]) for r in records})
         meta = calibration_meta(-1, worlds, 0, "unknown", CameraConfig(), records)
         meta["source"] = f"refit of {records_file.name}"
-    return fit_and_write(out, records, meta, heldout_fraction, plot)
+    return fit_and_write(out, records, meta, heldout_fraction, plot, oblique)
 
 
 __all__ = [

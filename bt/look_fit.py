@@ -27,11 +27,11 @@ from typing import Any
 import numpy as np
 
 from bt.mission import Mission
-from pomdp.calibration import VISIBLE_FRACTION_EDGES
+from pomdp.calibration import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
 from pomdp.sensing import bin_at
 from robot.floorplan import range_bearing
 from robot.grid import GridSensing, label_regions
-from robot.occlusion import DEFAULT_BOX_M, Camera, object_boxes, target_fraction
+from robot.occlusion import DEFAULT_BOX_M, Camera, object_boxes, target_view
 
 STATES = ("target", "distractor", "other", "empty")
 FOOTPRINT_M = DEFAULT_BOX_M[0]  # the models' largest footprint (robot.bullet.models)
@@ -85,12 +85,14 @@ class FitRecorder:
         visible = None
         if self._boxes is not None:  # the share seen from the robot's own pose
             cam = Camera.of(pose.x, pose.y, pose.yaw, self._camera)
-            visible = target_fraction(cam, self._boxes, target.name)
+            visible = target_view(cam, self._boxes, target.name)
+        attitude = _camera_attitude(mission.backend)
         for (k, r), z in sorted(run.sp.applied.items()):
             op = self.operators[k]
             state, d, th = states[r]
             p = self.sensing.rate(op, state, d, th, siblings[r], target.name, visible)
             on_target = state == "target"
+            shown = visible if on_target else None
             self.records.append({
                 **self.trial,
                 "look": self.looks - 1,
@@ -105,7 +107,9 @@ class FitRecorder:
                 "p_model": round(p, 6),
                 "occluders": occluders if on_target else [],
                 "target_bearing_deg": true_bearing if on_target else None,
-                "visible_fraction": None if visible is None or not on_target else round(visible, 4),
+                "visible_fraction": None if shown is None else round(shown.share, 4),
+                "oblique_deg": None if shown is None else round(shown.oblique_deg, 3),
+                **attitude,
             })  # fmt: skip
 
     @staticmethod
@@ -134,6 +138,17 @@ class FitRecorder:
         return sorted(out), round(float(bearing[i]), 3)
 
 
+def _camera_attitude(backend: Any) -> dict[str, float | None]:
+    """The camera's height, pitch and roll at the look (``camera_*`` keys) on PyBullet, whose
+    robot drove there; None on the grid, whose camera has no attitude of its own."""
+    robot = getattr(backend, "robot", None)
+    if robot is None or not hasattr(robot, "world_from_camera"):
+        return {"camera_height_m": None, "camera_pitch_deg": None, "camera_roll_deg": None}
+    from robot.calibration import camera_attitude
+
+    return {f"camera_{k}": v for k, v in camera_attitude(robot.world_from_camera()).items()}
+
+
 def _wrap_deg(a: float) -> float:
     return (a + 180.0) % 360.0 - 180.0
 
@@ -153,6 +168,45 @@ def _trial(task: tuple[Any, str]) -> dict[str, Any]:
     outcome = {**trial, "success": bool(doc["success"]), "decisions": doc["decisions"],
                "time_units": float(doc["time_units"]), "looks": rec.looks}  # fmt: skip
     return {"records": rec.records, "trial": outcome}
+
+
+def replay_looks(task: tuple[Any, Sequence[dict[str, Any]]]) -> list[dict[str, Any]]:
+    """Re-render one trial's looks at its target with the robot stood by hand at each look's
+    recorded pose (:class:`robot.calibration.CalibrationRig`, level on its wheels, as
+    calibration stands it), and apply each operator the mission applied to the target's
+    region there again (a process pool's task: the trial's spec and its look records).
+
+    One row per such record: the record, the rig's answer (``rig_detected``), the region the
+    rig's image puts the target's cell in (``rig_target_region``) and the rig camera's
+    attitude (``rig_camera_*``). Where the two answers differ on the same pose, the
+    difference is the robot's (how it stood after driving there), not the view's."""
+    from bt.experiments.trials import run_options
+    from bt.runner import build_run
+    from robot.calibration import CalibrationRig, camera_attitude
+    from robot.scenario import load_scenario
+
+    spec, rows = task
+    world = build_run(load_scenario(spec.scenario), run_options(replace(spec, sim="grid"))).world
+    target = world.target
+    obj = next((o for o in world.objects if o.name == target.name), None)
+    mine = [r for r in rows if r["state"] == "target"]
+    if obj is None or not mine:
+        return []
+    out: list[dict[str, Any]] = []
+    by_look = itertools.groupby(sorted(mine, key=lambda r: int(r["look"])), lambda r: r["look"])
+    with CalibrationRig(world) as rig:
+        for _look, group in by_look:
+            looks = list(group)
+            x, y, yaw = (float(v) for v in looks[0]["pose"])
+            wfc = rig.place_pose(x, y, yaw)
+            scene = rig.capture(target.name)
+            region = int(scene.region_of_cells(np.array([obj.cell], dtype=np.int64))[0])
+            attitude = {f"rig_camera_{k}": v for k, v in camera_attitude(wfc).items()}
+            for r in looks:
+                res = scene.apply(r["operator"], int(r["region"]), obj.cls, target.name)
+                out.append({**r, "rig_detected": bool(res.detected),
+                            "rig_target_region": region, **attitude})  # fmt: skip
+    return out
 
 
 def collect_look_fit(
@@ -196,7 +250,8 @@ def summarise(
 ) -> dict[str, Any]:
     """Observed against expected positives per ``operator`` and region ``state``, and, with
     ``distance_edges_m`` (the model's bins, the last without an upper end), per distance bin
-    of each; on the target, per bin of the share of it seen where the records hold it."""
+    of each; on the target, per bin of the share of it seen and of its label's obliqueness
+    where the records hold them."""
     rows = list(records)
     out: dict[str, Any] = {}
     for op in sorted({r["operator"] for r in rows}):
@@ -214,19 +269,27 @@ def summarise(
                 for r in mine:
                     bins[bin_at(edges, r["distance_m"])].append(r)
                 cell["by_distance"] = {lab: _cell(b) for lab, b in zip(labels, bins) if b}
-            shares = [r for r in mine if r.get("visible_fraction") is not None]
-            if shares:
-                shares_at = VISIBLE_FRACTION_EDGES  # the model's bins of the share seen
-                by_bin: list[list[dict[str, Any]]] = [[] for _ in range(len(shares_at) - 1)]
-                for r in shares:
-                    by_bin[bin_at(shares_at, r["visible_fraction"])].append(r)
-                cell["by_visible"] = {
-                    f"{lo:g}-{hi:g}": _cell(b)
-                    for (lo, hi), b in zip(itertools.pairwise(shares_at), by_bin)
-                    if b
-                }
+            # on the target: by the model's bins of the share seen and of the obliqueness
+            for key, at, name in (
+                ("visible_fraction", VISIBLE_FRACTION_EDGES, "by_visible"),
+                ("oblique_deg", OBLIQUE_EDGES_DEG, "by_oblique"),
+            ):
+                if groups := _binned(mine, key, at):
+                    cell[name] = {lab: _cell(b) for lab, b in groups.items()}
             out[op][state] = cell
     return out
 
 
-__all__ = ["STATES", "FitRecorder", "collect_look_fit", "summarise"]
+def _binned(
+    rows: Sequence[dict[str, Any]], key: str, edges: Sequence[float]
+) -> dict[str, list[dict[str, Any]]]:
+    """The ``rows`` that hold ``key``, by its bin of ``edges`` (labelled ``lo-hi``; empty
+    bins left out)."""
+    by_bin: list[list[dict[str, Any]]] = [[] for _ in range(len(edges) - 1)]
+    for r in rows:
+        if r.get(key) is not None:
+            by_bin[bin_at(edges, r[key])].append(r)
+    return {f"{lo:g}-{hi:g}": b for (lo, hi), b in zip(itertools.pairwise(edges), by_bin) if b}
+
+
+__all__ = ["STATES", "FitRecorder", "collect_look_fit", "replay_looks", "summarise"]

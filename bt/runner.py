@@ -30,7 +30,7 @@ from pomdp.sensing import SensingModel, load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
 from robot.generator import build_world
 from robot.grid import GridBackend, GridSensing
-from robot.occlusion import Camera, object_boxes, target_fraction
+from robot.occlusion import Camera, TargetView, object_boxes, target_view
 from robot.scenario import Scenario
 from robot.world import World
 
@@ -148,10 +148,12 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
 def _visibility(
     world: World, sensing: SensingModel
 ) -> tuple[
-    Callable[[Cell, Cell], float | None] | None, Callable[[str, float, float], float] | None
+    Callable[[Cell, Cell], TargetView | None] | None,
+    Callable[[str, float, TargetView], float] | None,
 ]:
-    """The grid's share of the target a view shows (camera on the viewpoint cell's centre,
-    facing the look-at cell's) and the rate it moves, from ``sensing``'s visibility model."""
+    """What the grid's view shows of the target (camera on the viewpoint cell's centre, facing
+    the look-at cell's: the share seen and the label's obliqueness) and the rate it moves,
+    from ``sensing``'s visibility model."""
     vis = sensing.visibility
     if vis is None or not world.target.present:
         return None, None
@@ -159,11 +161,14 @@ def _visibility(
     boxes = object_boxes(world.objects, plan, vis.box)
     name = world.target.name
 
-    def target_visible(viewpoint: Cell, look_at: Cell) -> float | None:
+    def target_visible(viewpoint: Cell, look_at: Cell) -> TargetView | None:
         camera = Camera.facing_cell(plan, viewpoint, look_at, sensing.camera)
-        return target_fraction(camera, boxes, name)
+        return target_view(camera, boxes, name)
 
-    return target_visible, vis.p_positive
+    def moved(operator: str, p: float, seen: TargetView) -> float:
+        return vis.p_positive(operator, p, seen.share, seen.oblique_deg)
+
+    return target_visible, moved
 
 
 def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.Generator,

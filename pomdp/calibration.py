@@ -185,6 +185,8 @@ def studio_pairs(pair_records: Sequence[Record]) -> dict[str, dict[str, float]]:
 
 VISIBLE_FRACTION_EDGES = (0.0, 0.25, 0.5, 0.75, 0.999, 1.0)
 VISIBLE_KEY = "target_visible_fraction"  # a record's share of the target in view (bt.calibrate)
+OBLIQUE_EDGES_DEG = (0.0, 30.0, 35.0, 45.0)  # calibration's renders: features fall past 30°
+OBLIQUE_KEY = "target_oblique_deg"  # a record's obliqueness of the target's label (bt.calibrate)
 
 
 def _shift_for(logits: npt.NDArray[np.float64], z: npt.NDArray[np.float64]) -> float:
@@ -207,6 +209,66 @@ def _shift_for(logits: npt.NDArray[np.float64], z: npt.NDArray[np.float64]) -> f
     return (lo + hi) / 2
 
 
+def _target_views(
+    records: Sequence[Record],
+) -> list[tuple[float, float | None, float, float, Mapping[str, Any]]]:
+    """Per view of the target labelled ``target`` that holds the share seen: the share, its
+    label's obliqueness (None without it), the target region's distance and bearing, and the
+    operators' answers there."""
+    out = []
+    for rec in records:
+        t = int(rec.get("target_region", -1))
+        frac = rec.get(VISIBLE_KEY)
+        if t < 0 or frac is None or rec["regions"][t]["state"] != "target":
+            continue
+        reg = rec["regions"][t]
+        th = _region_bearings(rec)[t]
+        out.append((float(frac), rec.get(OBLIQUE_KEY), reg["distance_m"], th, reg["ops"]))
+    return out
+
+
+def visibility_heldout(
+    heldout: Sequence[Record],
+    fitted: Mapping[str, Mapping[str, Any]],
+    section: Mapping[str, Any],
+    edges: Sequence[float] = DISTANCE_EDGES_M,
+    bearing_edges: Sequence[float] = BEARING_EDGES_DEG,
+) -> dict[str, dict[str, float | int]]:
+    """How well a ``visibility`` section predicts the operators' answers on held-out views of
+    the target: per operator, the views and the mean log-loss of the calibrated target rate,
+    with the section's shifts and without them (lower is better)."""
+    from pomdp.sensing import Visibility
+
+    vis = Visibility(
+        tuple(section["fraction_edges"]),
+        {op: tuple(v) for op, v in section["log_odds"].items()},
+        {},
+        tuple(section.get("oblique_edges_deg") or ()),
+        {op: tuple(v) for op, v in section.get("oblique_log_odds", {}).items()},
+    )
+    out: dict[str, dict[str, float | int]] = {}
+    views = _target_views(heldout)
+    for op, f in fitted.items():
+        table = RateTable.of(edges, [f["rates"][s] for s in REGION_STATES], bearing_edges)
+        plain, shifted, n = 0.0, 0.0, 0
+        for share, obl, d, th, ops in views:
+            if op not in ops:
+                continue
+            p0 = min(max(table.rate_at("target", d, th), 1e-6), 1 - 1e-6)
+            p1 = min(max(vis.p_positive(op, p0, share, obl), 1e-6), 1 - 1e-6)
+            z = bool(ops[op])
+            plain -= math.log(p0 if z else 1 - p0)
+            shifted -= math.log(p1 if z else 1 - p1)
+            n += 1
+        if n:
+            out[op] = {
+                "views": n,
+                "log_loss_calibrated": round(plain / n, 4),
+                "log_loss": round(shifted / n, 4),
+            }
+    return out
+
+
 def fit_visibility(
     train: Sequence[Record],
     fitted: Mapping[str, Mapping[str, Any]],
@@ -214,66 +276,93 @@ def fit_visibility(
     edges: Sequence[float] = DISTANCE_EDGES_M,
     bearing_edges: Sequence[float] = BEARING_EDGES_DEG,
     fraction_edges: Sequence[float] = VISIBLE_FRACTION_EDGES,
+    oblique_edges: Sequence[float] = OBLIQUE_EDGES_DEG,
+    rounds: int = 25,
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """The ``visibility`` section (:mod:`pomdp.sensing`'s docstring) and its fit's report.
 
     On every training view of the target whose region is labelled ``target`` and whose
     record holds the share of the target in view (``target_visible_fraction``), each
     operator's answer is set beside its fitted rate on the target at the view's distance and
-    bearing (``fitted``, :func:`fit_rates`' output); per bin of the share, the shift of those
-    rates' log-odds that best explains the answers (:func:`_shift_for`)."""
+    bearing (``fitted``, :func:`fit_rates`' output). Per bin of the share, a shift of those
+    rates' log-odds; when every such view also holds its label's obliqueness
+    (``target_oblique_deg``), per bin of the obliqueness another, added to it, the first bin's
+    held at 0 (the two sets are otherwise defined up to a constant passed between them).
+    Both are fitted together by maximum likelihood (each with half a count at its bin's mean,
+    :func:`_shift_for`), one bin at a time with the others held, ``rounds`` times over."""
     tables = {
         op: RateTable.of(edges, [f["rates"][s] for s in REGION_STATES], bearing_edges)
         for op, f in fitted.items()
     }
     n_bins = len(fraction_edges) - 1
-    rows: dict[str, list[list[tuple[float, bool]]]] = {
-        op: [[] for _ in range(n_bins)] for op in tables
-    }
-    views = 0
-    for rec in train:
-        t = int(rec.get("target_region", -1))
-        frac = rec.get(VISIBLE_KEY)
-        if t < 0 or frac is None or rec["regions"][t]["state"] != "target":
-            continue
-        views += 1
-        reg = rec["regions"][t]
-        d = reg["distance_m"]
-        th = _region_bearings(rec)[t]
-        b = bin_at(fraction_edges, frac)
-        for op, z in reg["ops"].items():
-            if op in tables:
-                rows[op][b].append((tables[op].rate_at("target", d, th), bool(z)))
+    n_obl = len(oblique_edges) - 1
+    views = [(bin_at(fraction_edges, v[0]), *v[1:]) for v in _target_views(train)]
     if not views:
         raise ValueError(f"calibration: no training views of the target with {VISIBLE_KEY}")
+    with_obl = all(v[1] is not None for v in views)
+    share_bin = np.array([v[0] for v in views])
+    obl_bin = np.array([0 if v[1] is None else bin_at(oblique_edges, v[1]) for v in views])
     log_odds: dict[str, list[float]] = {}
-    report: dict[str, Any] = {"views": views, "bins": {}}
-    for op, by_bin in rows.items():
-        log_odds[op] = []
-        for b, part in enumerate(by_bin):
-            if not part:
-                log_odds[op].append(0.0)
+    oblique: dict[str, list[float]] = {}
+    report: dict[str, Any] = {"views": len(views), "bins": {}}
+    for op, table in tables.items():
+        keep = np.array([op in v[4] for v in views])
+        p = np.clip([table.rate_at("target", v[2], v[3]) for v in views], 1e-6, 1 - 1e-6)[keep]
+        logit = np.log(p / (1 - p))
+        z = np.array([float(bool(v[4][op])) for v in views if op in v[4]])
+        sb, ob = share_bin[keep], obl_bin[keep]
+        s_shift, o_shift = np.zeros(n_bins), np.zeros(n_obl)
+        for _ in range(rounds if with_obl else 1):
+            for b in range(n_bins):
+                m = sb == b
+                if m.any():
+                    s_shift[b] = _shift_for(logit[m] + o_shift[ob[m]], z[m])
+            for b in range(1, n_obl if with_obl else 0):
+                m = ob == b
+                if m.any():
+                    o_shift[b] = _shift_for(logit[m] + s_shift[sb[m]], z[m])
+        log_odds[op] = [round(float(x), 4) for x in s_shift]
+        if with_obl:
+            oblique[op] = [round(float(x), 4) for x in o_shift]
+        for b in range(n_bins):
+            m = sb == b
+            if not m.any():
                 continue
-            p = np.clip(np.array([x for x, _ in part]), 1e-6, 1 - 1e-6)
-            z = np.array([float(y) for _, y in part])
-            delta = _shift_for(np.log(p / (1 - p)), z)
-            log_odds[op].append(round(delta, 4))
             label = f"{fraction_edges[b]:g}-{fraction_edges[b + 1]:g}"
             report["bins"].setdefault(label, {})[op] = {
-                "views": len(part),
-                "observed": round(float(z.mean()), 4),
-                "calibrated": round(float(p.mean()), 4),
-                "log_odds": round(delta, 4),
+                "views": int(m.sum()),
+                "observed": round(float(z[m].mean()), 4),
+                "calibrated": round(float(p[m].mean()), 4),
+                "log_odds": log_odds[op][b],
             }
-    section = {
+        for b in range(n_obl if with_obl else 0):
+            m = ob == b
+            if not m.any():
+                continue
+            label = f"{oblique_edges[b]:g}-{oblique_edges[b + 1]:g} deg"
+            report.setdefault("oblique_bins", {}).setdefault(label, {})[op] = {
+                "views": int(m.sum()),
+                "observed": round(float(z[m].mean()), 4),
+                "calibrated": round(float(p[m].mean()), 4),
+                "log_odds": oblique[op][b],
+            }
+    section: dict[str, Any] = {
         "method": "share of the target's silhouette in the image and not behind a nearer "
         "object's box (robot.occlusion); per bin, the maximum-likelihood shift of the target "
         "rates' log-odds on the training views, with half a count at the bin's mean",
         "fraction_edges": list(fraction_edges),
         "log_odds": log_odds,
         "boxes_m": {c: [list(b) for b in bs] for c, bs in sorted(boxes_m.items())},
-        "views": views,
+        "views": len(views),
     }
+    if with_obl:
+        section["method"] += (
+            "; and per bin of the label's obliqueness (the sight line's angle to the target "
+            "box's nearest face normal), a shift added to it, the first bin's 0, both fitted "
+            "together"
+        )
+        section["oblique_edges_deg"] = list(oblique_edges)
+        section["oblique_log_odds"] = oblique
     return section, report
 
 
@@ -581,6 +670,8 @@ def fit_sensing_model(
         optional["resemblance"] = ResemblanceDoc.model_validate(section)
     if meta.get("boxes_m") and any(r.get(VISIBLE_KEY) is not None for r in train):
         section, fit["visibility"] = fit_visibility(train, fitted, meta["boxes_m"])
+        if heldout:
+            fit["visibility"]["heldout"] = visibility_heldout(heldout, fitted, section)
         optional["visibility"] = VisibilityDoc.model_validate(section)
     if heldout:
         optional["heldout"] = heldout_check(vs, heldout, cfg, p_state)

@@ -46,8 +46,13 @@ stand, their boxes (``boxes_m``, per class and model variant) in their cell quad
 (:mod:`robot.occlusion`); ``log_odds[op][b]`` is added to the log-odds of the operator's
 calibrated rate on the target when that share falls in bin ``b`` of ``fraction_edges``, fitted
 by maximum likelihood on calibration's views of the target (:func:`pomdp.calibration.
-fit_visibility`). The grid backend samples this; the SP-POMDP, which cannot see what stands
-in front of a cell it believes in, reasons with the calibrated rates, averaged over the views.
+fit_visibility`). Optionally (``asppomdp calibrate --oblique``; not in the shipped model),
+``oblique_log_odds[op][b]`` is added as well when the label's obliqueness, the angle between
+the sight line and the target box's nearest face normal (0 to 45 degrees,
+:func:`robot.occlusion.label_obliqueness`), falls in bin ``b`` of ``oblique_edges_deg``; the
+two sets of shifts are fitted together. The grid backend samples this; the SP-POMDP, which
+cannot see what stands in front of a cell it believes in, reasons with the calibrated rates,
+averaged over the views.
 
 The camera's ``height_m`` and ``pitch_deg`` (downwards) place the pinhole that maps cells to
 image regions on the grid backend (defaults: the robot's URDF, 0.485 m and 15°).
@@ -69,7 +74,7 @@ import json
 import math
 import zlib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from importlib import resources
 from pathlib import Path
@@ -323,25 +328,33 @@ class Resemblance:
 
 @dataclass(frozen=True)
 class Visibility:
-    """How an operator's rate on the target moves with the share of the target in view
-    (module docstring): a log-odds shift per bin of that share, and the objects' boxes."""
+    """How an operator's rate on the target moves with what a view shows of it (module
+    docstring): a log-odds shift per bin of the share seen, another per bin of the label's
+    obliqueness (when the model has one), and the objects' boxes."""
 
     fraction_edges: tuple[float, ...]
     log_odds: Mapping[str, tuple[float, ...]]
     boxes_m: Mapping[str, tuple[tuple[float, float, float], ...]]
+    oblique_edges_deg: tuple[float, ...] = ()
+    oblique_log_odds: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
 
-    def shift(self, operator: str, fraction: float) -> float:
-        """The log-odds added to ``operator``'s rate on a target ``fraction`` of which is seen."""
+    def shift(self, operator: str, fraction: float, oblique_deg: float | None = None) -> float:
+        """The log-odds added to ``operator``'s rate on a target ``fraction`` of which is seen,
+        its label ``oblique_deg`` off square (no obliqueness term when None)."""
         row = self.log_odds.get(operator)
-        if row is None:
-            return 0.0
-        return row[bin_at(self.fraction_edges, fraction)]
+        out = 0.0 if row is None else row[bin_at(self.fraction_edges, fraction)]
+        obl = self.oblique_log_odds.get(operator)
+        if obl is not None and oblique_deg is not None:
+            out += obl[bin_at(self.oblique_edges_deg, oblique_deg)]
+        return out
 
-    def p_positive(self, operator: str, p_target: float, fraction: float) -> float:
+    def p_positive(
+        self, operator: str, p_target: float, fraction: float, oblique_deg: float | None = None
+    ) -> float:
         """``p_target`` (the calibrated rate at the view's distance and bearing) with the
-        shift of ``fraction`` added to its log-odds."""
+        shifts of ``fraction`` and ``oblique_deg`` added to its log-odds."""
         p = min(max(p_target, 1e-6), 1.0 - 1e-6)
-        z = math.log(p / (1.0 - p)) + self.shift(operator, fraction)
+        z = math.log(p / (1.0 - p)) + self.shift(operator, fraction, oblique_deg)
         return 1.0 / (1.0 + math.exp(-z))
 
     def box(self, cls: str, variant: int) -> tuple[float, float, float] | None:
@@ -432,6 +445,8 @@ def sensing_model_from(doc: SensingDocument, label: str = "") -> SensingModel:
             tuple(w.fraction_edges),
             {op: tuple(v) for op, v in w.log_odds.items()},
             {c: tuple((b[0], b[1], b[2]) for b in bs) for c, bs in w.boxes_m.items()},
+            tuple(w.oblique_edges_deg or ()),
+            {op: tuple(v) for op, v in w.oblique_log_odds.items()},
         )
     return SensingModel(
         camera,

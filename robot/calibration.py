@@ -101,6 +101,11 @@ class CalibrationRig:
         x, y = self.floorplan.cell_center_xy(viewpoint)
         tx, ty = self.floorplan.cell_center_xy(look_at)
         yaw = math.atan2(ty - y, tx - x) if math.hypot(tx - x, ty - y) > 1e-9 else 0.0
+        return self.place_pose(x, y, yaw)
+
+    def place_pose(self, x: float, y: float, yaw: float) -> Transform:
+        """Stand the robot at ``(x, y)`` facing ``yaw`` (rad), level on its wheels (rig only:
+        a reset), e.g. where a mission's robot stood for a look."""
         c = self.sim.client
         c.resetBasePositionAndOrientation(
             self.robot.body, [x, y, self._base_z], p.getQuaternionFromEuler([0.0, 0.0, yaw])
@@ -121,6 +126,19 @@ class CalibrationRig:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def camera_attitude(world_from_camera: Transform) -> dict[str, float]:
+    """The camera's height (m), pitch (deg, down) and roll (deg) in the world: what a robot
+    that drove to its pose may hold otherwise than one stood there by hand."""
+    r = world_from_camera.rotation
+    pitch = -math.degrees(math.asin(float(np.clip(r[2, 0], -1.0, 1.0))))
+    roll = math.degrees(math.atan2(float(r[2, 1]), float(r[2, 2])))
+    return {
+        "height_m": _r(world_from_camera.position[2]),
+        "pitch_deg": _r(pitch),
+        "roll_deg": _r(roll),
+    }
 
 
 def _label_regions(
@@ -344,10 +362,7 @@ def record_view(
         "target_distance_m": t_dist,
         "target_bearing_deg": t_bear,
         "target_px": px_by_name.get(view.target, 0),
-        "camera": {
-            "height_m": _r(wfc.position[2]),
-            "pitch_deg": _r(-math.degrees(math.asin(float(np.clip(wfc.rotation[2, 0], -1, 1))))),
-        },
+        "camera": camera_attitude(wfc),
         "regions": regions,
         "cells": [
             [int(cells[i, 0]), int(cells[i, 1]), int(cell_region[i]), _r(cell_dist[i]), _r(b)]
@@ -392,6 +407,7 @@ __all__ = [
     "REGION_STATES",
     "CalibrationRig",
     "ViewSpec",
+    "camera_attitude",
     "record_view",
     "record_views",
     "without_timing",

@@ -18,10 +18,10 @@ layer builds it from ``pomdp``'s sensing model, since ``robot`` never imports ``
   each sibling (at its own distance and bearing) besides the ``distractor`` rate, so a sibling
   that looks like the target is mistaken for it in view after view, and one that does not,
   never (:mod:`pomdp.sensing`). On the target's own region the rate moves with the share of
-  the target the view shows (the sensing's ``visibility``), computed from where the objects
-  truly stand (:mod:`robot.occlusion`: cut by the image's edge, behind a nearer object), so a
-  target hidden from a viewpoint is missed from it look after look, as PyBullet misses it.
-  The answer is drawn
+  the target the view shows and with how square its label faces the camera (the sensing's
+  ``visibility``), computed from where the objects truly stand (:mod:`robot.occlusion`: cut
+  by the image's edge, behind a nearer object, seen onto a corner), so a target hidden from a
+  viewpoint is missed from it look after look, as PyBullet misses it. The answer is drawn
   once per (operator, region) of one view (viewpoint and look-at cell) and repeated if asked
   again, in this scene or a later one from the same view, as one image gives one answer.
 - Non-target objects in view are named by the calibrated recogniser: at distance ``d`` an
@@ -47,6 +47,7 @@ import numpy.typing as npt
 from asppomdp.grid import Cell, astar
 from robot.backend import NavState, NavStatus, OperatorResult, Pose2D, SeenObject
 from robot.floorplan import range_bearing
+from robot.occlusion import TargetView
 from robot.world import World
 
 ViewFn = Callable[
@@ -71,9 +72,10 @@ class GridSensing:
     ``recogniser(distance_m)`` gives ``(correct, confused, precision)`` or is ``None``;
     ``resemblance(target, other, p_target)`` is an ``instance_operators`` operator's rate on
     sibling ``other`` where it fires on ``target`` at ``p_target``, or is ``None``;
-    ``target_visible(viewpoint, look_at)`` is the share of the world's target a camera there
-    sees (None when absent), and ``visibility(operator, p, share)`` the operator's rate ``p``
-    on the target moved by that share; both ``None`` without a visibility model.
+    ``target_visible(viewpoint, look_at)`` is what a camera there shows of the world's target
+    (:class:`~robot.occlusion.TargetView`: the share seen and the label's obliqueness; None
+    when absent), and ``visibility(operator, p, seen)`` the operator's rate ``p`` on the
+    target moved by it; both ``None`` without a visibility model.
     """
 
     view: ViewFn
@@ -82,8 +84,8 @@ class GridSensing:
     recogniser: Callable[[float], tuple[float, float, float]] | None = None
     resemblance: Callable[[str, str, float], float] | None = None
     instance_operators: frozenset[str] = frozenset()
-    target_visible: Callable[[Cell, Cell], float | None] | None = None
-    visibility: Callable[[str, float, float], float] | None = None
+    target_visible: Callable[[Cell, Cell], TargetView | None] | None = None
+    visibility: Callable[[str, float, TargetView], float] | None = None
 
     def rate(
         self,
@@ -93,10 +95,10 @@ class GridSensing:
         bearing_deg: float,
         siblings: Sequence[RegionObject] = (),
         target_name: str | None = None,
-        visible: float | None = None,
+        visible: TargetView | None = None,
     ) -> float:
         """``operator``'s positive rate on a region in ``state`` decided at ``distance_m`` and
-        ``bearing_deg``: the calibrated rate, on the target moved by the share of it in view
+        ``bearing_deg``: the calibrated rate, on the target moved by what the view shows of it
         (``visible``), and for an instance-level operator looking for ``target_name`` on a
         sibling's region, each of the region's ``siblings`` (name, distance, bearing)
         resembling the target at its own place besides (module docstring)."""
@@ -255,9 +257,10 @@ class GridScene:
         return dist, np.where(dist > 0, np.abs(bearing), 0.0)
 
     @property
-    def target_visible(self) -> float | None:
-        """The share of the target this view shows, from where the objects truly stand (None
-        without a visibility model, or with the target absent)."""
+    def target_visible(self) -> TargetView | None:
+        """What this view shows of the target (the share seen, the label's obliqueness), from
+        where the objects truly stand (None without a visibility model, or with the target
+        absent)."""
         if "visible" not in self._memo:
             fn = self._b.sensing.target_visible
             self._memo["visible"] = None if fn is None else fn(self._vp, self._look_at)

@@ -10,6 +10,12 @@ after look, and the operators' answers on it follow (``scripts/visibility_rates.
 small grid of points and counts those inside the camera's field of view and not behind any
 other box on the way: each sight line is tested against the other boxes with the slab method.
 Boxes are axis-aligned in the map frame (the objects stand at multiples of 90°).
+
+:func:`label_obliqueness` is the other thing a view decides: the angle between the sight line
+to an object's centre and the normal of the nearest face of its box. Every model carries its
+label round four sides of a tag centred on it (:mod:`robot.bullet.models`), so the label faces
+the camera square at 0° and shows two foreshortened halves at 45°, where calibration's renders
+match it by features far less often (``docs/EXPERIMENTS.md``, perception).
 """
 
 from __future__ import annotations
@@ -182,15 +188,43 @@ def target_fraction(cam: Camera, boxes: Mapping[str, Box], target: str) -> float
     return visible_fraction(cam, boxes[target], [b for n, b in boxes.items() if n != target])
 
 
+def label_obliqueness(cam: Camera, box: Box) -> float:
+    """Degrees in [0, 45] between the sight line from the camera to ``box``'s centre and the
+    normal of the box's nearest face (its faces are axis-aligned): 0 square to a face, 45
+    onto a corner."""
+    a = math.degrees(math.atan2(box.y - cam.y, box.x - cam.x)) % 90.0
+    return min(a, 90.0 - a)
+
+
+@dataclass(frozen=True)
+class TargetView:
+    """What a view shows of the target: the share of its silhouette seen
+    (:func:`visible_fraction`) and the obliqueness of its label (:func:`label_obliqueness`)."""
+
+    share: float
+    oblique_deg: float
+
+
+def target_view(cam: Camera, boxes: Mapping[str, Box], target: str) -> TargetView | None:
+    """:class:`TargetView` of ``target`` among ``boxes`` (None if it has no box)."""
+    share = target_fraction(cam, boxes, target)
+    if share is None:
+        return None
+    return TargetView(share, label_obliqueness(cam, boxes[target]))
+
+
 __all__ = [
     "DEFAULT_BOX_M",
     "Box",
     "Camera",
     "ImageCamera",
+    "TargetView",
     "blocked",
     "face_points",
     "in_field_of_view",
+    "label_obliqueness",
     "object_boxes",
     "target_fraction",
+    "target_view",
     "visible_fraction",
 ]

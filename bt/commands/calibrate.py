@@ -64,6 +64,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="also run N PyBullet missions and fit the resemblance's scale on their own looks "
         "at siblings too (default 0; the shipped model: 40)",
     )
+    p.add_argument(
+        "--oblique",
+        action="store_true",
+        help="the visibility section also models how square the target's label faces the "
+        "camera (off in the shipped model: docs/EXPERIMENTS.md, perception)",
+    )
     p.add_argument("--no-plot", action="store_true", help="do not write the PNG plot")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -104,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
 
     check_args(args)
     if args.records is not None:
-        doc = refit(args.records, args.out, plot=not args.no_plot)
+        doc = refit(args.records, args.out, plot=not args.no_plot, oblique=args.oblique)
     else:
         worlds = DEFAULT_WORLDS if args.worlds is None else args.worlds
         doc = calibrate(
@@ -117,6 +123,7 @@ def run(args: argparse.Namespace) -> int:
             jobs=args.jobs,
             resemblance=not args.no_resemblance,
             mission_looks=args.mission_looks,
+            oblique=args.oblique,
         )
     summary = {k: v for k, v in doc.items() if k in ("version", "source", "camera", "vs", "sp")}
     summary["out"] = str(args.out)

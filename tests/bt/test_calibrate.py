@@ -194,5 +194,31 @@ def test_the_shipped_model_is_the_fit_of_its_records(tmp_path):
     shipped = json.loads(
         resources.files("pomdp").joinpath("data", "sensing_default.json").read_text()
     )
+    for key in ("camera", "vs", "sp", "recogniser", "resemblance", "visibility"):
+        assert doc[key] == shipped[key], key
+
+
+def test_the_labels_obliqueness_predicts_held_out_views_better(tmp_path):
+    """Refitting the shipped records with --oblique: the same model but for the visibility
+    section, which gains a shift per bin of the label's obliqueness, negative onto a corner
+    for features; on the held-out worlds its features answers are predicted better (mean
+    log-loss) than by the shipped share-only section (measured: 0.315 against 0.388)."""
+    from importlib import resources
+
+    from bt.calibrate import refit
+    from tests.conftest import REPO
+
+    src = REPO / "benchmarks" / "results" / "calibration" / "sensing_default.records.jsonl.gz"
+    doc = refit(src, tmp_path / "oblique.json", plot=False, oblique=True)
+    shipped = json.loads(
+        resources.files("pomdp").joinpath("data", "sensing_default.json").read_text()
+    )
     for key in ("camera", "vs", "sp", "recogniser", "resemblance"):
         assert doc[key] == shipped[key], key
+    square, *corner = doc["visibility"]["oblique_log_odds"]["features"]
+    assert square == 0.0 and max(corner) < -1.0
+    assert "oblique_log_odds" not in shipped["visibility"]
+    mine = doc["fit"]["visibility"]["heldout"]["features"]
+    theirs = shipped["fit"]["visibility"]["heldout"]["features"]
+    assert mine["views"] == theirs["views"] > 100
+    assert mine["log_loss"] < theirs["log_loss"] < theirs["log_loss_calibrated"]

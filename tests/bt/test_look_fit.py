@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import pytest
 
 from bt.experiments import EXPERIMENTS
-from bt.look_fit import FOOTPRINT_M, FitRecorder, collect_look_fit, summarise
+from bt.look_fit import FOOTPRINT_M, FitRecorder, collect_look_fit, replay_looks, summarise
 from bt.runner import RunOptions, build_run, grid_sensing, run_mission
 from robot.scenario import load_scenario
 
@@ -48,6 +48,9 @@ def test_on_the_grid_each_record_is_labelled_and_rated_as_the_backend_sampled_it
     shares = [r["visible_fraction"] for r in rec.records if r["state"] == "target"]
     assert shares and all(0.0 <= f <= 1.0 for f in shares)
     assert all(r["visible_fraction"] is None for r in rec.records if r["state"] != "target")
+    angles = [r["oblique_deg"] for r in rec.records if r["state"] == "target"]
+    assert all(0.0 <= a <= 45.0 for a in angles)
+    assert all(r["camera_pitch_deg"] is None for r in rec.records)  # the grid has no attitude
     assert rec.looks == mission.steps
 
 
@@ -120,3 +123,34 @@ def test_summarise_splits_the_target_by_the_share_seen():
     assert {k: (v["n"], v["observed"]) for k, v in got.items()} == {
         "0-0.25": (2, 0), "0.5-0.75": (1, 1), "0.999-1": (1, 1)
     }  # fmt: skip
+
+
+def test_summarise_splits_the_target_by_the_labels_obliqueness():
+    rows = [
+        {"operator": "features", "state": "target", "distance_m": 2.0, "detected": z,
+         "p_model": 0.5, "oblique_deg": a}
+        for a, z in [(5.0, True), (12.0, True), (40.0, False), (45.0, True)]
+    ]  # fmt: skip
+    got = summarise(rows)["features"]["target"]["by_oblique"]
+    assert {k: (v["n"], v["observed"]) for k, v in got.items()} == {"0-30": (2, 2), "35-45": (2, 1)}
+
+
+@pytest.mark.slow
+def test_replayed_looks_stand_the_robot_where_the_mission_looked():
+    """A grid mission's looks at its target, rendered again in PyBullet with the robot stood
+    by hand at each recorded pose: every look at the target comes back with the rig's answer,
+    a level camera at the rig's height, and the target's cell mostly in the region the grid
+    put it in (the grid's pinhole and PyBullet's agree)."""
+    spec = next(s for s in EXPERIMENTS["robot-baselines"].specs(1, 0) if s.point == "ours")
+    records, _ = collect_look_fit([spec], "grid")
+    mine = [r for r in records if r["state"] == "target"]
+    assert mine
+    rows = replay_looks((spec, records))
+    assert [(r["look"], r["operator"]) for r in rows] == [
+        (r["look"], r["operator"]) for r in sorted(mine, key=lambda r: r["look"])
+    ]
+    assert all(isinstance(r["rig_detected"], bool) for r in rows)
+    assert {r["rig_camera_pitch_deg"] for r in rows} == {15.0}
+    assert {r["rig_camera_roll_deg"] for r in rows} == {0.0}
+    same = sum(r["rig_target_region"] == r["region"] for r in rows)
+    assert same >= 0.8 * len(rows)

@@ -239,3 +239,43 @@ def test_visibility_shifts_explain_the_answers_in_each_bin_of_the_share_seen():
         assert shifted == pytest.approx(max(observed, 0.0), abs=0.05)
     with pytest.raises(ValueError, match="target_visible_fraction"):
         fit_visibility([{**r, "target_visible_fraction": None} for r in train], fitted, boxes)
+
+
+def test_obliqueness_and_share_shifts_are_fitted_together():
+    """Whole targets matched nine times in ten with their label square to the camera and
+    three in ten onto its corner, hidden ones never: the obliqueness bin past 30° gets the
+    shift that, added to its share bin's, gives back its rate, the first bin's is 0, and
+    without the obliqueness the fit is the share-only one."""
+    from pomdp.calibration import OBLIQUE_KEY, fit_rates, fit_visibility
+
+    rng = np.random.default_rng(7)
+    train = []
+    for v in range(1200):
+        frac = 0.1 if v % 4 == 0 else 1.0
+        obl = 40.0 if (v // 12) % 3 == 0 else 10.0  # apart from the share and the distance
+        rate = 0.0 if frac < 1.0 else (0.3 if obl > 30 else 0.9)
+        z = bool(rng.random() < rate)
+        target = {"state": "target", "distance_m": 1.5 + (v % 3) * 0.7, "n_cells": 2,
+                  "cells_distance_m": 1.5, "ops": {"features": z}}  # fmt: skip
+        train.append({"view": v, "target": "camera6", "target_region": 0,
+                      "target_bearing_deg": 3.0, "regions": [target],
+                      "target_visible_fraction": frac, OBLIQUE_KEY: obl})  # fmt: skip
+    fitted = fit_rates(train)
+    boxes = {"camera": [[0.1, 0.1, 0.2]] * 3}
+    edges = (0.0, 0.5, 0.999, 1.0)
+    section, report = fit_visibility(train, fitted, boxes, fraction_edges=edges,
+                                     oblique_edges=(0.0, 30.0, 45.0))  # fmt: skip
+    square, corner = section["oblique_log_odds"]["features"]
+    assert square == 0.0 and corner < -2.0
+    assert section["oblique_edges_deg"] == [0.0, 30.0, 45.0]
+    whole = section["log_odds"]["features"][2]
+    calibrated = report["bins"]["0.999-1"]["features"]["calibrated"]
+    logit = np.log(calibrated / (1 - calibrated))
+    for shift, observed in ((whole, 0.9), (whole + corner, 0.3)):
+        assert 1 / (1 + np.exp(-(logit + shift))) == pytest.approx(observed, abs=0.06)
+    corners = sum((v // 12) % 3 == 0 for v in range(1200))
+    assert report["oblique_bins"]["30-45 deg"]["features"]["views"] == corners
+    plain, _ = fit_visibility([{k: v for k, v in r.items() if k != OBLIQUE_KEY} for r in train],
+                              fitted, boxes, fraction_edges=edges)  # fmt: skip
+    assert "oblique_log_odds" not in plain and "oblique_edges_deg" not in plain
+    assert plain["log_odds"]["features"][2] < whole

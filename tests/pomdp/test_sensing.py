@@ -291,9 +291,38 @@ def test_visibility_moves_the_target_rate_in_log_odds_by_the_share_seen(tmp_path
     assert load_sensing_model(str(tmp_path / "vis.json")).resemblance is not None
 
 
+def test_the_labels_obliqueness_adds_its_own_shift_when_the_model_has_one(tmp_path):
+    doc = _visibility_doc()
+    doc["visibility"].update(
+        oblique_edges_deg=[0.0, 30.0, 45.0], oblique_log_odds={"features": [0.0, -2.0]}
+    )
+    p = tmp_path / "obl.json"
+    p.write_text(json.dumps(doc))
+    vis = load_sensing_model(str(p)).visibility
+    assert vis is not None and vis.oblique_edges_deg == (0.0, 30.0, 45.0)
+    logit = math.log(0.8 / 0.2)
+    assert vis.shift("features", 1.0, 40.0) == pytest.approx(1.0 - 2.0)
+    assert vis.shift("features", 1.0, 10.0) == vis.shift("features", 1.0) == 1.0
+    corner = 1 / (1 + math.exp(-(logit + 1.0 - 2.0)))
+    assert vis.p_positive("features", 0.8, 1.0, 45.0) == pytest.approx(corner)
+    assert vis.p_positive("colour", 0.8, 1.0, 45.0) == pytest.approx(0.8)
+    p.write_text(json.dumps(_visibility_doc()))  # no obliqueness: the angle changes nothing
+    plain = load_sensing_model(str(p)).visibility
+    assert plain is not None and plain.shift("features", 1.0, 40.0) == 1.0
+
+
 @pytest.mark.parametrize(
     ("edit", "key"),
     [
+        (lambda v: v.update(oblique_log_odds={"features": [0.0]}), "visibility.oblique_edges_deg"),
+        (
+            lambda v: v.update(oblique_edges_deg=[0.0, 30.0], oblique_log_odds={}),
+            "visibility.oblique_edges_deg",
+        ),
+        (
+            lambda v: v.update(oblique_edges_deg=[0, 30, 45], oblique_log_odds={"features": [1]}),
+            "visibility.oblique_log_odds.features",
+        ),
         (lambda v: v.update(fraction_edges=[0.2, 1.0]), "visibility.fraction_edges"),
         (lambda v: v["log_odds"].update(features=[1.0]), "visibility.log_odds.features"),
         (lambda v: v["boxes_m"].update(camera=[]), "visibility.boxes_m.camera"),

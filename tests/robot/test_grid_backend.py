@@ -12,6 +12,7 @@ from bt.runner import grid_sensing
 from pomdp.sensing import load_sensing_model
 from robot.generator import build_world
 from robot.grid import GridBackend, GridScene
+from robot.occlusion import TargetView
 from robot.scenario import load_scenario
 
 
@@ -226,12 +227,12 @@ def test_a_hidden_target_is_missed_view_after_view_and_a_whole_one_matched_more(
     def seen(share):
         def target_visible(v, look_at):
             asked.append((v, look_at))
-            return share
+            return TargetView(share, 0.0)
 
         return dataclasses.replace(
             plain,
             target_visible=target_visible,
-            visibility=lambda op, p, f: p / 10 if f < 0.5 else min(1.0, p * 1.2),
+            visibility=lambda op, p, seen: p / 10 if seen.share < 0.5 else min(1.0, p * 1.2),
         )
 
     def rate(sensing):
@@ -253,14 +254,14 @@ def test_a_hidden_target_is_missed_view_after_view_and_a_whole_one_matched_more(
 
 
 def test_the_shipped_visibility_model_sees_the_world_it_was_given(office_backend):
-    """grid_sensing builds the share from the world's own boxes: within [0, 1] from any view,
-    1 for a target in plain view; an absent target has none."""
+    """grid_sensing builds what a view shows of the target from the world's own boxes: a
+    share within [0, 1] and an obliqueness within [0, 45] degrees; an absent target has none."""
     backend, sensing = office_backend
     assert sensing.visibility is not None
     gs = grid_sensing(backend.world, sensing)
     assert gs.target_visible is not None and gs.visibility is not None
     vp, here, _ = _target_view(backend)
-    share = gs.target_visible(vp, here)
-    assert share is not None and 0.0 <= share <= 1.0
+    seen = gs.target_visible(vp, here)
+    assert seen is not None and 0.0 <= seen.share <= 1.0 and 0.0 <= seen.oblique_deg <= 45.0
     world = build_world(load_scenario("office"), np.random.default_rng(7), targets=["absent:*"])
     assert grid_sensing(world, sensing).target_visible is None

@@ -14,6 +14,8 @@ from robot.occlusion import (
     blocked,
     face_points,
     in_field_of_view,
+    label_obliqueness,
+    target_view,
     visible_fraction,
 )
 
@@ -82,3 +84,24 @@ def test_fields_of_view_default_to_the_mission_camera():
     cfg = CameraConfig()
     assert CAM.horizontal_fov_deg == cfg.horizontal_fov_deg
     assert CAM.vertical_fov_deg == pytest.approx(cfg.vertical_fov_deg, abs=0.05)
+
+
+@pytest.mark.parametrize(
+    ("x", "y", "want"),
+    [(2.0, 0.0, 0.0), (0.0, -2.0, 0.0), (2.0, 2.0, 45.0), (-2.0, 2.0, 45.0), (2.0, 1.0, 26.565)],
+)
+def test_the_labels_obliqueness_is_the_sight_lines_angle_to_the_nearest_face(x, y, want):
+    """Square along either axis, onto a corner on either diagonal, and in between; the
+    camera's own heading does not enter (the label runs round all four sides)."""
+    box = Box(x, y, 0.1, 0.1, 0.3)
+    assert label_obliqueness(CAM, box) == pytest.approx(want, abs=1e-3)
+    turned = Camera(0.0, 0.0, math.atan2(y, x) + 0.3)
+    assert label_obliqueness(turned, box) == pytest.approx(want, abs=1e-3)
+
+
+def test_a_target_view_holds_the_share_seen_and_the_obliqueness():
+    boxes = {"t": Box(2.0, 2.0, 0.1, 0.1, 0.3), "other": Box(1.0, 1.0, 0.1, 0.1, 0.05)}
+    seen = target_view(Camera(0.0, 0.0, math.pi / 4), boxes, "t")
+    assert seen is not None and seen.share == 1.0
+    assert seen.oblique_deg == pytest.approx(45.0)
+    assert target_view(CAM, boxes, "absent") is None

@@ -1,0 +1,146 @@
+"""Is it the view or the robot? Mission looks at the target, rendered again by hand.
+
+Reads a ``scripts/look_fit.py --sim bullet`` run (its ``--out`` directory, or a kept
+``NAME.json`` beside ``NAME.looks.csv.gz``), and for every look at the target stands the
+robot at the look's recorded pose by hand, level on its wheels, as calibration stands it
+(:func:`bt.look_fit.replay_looks`), renders the view again and applies each operator the
+mission applied to the target's region. The answers are set side by side, look by look:
+where the mission missed and the rig matched, the difference is how the robot stood after
+driving there, not what the view holds.
+
+    python scripts/replay_looks.py benchmarks/results/look-fit/bullet-ours-seeds6-11.json \\
+        --trials 30 --jobs 2 --out benchmarks/results/look-fit/replay-seeds6-11.json
+
+``--trials`` and ``--seed`` must select the run's own trials (as ``look_fit.py`` was given
+them). Writes the summary (JSON, printed too) and the rows beside it (``.csv.gz``); progress on
+stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import gzip
+import json
+import sys
+import time
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+from bt.experiments import EXPERIMENTS
+from bt.experiments.trials import progress_lines, run_pool
+from bt.look_fit import replay_looks
+from pomdp.calibration import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
+from pomdp.sensing import bin_at
+
+DISTANCE_BANDS_M = (0.0, 1.5, 2.5, 10.0)
+
+
+def read_looks(path: Path) -> list[dict[str, Any]]:
+    """``look_fit.py``'s rows (its ``looks.csv.gz``), with the pose and answers typed."""
+    with gzip.open(path, "rt", newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        r["pose"] = [float(v) for v in r["pose"].split()]
+        r["detected"] = r["detected"] == "True"
+        for k in ("distance_m", "p_model", "visible_fraction", "oblique_deg"):
+            r[k] = float(r[k]) if r.get(k) not in (None, "") else None
+    return rows
+
+
+def summary_of(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per operator (and per band of distance, of the share seen and of obliqueness): the
+    looks, the mission's and the rig's positives, and the looks they disagree on."""
+
+    def cell(part: list[dict[str, Any]]) -> dict[str, Any]:
+        mission = sum(r["detected"] for r in part)
+        rig = sum(r["rig_detected"] for r in part)
+        return {
+            "looks": len(part),
+            "mission": mission,
+            "rig": rig,
+            "rig_only": sum(r["rig_detected"] and not r["detected"] for r in part),
+            "mission_only": sum(r["detected"] and not r["rig_detected"] for r in part),
+            "same_region": sum(int(r["rig_target_region"]) == int(r["region"]) for r in part),
+        }
+
+    out: dict[str, Any] = {}
+    for op in sorted({r["operator"] for r in rows}):
+        mine = [r for r in rows if r["operator"] == op]
+        groups: dict[str, dict[str, list[dict[str, Any]]]] = defaultdict(lambda: defaultdict(list))
+        for r in mine:
+            b = bin_at(DISTANCE_BANDS_M, r["distance_m"])
+            groups["by_distance"][f"{DISTANCE_BANDS_M[b]:g}-{DISTANCE_BANDS_M[b + 1]:g}"].append(r)
+            for key, edges, name in (
+                ("visible_fraction", VISIBLE_FRACTION_EDGES, "by_visible"),
+                ("oblique_deg", OBLIQUE_EDGES_DEG, "by_oblique"),
+            ):
+                if r.get(key) is not None:
+                    b = bin_at(edges, r[key])
+                    groups[name][f"{edges[b]:g}-{edges[b + 1]:g}"].append(r)
+        out[op] = {
+            **cell(mine),
+            **{g: {k: cell(v) for k, v in sorted(parts.items())} for g, parts in groups.items()},
+        }
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", type=Path, help="a look_fit.py --out directory (or its kept JSON)")
+    ap.add_argument("--trials", type=int, required=True, help="as look_fit.py was given")
+    ap.add_argument("--seed", type=int, default=0, help="as look_fit.py was given")
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--out", type=Path, required=True, help="the summary's JSON file")
+    args = ap.parse_args(argv)
+    if args.run.suffix == ".json":  # a run kept as NAME.json beside NAME.looks.csv.gz
+        meta, looks = args.run, args.run.with_suffix(".looks.csv.gz")
+    else:
+        meta, looks = args.run / "look_fit.json", args.run / "looks.csv.gz"
+    for path in (looks, meta):
+        if not path.is_file():
+            print(f"{path}: no such file (a look_fit.py --out directory?)", file=sys.stderr)
+            return 2
+    experiment = json.loads(meta.read_text(encoding="utf-8"))["experiment"]
+    rows = [r for r in read_looks(looks) if r["state"] == "target"]
+    specs = {(s.point, str(s.seed), s.target): s
+             for s in EXPERIMENTS[experiment].specs(args.trials, args.seed)}  # fmt: skip
+    by_trial: dict[tuple[str, str, str], list[dict[str, Any]]] = defaultdict(list)
+    for r in rows:
+        by_trial[(r["point"], r["seed"], r["target"])].append(r)
+    missing = sorted(k for k in by_trial if k not in specs)
+    if missing:
+        print(f"--trials {args.trials}: no such trials {missing[:3]}", file=sys.stderr)
+        return 2
+    tasks = [(specs[k], v) for k, v in sorted(by_trial.items())]
+    t0 = time.perf_counter()
+    out: list[dict[str, Any]] = []
+    for part in run_pool(replay_looks, tasks, args.jobs, progress_lines("replay", len(tasks))):
+        out.extend(part)
+    doc = {
+        "run": str(args.run),
+        "experiment": experiment,
+        "trials": len(tasks),
+        "rows": len(out),
+        "wall_s": round(time.perf_counter() - t0, 1),
+        "rig_camera": {
+            k: sorted({r[f"rig_camera_{k}"] for r in out})[:5]
+            for k in ("height_m", "pitch_deg", "roll_deg")
+        },
+        "operators": summary_of(out),
+    }
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    with gzip.open(args.out.with_suffix(".csv.gz"), "wt", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(out[0]) if out else [])
+        w.writeheader()
+        for r in out:
+            w.writerow({k: " ".join(map(str, v)) if isinstance(v, list) else v
+                        for k, v in r.items()})  # fmt: skip
+    print(json.dumps(doc, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
