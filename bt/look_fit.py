@@ -31,10 +31,9 @@ from pomdp.calibration import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
 from pomdp.sensing import bin_at
 from robot.floorplan import range_bearing
 from robot.grid import GridSensing, label_regions
-from robot.occlusion import DEFAULT_BOX_M, Camera, object_boxes, target_view
+from robot.occlusion import Camera, object_boxes, occluders, target_view
 
 STATES = ("target", "distractor", "other", "empty")
-FOOTPRINT_M = DEFAULT_BOX_M[0]  # the models' largest footprint (robot.bullet.models)
 
 
 class FitRecorder:
@@ -44,10 +43,10 @@ class FitRecorder:
         self.sensing = sensing
         vis = mission.sensing.visibility
         world = mission.world
-        self._boxes = (
-            None
-            if vis is None or not mission.target.present
-            else object_boxes(world.objects, world.floorplan, vis.box)
+        self._shares = vis is not None and mission.target.present  # the model's own terms
+        # every object's box where PyBullet stands it: the model's extents, else the default
+        self._boxes = object_boxes(
+            world.objects, world.floorplan, vis.box if vis is not None else lambda _c, _v: None
         )
         self._camera = mission.sensing.camera
         self.trial = trial
@@ -81,11 +80,15 @@ class FitRecorder:
             target.cls,
             mission.sp_config.n_regions,
         )
-        occluders, true_bearing = self._in_front(objects, target.name, pose, plan)
-        visible = None
-        if self._boxes is not None:  # the share seen from the robot's own pose
-            cam = Camera.of(pose.x, pose.y, pose.yaw, self._camera)
-            visible = target_view(cam, self._boxes, target.name)
+        cam = Camera.of(pose.x, pose.y, pose.yaw, self._camera)
+        in_front = occluders(cam, self._boxes, target.name)
+        true_bearing = None
+        if target.name in self._boxes:  # from where the target truly stands, its quadrant
+            box = self._boxes[target.name]
+            _, b = range_bearing((pose.x, pose.y), pose.yaw, [(box.x, box.y)])
+            true_bearing = round(float(b[0]), 3)
+        # what the view shows of the target, from the robot's own pose
+        visible = target_view(cam, self._boxes, target.name) if self._shares else None
         attitude = _camera_attitude(mission.backend)
         for (k, r), z in sorted(run.sp.applied.items()):
             op = self.operators[k]
@@ -105,37 +108,12 @@ class FitRecorder:
                 "siblings": [s[0] for s in siblings[r]],
                 "detected": bool(z),
                 "p_model": round(p, 6),
-                "occluders": occluders if on_target else [],
+                "occluders": in_front if on_target else [],
                 "target_bearing_deg": true_bearing if on_target else None,
                 "visible_fraction": None if shown is None else round(shown.share, 4),
                 "oblique_deg": None if shown is None else round(shown.oblique_deg, 3),
                 **attitude,
             })  # fmt: skip
-
-    @staticmethod
-    def _in_front(
-        objects: Sequence[Any], target_name: str, pose: Any, plan: Any
-    ) -> tuple[list[str], float | None]:
-        """The objects standing in front of the target from the camera, and the target's own
-        bearing, both from where the objects truly stand (their quadrant in the cell, which the
-        labels by cell centre do not see): an object nearer than the target whose footprint
-        (:data:`FOOTPRINT_M` across) overlaps the target's in bearing."""
-        target = next((o for o in objects if o.name == target_name), None)
-        if target is None:
-            return [], None
-        xy = plan.cell_centers_xy(np.array([o.cell for o in objects], dtype=np.int64))
-        xy = xy + np.array([o.offset_xy(plan.cell_size_m) for o in objects])
-        dist, bearing = range_bearing((pose.x, pose.y), pose.yaw, xy)
-        half = np.degrees(np.arctan2(FOOTPRINT_M / 2, np.maximum(dist, 1e-6)))
-        i = objects.index(target)
-        out = [
-            o.name
-            for j, o in enumerate(objects)
-            if j != i
-            and dist[j] < dist[i]
-            and abs(_wrap_deg(bearing[j] - bearing[i])) < half[i] + half[j]
-        ]
-        return sorted(out), round(float(bearing[i]), 3)
 
 
 def _camera_attitude(backend: Any) -> dict[str, float | None]:
@@ -147,10 +125,6 @@ def _camera_attitude(backend: Any) -> dict[str, float | None]:
     from robot.calibration import camera_attitude
 
     return {f"camera_{k}": v for k, v in camera_attitude(robot.world_from_camera()).items()}
-
-
-def _wrap_deg(a: float) -> float:
-    return (a + 180.0) % 360.0 - 180.0
 
 
 def _trial(task: tuple[Any, str]) -> dict[str, Any]:

@@ -188,6 +188,18 @@ def target_fraction(cam: Camera, boxes: Mapping[str, Box], target: str) -> float
     return visible_fraction(cam, boxes[target], [b for n, b in boxes.items() if n != target])
 
 
+def occluders(cam: Camera, boxes: Mapping[str, Box], target: str) -> list[str]:
+    """The names of the boxes that hide at least one of ``target``'s silhouette points inside
+    the image from the camera (sorted; none for a target without a box)."""
+    if target not in boxes:
+        return []
+    pts = face_points(cam, boxes[target])
+    pts = pts[in_field_of_view(cam, pts)]
+    if not len(pts):
+        return []
+    return sorted(n for n, b in boxes.items() if n != target and blocked(cam, pts, [b]).any())
+
+
 def label_obliqueness(cam: Camera, box: Box) -> float:
     """Degrees in [0, 45] between the sight line from the camera to ``box``'s centre and the
     normal of the box's nearest face (its faces are axis-aligned): 0 square to a face, 45
@@ -224,6 +236,7 @@ __all__ = [
     "in_field_of_view",
     "label_obliqueness",
     "object_boxes",
+    "occluders",
     "target_fraction",
     "target_view",
     "visible_fraction",

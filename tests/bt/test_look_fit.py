@@ -4,12 +4,11 @@ on the grid the recorder must reproduce the very rates the backend sampled with)
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 
 import pytest
 
 from bt.experiments import EXPERIMENTS
-from bt.look_fit import FOOTPRINT_M, FitRecorder, collect_look_fit, replay_looks, summarise
+from bt.look_fit import FitRecorder, collect_look_fit, replay_looks, summarise
 from bt.runner import RunOptions, build_run, grid_sensing, run_mission
 from robot.scenario import load_scenario
 
@@ -88,29 +87,6 @@ def test_summarise_counts_bins_and_scores_the_difference():
     assert fit["z"] == pytest.approx(round(0.3 / math.sqrt(var), 2))
     assert {k: v["n"] for k, v in fit["by_distance"].items()} == {"0-1": 1, "1-2": 1, "2+": 2}
     assert "distractor" not in summarise(rows)["colour"]
-
-
-def test_objects_in_front_of_the_target_are_named_from_where_they_truly_stand():
-    """Looking down a column of cells at the target's quadrant: an object one cell nearer on
-    the line of sight is in front; one two columns aside, or behind the target, is not; the
-    footprint is the models' largest."""
-    from robot.bullet.models import MAX_FOOTPRINT_M
-    from robot.world import PlacedObject
-
-    assert FOOTPRINT_M == MAX_FOOTPRINT_M
-    plan = load_scenario("office").floorplan
-
-    def obj(name, cell):
-        return PlacedObject(name=name, cls="printer", cell=cell, room="r", slot=0)
-
-    t, front, side, behind = obj("t", (4, 8)), obj("f", (3, 8)), obj("s", (4, 6)), obj("b", (5, 8))
-    dx, dy = t.offset_xy(plan.cell_size_m)
-    x, y = plan.cell_center_xy((1, 8))
-    tx, ty = plan.cell_center_xy((4, 8))
-    pose = SimpleNamespace(x=x + dx, y=y + dy, yaw=math.atan2(ty - y, tx - x))
-    names, bearing = FitRecorder._in_front([t, front, side, behind], "t", pose, plan)
-    assert names == ["f"] and bearing is not None and abs(bearing) < 1.0
-    assert FitRecorder._in_front([front, side], "t", pose, plan) == ([], None)
 
 
 def test_summarise_splits_the_target_by_the_share_seen():

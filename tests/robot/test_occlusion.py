@@ -15,6 +15,8 @@ from robot.occlusion import (
     face_points,
     in_field_of_view,
     label_obliqueness,
+    object_boxes,
+    occluders,
     target_view,
     visible_fraction,
 )
@@ -105,3 +107,27 @@ def test_a_target_view_holds_the_share_seen_and_the_obliqueness():
     assert seen is not None and seen.share == 1.0
     assert seen.oblique_deg == pytest.approx(45.0)
     assert target_view(CAM, boxes, "absent") is None
+
+
+def test_the_objects_in_front_are_those_whose_boxes_hide_part_of_the_target():
+    """Looking down a column of the office at the target's quadrant: an object one cell
+    nearer on the line of sight hides part of it; one two columns aside, one behind it and a
+    flat one in front do not; a target out of the image has none."""
+    from robot.scenario import load_scenario
+    from robot.world import PlacedObject
+
+    plan = load_scenario("office").floorplan
+
+    def obj(name, cell, cls="printer"):
+        return PlacedObject(name=name, cls=cls, cell=cell, room="r", slot=0)
+
+    objects = [obj("t", (4, 8)), obj("f", (3, 8)), obj("s", (4, 6)), obj("b", (5, 8)),
+               obj("k", (2, 8), "keyboard")]  # fmt: skip
+    extents = {"printer": (0.2, 0.2, 0.3), "keyboard": (0.2, 0.2, 0.02)}
+    boxes = object_boxes(objects, plan, lambda cls, _v: extents[cls])
+    t = boxes["t"]
+    x, y = plan.cell_center_xy((1, 8))
+    cam = Camera(x + (t.x - plan.cell_center_xy((4, 8))[0]), y, math.atan2(t.y - y, 0.0))
+    assert occluders(cam, boxes, "t") == ["f"]
+    assert occluders(cam, boxes, "absent") == []
+    assert occluders(Camera(cam.x, cam.y, cam.yaw + math.pi), boxes, "t") == []
