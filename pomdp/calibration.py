@@ -63,7 +63,7 @@ from asppomdp.sensing_schema import (
     VisibilityDoc,
     VSDoc,
 )
-from pomdp.sensing import CameraModel, RateTable, Resemblance, bin_at, sp_sensing_from
+from pomdp.sensing import CameraModel, RateTable, Resemblance, bin_at, bins_at, sp_sensing_from
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 
 DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
@@ -78,11 +78,6 @@ OPERATOR_COST_UNITS = {"colour": 0.05, "shape": 0.10, "features": 0.20}
 OPERATOR_LEVELS = {"colour": "class", "shape": "class", "features": "instance"}
 
 Record = Mapping[str, Any]
-
-
-def _bins(edges: Sequence[float], d: npt.ArrayLike) -> npt.NDArray[np.int64]:
-    x = np.nan_to_num(np.asarray(d, dtype=np.float64), nan=edges[0])
-    return np.clip(np.searchsorted(np.asarray(edges), x, side="right") - 1, 0, len(edges) - 2)
 
 
 def _region_bearings(rec: Record) -> list[float]:
@@ -143,8 +138,8 @@ def fit_rates(
             n = np.zeros((n_b, n_d))
             k = np.zeros((n_b, n_d))
             if sel:
-                bd = _bins(edges, [d for d, _, _ in sel])
-                bb = _bins(bearing_edges, [th for _, th, _ in sel])
+                bd = bins_at(edges, [d for d, _, _ in sel])
+                bb = bins_at(bearing_edges, [th for _, th, _ in sel])
                 np.add.at(n, (bb, bd), 1)
                 np.add.at(k, (bb, bd), [float(z) for _, _, z in sel])
             pooled = (k.sum() + 0.5) / (n.sum() + 1.0)
@@ -540,7 +535,7 @@ def _binned_rate(
 ) -> list[dict[str, Any]]:
     d = np.asarray(d, dtype=np.float64)
     y = np.asarray(y, dtype=np.float64)
-    b = _bins(edges, d)
+    b = bins_at(edges, d)
     rows = []
     for k in range(len(edges) - 1):
         sel = b == k
@@ -564,9 +559,9 @@ def fit_recogniser(
     wrong = np.zeros(n_bins)
     for rec in records:
         for v in rec.get("visible", []):
-            vis[_bins(edges, v["distance_m"])] += 1
+            vis[bins_at(edges, v["distance_m"])] += 1
         for r in rec.get("recognised", []):
-            b = _bins(edges, r["distance_m"])
+            b = bins_at(edges, r["distance_m"])
             if r["correct"]:
                 right[b] += 1
             else:
@@ -724,7 +719,7 @@ def heldout_check(
         th = np.array([o["bearing_deg"] or 0.0 for o in inv])
         y = np.array([o["detected"] for o in inv], dtype=float)
         pred = vs_probability(params, d, th)
-        b = _bins(DISTANCE_EDGES_M, d)
+        b = bins_at(DISTANCE_EDGES_M, d)
         for k in range(len(DISTANCE_EDGES_M) - 1):
             sel = b == k
             if sel.any():

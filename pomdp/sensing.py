@@ -164,9 +164,10 @@ class VSSensing:
         return np.maximum(self.false_positive, np.clip(p, 0.0, 1.0))
 
 
-def _bin(edges: tuple[float, ...], distance_m: npt.ArrayLike) -> npt.NDArray[np.int64]:
+def bins_at(edges: Sequence[float], distance_m: npt.ArrayLike) -> npt.NDArray[np.int64]:
     """Bin index of each distance for bin ``edges`` (outermost bins extend to 0 and infinity;
-    NaN falls in the first)."""
+    NaN falls in the first): the one rule for every binned rate, fitted or read."""
+    edges = tuple(edges)
     d = np.asarray(distance_m, dtype=np.float64)
     i = np.searchsorted(_edges(edges), d, side="right") - 1  # NaN sorts last: the top bin
     n = len(edges) - 1
@@ -174,7 +175,7 @@ def _bin(edges: tuple[float, ...], distance_m: npt.ArrayLike) -> npt.NDArray[np.
 
 
 def bin_at(edges: Sequence[float], x: float) -> int:
-    """:func:`_bin` of one value, without arrays (the grid backend asks one at a time; the
+    """:func:`bins_at` of one value, without arrays (the grid backend asks one at a time; the
     visibility's share bins are read the same way)."""
     if x != x:  # NaN
         return 0
@@ -222,7 +223,7 @@ class RateTable:
         """Rates of every state (rows, in :data:`REGION_STATES` order) at each place."""
         d = np.asarray(distance_m, dtype=np.float64)
         b = np.broadcast_to(np.abs(np.asarray(bearing_deg, dtype=np.float64)), d.shape)
-        return self._table[:, _bin(self.bearing_edges_deg, b), _bin(self.edges_m, d)]
+        return self._table[:, bins_at(self.bearing_edges_deg, b), bins_at(self.edges_m, d)]
 
     def rate(
         self, state: str, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0

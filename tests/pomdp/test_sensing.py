@@ -250,7 +250,7 @@ def test_the_scalar_rate_is_the_vector_rate_everywhere():
     """``p_positive_at`` (the grid backend's one-value call) gives exactly ``p_positive``'s value
     for every operator and state of the shipped model, at bin edges, between them, beyond both
     ends, with NaN, and with negative bearings; so does the recogniser's bin."""
-    from pomdp.sensing import _bin, bin_at
+    from pomdp.sensing import bin_at, bins_at
 
     model = load_sensing_model()
     rng = np.random.default_rng(3)
@@ -264,7 +264,7 @@ def test_the_scalar_rate_is_the_vector_rate_everywhere():
                     want = float(op.p_positive(state, d, th))
                     assert op.p_positive_at(state, float(d), float(th)) == want
         for d in dists:
-            assert bin_at(edges, float(d)) == int(_bin(edges, d))
+            assert bin_at(edges, float(d)) == int(bins_at(edges, d))
 
 
 def _visibility_doc():
