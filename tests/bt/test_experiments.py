@@ -134,14 +134,29 @@ def test_robot_baselines_on_pybullet(tmp_path, capsys):
     assert summary["sim"] == "bullet"
 
 
-def test_sim_runs_an_experiment_on_the_other_backend(tmp_path, capsys):
+GRID_RB_ARGV = ["experiment", "robot-baselines", "--trials", "2", "--jobs", "1", "--scenario",
+                TWO_ROOMS, "--targets", "monitor1", "--json"]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def grid_robot_baselines(tmp_path_factory):
+    """robot-baselines' 2 trials a strategy on the two-room world, on the grid (``--sim
+    grid``): the run folder and the printed summary, shared by the tests that read them."""
+    import contextlib
+    import io
+
+    out = tmp_path_factory.mktemp("rb") / "run"
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert main([*GRID_RB_ARGV, "--sim", "grid", "--out", str(out)]) == 0
+    return out, json.loads(printed.getvalue())
+
+
+@pytest.mark.xdist_group("grid-robot-baselines")  # one worker runs their shared run
+def test_sim_runs_an_experiment_on_the_other_backend(grid_robot_baselines, tmp_path, capsys):
     """--sim grid runs robot-baselines' trials on the grid: the same trials (seeds, targets,
     strategies) as on PyBullet, their rows and summary saying which backend ran them."""
-    out = tmp_path / "rb"
-    argv = ["experiment", "robot-baselines", "--trials", "2", "--jobs", "1", "--scenario",
-            TWO_ROOMS, "--targets", "monitor1", "--json"]  # fmt: skip
-    assert main([*argv, "--sim", "grid", "--out", str(out)]) == 0
-    summary = json.loads(capsys.readouterr().out)
+    out, summary = grid_robot_baselines
     assert summary["sim"] == "grid"
     with open(out / "trials.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -150,7 +165,7 @@ def test_sim_runs_an_experiment_on_the_other_backend(tmp_path, capsys):
         (p, s) for p in ("ours", "pomdp-only", "heuristic") for s in ("0", "1")
     )
     assert {r["policy"] for r in rows if r["point"] == "heuristic"} == {"heuristic"}
-    assert main([*argv, "--sim", "gazebo", "--out", str(tmp_path / "x")]) == 2
+    assert main([*GRID_RB_ARGV, "--sim", "gazebo", "--out", str(tmp_path / "x")]) == 2
     assert "gazebo" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
 
@@ -270,7 +285,8 @@ def test_robot_trials_is_only_for_all(capsys, tmp_path):
     assert not (tmp_path / "x").exists()
 
 
-def test_paired_runs_compare_two_runs_trial_by_trial(tmp_path, capsys):
+@pytest.mark.xdist_group("grid-robot-baselines")
+def test_paired_runs_compare_two_runs_trial_by_trial(grid_robot_baselines, tmp_path):
     """Two runs of one experiment pair on (point, seed, target): a trial scored differently,
     a longer time and a trial only one run holds each show, and gzipped trials read alike."""
     import gzip
@@ -279,11 +295,7 @@ def test_paired_runs_compare_two_runs_trial_by_trial(tmp_path, capsys):
 
     from bt.experiments.report import paired_runs, read_trials
 
-    out = tmp_path / "a"
-    argv = ["experiment", "robot-baselines", "--trials", "2", "--jobs", "1", "--scenario",
-            TWO_ROOMS, "--targets", "monitor1", "--sim", "grid", "--out", str(out)]  # fmt: skip
-    assert main(argv) == 0
-    capsys.readouterr()
+    out, _ = grid_robot_baselines
     rows = read_trials(out / "trials.csv")
     same = paired_runs(rows, rows)
     assert same["trials"] == 6 and same["success_agree"] == 6 and same["unpaired"] == [0, 0]
