@@ -12,8 +12,8 @@ driving there, not what the view holds.
         --trials 30 --jobs 2 --out benchmarks/results/look-fit/replay-seeds6-11.json
 
 ``--trials`` and ``--seed`` must select the run's own trials (as ``look_fit.py`` was given
-them). Writes the summary (JSON, printed too) and the rows beside it (``.csv.gz``); progress on
-stderr.
+them). Writes the summary (JSON, printed too), the rows (``.csv.gz``) and a plot (``.png``)
+beside it; progress on stderr.
 """
 
 from __future__ import annotations
@@ -138,8 +138,44 @@ def main(argv: list[str] | None = None) -> int:
         for r in out:
             w.writerow({k: " ".join(map(str, v)) if isinstance(v, list) else v
                         for k, v in r.items()})  # fmt: skip
+    _plot(out, args.out.with_suffix(".png"))
     print(json.dumps(doc, indent=1))
     return 0
+
+
+def _plot(rows: list[dict[str, Any]], path: Path) -> None:
+    """Per operator, the mission's and the rig's positives on the same looks, where the two
+    images put the target's cell in the same region and where they do not."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    ops = sorted({r["operator"] for r in rows})
+    fig, axes = plt.subplots(1, max(1, len(ops)), figsize=(4.2 * max(1, len(ops)), 3.8),
+                             squeeze=False)  # fmt: skip
+    for ax, op in zip(axes[0], ops):
+        mine = [r for r in rows if r["operator"] == op]
+        groups = [
+            ("same region", [r for r in mine if int(r["rig_target_region"]) == int(r["region"])]),
+            ("other region", [r for r in mine if int(r["rig_target_region"]) != int(r["region"])]),
+        ]
+        x = np.arange(len(groups))
+        looks = [len(g) for _, g in groups]
+        ax.bar(x - 0.2, [sum(r["detected"] for r in g) for _, g in groups], 0.4, label="mission")
+        ax.bar(x + 0.2, [sum(r["rig_detected"] for r in g) for _, g in groups], 0.4,
+               label="rig (stood by hand)")  # fmt: skip
+        ax.plot(x, looks, "k_", markersize=30, label="looks")
+        ax.set_xticks(x)
+        ax.set_xticklabels([f"{name}\n({n} looks)" for (name, _), n in zip(groups, looks)])
+        ax.set_title(f"{op} on the target")
+        ax.set_ylabel("positives")
+        ax.legend(fontsize=8)
+    fig.suptitle("mission looks rendered again at the same pose")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
