@@ -402,6 +402,13 @@ def load_sensing_model(path_or_name: str = DEFAULT_NAME) -> SensingModel:
             text = Path(path_or_name).read_text(encoding="utf-8")
         except OSError as exc:
             raise CalibrationError(f"{label}: cannot read sensing model: {exc.strerror}") from exc
+    return _model_of_text(text, label)
+
+
+@lru_cache(maxsize=8)
+def _model_of_text(text: str, label: str) -> SensingModel:
+    """The model a file's text gives (every mission of a run reads the same file: it is
+    parsed and validated once; keyed by the text itself, so an edited file is read anew)."""
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:
