@@ -10,10 +10,16 @@ seen from the robot's own pose when the model has a visibility section). On the 
 agree by construction, up to chance; on PyBullet they say whether the grid predicts what
 PyBullet's perception does where the policy looks.
 
+On the target each record also holds what the view shows of it from the robot's pose (the
+share seen and the label's obliqueness, :mod:`robot.occlusion`), the objects whose boxes hide
+part of it, and on PyBullet the camera's attitude (height, pitch, roll) as the robot stood.
+
 :func:`collect_look_fit` runs an experiment's own trials with the recorder, and
 :func:`summarise` turns the records into observed against expected positives per operator and
-region state (and per distance bin of the model), with the z-score of the difference under
-independent Bernoulli answers.
+region state (and per distance bin of the model, per bin of the share and of the obliqueness),
+with the z-score of the difference under independent Bernoulli answers. :func:`replay_looks`
+renders a trial's looks at its target again with the robot stood there by hand, to tell what
+the view holds from how the driven robot stood.
 """
 
 from __future__ import annotations
@@ -152,8 +158,9 @@ def replay_looks(task: tuple[Any, Sequence[dict[str, Any]]]) -> list[dict[str, A
 
     One row per such record: the record, the rig's answer (``rig_detected``), the region the
     rig's image puts the target's cell in (``rig_target_region``) and the rig camera's
-    attitude (``rig_camera_*``). Where the two answers differ on the same pose, the
-    difference is the robot's (how it stood after driving there), not the view's."""
+    attitude (``rig_camera_*``). Where the two images put the target's cell in the same
+    region and the answers still differ, the difference is the robot's (how it stood after
+    driving there), not the view's."""
     from bt.experiments.trials import run_options
     from bt.runner import build_run
     from robot.calibration import CalibrationRig, camera_attitude
