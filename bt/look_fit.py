@@ -255,13 +255,13 @@ def summarise(
                 ("visible_fraction", VISIBLE_FRACTION_EDGES, "by_visible"),
                 ("oblique_deg", OBLIQUE_EDGES_DEG, "by_oblique"),
             ):
-                if groups := _binned(mine, key, at):
+                if groups := binned(mine, key, at):
                     cell[name] = {lab: _cell(b) for lab, b in groups.items()}
             out[op][state] = cell
     return out
 
 
-def _binned(
+def binned(
     rows: Sequence[dict[str, Any]], key: str, edges: Sequence[float]
 ) -> dict[str, list[dict[str, Any]]]:
     """The ``rows`` that hold ``key``, by its bin of ``edges`` (labelled ``lo-hi``; empty
@@ -273,4 +273,4 @@ def _binned(
     return {f"{lo:g}-{hi:g}": b for (lo, hi), b in zip(itertools.pairwise(edges), by_bin) if b}
 
 
-__all__ = ["STATES", "FitRecorder", "collect_look_fit", "replay_looks", "summarise"]
+__all__ = ["STATES", "FitRecorder", "binned", "collect_look_fit", "replay_looks", "summarise"]

@@ -234,13 +234,7 @@ def visibility_heldout(
     with the section's shifts and without them (lower is better)."""
     from pomdp.sensing import Visibility
 
-    vis = Visibility(
-        tuple(section["fraction_edges"]),
-        {op: tuple(v) for op, v in section["log_odds"].items()},
-        {},
-        tuple(section.get("oblique_edges_deg") or ()),
-        {op: tuple(v) for op, v in section.get("oblique_log_odds", {}).items()},
-    )
+    vis = Visibility.of(VisibilityDoc.model_validate(section))
     out: dict[str, dict[str, float | int]] = {}
     views = _target_views(heldout)
     for op, f in fitted.items():

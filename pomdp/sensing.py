@@ -91,6 +91,7 @@ from asppomdp.sensing_schema import (
     REGION_STATES,
     SensingDocument,
     SPDoc,
+    VisibilityDoc,
     validate_sensing_document,
 )
 
@@ -339,6 +340,17 @@ class Visibility:
     oblique_edges_deg: tuple[float, ...] = ()
     oblique_log_odds: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
 
+    @classmethod
+    def of(cls, doc: VisibilityDoc) -> Visibility:
+        """The runtime model of a validated ``visibility`` section."""
+        return cls(
+            tuple(doc.fraction_edges),
+            {op: tuple(v) for op, v in doc.log_odds.items()},
+            {c: tuple((b[0], b[1], b[2]) for b in bs) for c, bs in doc.boxes_m.items()},
+            tuple(doc.oblique_edges_deg or ()),
+            {op: tuple(v) for op, v in doc.oblique_log_odds.items()},
+        )
+
     def shift(self, operator: str, fraction: float, oblique_deg: float | None = None) -> float:
         """The log-odds added to ``operator``'s rate on a target ``fraction`` of which is seen,
         its label ``oblique_deg`` off square (no obliqueness term when None)."""
@@ -446,16 +458,7 @@ def sensing_model_from(doc: SensingDocument, label: str = "") -> SensingModel:
     if doc.resemblance is not None:
         m = doc.resemblance
         resemblance = Resemblance(m.scale, m.share, tuple(sorted(m.rates)), m.pairs)
-    visibility = None
-    if doc.visibility is not None:
-        w = doc.visibility
-        visibility = Visibility(
-            tuple(w.fraction_edges),
-            {op: tuple(v) for op, v in w.log_odds.items()},
-            {c: tuple((b[0], b[1], b[2]) for b in bs) for c, bs in w.boxes_m.items()},
-            tuple(w.oblique_edges_deg or ()),
-            {op: tuple(v) for op, v in w.oblique_log_odds.items()},
-        )
+    visibility = None if doc.visibility is None else Visibility.of(doc.visibility)
     return SensingModel(
         camera,
         vs,

@@ -127,9 +127,13 @@ def in_field_of_view(cam: Camera, points: FloatArray) -> npt.NDArray[np.bool_]:
 def blocked(cam: Camera, points: FloatArray, boxes: list[Box]) -> npt.NDArray[np.bool_]:
     """Whether each point's sight line from the camera passes through one of ``boxes`` before
     reaching it (the slab test on segment parameters in (0, 1))."""
-    out = np.zeros(len(points), dtype=bool)
+    return np.asarray(_hits(cam, points, boxes).any(axis=1))
+
+
+def _hits(cam: Camera, points: FloatArray, boxes: Sequence[Box]) -> npt.NDArray[np.bool_]:
+    """``(n points, m boxes)``: whether each point's sight line passes through each box."""
     if not boxes:
-        return out
+        return np.zeros((len(points), 0), dtype=bool)
     eye = np.array([cam.x, cam.y, cam.height_m])
     ray = points - eye  # (n, 3)
     lo = np.array([[b.x - b.half_x, b.y - b.half_y, 0.0] for b in boxes])  # (m, 3)
@@ -145,8 +149,7 @@ def blocked(cam: Camera, points: FloatArray, boxes: list[Box]) -> npt.NDArray[np
     t_far = np.where(zero, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
     enter = t_near.max(axis=2)
     leave = t_far.min(axis=2)
-    hit = (enter <= leave) & (leave > 1e-6) & (enter < 1.0 - 1e-6)
-    return np.asarray(hit.any(axis=1))
+    return np.asarray((enter <= leave) & (leave > 1e-6) & (enter < 1.0 - 1e-6))
 
 
 def visible_fraction(cam: Camera, target: Box, others: list[Box]) -> float:
@@ -195,9 +198,9 @@ def occluders(cam: Camera, boxes: Mapping[str, Box], target: str) -> list[str]:
         return []
     pts = face_points(cam, boxes[target])
     pts = pts[in_field_of_view(cam, pts)]
-    if not len(pts):
-        return []
-    return sorted(n for n, b in boxes.items() if n != target and blocked(cam, pts, [b]).any())
+    names = [n for n in boxes if n != target]
+    hit = np.asarray(_hits(cam, pts, [boxes[n] for n in names]).any(axis=0))
+    return sorted(n for n, h in zip(names, hit) if h)
 
 
 def label_obliqueness(cam: Camera, box: Box) -> float:

@@ -30,9 +30,8 @@ from typing import Any
 
 from bt.experiments import EXPERIMENTS
 from bt.experiments.trials import progress_lines, run_pool
-from bt.look_fit import replay_looks
+from bt.look_fit import binned, replay_looks
 from pomdp.calibration import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
-from pomdp.sensing import bin_at
 
 DISTANCE_BANDS_M = (0.0, 1.5, 2.5, 10.0)
 
@@ -68,20 +67,14 @@ def summary_of(rows: list[dict[str, Any]]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for op in sorted({r["operator"] for r in rows}):
         mine = [r for r in rows if r["operator"] == op]
-        groups: dict[str, dict[str, list[dict[str, Any]]]] = defaultdict(lambda: defaultdict(list))
-        for r in mine:
-            b = bin_at(DISTANCE_BANDS_M, r["distance_m"])
-            groups["by_distance"][f"{DISTANCE_BANDS_M[b]:g}-{DISTANCE_BANDS_M[b + 1]:g}"].append(r)
-            for key, edges, name in (
-                ("visible_fraction", VISIBLE_FRACTION_EDGES, "by_visible"),
-                ("oblique_deg", OBLIQUE_EDGES_DEG, "by_oblique"),
-            ):
-                if r.get(key) is not None:
-                    b = bin_at(edges, r[key])
-                    groups[name][f"{edges[b]:g}-{edges[b + 1]:g}"].append(r)
+        groups = {
+            "by_distance": binned(mine, "distance_m", DISTANCE_BANDS_M),
+            "by_visible": binned(mine, "visible_fraction", VISIBLE_FRACTION_EDGES),
+            "by_oblique": binned(mine, "oblique_deg", OBLIQUE_EDGES_DEG),
+        }
         out[op] = {
             **cell(mine),
-            **{g: {k: cell(v) for k, v in sorted(parts.items())} for g, parts in groups.items()},
+            **{g: {k: cell(v) for k, v in parts.items()} for g, parts in groups.items() if parts},
         }
     return out
 
