@@ -37,7 +37,7 @@ from pomdp.calibration import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
 from pomdp.sensing import bin_at
 from robot.floorplan import range_bearing
 from robot.grid import GridSensing, label_regions
-from robot.occlusion import Camera, object_boxes, occluders, target_view
+from robot.occlusion import Camera, facing_side, object_boxes, occluders, target_view
 
 STATES = ("target", "distractor", "other", "empty")
 
@@ -150,17 +150,22 @@ def _trial(task: tuple[Any, str]) -> dict[str, Any]:
     return {"records": rec.records, "trial": outcome}
 
 
-def replay_looks(task: tuple[Any, Sequence[dict[str, Any]]]) -> list[dict[str, Any]]:
+def replay_looks(
+    task: tuple[Any, Sequence[dict[str, Any]]], attitude: bool = False
+) -> list[dict[str, Any]]:
     """Re-render one trial's looks at its target with the robot stood by hand at each look's
     recorded pose (:class:`robot.calibration.CalibrationRig`, level on its wheels, as
-    calibration stands it), and apply each operator the mission applied to the target's
-    region there again (a process pool's task: the trial's spec and its look records).
+    calibration stands it; with ``attitude``, tilted to the camera pitch the look recorded,
+    where it did), and apply each operator the mission applied to the target's region there
+    again (a process pool's task: the trial's spec and its look records).
 
-    One row per such record: the record, the rig's answer (``rig_detected``), the region the
-    rig's image puts the target's cell in (``rig_target_region``) and the rig camera's
-    attitude (``rig_camera_*``). Where the two images put the target's cell in the same
-    region and the answers still differ, the difference is the robot's (how it stood after
-    driving there), not the view's."""
+    One row per such record: the record, the rig's answer and score (``rig_detected``,
+    ``rig_score``), the region the rig's image puts the target's cell in
+    (``rig_target_region``), the rig camera's attitude (``rig_camera_*``) and the side of the
+    target that faces the camera (``target_side``, :func:`robot.occlusion.facing_side`).
+    Where the two images put the target's cell in the same region and the answers still
+    differ, the difference is the robot's (how it stood after driving there), not the
+    view's."""
     from bt.experiments.trials import run_options
     from bt.runner import build_run
     from robot.calibration import CalibrationRig, camera_attitude
@@ -176,17 +181,21 @@ def replay_looks(task: tuple[Any, Sequence[dict[str, Any]]]) -> list[dict[str, A
     out: list[dict[str, Any]] = []
     by_look = itertools.groupby(sorted(mine, key=lambda r: int(r["look"])), lambda r: r["look"])
     with CalibrationRig(world) as rig:
+        ox, oy, oyaw = rig.object_pose(obj.name)
         for _look, group in by_look:
             looks = list(group)
             x, y, yaw = (float(v) for v in looks[0]["pose"])
-            wfc = rig.place_pose(x, y, yaw)
+            pitch = looks[0].get("camera_pitch_deg") if attitude else None
+            wfc = rig.place_pose(x, y, yaw, None if pitch in (None, "") else float(pitch))
             scene = rig.capture(target.name)
             region = int(scene.region_of_cells(np.array([obj.cell], dtype=np.int64))[0])
-            attitude = {f"rig_camera_{k}": v for k, v in camera_attitude(wfc).items()}
+            seen = {f"rig_camera_{k}": v for k, v in camera_attitude(wfc).items()}
+            seen["target_side"] = facing_side((x, y), (ox, oy), oyaw)
             for r in looks:
                 res = scene.apply(r["operator"], int(r["region"]), obj.cls, target.name)
                 out.append({**r, "rig_detected": bool(res.detected),
-                            "rig_target_region": region, **attitude})  # fmt: skip
+                            "rig_score": round(float(res.score), 4),
+                            "rig_target_region": region, **seen})  # fmt: skip
     return out
 
 

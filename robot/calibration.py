@@ -103,15 +103,33 @@ class CalibrationRig:
         yaw = math.atan2(ty - y, tx - x) if math.hypot(tx - x, ty - y) > 1e-9 else 0.0
         return self.place_pose(x, y, yaw)
 
-    def place_pose(self, x: float, y: float, yaw: float) -> Transform:
+    def place_pose(
+        self, x: float, y: float, yaw: float, pitch_deg: float | None = None
+    ) -> Transform:
         """Stand the robot at ``(x, y)`` facing ``yaw`` (rad), level on its wheels (rig only:
-        a reset), e.g. where a mission's robot stood for a look."""
+        a reset), e.g. where a mission's robot stood for a look; with ``pitch_deg``, tilted
+        nose up or down until its camera pitches that much down, as a look's recorded
+        attitude says the driven robot's did (it rocks on its casters as it stops)."""
         c = self.sim.client
-        c.resetBasePositionAndOrientation(
-            self.robot.body, [x, y, self._base_z], p.getQuaternionFromEuler([0.0, 0.0, yaw])
-        )
+        tilt = 0.0
+        for _ in range(4):
+            c.resetBasePositionAndOrientation(
+                self.robot.body, [x, y, self._base_z], p.getQuaternionFromEuler([0.0, tilt, yaw])
+            )
+            if pitch_deg is None:
+                break
+            error = pitch_deg - camera_attitude(self.robot.world_from_camera())["pitch_deg"]
+            if abs(error) < 1e-3:
+                break
+            tilt += math.radians(error)  # the base's pitch adds to the camera's mount
         c.resetBaseVelocity(self.robot.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
         return self.robot.world_from_camera()
+
+    def object_pose(self, name: str) -> tuple[float, float, float]:
+        """Where PyBullet stands object ``name``: ``(x, y, yaw)`` (m, m, rad)."""
+        body = next(b for b, o in self.sim.body_object.items() if o.name == name)
+        pos, orn = self.sim.client.getBasePositionAndOrientation(body)
+        return float(pos[0]), float(pos[1]), float(p.getEulerFromQuaternion(orn)[2])
 
     def capture(self, target: str) -> BulletScene:
         """The mission's ``BulletBackend.capture()`` from where the camera stands, with

@@ -211,6 +211,15 @@ def label_obliqueness(cam: Camera, box: Box) -> float:
     return min(a, 90.0 - a)
 
 
+def facing_side(eye: tuple[float, float], at: tuple[float, float], yaw: float) -> int:
+    """Which of an object's four sides faces a camera at ``eye``: the object stands at ``at``
+    turned ``yaw`` (rad); 0 is the side its own +x axis points out of, then 1, 2, 3
+    counter-clockwise. The models are not alike all round (a laptop's screen seen from
+    behind is a slab, from the side an edge), so what a view shows of one depends on it."""
+    a = math.degrees(math.atan2(eye[1] - at[1], eye[0] - at[0]) - yaw)
+    return int(((a + 45.0) % 360.0) // 90.0)
+
+
 @dataclass(frozen=True)
 class TargetView:
     """What a view shows of the target: the share of its silhouette seen
@@ -236,6 +245,7 @@ __all__ = [
     "TargetView",
     "blocked",
     "face_points",
+    "facing_side",
     "in_field_of_view",
     "label_obliqueness",
     "object_boxes",

@@ -6,10 +6,15 @@ robot at the look's recorded pose by hand, level on its wheels, as calibration s
 (:func:`bt.look_fit.replay_looks`), renders the view again and applies each operator the
 mission applied to the target's region. The answers are set side by side, look by look:
 where the mission missed and the rig matched, the difference is how the robot stood after
-driving there, not what the view holds.
+driving there, not what the view holds. With ``--attitude`` the robot is tilted to the
+camera pitch each look recorded (the driven robot rocks on its casters as it stops), so the
+rig's image is the mission's own but for the physics of getting there.
 
     python scripts/replay_looks.py benchmarks/results/look-fit/bullet-ours-seeds6-11.json \\
         --trials 30 --jobs 2 --out benchmarks/results/look-fit/replay-seeds6-11.json
+    python scripts/replay_looks.py benchmarks/results/look-fit/bullet-ours-seeds0-11.json \
+        --trials 12 --attitude --jobs 2 \
+        --out benchmarks/results/look-fit/replay-attitude-seeds0-11.json
 
 ``--trials`` and ``--seed`` must select the run's own trials (as ``look_fit.py`` was given
 them). Writes the summary (JSON, printed too), the rows (``.csv.gz``) and a plot (``.png``)
@@ -20,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import gzip
 import json
 import sys
@@ -34,6 +40,7 @@ from bt.look_fit import binned, replay_looks
 from pomdp.calibration import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
 
 DISTANCE_BANDS_M = (0.0, 1.5, 2.5, 10.0)
+SIDE_EDGES = (0, 1, 2, 3, 4)  # robot.occlusion.facing_side: bins "0-1" (side 0) to "3-4" (side 3)
 
 
 def read_looks(path: Path) -> list[dict[str, Any]]:
@@ -43,7 +50,7 @@ def read_looks(path: Path) -> list[dict[str, Any]]:
     for r in rows:
         r["pose"] = [float(v) for v in r["pose"].split()]
         r["detected"] = r["detected"] == "True"
-        for k in ("distance_m", "p_model", "visible_fraction", "oblique_deg"):
+        for k in ("distance_m", "p_model", "visible_fraction", "oblique_deg", "camera_pitch_deg"):
             r[k] = float(r[k]) if r.get(k) not in (None, "") else None
     return rows
 
@@ -71,6 +78,7 @@ def summary_of(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "by_distance": binned(mine, "distance_m", DISTANCE_BANDS_M),
             "by_visible": binned(mine, "visible_fraction", VISIBLE_FRACTION_EDGES),
             "by_oblique": binned(mine, "oblique_deg", OBLIQUE_EDGES_DEG),
+            "by_side": binned(mine, "target_side", SIDE_EDGES),
         }
         out[op] = {
             **cell(mine),
@@ -85,6 +93,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trials", type=int, required=True, help="as look_fit.py was given")
     ap.add_argument("--seed", type=int, default=0, help="as look_fit.py was given")
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument(
+        "--attitude",
+        action="store_true",
+        help="tilt the robot to the camera pitch each look recorded (PyBullet runs), not level",
+    )
     ap.add_argument("--out", type=Path, required=True, help="the summary's JSON file")
     args = ap.parse_args(argv)
     if args.run.suffix == ".json":  # a run kept as NAME.json beside NAME.looks.csv.gz
@@ -109,11 +122,13 @@ def main(argv: list[str] | None = None) -> int:
     tasks = [(specs[k], v) for k, v in sorted(by_trial.items())]
     t0 = time.perf_counter()
     out: list[dict[str, Any]] = []
-    for part in run_pool(replay_looks, tasks, args.jobs, progress_lines("replay", len(tasks))):
+    replay = functools.partial(replay_looks, attitude=args.attitude)
+    for part in run_pool(replay, tasks, args.jobs, progress_lines("replay", len(tasks))):
         out.extend(part)
     doc = {
         "run": str(args.run),
         "experiment": experiment,
+        "attitude": "recorded pitch" if args.attitude else "level",
         "trials": len(tasks),
         "rows": len(out),
         "wall_s": round(time.perf_counter() - t0, 1),

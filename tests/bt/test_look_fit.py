@@ -126,6 +126,10 @@ def test_replayed_looks_stand_the_robot_where_the_mission_looked():
         (r["look"], r["operator"]) for r in sorted(mine, key=lambda r: r["look"])
     ]
     assert all(isinstance(r["rig_detected"], bool) for r in rows)
+    assert all(
+        r["rig_detected"] == (r["rig_score"] >= 0.5) for r in rows if r["operator"] == "features"
+    )
+    assert {r["target_side"] for r in rows} <= {0, 1, 2, 3}
     assert {r["rig_camera_pitch_deg"] for r in rows} == {15.0}
     assert {r["rig_camera_roll_deg"] for r in rows} == {0.0}
     same = sum(r["rig_target_region"] == r["region"] for r in rows)

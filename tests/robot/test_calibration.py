@@ -8,7 +8,14 @@ import json
 import numpy as np
 import pytest
 
-from robot.calibration import REGION_STATES, CalibrationRig, ViewSpec, record_views, without_timing
+from robot.calibration import (
+    REGION_STATES,
+    CalibrationRig,
+    ViewSpec,
+    camera_attitude,
+    record_views,
+    without_timing,
+)
 from robot.vision.operators import OPERATORS
 from robot.world import PlacedObject
 from tests.robot.bullet_worlds import small_world
@@ -52,6 +59,23 @@ def test_target_region_is_the_projection_of_the_target_cell(records):
     assert rec["target_distance_m"] == pytest.approx(np.hypot(1.0, 2.0), abs=0.05)
     assert rec["target_bearing_deg"] == pytest.approx(0.0, abs=1.0)
     assert rec["target_px"] > 0
+
+
+def test_the_rig_stands_the_robot_level_or_at_a_recorded_pitch():
+    """Level on its wheels the camera pitches as its mount does (15 deg down); asked for a
+    look's recorded pitch it tilts the robot to it, at the same place and heading; the
+    objects stand where the world puts them."""
+    with CalibrationRig(WORLD) as rig:
+        level = camera_attitude(rig.place_pose(3.5, 2.5, 0.4))
+        assert level["pitch_deg"] == pytest.approx(15.0, abs=0.05)
+        for want in (14.3, 15.6):
+            tilted = rig.place_pose(3.5, 2.5, 0.4, pitch_deg=want)
+            assert camera_attitude(tilted)["pitch_deg"] == pytest.approx(want, abs=0.01)
+            assert camera_attitude(tilted)["roll_deg"] == pytest.approx(0.0, abs=0.01)
+            heading = np.arctan2(tilted.rotation[1, 0], tilted.rotation[0, 0])
+            assert heading == pytest.approx(0.4, abs=1e-3)
+        x, y, _yaw = rig.object_pose("printer1")
+        assert WORLD.floorplan.xy_to_cell(x, y) == (4, 4)
 
 
 def test_regions_are_labelled_from_object_cells(records):

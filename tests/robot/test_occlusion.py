@@ -13,6 +13,7 @@ from robot.occlusion import (
     Camera,
     blocked,
     face_points,
+    facing_side,
     in_field_of_view,
     label_obliqueness,
     object_boxes,
@@ -99,6 +100,19 @@ def test_the_labels_obliqueness_is_the_sight_lines_angle_to_the_nearest_face(x, 
     assert label_obliqueness(CAM, box) == pytest.approx(want, abs=1e-3)
     turned = Camera(0.0, 0.0, math.atan2(y, x) + 0.3)
     assert label_obliqueness(turned, box) == pytest.approx(want, abs=1e-3)
+
+
+@pytest.mark.parametrize(
+    ("eye", "yaw", "want"),
+    [((3.0, 0.2), 0.0, 0), ((0.1, 2.0), 0.0, 1), ((-2.0, -0.5), 0.0, 2), ((0.0, -4.0), 0.0, 3),
+     ((0.1, 2.0), math.pi / 2, 0), ((3.0, 0.2), math.pi / 2, 3), ((3.0, 0.2), -math.pi, 2)],
+)  # fmt: skip
+def test_the_side_facing_the_camera_turns_with_the_object(eye, yaw, want):
+    """Side 0 is the one the object's own +x points out of, counted counter-clockwise; an
+    object turned a quarter left shows its side 0 to a camera on the map's +y."""
+    assert facing_side(eye, (0.0, 0.0), yaw) == want
+    # the object elsewhere, the camera with it: the same side
+    assert facing_side((eye[0] + 5.0, eye[1] - 3.0), (5.0, -3.0), yaw) == want
 
 
 def test_a_target_view_holds_the_share_seen_and_the_obliqueness():
