@@ -20,16 +20,16 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from bt.experiments.report import mean_ci95, read_trials
+from bt.experiments.report import mean_ci95, read_trials, trial_key
 
 
 def _key(row: dict[str, Any], name: str) -> tuple[str, str, str] | None:
     point = str(row["point"])
     if point == name:
-        return ("", str(row["seed"]), str(row["target"]))
+        return ("", *trial_key(row))
     head, _, case = point.partition("/")
     if case and head == name:
-        return (case, str(row["seed"]), str(row["target"]))
+        return (case, *trial_key(row))
     return None
 
 

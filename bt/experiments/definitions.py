@@ -94,6 +94,16 @@ def _h2_human(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
     return [(f"{h:.1f}", replace(common, entropy_threshold=h)) for h in ENTROPY_THRESHOLDS]
 
 
+def h3_point(existence: str, present: bool) -> str:
+    """An H3 point's label: the existence strategy and the case, ``paper/absent``."""
+    return f"{existence}/{'present' if present else 'absent'}"
+
+
+def h3_strategy(label: str) -> str:
+    """The existence strategy of an H3 point's label (:func:`h3_point`), ``paper``."""
+    return label.partition("/")[0]
+
+
 def _h3_absent(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
     # the KB is fixed during H3 trials; the baseline without existence tracking claims "absent"
     # when the time limit passes without a find, as the paper's does
@@ -104,7 +114,7 @@ def _h3_absent(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
     points = []
     for existence in ("paper", "exact", "off"):
         for present in (True, False):
-            label = f"{existence}/{'present' if present else 'absent'}"
+            label = h3_point(existence, present)
             target = "*" if present else "absent:*"
             spec = replace(
                 common, existence=existence, target=target, absent_at_time_limit=existence == "off"

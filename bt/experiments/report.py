@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from bt.experiments.definitions import ROBOT_PAPER_RATIOS, Experiment
+from bt.experiments.definitions import ROBOT_PAPER_RATIOS, Experiment, h3_point, h3_strategy
 
 
 def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -115,7 +115,7 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
         # the paper's figure: present and absent targets together (50/50), per strategy
         pooled: dict[str, list[dict[str, Any]]] = {}
         for label, rs in by_point.items():
-            pooled.setdefault(label.split("/")[0], []).extend(rs)
+            pooled.setdefault(h3_strategy(label), []).extend(rs)
         doc["pooled"] = {
             mode: {
                 "trials": len(rs),
@@ -151,12 +151,19 @@ def _time_ratios(rows: Sequence[dict[str, Any]]) -> dict[str, float | None]:
     return out
 
 
+def trial_key(row: dict[str, Any]) -> tuple[str, str]:
+    """Which trial a row is, whatever point ran it: ``(seed, target)``, as text (a run's rows
+    and its CSV's read back pair alike). Every point of an experiment runs the same trials, so
+    two points, or two runs, are compared on it."""
+    return (str(row["seed"]), str(row["target"]))
+
+
 def _solved_by_both(rows: Sequence[dict[str, Any]]) -> dict[str, int]:
     """Per strategy, how many trials it and ours both solved (what its time ratio averages)."""
-    solved: dict[str, set[tuple[Any, Any]]] = {}
+    solved: dict[str, set[tuple[str, str]]] = {}
     for r in rows:
         if r.get("success"):
-            solved.setdefault(r["point"], set()).add((r["seed"], r["target"]))
+            solved.setdefault(r["point"], set()).add(trial_key(r))
     ours = solved.get("ours", set())
     return {p: len(solved.get(p, set()) & ours) for p in sorted({r["point"] for r in rows})}
 
@@ -195,7 +202,7 @@ def paired_runs(a: Sequence[dict[str, Any]], b: Sequence[dict[str, Any]]) -> dic
     with its 95% interval; ``unpaired`` counts the trials only one run holds."""
 
     def key(r: dict[str, Any]) -> tuple[str, str, str]:
-        return (str(r["point"]), str(r["seed"]), str(r["target"]))
+        return (str(r["point"]), *trial_key(r))
 
     ka, kb = {key(r): r for r in a}, {key(r): r for r in b}
     by_point: dict[str, list[tuple[str, str, str]]] = {}
@@ -278,16 +285,16 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
     elif exp.name == "h3-absent":
         # the paper's figure: present and absent targets together, one line per strategy (a
         # strategy drawn over another, e.g. exact over off, is dashed)
-        modes = list(dict.fromkeys(label.split("/")[0] for label in labels))
+        modes = list(dict.fromkeys(h3_strategy(label) for label in labels))
         drawn: list[np.ndarray] = []
         for i, mode in enumerate(modes):
-            t = np.sort([r["time_units"] for r in rows if r["point"].split("/")[0] == mode])
+            t = np.sort([r["time_units"] for r in rows if h3_strategy(r["point"]) == mode])
             style = "--" if any(np.array_equal(t, d) for d in drawn) else "-"
             drawn.append(t)
             ax.step(t, np.arange(1, t.size + 1) / max(1, t.size), where="post", ls=style, lw=1.6,
                     color=f"C{i}", label=f"{mode} (present + absent)")  # fmt: skip
         for i, mode in enumerate(modes):
-            t = np.sort([r["time_units"] for r in rows if r["point"] == f"{mode}/absent"])
+            t = np.sort([r["time_units"] for r in rows if r["point"] == h3_point(mode, False)])
             ax.step(t, np.arange(1, t.size + 1) / max(1, t.size), where="post", ls=":", lw=1.0,
                     color=f"C{i}", label=f"{mode}, absent targets")  # fmt: skip
         ax.axvline(75, color="grey", lw=0.8, ls=":")
@@ -346,7 +353,7 @@ def markdown_table(summary: dict[str, Any]) -> str:
                 "present: accuracy (ended absent)",
                 "absent: accuracy, mean time (claimed a cell)"]  # fmt: skip
         for mode, pool in summary["pooled"].items():
-            pres, absn = points[f"{mode}/present"], points[f"{mode}/absent"]
+            pres, absn = points[h3_point(mode, True)], points[h3_point(mode, False)]
             rows.append([
                 mode,
                 _ci(pool["done_within_75"]["share"], pool["done_within_75"]["ci95"]),
