@@ -32,6 +32,17 @@ def _time(rows: list[dict]) -> float:
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(
+    reason="measured false at the paper's 5000 trials (seeds 0-4999, the sensing model with the "
+    "target's visibility, docs/figures/runs/h1-combined-5000.json): accuracy 0.978 [0.974, "
+    "0.982] with full knowledge against 0.984 [0.980, 0.987] with none, -0.0054 [-0.0105, "
+    "-0.0003] paired by seed (97 trials only none got right, 70 only full), while the time "
+    "falls 24.6 -> 16.1 units (-8.5 [-9.0, -8.0]); the extra failures are early claims away "
+    "from any sibling (29 against 10), where knowing every sibling's room leaves the SP no "
+    "sibling to explain a colour hit by (docs/EXPERIMENTS.md, H1). 24 trials a point cannot "
+    "see a difference this size, so this test may pass",
+    strict=False,
+)
 def test_h1_more_knowledge_gives_at_least_the_accuracy_in_less_time():
     rows = _points("h1-combined", 24, ("0.0", "1.0"))
     none, full = rows["0.0"], rows["1.0"]
