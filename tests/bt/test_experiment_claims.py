@@ -71,12 +71,13 @@ def test_merging_bayesian_is_at_least_as_good_as_each_baseline_at_five_cells():
 @pytest.mark.xfail(
     reason="measured false: 24 trials a point (seeds 1000-1023, the paper's asking rule, the "
     "sensing model with resemblance) took 21.6 units at threshold 0.0, 14.5 at 0.9 and 13.1 at "
-    "1.0 (never asking is fastest); at the paper's 5000 trials (seeds 0-4999, "
-    "docs/figures/runs/h2-human-5000.json) 21.2 [20.8, 21.6], 17.2 [16.9, 17.6] and 17.4 "
-    "[17.1, 17.8]: asking at every chance costs 3.95 units [3.75, 4.15] over 0.9 (paired by "
-    "seed), never asking 0.21 [-0.13, 0.55], not a cost at 95%: with the sharper sensor answers "
-    "save little against a question's 2 units (docs/EXPERIMENTS.md, H2 and its regimes); with "
-    "the 320x240 camera's model the claim held at 5000 trials (40.2, 31.2, 34.1)",
+    "1.0 (never asking is fastest); at the paper's 5000 trials on the model with the target's "
+    "visibility (seeds 0-4999, docs/figures/runs/h2-human-5000.json) 22.6 [22.1, 23.1], 18.5 "
+    "[18.1, 18.9] and 18.6 [18.2, 19.0]: asking at every chance costs 4.09 units [3.85, 4.33] "
+    "over 0.9 (paired by seed), never asking 0.13 [-0.26, 0.52], not a cost at 95% (878e34b: "
+    "3.95 and 0.21 [-0.13, 0.55]): answers save little against a question's 2 units "
+    "(docs/EXPERIMENTS.md, H2 and its regimes); with the 320x240 camera's model the claim held "
+    "at 5000 trials (40.2, 31.2, 34.1)",
     strict=False,
 )
 def test_h2_both_extremes_of_the_threshold_cost_time():
