@@ -185,8 +185,8 @@ def replay_looks(
         for _look, group in by_look:
             looks = list(group)
             x, y, yaw = (float(v) for v in looks[0]["pose"])
-            pitch = looks[0].get("camera_pitch_deg") if attitude else None
-            wfc = rig.place_pose(x, y, yaw, None if pitch in (None, "") else float(pitch))
+            pitch = looks[0].get("camera_pitch_deg") if attitude else None  # None on the grid
+            wfc = rig.place_pose(x, y, yaw, pitch)
             scene = rig.capture(target.name)
             region = int(scene.region_of_cells(np.array([obj.cell], dtype=np.int64))[0])
             seen = {f"rig_camera_{k}": v for k, v in camera_attitude(wfc).items()}

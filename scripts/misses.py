@@ -142,14 +142,14 @@ def main(argv: list[str] | None = None) -> int:
     failed = [r for r in rows if str(r["point"]) in wanted and not r["success"]]
     n = 1 + max((int(r["seed"]) for r in rows), default=-1)
     first = min((int(r["seed"]) for r in rows), default=0)
-    specs = {(s.point, *trial_key({"seed": s.seed, "target": s.target})): s
-             for s in EXPERIMENTS[args.experiment].specs(n - first, first)}  # fmt: skip
-    # a row names its drawn target; a spec its draw ("*"): pair on point and seed where so
-    by_seed = {(s.point, str(s.seed)): s for s in specs.values()}
+    defined = EXPERIMENTS[args.experiment].specs(n - first, first)
+    # a spec names its target, or its draw ("*") that the row names: pair on point and seed then
+    by_trial = {(s.point, str(s.seed), s.target): s for s in defined}
+    by_seed = {(s.point, str(s.seed)): s for s in defined}
     tasks = []
     for r in failed:
         key = (str(r["point"]), *trial_key(r))
-        spec = specs.get(key) or by_seed.get((str(r["point"]), str(r["seed"])))
+        spec = by_trial.get(key) or by_seed.get(key[:2])
         if spec is None:
             print(f"{path}: no trial {key} in {args.experiment}'s definition", file=sys.stderr)
             return 2

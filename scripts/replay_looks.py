@@ -12,8 +12,8 @@ rig's image is the mission's own but for the physics of getting there.
 
     python scripts/replay_looks.py benchmarks/results/look-fit/bullet-ours-seeds6-11.json \\
         --trials 30 --jobs 2 --out benchmarks/results/look-fit/replay-seeds6-11.json
-    python scripts/replay_looks.py benchmarks/results/look-fit/bullet-ours-seeds0-11.json \
-        --trials 12 --attitude --jobs 2 \
+    python scripts/replay_looks.py benchmarks/results/look-fit/bullet-ours-seeds0-11.json \\
+        --trials 12 --attitude --jobs 2 \\
         --out benchmarks/results/look-fit/replay-attitude-seeds0-11.json
 
 ``--trials`` and ``--seed`` must select the run's own trials (as ``look_fit.py`` was given
