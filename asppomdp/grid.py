@@ -85,6 +85,28 @@ def distance_field(passable: npt.NDArray[np.bool_], start: Cell) -> npt.NDArray[
     return dist
 
 
+#: Distance fields already computed, by the grid's content and the start: a scenario's
+#: validation and every world drawn from it ask for the same one (one per trial of an
+#: experiment, ~1.5 ms of Python each). Keyed by the grid's bytes, so a changed grid is a new
+#: entry, never a stale one; the arrays are read-only.
+_FIELDS: dict[tuple[bytes, tuple[int, ...], Cell], npt.NDArray[np.float64]] = {}
+_FIELDS_LIMIT = 64
+
+
+def shared_distance_field(passable: npt.NDArray[np.bool_], start: Cell) -> npt.NDArray[np.float64]:
+    """:func:`distance_field`, computed once per grid and start in a process (read-only)."""
+    grid = np.ascontiguousarray(passable, dtype=np.bool_)
+    key = (grid.tobytes(), grid.shape, (int(start[0]), int(start[1])))
+    field = _FIELDS.get(key)
+    if field is None:
+        if len(_FIELDS) >= _FIELDS_LIMIT:
+            _FIELDS.clear()
+        field = distance_field(grid, key[2])
+        field.flags.writeable = False
+        _FIELDS[key] = field
+    return field
+
+
 def astar(passable: npt.NDArray[np.bool_], start: Cell, goal: Cell) -> list[Cell] | None:
     """Shortest 8-connected path from ``start`` to ``goal`` inclusive, or ``None`` if none."""
     if not (passable[start] and passable[goal]):

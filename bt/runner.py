@@ -24,7 +24,7 @@ from bt.mission import Mission, MissionConfig, MissionHook, search_grid
 from bt.recorder import ViewRecorder
 from bt.streams import RandomStreams
 from bt.trace import TextSink, TraceWriter
-from bt.tree import build_tree
+from bt.tree import MissionTree, build_tree
 from pomdp.human import HumanRates
 from pomdp.sensing import SensingModel, load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
@@ -228,7 +228,7 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
     cfg = mission_config(scenario, opts)
     mission = Mission(world, backend, kb, sensing, cfg, streams, mission_hooks(cfg))
     py_trees.blackboard.Blackboard.clear()
-    tree = py_trees.trees.BehaviourTree(build_tree())
+    tree = MissionTree(build_tree())
     tree.setup(mission=mission)
     return MissionRun(scenario, world, mission, tree, opts, seed)
 

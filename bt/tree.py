@@ -16,12 +16,39 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+from collections.abc import Callable
 from typing import Any
 
 import py_trees
 
 from asppomdp.errors import AspPomdpError
 from bt import behaviours as b
+
+
+class MissionTree(py_trees.trees.BehaviourTree):
+    """py_trees' tree, ticked as py_trees ticks it, but without the walk over every node that
+    py_trees 2.x makes after each tick for its visitors when there are none (a mission ticks
+    about 80 times, the trace adds its visitor when it is written)."""
+
+    def tick(
+        self,
+        pre_tick_handler: Callable[[py_trees.trees.BehaviourTree], None] | None = None,
+        post_tick_handler: Callable[[py_trees.trees.BehaviourTree], None] | None = None,
+    ) -> None:
+        if self.visitors:
+            super().tick(pre_tick_handler, post_tick_handler)
+            return
+        if pre_tick_handler is not None:
+            pre_tick_handler(self)
+        for handler in self.pre_tick_handlers:
+            handler(self)
+        for _ in self.root.tick():
+            pass
+        for handler in self.post_tick_handlers:
+            handler(self)
+        if post_tick_handler is not None:
+            post_tick_handler(self)
+        self.count += 1
 
 
 def build_tree() -> py_trees.behaviour.Behaviour:

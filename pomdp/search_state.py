@@ -124,7 +124,7 @@ class SearchState:
         t = self.vs.action_time_of(robot_cell, k)
         if not np.isfinite(t) or gain <= 1e-9:
             return 50.0
-        return float(np.clip(t / gain, 1.0, 50.0))
+        return float(min(max(t / gain, 1.0), 50.0))
 
     def observe(self, k: int, obs: VSObservation) -> None:
         """Update p(¬E), the belief and the evidence with action ``k``'s observation."""

@@ -170,9 +170,12 @@ def bins_at(edges: Sequence[float], distance_m: npt.ArrayLike) -> npt.NDArray[np
     NaN falls in the first): the one rule for every binned rate, fitted or read."""
     edges = tuple(edges)
     d = np.asarray(distance_m, dtype=np.float64)
-    i = np.searchsorted(_edges(edges), d, side="right") - 1  # NaN sorts last: the top bin
-    n = len(edges) - 1
-    return np.where(np.isnan(d), 0, np.clip(i, 0, n - 1))
+    flat = d.ravel()
+    i = np.searchsorted(_edges(edges), flat, side="right") - 1  # NaN sorts last: the top bin
+    # clipped in place (np.clip's checks cost more than the search on a view's few cells)
+    np.minimum(np.maximum(i, 0, out=i), len(edges) - 2, out=i)
+    i[np.isnan(flat)] = 0
+    return i.reshape(d.shape)
 
 
 def bin_at(edges: Sequence[float], x: float) -> int:

@@ -48,9 +48,14 @@ class VSAction:
     target_state: int
 
 
+def _clamp(i: IntArray, top: int) -> IntArray:
+    """``i`` clipped to ``0..top`` (np.clip's checks cost more than the work on a view)."""
+    return np.minimum(np.maximum(i, 0), top)
+
+
 def binary_entropy(p: npt.ArrayLike) -> FloatArray:
     """h(p) = -p ln p - (1-p) ln(1-p) in nats, with 0 ln 0 = 0; range [0, ln 2]."""
-    q = np.clip(np.asarray(p, dtype=np.float64), 0.0, 1.0)
+    q = np.minimum(np.maximum(np.asarray(p, dtype=np.float64), 0.0), 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         a = np.where(q > 0.0, -q * np.log(q), 0.0)
         b = np.where(q < 1.0, -(1.0 - q) * np.log1p(-q), 0.0)
@@ -297,15 +302,16 @@ class ActionSet:
         rows, cols = regions
         lo, hi = self.indptr[k], self.indptr[k + 1]
         bearing, dist = self.bearing_rad[lo:hi], self.distance_m[lo:hi]
-        fov = 2.0 * self.half_fov_rad
-        col = np.clip(((fov / 2 - bearing) / fov * cols).astype(np.int64), 0, cols - 1)
-        row = rows - 1 - np.clip((dist / self.range_m * rows).astype(np.int64), 0, rows - 1)
         if camera is not None:
             u, v = camera.pixel_of(dist * np.cos(bearing), dist * np.sin(bearing))
             u = np.nan_to_num(u, nan=camera.width_px / 2)
             v = np.nan_to_num(v, nan=camera.height_px - 1)
-            col = np.clip((u * cols / camera.width_px).astype(np.int64), 0, cols - 1)
-            row = np.clip((v * rows / camera.height_px).astype(np.int64), 0, rows - 1)
+            col = _clamp((u * cols / camera.width_px).astype(np.int64), cols - 1)
+            row = _clamp((v * rows / camera.height_px).astype(np.int64), rows - 1)
+        else:
+            fov = 2.0 * self.half_fov_rad
+            col = _clamp(((fov / 2 - bearing) / fov * cols).astype(np.int64), cols - 1)
+            row = rows - 1 - _clamp((dist / self.range_m * rows).astype(np.int64), rows - 1)
         out = np.full(self.grid.n_states, -1, dtype=np.int64)
         out[self.cols[lo:hi]] = row * cols + col
         return out

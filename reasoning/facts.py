@@ -39,14 +39,26 @@ def is_constant(name: object) -> bool:
     )
 
 
+#: checked names -> their constants: a KB names the same rooms, objects and classes at every
+#: build and tell, and building a symbol is a call into the library (bounded: emptied when full)
+_CONSTANTS: dict[str, clingo.Symbol] = {}
+_CONSTANTS_LIMIT = 1 << 16
+
+
 def constant(name: object, what: str = "name") -> clingo.Symbol:
     """The constant ``name`` as a clingo symbol; :class:`KBError` if it is not an ASP constant."""
+    sym = _CONSTANTS.get(name) if isinstance(name, str) else None
+    if sym is not None:
+        return sym
     if not is_constant(name):
         raise KBError(
             f"{what} {name!r} is not an ASP constant (expected [a-z][A-Za-z0-9_]*, not 'not')"
         )
     assert isinstance(name, str)
-    return clingo.Function(name)
+    if len(_CONSTANTS) >= _CONSTANTS_LIMIT:
+        _CONSTANTS.clear()
+    sym = _CONSTANTS[name] = clingo.Function(name)
+    return sym
 
 
 #: checked told atoms -> taken apart: a KB checks the same atoms at every tell and read, and
@@ -113,7 +125,7 @@ class Fluent:
 
     @property
     def symbol(self) -> clingo.Symbol:
-        fluent = clingo.Function(self.name, [clingo.Function(a) for a in self.args])
+        fluent = clingo.Function(self.name, [constant(a) for a in self.args])
         return _holds(fluent, self.step, self.negated)
 
 

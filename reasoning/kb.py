@@ -47,7 +47,7 @@ import clingo
 
 from asppomdp.errors import KBError
 from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
-from reasoning.facts import Fluent, check_atom, holds_in, parse_atom
+from reasoning.facts import Fluent, check_atom, constant, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, KBJournal, utc_now
 from reasoning.kbprogram import Carried, KBProgram, Statics, StepAtom
@@ -392,7 +392,7 @@ class KnowledgeBase:
         ext = self._externals.get(atom)
         if ext is None:
             fl = check_atom(atom)
-            args = [clingo.Function(a) for a in fl.args]
+            args = [constant(a) for a in fl.args]
             name = TOLD[(fl.name, fl.negated)].external
             ext = self._externals[atom] = clingo.Function(name, [*args, clingo.Number(fl.step)])
         return ext

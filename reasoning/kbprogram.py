@@ -107,7 +107,6 @@ class Statics:
         return frozenset(self.classes)
 
     def parts(self) -> list[Part]:
-        F = clingo.Function
         rows: dict[str, Iterable[tuple[str, ...]]] = {
             "room": ((r,) for r in self.rooms),
             "class": ((c,) for c in self.classes),
@@ -115,7 +114,7 @@ class Statics:
             "subclass": self.subclasses,
         }
         assert rows.keys() == STATIC_PARTS.keys()
-        return [(part, [F(a) for a in row]) for part, rs in rows.items() for row in rs]
+        return [(part, [constant(a) for a in row]) for part, rs in rows.items() for row in rs]
 
 
 #: One atom a window carries from the step before it: (predicate, fluent), the predicate one
@@ -139,7 +138,7 @@ def _by_kinds(
     for n, args in names:
         fluent = made.get((n, args))
         if fluent is None:
-            fluent = made.put((n, args), F(n, [F(a) for a in args]))
+            fluent = made.put((n, args), F(n, [constant(a) for a in args]))
         for pos in (True, False):
             out.setdefault((n, pos), []).append(((n, args, pos), fluent))
     return out

@@ -21,7 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from asppomdp.errors import ScenarioError
-from asppomdp.grid import Cell, distance_field
+from asppomdp.grid import Cell, shared_distance_field
 from robot.floorplan import FloorPlan
 from robot.scenario import MAX_OBJECTS_PER_CELL, Scenario, generated_name
 from robot.world import PlacedObject, Target, World
@@ -173,7 +173,7 @@ def _random_start(
     plan: FloorPlan, start: Cell, load: Counter[Cell], rng: np.random.Generator
 ) -> Cell:
     """A free cell reachable from ``start`` (open doors only), drawn uniformly."""
-    reach = distance_field(plan.passable, start)
+    reach = shared_distance_field(plan.passable, start)
     free = reach < float("inf")
     free &= ~plan.door_mask
     for cell in load:

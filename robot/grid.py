@@ -302,7 +302,7 @@ class GridScene:
         sibs = self._siblings[target_class][region]
         p = self._b.sensing.rate(operator, state, d, th, sibs, target_name, self.target_visible)
         detected = bool(self._b.rng.random() < p)
-        score = float(np.clip(p if detected else 1.0 - p, 0.0, 1.0))
+        score = min(max(p if detected else 1.0 - p, 0.0), 1.0)
         self._answers[key] = OperatorResult(detected, score)
         return self._answers[key]
 

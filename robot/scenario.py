@@ -19,7 +19,7 @@ import tomllib
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from asppomdp.errors import FloorPlanError, ScenarioError, dotted_key
-from asppomdp.grid import Cell, distance_field
+from asppomdp.grid import Cell, shared_distance_field
 from asppomdp.settings import ANSWER_DEFAULTS, DEFAULTS, SearchSettings
 from reasoning.hierarchy import ClassHierarchy, HierarchyError
 from robot.expectations import Expectation, ExpectTable, check_expectations
@@ -319,7 +319,7 @@ def _check_robot(f: _ScenarioFile, source: str, plan: FloorPlan) -> Cell:
     all_open = plan.passable.copy()
     for d in plan.doors:
         all_open[d.cell] = True
-    reach = distance_field(all_open, start)
+    reach = shared_distance_field(all_open, start)
     for room in plan.rooms:
         if not any(reach[c] < float("inf") for c in plan.cells_of(room)):
             raise _err(source, "map.rooms", f"room {room!r} cannot be reached from robot.start")
