@@ -223,6 +223,27 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     return parse_scenario(raw, src, base_dir=path.parent)
 
 
+#: Scenarios already loaded in this process, by path and the file's bytes (a changed file is a
+#: new entry, never a stale one): an experiment's worker loads the same file for every trial.
+_LOADED: dict[tuple[str, bytes], Scenario] = {}
+
+
+def load_scenario_shared(name_or_path: str | Path) -> Scenario:
+    """:func:`load_scenario`, validated once per file content in a process (a
+    :class:`Scenario` is frozen, so trials can share it)."""
+    path = resolve_scenario_path(name_or_path)
+    try:
+        key = (str(path.resolve()), path.read_bytes())
+    except OSError:
+        return load_scenario(path)  # the error as load_scenario words it
+    scenario = _LOADED.get(key)
+    if scenario is None:
+        if len(_LOADED) >= 8:
+            _LOADED.clear()
+        scenario = _LOADED[key] = load_scenario(path)
+    return scenario
+
+
 def parse_scenario(raw: Mapping[str, Any], source: str, base_dir: Path | None = None) -> Scenario:
     """Validate a scenario already parsed from TOML; ``source`` names it in errors."""
     try:

@@ -68,9 +68,9 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
         row.update(_asp_only(spec))
         return row
     from bt.runner import build_run, run_mission
-    from robot.scenario import load_scenario
+    from robot.scenario import load_scenario_shared
 
-    run = build_run(load_scenario(spec.scenario), run_options(spec))
+    run = build_run(load_scenario_shared(spec.scenario), run_options(spec))
     doc = run_mission(run)
     true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
     row.update({k: doc.get(k) for k in ROW_KEYS if k in doc})
@@ -94,9 +94,9 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
     from bt.knowledge import world_prior
     from bt.runner import RandomStreams
     from robot.generator import build_world
-    from robot.scenario import load_scenario
+    from robot.scenario import load_scenario_shared
 
-    scenario = load_scenario(spec.scenario)
+    scenario = load_scenario_shared(spec.scenario)
     # the world a mission of this seed would search (the same stream and draws)
     world = build_world(
         scenario,

@@ -7,6 +7,7 @@ import py_trees
 from py_trees.common import Status
 
 from bt.runner import RunOptions, build_run, run_mission
+from bt.tree import MissionTree
 from robot.scenario import load_scenario
 
 S, F, R, INV = Status.SUCCESS, Status.FAILURE, Status.RUNNING, Status.INVALID
@@ -182,3 +183,32 @@ def test_a_new_mission_starts_a_fresh_blackboard():
     assert len(Blackboard.clients) == clients  # the first tree's are gone, not added to
     run_mission(second)
     assert second.mission.outcome == first.mission.outcome
+
+
+def _ticked(own_tree: bool) -> tuple[list[dict[str, Status]], list[int], int]:
+    """Statuses after each of 40 ticks of the apartment's mission, the tick counts its post-tick
+    handler saw, and the tree's count: ticked by the mission's tree (a visitor added at tick 20)
+    or by py_trees' own tree over the same nodes."""
+    run, root = _mission()
+    tree = run.tree if own_tree else py_trees.trees.BehaviourTree(root)
+    seen: list[int] = []
+    tree.add_post_tick_handler(lambda t: seen.append(t.count))
+    snapshot = py_trees.visitors.SnapshotVisitor()
+    statuses = []
+    for tick in range(40):
+        if own_tree and tick == 20:
+            tree.visitors.append(snapshot)  # from here on, py_trees' own tick
+        tree.tick()
+        statuses.append(_statuses(root))
+        assert not (own_tree and tick >= 20) or snapshot.visited  # the visitor saw the tick
+    return statuses, seen, tree.count
+
+
+def test_the_mission_tree_ticks_as_py_trees_does_with_and_without_visitors():
+    """MissionTree skips py_trees' after-tick walk only when no visitor is added: every node
+    has the status py_trees' own tree gives it at every tick, handlers run, ticks count."""
+    assert isinstance(_mission()[0].tree, MissionTree)
+    mine, theirs = _ticked(own_tree=True), _ticked(own_tree=False)
+    assert mine[0] == theirs[0]
+    assert mine[1] == theirs[1] == list(range(40))
+    assert mine[2] == theirs[2] == 40

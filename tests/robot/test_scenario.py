@@ -9,7 +9,7 @@ import pytest
 import tomllib
 
 from asppomdp.errors import ScenarioError
-from robot.scenario import load_scenario, parse_scenario
+from robot.scenario import load_scenario, load_scenario_shared, parse_scenario
 from tests.conftest import SCENARIOS
 
 BUNDLED = sorted(p.stem for p in SCENARIOS.glob("*.toml"))
@@ -235,3 +235,18 @@ def test_validate_and_run_agree_on_a_name_that_is_two_things(tmp_path: Path, cap
         err = capsys.readouterr().err
         assert str(bad) in err and "generate" in err and "printer1" in err
     assert not (tmp_path / "run").exists()
+
+
+def test_a_shared_scenario_is_loaded_again_when_its_file_changes(tmp_path: Path):
+    path = tmp_path / "office.toml"
+    text = (SCENARIOS / "office.toml").read_text(encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
+    first = load_scenario_shared(path)
+    assert load_scenario_shared(path) is first  # same bytes: validated once
+    assert first == load_scenario(path)
+    path.write_text(text.replace("time_limit = 100", "time_limit = 60"), encoding="utf-8")
+    changed = load_scenario_shared(path)
+    assert changed.time_limit_units == 60 and first.time_limit_units == 100
+    path.write_text(text.replace("[map]", "[map]\nbogus = 1"), encoding="utf-8")
+    with pytest.raises(ScenarioError, match=r"map\.bogus"):
+        load_scenario_shared(path)
