@@ -151,6 +151,7 @@ class ActionSet:
     ) -> None:
         self.grid = grid
         self.epsilon = vs.false_positive
+        self._regions_memo: dict[tuple[int, tuple[int, int], CameraModel | None], IntArray] = {}
         s = grid.cell_size_m
         range_cells = camera.range_m / s
         offs, crossed, odist, oang = _ray_offsets(range_cells)
@@ -299,6 +300,20 @@ class ActionSet:
         distance (the bottom row nearest). Cells of Λ(a_k) that project off the image keep the
         nearest region: Λ(a_k) is what the sensing model calls in view.
         """
+        lo, hi = self.indptr[k], self.indptr[k + 1]
+        out = np.full(self.grid.n_states, -1, dtype=np.int64)
+        out[self.cols[lo:hi]] = self._view_regions(k, regions, camera)
+        return out
+
+    def _view_regions(
+        self, k: int, regions: tuple[int, int], camera: CameraModel | None
+    ) -> IntArray:
+        """:meth:`region_of_states` of Λ(a_k)'s states, in their order; computed once per
+        action (an action set serves every mission on its grid), read-only."""
+        key = (k, regions, camera)
+        hit = self._regions_memo.get(key)
+        if hit is not None:
+            return hit
         rows, cols = regions
         lo, hi = self.indptr[k], self.indptr[k + 1]
         bearing, dist = self.bearing_rad[lo:hi], self.distance_m[lo:hi]
@@ -312,9 +327,10 @@ class ActionSet:
             fov = 2.0 * self.half_fov_rad
             col = _clamp(((fov / 2 - bearing) / fov * cols).astype(np.int64), cols - 1)
             row = rows - 1 - _clamp((dist / self.range_m * rows).astype(np.int64), rows - 1)
-        out = np.full(self.grid.n_states, -1, dtype=np.int64)
-        out[self.cols[lo:hi]] = row * cols + col
-        return out
+        found = np.asarray(row * cols + col, dtype=np.int64)
+        found.flags.writeable = False
+        self._regions_memo[key] = found
+        return found
 
 
 _CACHE: OrderedDict[tuple[object, ...], ActionSet] = OrderedDict()

@@ -300,7 +300,10 @@ class GridScene:
             return self._answers[key]
         state, d, th = self.region_states(target_class)[region]
         sibs = self._siblings[target_class][region]
-        p = self._b.sensing.rate(operator, state, d, th, sibs, target_name, self.target_visible)
+        # what the view shows of the target moves the rate on the target's region only (an
+        # occlusion test of the whole world: not made for views where the target is not seen)
+        visible = self.target_visible if state == "target" else None
+        p = self._b.sensing.rate(operator, state, d, th, sibs, target_name, visible)
         detected = bool(self._b.rng.random() < p)
         score = min(max(p if detected else 1.0 - p, 0.0), 1.0)
         self._answers[key] = OperatorResult(detected, score)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -86,6 +87,28 @@ def test_regions_partition_the_view():
     reg = acts.region_of_states(40, (3, 3))
     assert np.array_equal(reg >= 0, acts.view_mask(40))
     assert reg.max() < 9
+
+
+def test_regions_of_an_action_are_the_same_each_time_it_is_asked():
+    """An action's regions are projected once: later calls give equal, independent arrays
+    (a caller writing into one changes no other), for each camera and region grid."""
+    g = office()
+    acts, fresh = _actions(g), _actions(g)
+    for k in (3, 40, 41):
+        for regions, camera in (((3, 3), None), ((2, 4), SENSING.camera), ((3, 3), SENSING.camera)):
+            first = acts.region_of_states(k, regions, camera)
+            first[:] = 7
+            again = acts.region_of_states(k, regions, camera)
+            np.testing.assert_array_equal(again, fresh.region_of_states(k, regions, camera))
+            assert again.max() < regions[0] * regions[1]
+    # a different camera is a different projection, not the remembered one
+    tilted = dataclasses.replace(SENSING.camera, pitch_deg=SENSING.camera.pitch_deg + 20.0)
+    k = next(k for k in range(acts.n_actions) if not np.array_equal(
+        fresh.region_of_states(k, (3, 3), tilted), acts.region_of_states(k, (3, 3), SENSING.camera)
+    ))  # fmt: skip
+    np.testing.assert_array_equal(
+        acts.region_of_states(k, (3, 3), tilted), _actions(g).region_of_states(k, (3, 3), tilted)
+    )
 
 
 def test_viewed_sets_match_a_brute_force_ray_trace():
