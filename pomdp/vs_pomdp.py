@@ -148,7 +148,10 @@ class VSPomdp:
         """``info_gain(belief)[k]`` alone: one row of each matrix (the same sums, in the same
         order), not every action's."""
         a = self.actions
-        return float(self._gain(belief, a.delta_p[k : k + 1], a.delta_h[k : k + 1])[0])
+        total = float(belief.sum())
+        p_d = self.epsilon * total + np.array([_row_dot(a.delta_p, k, belief)])
+        cond = self._h_eps * total + _row_dot(a.delta_h, k, belief)
+        return float(np.maximum(binary_entropy(p_d) - cond, 0.0)[0])
 
     def _gain(
         self, belief: FloatArray, delta_p: sparse.csr_matrix, delta_h: sparse.csr_matrix
@@ -187,3 +190,14 @@ class VSPomdp:
     def reward(belief_before: FloatArray, belief_after: FloatArray) -> float:
         """The paper's reward: entropy reduction (nats; may be negative)."""
         return entropy(belief_before) - entropy(belief_after)
+
+
+def _row_dot(m: sparse.csr_matrix, k: int, x: FloatArray) -> float:
+    """Row ``k`` of ``m`` times ``x``, summed in the row's order from 0 as SciPy's CSR product
+    sums it (so the value is that of ``(m @ x)[k]`` to the bit), without slicing ``m``: a
+    slice of a sparse matrix costs ~50 us, the row's few dozen products ~2."""
+    lo, hi = int(m.indptr[k]), int(m.indptr[k + 1])
+    total = 0.0
+    for v, j in zip(m.data[lo:hi].tolist(), m.indices[lo:hi].tolist()):
+        total += v * float(x[j])
+    return total
