@@ -168,12 +168,15 @@ class VSSensing:
 def bins_at(edges: Sequence[float], distance_m: npt.ArrayLike) -> npt.NDArray[np.int64]:
     """Bin index of each distance for bin ``edges`` (outermost bins extend to 0 and infinity;
     NaN falls in the first): the one rule for every binned rate, fitted or read."""
-    edges = tuple(edges)
-    d = np.asarray(distance_m, dtype=np.float64)
+    return _bins(_edges(tuple(edges)), np.asarray(distance_m, dtype=np.float64))
+
+
+def _bins(edges: npt.NDArray[np.float64], d: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
+    """:func:`bins_at` with the edges as an array."""
     flat = d.ravel()
-    i = np.searchsorted(_edges(edges), flat, side="right") - 1  # NaN sorts last: the top bin
+    i = np.searchsorted(edges, flat, side="right") - 1  # NaN sorts last: the top bin
     # clipped in place (np.clip's checks cost more than the search on a view's few cells)
-    np.minimum(np.maximum(i, 0, out=i), len(edges) - 2, out=i)
+    np.minimum(np.maximum(i, 0, out=i), edges.size - 2, out=i)
     i[np.isnan(flat)] = 0
     return i.reshape(d.shape)
 
@@ -226,8 +229,15 @@ class RateTable:
     ) -> npt.NDArray[np.float64]:
         """Rates of every state (rows, in :data:`REGION_STATES` order) at each place."""
         d = np.asarray(distance_m, dtype=np.float64)
-        b = np.broadcast_to(np.abs(np.asarray(bearing_deg, dtype=np.float64)), d.shape)
-        return self._table[:, bins_at(self.bearing_edges_deg, b), bins_at(self.edges_m, d)]
+        b = np.abs(np.asarray(bearing_deg, dtype=np.float64))
+        if b.shape != d.shape:
+            b = np.broadcast_to(b, d.shape)
+        bearing_edges, edges = self._edge_arrays
+        return self._table[:, _bins(bearing_edges, b), _bins(edges, d)]
+
+    @cached_property
+    def _edge_arrays(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        return _edges(self.bearing_edges_deg), _edges(self.edges_m)
 
     def rate(
         self, state: str, distance_m: npt.ArrayLike, bearing_deg: npt.ArrayLike = 0.0
