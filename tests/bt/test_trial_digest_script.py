@@ -1,0 +1,37 @@
+"""scripts/trial_digest.py: the same trials give the same digest, whatever they took."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+
+from tests.conftest import REPO
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location(
+        "trial_digest", REPO / "scripts" / "trial_digest.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_same_trials_give_the_same_digest_without_their_timings(tmp_path, capsys):
+    m = _script()
+    args = ["--seeds", "1", "--experiments", "merging,h1-asp"]
+    assert m.main([*args, "--out", str(tmp_path / "a.jsonl")]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert m.main([*args, "--out", str(tmp_path / "b.jsonl"), "--jobs", "2"]) == 0
+    second = json.loads(capsys.readouterr().out)
+    assert first == second and first["trials"] == 4 + 11
+    rows = [json.loads(line) for line in (tmp_path / "a.jsonl").read_text().splitlines()]
+    assert [r["experiment"] for r in rows] == ["merging"] * 4 + ["h1-asp"] * 11
+    assert not any(k in r for r in rows for k in ("wall_s", "planning_s_per_decision"))
+    assert rows[0]["outcome"] in ("found", "absent", "timeout")
+
+
+def test_an_unknown_experiment_is_refused_with_status_2(capsys):
+    assert _script().main(["--experiments", "merging,nope"]) == 2
+    assert "unknown experiment 'nope'" in capsys.readouterr().err
