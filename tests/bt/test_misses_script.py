@@ -2,20 +2,9 @@
 
 from __future__ import annotations
 
-import importlib.util
-
 from robot.world import PlacedObject, Target, World
-from tests.conftest import REPO
+from tests.conftest import load_script
 from tests.robot.bullet_worlds import HIERARCHY, small_plan
-
-
-def _script():
-    spec = importlib.util.spec_from_file_location("misses", REPO / "scripts" / "misses.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
 
 OBJECTS = (
     PlacedObject("printer1", "printer", (4, 3), "lab"),
@@ -37,7 +26,7 @@ def _world(present: bool = True) -> World:
 
 
 def test_each_end_is_named_by_where_the_claim_falls():
-    m = _script()
+    m = load_script("misses")
     world = _world()
     assert m.kind_of(world, "timeout", (4, 3)) == "timeout"  # the best cell at the limit
     assert m.kind_of(world, "absent", None) == "ended absent"
@@ -50,7 +39,7 @@ def test_each_end_is_named_by_where_the_claim_falls():
 
 
 def test_the_summary_counts_kinds_and_times_only_the_claims():
-    m = _script()
+    m = load_script("misses")
     rows = [
         {"point": "1.0", "kind": "timeout", "time_units": 100.5, "error_cells": 0,
          "away_from_home": False},
@@ -68,5 +57,5 @@ def test_the_summary_counts_kinds_and_times_only_the_claims():
 
 
 def test_a_missing_trials_file_is_a_usage_error(tmp_path, capsys):
-    assert _script().main([str(tmp_path / "none.csv"), "h1-combined"]) == 2
+    assert load_script("misses").main([str(tmp_path / "none.csv"), "h1-combined"]) == 2
     assert "none.csv: no such file" in capsys.readouterr().err

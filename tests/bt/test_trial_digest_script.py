@@ -2,24 +2,13 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 
-from tests.conftest import REPO
-
-
-def _script():
-    spec = importlib.util.spec_from_file_location(
-        "trial_digest", REPO / "scripts" / "trial_digest.py"
-    )
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from tests.conftest import load_script
 
 
 def test_the_same_trials_give_the_same_digest_without_their_timings(tmp_path, capsys):
-    m = _script()
+    m = load_script("trial_digest")
     args = ["--seeds", "1", "--experiments", "merging,h1-asp"]
     assert m.main([*args, "--out", str(tmp_path / "a.jsonl")]) == 0
     first = json.loads(capsys.readouterr().out)
@@ -33,5 +22,5 @@ def test_the_same_trials_give_the_same_digest_without_their_timings(tmp_path, ca
 
 
 def test_an_unknown_experiment_is_refused_with_status_2(capsys):
-    assert _script().main(["--experiments", "merging,nope"]) == 2
+    assert load_script("trial_digest").main(["--experiments", "merging,nope"]) == 2
     assert "unknown experiment 'nope'" in capsys.readouterr().err

@@ -4,22 +4,11 @@ target by rendered pixels and by the share seen (bt.calibrate.add_visibility).""
 from __future__ import annotations
 
 import gzip
-import importlib.util
 import json
 
-from tests.conftest import REPO
+from tests.conftest import REPO, load_script
 
 RECORDS = REPO / "benchmarks" / "results" / "calibration" / "sensing_default.records.jsonl.gz"
-
-
-def _script():
-    spec = importlib.util.spec_from_file_location(
-        "visibility_rates", REPO / "scripts" / "visibility_rates.py"
-    )
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_hidden_targets_are_matched_less_than_whole_ones(tmp_path, capsys):
@@ -30,7 +19,7 @@ def test_hidden_targets_are_matched_less_than_whole_ones(tmp_path, capsys):
     records = tmp_path / "part.records.jsonl"
     records.write_text("".join(lines), encoding="utf-8")
     out = tmp_path / "rates.json"
-    assert _script().main([str(records), "--out", str(out)]) == 0
+    assert load_script("visibility_rates").main([str(records), "--out", str(out)]) == 0
     doc = json.loads(out.read_text())
     bins = {tuple(b["share"]): b for b in doc["by_share"]["bins"]}
     hidden = [b for (lo, hi), b in bins.items() if hi <= 0.5]
@@ -42,4 +31,7 @@ def test_hidden_targets_are_matched_less_than_whole_ones(tmp_path, capsys):
     assert hidden_rate < 0.2 < 0.7 < whole["features"]["rate"]
     assert doc["by_share"]["pixels_correlation"] > 0.3
     assert set(doc["by_pixels"]) and "views of the target" in capsys.readouterr().out
-    assert _script().main([str(tmp_path / "missing.jsonl"), "--out", str(out)]) == 2
+    assert (
+        load_script("visibility_rates").main([str(tmp_path / "missing.jsonl"), "--out", str(out)])
+        == 2
+    )
