@@ -48,7 +48,7 @@ class LookRecorder:
         k, op = self.instance[0]
         target = mission.target
         world = mission.world
-        sibs = [o for o in world.objects if o.cls == target.cls and o.name != target.name]
+        sibs = world.siblings(target.name, target.cls)
         if not sibs:
             return
         cells = np.array([o.cell for o in sibs], dtype=np.int64)

@@ -148,18 +148,23 @@ class VSPomdp:
         """``info_gain(belief)[k]`` alone: one row of each matrix (the same sums, in the same
         order), not every action's."""
         a = self.actions
-        total = float(belief.sum())
-        p_d = self.epsilon * total + np.array([_row_dot(a.delta_p, k, belief)])
-        cond = self._h_eps * total + _row_dot(a.delta_h, k, belief)
-        return float(np.maximum(binary_entropy(p_d) - cond, 0.0)[0])
+        p_row = np.array([_row_dot(a.delta_p, k, belief)])
+        return float(self._gain_of(belief, p_row, _row_dot(a.delta_h, k, belief))[0])
 
     def _gain(
         self, belief: FloatArray, delta_p: sparse.csr_matrix, delta_h: sparse.csr_matrix
     ) -> FloatArray:
         """I(a) over the actions of the rows of ``delta_p`` and ``delta_h``."""
+        return self._gain_of(belief, delta_p @ belief, delta_h @ belief)
+
+    def _gain_of(
+        self, belief: FloatArray, p_rows: FloatArray, h_rows: FloatArray | float
+    ) -> FloatArray:
+        """I(a) from the rows' products with ``belief`` (``delta_p @ belief``, ``delta_h @
+        belief``)."""
         total = float(belief.sum())
-        p_d = self.epsilon * total + delta_p @ belief
-        cond = self._h_eps * total + delta_h @ belief
+        p_d = self.epsilon * total + p_rows
+        cond = self._h_eps * total + h_rows
         return np.maximum(binary_entropy(p_d) - cond, 0.0)
 
     def action_time_of(self, robot_cell: Cell, k: int) -> float:
@@ -198,6 +203,6 @@ def _row_dot(m: sparse.csr_matrix, k: int, x: FloatArray) -> float:
     slice of a sparse matrix costs ~50 us, the row's few dozen products ~2."""
     lo, hi = int(m.indptr[k]), int(m.indptr[k + 1])
     total = 0.0
-    for v, j in zip(m.data[lo:hi].tolist(), m.indices[lo:hi].tolist()):
-        total += v * float(x[j])
+    for v, xj in zip(m.data[lo:hi].tolist(), x[m.indices[lo:hi]].tolist()):
+        total += v * xj
     return total

@@ -213,12 +213,24 @@ def resolve_scenario_path(name_or_path: str | Path) -> Path:
 def load_scenario(name_or_path: str | Path) -> Scenario:
     """Read, validate and freeze a scenario file (or a bundled scenario by name)."""
     path = resolve_scenario_path(name_or_path)
+    return _from_bytes(path, _read(path))
+
+
+def _read(path: Path) -> bytes:
+    try:
+        return path.read_bytes()
+    except OSError as exc:
+        raise ScenarioError(str(path), "file", f"cannot read: {exc}") from None
+
+
+def _from_bytes(path: Path, data: bytes) -> Scenario:
+    """The scenario file ``path`` holding ``data``, validated."""
     src = str(path)
     try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+        raw = tomllib.loads(data.decode("utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(src, "toml", f"not valid TOML: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError as exc:
         raise ScenarioError(src, "file", f"cannot read: {exc}") from None
     return parse_scenario(raw, src, base_dir=path.parent)
 
@@ -230,17 +242,15 @@ _LOADED: dict[tuple[str, bytes], Scenario] = {}
 
 def load_scenario_shared(name_or_path: str | Path) -> Scenario:
     """:func:`load_scenario`, validated once per file content in a process (a
-    :class:`Scenario` is frozen, so trials can share it)."""
+    :class:`Scenario` is frozen, so trials can share it); the file is read once a call."""
     path = resolve_scenario_path(name_or_path)
-    try:
-        key = (str(path.resolve()), path.read_bytes())
-    except OSError:
-        return load_scenario(path)  # the error as load_scenario words it
+    data = _read(path)
+    key = (str(path.resolve()), data)
     scenario = _LOADED.get(key)
     if scenario is None:
         if len(_LOADED) >= 8:
             _LOADED.clear()
-        scenario = _LOADED[key] = load_scenario(path)
+        scenario = _LOADED[key] = _from_bytes(path, data)
     return scenario
 
 

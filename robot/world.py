@@ -78,3 +78,7 @@ class World:
     @property
     def target(self) -> Target:
         return self.targets[0]
+
+    def siblings(self, name: str, cls: str) -> list[PlacedObject]:
+        """The objects of class ``cls`` other than ``name`` (a target's same-class siblings)."""
+        return [o for o in self.objects if o.cls == cls and o.name != name]

@@ -36,7 +36,7 @@ from typing import Any
 
 from bt.experiments import EXPERIMENTS
 from bt.experiments.report import read_trials, trial_key
-from bt.experiments.trials import TrialSpec, progress_lines, run_options, run_pool
+from bt.experiments.trials import TrialSpec, progress_lines, run_pool, run_spec
 from robot.world import World
 
 KINDS = (
@@ -57,7 +57,7 @@ def kind_of(world: World, outcome: str, claimed: tuple[int, int] | None) -> str:
     if not target.present:
         return "claimed a cell"
     obj = world.object(target.name)
-    siblings = [o for o in world.objects if o.cls == obj.cls and o.name != obj.name]
+    siblings = world.siblings(obj.name, obj.cls)
     if any(max(abs(o.cell[0] - claimed[0]), abs(o.cell[1] - claimed[1])) <= 1 for o in siblings):
         return "next to a sibling"
     if world.floorplan.room_of(claimed) == obj.room:
@@ -67,11 +67,7 @@ def kind_of(world: World, outcome: str, claimed: tuple[int, int] | None) -> str:
 
 def rebuild(spec: TrialSpec) -> dict[str, Any]:
     """Run ``spec`` again on the grid and say how it ended (a process pool's task)."""
-    from bt.runner import build_run, run_mission
-    from robot.scenario import load_scenario
-
-    run = build_run(load_scenario(spec.scenario), run_options(replace(spec, sim="grid")))
-    doc = run_mission(run)
+    run, doc = run_spec(replace(spec, sim="grid"))
     claimed = tuple(doc["claimed_cell"]) if doc["claimed_cell"] is not None else None
     return {
         "point": spec.point,
@@ -93,7 +89,7 @@ def away_from_home(world: World) -> bool | None:
     if not world.target.present:
         return None
     obj = world.object(world.target.name)
-    rooms = Counter(o.room for o in world.objects if o.cls == obj.cls and o.name != obj.name)
+    rooms = Counter(o.room for o in world.siblings(obj.name, obj.cls))
     if not rooms:
         return None
     return obj.room != rooms.most_common(1)[0][0]

@@ -20,7 +20,7 @@ from asppomdp.errors import AspPomdpError
 from asppomdp.settings import DEFAULTS
 
 if TYPE_CHECKING:
-    from bt.runner import RunOptions
+    from bt.runner import MissionRun, RunOptions
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -67,16 +67,22 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     if spec.mode == "asp":
         row.update(_asp_only(spec))
         return row
-    from bt.runner import build_run, run_mission
-    from robot.scenario import load_scenario_shared
-
-    run = build_run(load_scenario_shared(spec.scenario), run_options(spec))
-    doc = run_mission(run)
+    run, doc = run_spec(spec)
     true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
     row.update({k: doc.get(k) for k in ROW_KEYS if k in doc})
     row["true_room"] = true_room
     row["asp_rank"] = None
     return row
+
+
+def run_spec(spec: TrialSpec) -> tuple[MissionRun, dict[str, Any]]:
+    """Build and run the mission of ``spec`` (not the ASP-only mode): the run (its world, its
+    mission) and the outcome document."""
+    from bt.runner import build_run, run_mission
+    from robot.scenario import load_scenario_shared
+
+    run = build_run(load_scenario_shared(spec.scenario), run_options(spec))
+    return run, run_mission(run)
 
 
 def run_options(spec: TrialSpec) -> RunOptions:
