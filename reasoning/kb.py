@@ -50,7 +50,15 @@ from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
 from reasoning.facts import Fluent, check_atom, constant, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, KBJournal, utc_now
-from reasoning.kbprogram import Carried, KBProgram, Statics, StepAtom
+from reasoning.kbprogram import (
+    Carried,
+    KBProgram,
+    Names,
+    RollingProgram,
+    Statics,
+    StepAtom,
+    rolling_fits,
+)
 from reasoning.signature import (
     FLUENTS,
     HOLDS,
@@ -103,13 +111,18 @@ class KnowledgeBase:
         steps: int = 1,
         tellable: Iterable[str] = (),
         window: int | None = WINDOW,
+        rolling: bool = True,
     ) -> None:
         self._statics = Statics.build(rooms, objects, hierarchy)
-        self._program = KBProgram(self._statics, tuple(Path(p) for p in rule_files))
+        paths = tuple(Path(p) for p in rule_files)
+        # the program in use: a per-step one, or a rolling one (None after close(): _parked)
+        self._prog: KBProgram | None = KBProgram(self._statics, paths) if paths else None
+        self._parked: tuple[int, list[Carried], Names] | None = None
         if window is not None and window < 1:
             raise KBError(f"window {window!r} is not a positive number of steps")
         # user rules may look back further than one step: they get the whole history
-        self._window = None if self._program.rule_files else window
+        self._window = None if paths else window
+        self._rolling = rolling and self._window is not None and rolling_fits(self._statics)
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
         self._lost: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
@@ -132,7 +145,16 @@ class KnowledgeBase:
         fluents = [self._check(r.atom) for r in replay]
         horizon = max([steps, *(fl.step for fl in fluents)])
         externals = [self._external(r.atom) for r in replay]
-        self._program.build(horizon, self._split_tellable(names), externals)
+        tellable_names = self._split_tellable(names)
+        if self._rolling and not replay and horizon <= 1:
+            rolling_program = RollingProgram.checkout(self._statics, 0, tellable_names)
+            if horizon == 1:
+                rolling_program.roll(())
+            self._prog = rolling_program
+        else:
+            if self._prog is None:
+                self._prog = KBProgram(self._statics, paths)
+            self._prog.build(horizon, tellable_names, externals)
         for r in replay:
             fact = self._add_active(r.atom, r.source, r.confidence, r.added_at)
             if self._log is not None:
@@ -169,6 +191,7 @@ class KnowledgeBase:
         step: int = 1,
         tellable: Iterable[str] = (),
         window: int | None = WINDOW,
+        rolling: bool = True,
     ) -> KnowledgeBase:
         """A KB that knows ``known_locations`` (object -> room, source ``initial``) at ``step``
         plus ``extra_facts`` (source ``scenario``; text is parsed with :func:`parse_atom`).
@@ -187,6 +210,7 @@ class KnowledgeBase:
             steps=0,  # so the initial facts come with their steps (no told-fact externals)
             tellable=tellable,
             window=window,
+            rolling=rolling,
         )
         items = [(a, "initial", 1.0) for a in initial] + [(a, "scenario", 1.0) for a in extra]
         kb._tell([Report(a, src, c) for a, src, c in items if a not in kb._active])
@@ -243,6 +267,7 @@ class KnowledgeBase:
         fl = self._check(sym)
         if sym not in self._active:
             return False
+        self._to_standard()
         if fl.step < self._program.start:
             self._whole()  # the fact's step is before the window: ground the history again
         reports = self._active.pop(sym)
@@ -284,6 +309,10 @@ class KnowledgeBase:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
         if step <= self._program.horizon:
             return  # nothing is ground: what was read still holds
+        if step == self._program.horizon + 1 and self._roll():
+            self._changed()
+            return
+        self._to_standard()
         self._slide(step)
         self._program.ground_to(step)
         self._changed()
@@ -361,8 +390,23 @@ class KnowledgeBase:
         return {r for (r,) in self._fluents_at(step, "accessible", False)}
 
     def close(self) -> None:
+        """Close the journal, and hand a rolling program back for the next KB (a later use of
+        this KB grounds a per-step program again, on the same state)."""
         if self._log is not None:
             self._log.close()
+        program = self._prog
+        if isinstance(program, RollingProgram):
+            self._parked = (program.horizon, program.carried_in() if program.live else [],
+                            program.names())  # fmt: skip
+            self._prog = None
+            program.release()
+
+    @property
+    def _program(self) -> KBProgram:
+        program = self._prog
+        if program is None:
+            program = self._unpark()
+        return program
 
     # -- internals ------------------------------------------------------------------------------
 
@@ -401,6 +445,15 @@ class KnowledgeBase:
         """Ground what telling ``fluents`` needs. Facts at new steps come with their steps (their
         externals alone); a fact at a ground step needs its external there already (a tellable
         name), else the program is rebuilt with every fact, and its name made tellable."""
+        program = self._program
+        steps = {fl.step for fl in fluents}
+        if isinstance(program, RollingProgram) and program.live and steps == {program.horizon}:
+            self._changed()  # its step has every name's externals
+            return
+        if steps == {program.horizon + 1} and self._roll():
+            self._changed()
+            return
+        self._to_standard()
         program = self._program
         externals = [self._external(fl.symbol) for fl in fluents]
         late = [
@@ -482,10 +535,56 @@ class KnowledgeBase:
     def _whole(self) -> None:
         """Ground the whole history again (steps 1.. with every told fact), if a window starts
         later: for reads, tells and retractions before the window."""
+        self._to_standard()
         program = self._program
         if program.start == 1:
             return
         self._rebuild(program.horizon, (program.tellable_objects, program.tellable_classes))
+
+    def _roll(self) -> bool:
+        """Go on to the next step with a rolling program (:class:`RollingProgram`), if this KB
+        may use one: the rolling program's next step, or one entered on the state the per-step
+        program leaves at its horizon. False if it may not (a per-step program grounds it)."""
+        if not self._rolling:
+            return False
+        program = self._program
+        at = program.horizon
+        ground = program.live if isinstance(program, RollingProgram) else at >= 1
+        carried = program.carried_state(at, self._assumptions()) if ground else []
+        if not isinstance(program, RollingProgram):
+            tellable = (program.tellable_objects, program.tellable_classes)
+            program = RollingProgram.checkout(self._statics, at, tellable, program.names())
+            self._prog = program
+        program.roll(carried)
+        return True
+
+    def _to_standard(self) -> None:
+        """Leave a rolling program for a per-step one on the same state: a window of the
+        current step, carrying what the rolling program stands on."""
+        program = self._prog
+        if not isinstance(program, RollingProgram):
+            return
+        carried = program.carried_in() if program.live else []
+        self._parked = (program.horizon, carried, program.names())
+        self._prog = None
+        program.release()
+        self._unpark()
+
+    def _unpark(self) -> KBProgram:
+        """The per-step program on the state a rolling program left (:meth:`_to_standard`,
+        :meth:`close`)."""
+        if self._parked is None:
+            raise KBError("internal: the KB has no program")
+        horizon, carried, names = self._parked
+        self._parked = None
+        program = self._prog = KBProgram(self._statics)
+        program.adopt(names)
+        tellable = (names.tellable_objects, names.tellable_classes)
+        if horizon == 0:
+            program.build(0, tellable)
+        else:
+            self._rebuild(horizon, tellable, start=horizon, carried=carried)
+        return program
 
     def _rebuild(
         self,
@@ -509,6 +608,14 @@ class KnowledgeBase:
         """Retract told facts until the KB has an answer set (the policy:
         :func:`reasoning.conflicts.resolve`); one :class:`Conflict` each."""
         program = self._program
+        if isinstance(program, RollingProgram):
+            core, found = program.check(self._assumptions(), program.horizon, READ_TOGETHER)
+            if core is None:
+                if found is not None:
+                    self._step_truth[program.horizon] = _by_kind(found, READ_TOGETHER)
+                return []
+            self._to_standard()  # a conflict: resolved on the per-step program, as always
+            program = self._program
         # Without rule files the model of the satisfiable check is the answer set: read the
         # horizon's fluents from it (the step queries usually ask about) instead of solving again.
         read = None if self._cautious else self.current_step

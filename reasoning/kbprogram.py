@@ -7,10 +7,12 @@ nothing of provenance or conflicts policy (that is :mod:`reasoning.kb`).
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import NamedTuple
 
 import clingo
 
@@ -19,10 +21,12 @@ from reasoning.facts import constant
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.signature import (
     CARRIED_KINDS,
+    CARRY_EXTERNALS,
     CARRY_PARTS,
     HOLDS,
     INTERNAL_PREDICATES,
     KINDS,
+    OBSERVED,
     OBSERVED_NOT,
     STATIC_PARTS,
     STEP,
@@ -33,7 +37,10 @@ from reasoning.signature import (
     Kind,
 )
 
-__all__ = ["ENCODING", "INTERNAL_PREDICATES", "KINDS", "KBProgram", "Kind", "Statics", "StepAtom"]
+__all__ = [
+    "ENCODING", "INTERNAL_PREDICATES", "KINDS", "KBProgram", "Kind", "RollingProgram", "Statics",
+    "StepAtom", "rolling_fits",
+]  # fmt: skip
 
 ENCODING = Path(__file__).with_name("asp") / "kb.lp"
 
@@ -122,6 +129,8 @@ class Statics:
 Carried = tuple[str, clingo.Symbol]
 
 
+#: A told fact's external -> its fluent's name.
+_FLUENT_OF_TOLD: dict[str, str] = {t.external: name for (name, _), t in TOLD.items()}
 #: A told fact's part -> the sort of the name it makes a told-fact name (its first argument).
 _NAMING_PARTS: dict[str, str] = {
     t.part: TELLABLE_BY[name] for (name, _), t in TOLD.items() if name in TELLABLE_BY
@@ -181,6 +190,17 @@ _FLUENTS_MADE = _Made(20_000)
 _HOLDS_MADE = _Made(50_000)  # ~16 MB full
 
 
+class Names(NamedTuple):
+    """What a program's reads test beyond the statics (:meth:`KBProgram.names`): the names
+    with told externals, the told ``in`` pairs, the tellable names."""
+
+    named_objects: frozenset[str]
+    named_classes: frozenset[str]
+    told_in: frozenset[tuple[str, str]]
+    tellable_objects: frozenset[str]
+    tellable_classes: frozenset[str]
+
+
 class KBProgram:
     """A grounded KB program up to :attr:`horizon`, with its told-fact externals."""
 
@@ -208,6 +228,18 @@ class KBProgram:
         self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in: set[tuple[str, str]] = set()  # (object, room) of every told in-fact
         self._ctl = self._new_control()
+
+    live = True  # the per-step program stands for every step it grounds
+
+    def names(self) -> Names:
+        return Names(
+            frozenset(self._named_objects), frozenset(self._named_classes),
+            frozenset(self._told_in), self.tellable_objects, self.tellable_classes,
+        )  # fmt: skip
+
+    def adopt(self, names: Names) -> None:
+        """Read what another program over the same KB read (its names: :meth:`names`)."""
+        self._note_names(set(names.named_objects), set(names.named_classes), set(names.told_in))
 
     def _new_control(self) -> clingo.Control:
         self._messages.clear()
@@ -288,16 +320,7 @@ class KBProgram:
         of ``in/2`` and ``accessible/1``, ``-holds`` of ``accessible/1`` and ``exists/2``,
         ``observed/2``, ``observed_not/2``), from one solve: what a window starting at
         ``step + 1`` carries. Only for a program with one answer set (no rule files)."""
-        number, F = clingo.Number(step), clingo.Function
-        candidates: list[tuple[Carried, clingo.Symbol]] = []
-        for pred, kind in CARRIED_KINDS:
-            if pred in (HOLDS, "-" + HOLDS):  # the step's holds atoms, as every read builds them
-                candidates += [((pred, sym.arguments[0]), sym) for _, sym in
-                               self.step_symbols(step, kind)]  # fmt: skip
-                continue
-            # observed_not(in(O,R)) comes from told "not here" facts: the wide in/2 list
-            source = self._fluents_of((kind[0], False) if pred == OBSERVED_NOT else kind)
-            candidates += [((pred, fl), F(pred, [fl, number])) for _, fl in source]
+        candidates = self._carried_candidates(step)
         found: list[list[Carried]] = []
 
         def on_model(model: clingo.Model) -> None:
@@ -309,6 +332,20 @@ class KBProgram:
         if not result.satisfiable or not found:
             raise KBError(f"the KB has no answer set at step {step} to carry into a window")
         return found[0]
+
+    def _carried_candidates(self, step: int) -> list[tuple[Carried, clingo.Symbol]]:
+        """``(carried, atom)`` of every atom of ``step`` that :meth:`carried_state` tests."""
+        number, F = clingo.Number(self._ground_step(step)), clingo.Function
+        candidates: list[tuple[Carried, clingo.Symbol]] = []
+        for pred, kind in CARRIED_KINDS:
+            if pred in (HOLDS, "-" + HOLDS):  # the step's holds atoms, as every read builds them
+                candidates += [((pred, sym.arguments[0]), sym) for _, sym in
+                               self.step_symbols(step, kind)]  # fmt: skip
+                continue
+            # observed_not(in(O,R)) comes from told "not here" facts: the wide in/2 list
+            source = self._fluents_of((kind[0], False) if pred == OBSERVED_NOT else kind)
+            candidates += [((pred, fl), F(pred, [fl, number])) for _, fl in source]
+        return candidates
 
     def ground_to(
         self,
@@ -342,23 +379,37 @@ class KBProgram:
                 named[sort].add(args[0].name)
             if name == TOLD[("in", False)].part:
                 told_in.add((args[0].name, args[1].name))
-        named_objects, named_classes = named["object"], named["class"]
+        self._note_names(named["object"], named["class"], told_in, objects)
+        self.tellable_objects |= objects
+        self.tellable_classes |= classes
+        self.horizon = horizon
+
+    def _note_names(
+        self,
+        named_objects: set[str],
+        named_classes: set[str],
+        told_in: set[tuple[str, str]],
+        tellable_objects: frozenset[str] = frozenset(),
+    ) -> None:
+        """Names that told facts (or their externals) now speak of: the reads test more atoms
+        (:meth:`_fluents_of`)."""
         if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
             self._in_fluents = self._absent_fluents = None  # more can hold now: read them too
             self._forget_steps(("in", False), ("in", True), ("exists", False))
             self._named_objects |= named_objects
             self._named_classes |= named_classes
-        if not (told_in <= self._told_in and objects <= self.tellable_objects):
+        if not (told_in <= self._told_in and tellable_objects <= self.tellable_objects):
             self._told_in_fluents = None
             self._forget_steps(("in", True))
             self._told_in |= told_in
-        self.tellable_objects |= objects
-        self.tellable_classes |= classes
-        self.horizon = horizon
 
     def _forget_steps(self, *kinds: Kind) -> None:
         """Drop the step symbols built for ``kinds`` (their fluents changed)."""
         self._step_symbols = {k: v for k, v in self._step_symbols.items() if k[1] not in kinds}
+
+    def _ground_step(self, step: int) -> int:
+        """The step number the program's atoms of ``step`` carry."""
+        return step
 
     def has_external(self, sym: clingo.Symbol) -> bool:
         atom = self._ctl.symbolic_atoms[sym]
@@ -538,3 +589,332 @@ class KBProgram:
 
         result = self._ctl.solve(assumptions=list(assumptions), on_model=on_model)
         return last if result.satisfiable else None
+
+
+class _ToldInfo(NamedTuple):
+    """A told external, for the rolling program (:meth:`RollingProgram._told`)."""
+
+    at: clingo.Symbol  # the external at the ground step
+    step: int  # the KB's step it is told at
+    sort: str | None  # the sort of the name it makes a told-fact name, if any
+    name: str  # its first argument
+    pair: tuple[str, str] | None  # (object, room) of a told in-fact
+    observed: Carried | None  # the observed atom it starts (told exists, told not-in)
+
+
+#: The step the rolling program's rules are ground at; its carried externals are at the one
+#: before.
+_SLICE = 1
+#: The largest ``objects x rooms x rooms`` a rolling program is ground for. It grounds every
+#: object in every room (rule (3) alone is ``objects x rooms x (rooms - 1)`` rules), where the
+#: per-step program grounds only what was told: past this the per-step one costs less.
+ROLLING_LIMIT = 6_000
+_POOL_PER_KEY = 2
+_POOL_KEYS = 8
+# statics and encoding -> rolling programs released by KBs that closed, for the next KB
+_POOL: dict[tuple[Statics, bytes], list[RollingProgram]] = {}
+
+
+def rolling_fits(statics: Statics) -> bool:
+    """Whether a KB over ``statics`` may use a :class:`RollingProgram` (:data:`ROLLING_LIMIT`)."""
+    return len(statics.objects) * len(statics.rooms) ** 2 <= ROLLING_LIMIT
+
+
+def _encoding_key() -> bytes:
+    return hashlib.blake2b(ENCODING.read_bytes(), digest_size=16).digest()
+
+
+class RollingProgram(KBProgram):
+    """The KB's rules for one step, ground once, and moved on to each new step by setting
+    externals instead of grounding (a window of one step that never grounds again).
+
+    Its step part is ground with every object and class tellable (a told-fact external for
+    each fluent) and with the atoms of the step before it that inertia reads
+    (:data:`reasoning.signature.CARRIED_KINDS`) as externals too (part ``carry_externals``).
+    The program stands for the KB's current step :attr:`horizon`: told facts at that step are
+    its told externals, and :meth:`roll` moves it to the next step, setting the carried
+    externals to the atoms of the last answer set at the current one (read from the model of
+    the solve that answered for it) and the told ones false. The encoding looks back one step
+    only, so its answer set over the step is the whole history's (as for a window).
+
+    Grounding every name in every room costs more than one step of the per-step program, so
+    it pays over a KB's steps, and over the KBs of a process: a KB that closes hands its
+    program back (:meth:`release`: every external false again, the program as ground) to the
+    next KB over the same statics and encoding (:meth:`checkout`). Only for KBs without rule
+    files (which may look back further) and within :data:`ROLLING_LIMIT`.
+
+    Steps are the KB's: the told externals and reads it is asked about carry the current
+    step's number, mapped to the ground one; anything about another step is the KB's to
+    handle with a per-step program (:class:`reasoning.kb.KnowledgeBase` does).
+    """
+
+    def __init__(self, statics: Statics) -> None:
+        super().__init__(statics)
+        N = clingo.Number
+        parts: list[Part] = [("base", []), *statics.parts()]
+        parts += [(TELLABLE_PARTS["object"], [constant(o)]) for o, _ in statics.objects]
+        parts += [(TELLABLE_PARTS["class"], [constant(c)]) for c in statics.classes]
+        parts += [(CARRY_EXTERNALS, [N(_SLICE - 1)]), (STEP, [N(_SLICE)])]
+        self._ground(parts)
+        self._built = True
+        self._key: tuple[Statics, bytes] | None = None
+        self.live = False  # the ground step stands for the KB's step `horizon` (after roll())
+        self._told_free: dict[clingo.Symbol, None] = {}  # told externals not false now
+        self._carried_now: dict[clingo.Symbol, Carried] = {}  # carried externals true now
+        # told external at the KB's step -> (at the ground step, its step, names it tells of)
+        self._told_info: dict[clingo.Symbol, _ToldInfo] = {}
+        self._carry_external: dict[Carried, clingo.Symbol] = {}  # at the step before the ground
+        self._carry_atom: dict[Carried, clingo.Symbol] = {}  # at the ground step
+        self._carried_cands: list[tuple[Carried, clingo.Symbol]] | None = None
+        # carried observed/observed_not atoms that can hold: their fluents were told, or carried
+        self._observed: set[Carried] = set()
+        self._version = 0  # bumped by every external set
+        self._state: tuple[int, tuple[int, ...], list[Carried]] | None = None
+
+    @classmethod
+    def checkout(
+        cls,
+        statics: Statics,
+        horizon: int,
+        tellable: tuple[Iterable[str], Iterable[str]],
+        names: Names | None = None,
+    ) -> RollingProgram:
+        """A rolling program for a KB at step ``horizon`` (not yet standing for it: the KB's
+        next step comes with :meth:`roll`), one a closed KB released if there is one. Its reads
+        test the atoms the ``names`` of the KB's per-step program name too."""
+        key = (statics, _encoding_key())
+        pool = _POOL.get(key)
+        prog = pool.pop() if pool else cls(statics)
+        prog._key = key
+        prog.horizon = prog.start = horizon
+        prog.live = False
+        objects, classes = (frozenset(t) for t in tellable)
+        prog.tellable_objects, prog.tellable_classes = objects, classes
+        prog._named_objects, prog._named_classes, prog._told_in = set(objects), set(classes), set()
+        if names is not None:
+            prog._named_objects |= names.named_objects
+            prog._named_classes |= names.named_classes
+            prog._told_in |= names.told_in
+        prog._in_fluents = prog._absent_fluents = prog._told_in_fluents = None
+        prog._step_symbols = {}
+        prog._carried_cands = None
+        prog._observed = set()
+        prog._state = None
+        return prog
+
+    def release(self) -> None:
+        """Every external false again (the program as ground), and the program kept for the
+        next KB over the same statics; this object must not be used after."""
+        assign = self._ctl.assign_external
+        for sym in [*self._told_free, *self._carried_now]:
+            assign(sym, False)
+        self._told_free, self._carried_now, self._state = {}, {}, None
+        self._told_info = {}
+        self.live = False
+        if self._key is None:
+            return
+        if self._key not in _POOL and len(_POOL) >= _POOL_KEYS:
+            _POOL.clear()
+        pool = _POOL.setdefault(self._key, [])
+        if len(pool) < _POOL_PER_KEY:
+            pool.append(self)
+        self._key = None
+
+    # -- steps ----------------------------------------------------------------------------------
+
+    def roll(self, carried: Iterable[Carried]) -> None:
+        """Stand for the next step: ``carried`` are the atoms of the current one that inertia
+        reads (:meth:`carried_state`; none before step 1); the told externals go false."""
+        assign = self._ctl.assign_external
+        for sym in self._told_free:
+            assign(sym, False)
+        self._told_free = {}
+        new = {self._carried_external(c): c for c in carried}
+        observed = {c for c in new.values() if c[0] in (OBSERVED, OBSERVED_NOT)}
+        if not observed <= self._observed:
+            self._observed |= observed
+            self._carried_cands = None
+        for sym in new.keys() - self._carried_now.keys():
+            assign(sym, True)
+        for sym in self._carried_now.keys() - new.keys():
+            assign(sym, False)
+        self._carried_now = new
+        self.horizon += 1
+        self.start = self.horizon
+        self.live = True
+        self._version += 1
+        self._state = None
+
+    def carried_in(self) -> list[Carried]:
+        """The carried atoms the program stands on: those of the step before :attr:`horizon`."""
+        return list(self._carried_now.values())
+
+    def _carried_external(self, carried: Carried) -> clingo.Symbol:
+        sym = self._carry_external.get(carried)
+        if sym is None:
+            pred, fluent = carried
+            positive = not pred.startswith("-")
+            sym = clingo.Function(pred.lstrip("-"), [fluent, clingo.Number(_SLICE - 1)], positive)
+            self._carry_external[carried] = sym
+        return sym
+
+    def _ground_step(self, step: int) -> int:
+        return self._slice(step)
+
+    def _slice(self, step: int) -> int:
+        if not self.live or step != self.horizon:
+            raise KBError(
+                f"internal: step {step} asked of the rolling program at step {self.horizon}"
+            )
+        return _SLICE
+
+    def _told(self, sym: clingo.Symbol) -> _ToldInfo:
+        """What the program needs of a told external at the KB's current step."""
+        info = self._told_info.get(sym)
+        if info is None:
+            name, args = sym.name, sym.arguments
+            at = clingo.Function(name, [*args[:-1], clingo.Number(_SLICE)])
+            sort = _NAMING_PARTS.get(TOLD_PART[name])
+            fluent = _FLUENT_OF_TOLD[name]
+            carried: Carried | None = None
+            if name == TOLD[("exists", False)].external:
+                carried = (OBSERVED, clingo.Function(fluent, args[:-1]))
+            elif name == TOLD[("in", True)].external:
+                carried = (OBSERVED_NOT, clingo.Function(fluent, args[:-1]))
+            pair = (args[0].name, args[1].name) if name == TOLD[("in", False)].external else None
+            info = self._told_info[sym] = _ToldInfo(
+                at, args[-1].number, sort, args[0].name, pair, carried
+            )
+        self._slice(info.step)
+        return info
+
+    # -- the KBProgram interface, at the current step ---------------------------------------------
+
+    def build(self, *args: object, **kwargs: object) -> None:
+        raise KBError("internal: a rolling program is ground once (use a KBProgram)")
+
+    def ground_to(self, *args: object, **kwargs: object) -> None:
+        raise KBError("internal: a rolling program moves on with roll()")
+
+    def consequences(
+        self, assumptions: Sequence[int], cautious: bool
+    ) -> list[clingo.Symbol] | None:
+        raise KBError("internal: a rolling program holds one step, not the answer set")
+
+    def has_external(self, sym: clingo.Symbol) -> bool:
+        # every name's told externals are ground, at the one step
+        return self.live and sym.arguments[-1].number == self.horizon
+
+    def literal(self, sym: clingo.Symbol) -> int:
+        return super().literal(self._told(sym).at)
+
+    def set_told(self, sym: clingo.Symbol, value: bool | None) -> None:
+        info = self._told(sym)
+        self._ctl.assign_external(info.at, value)
+        self._version += 1
+        if value is False:
+            self._told_free.pop(info.at, None)
+            return
+        self._told_free[info.at] = None
+        if info.sort is not None:
+            named = {info.name}
+            self._note_names(
+                named if info.sort == "object" else set(),
+                named if info.sort == "class" else set(),
+                {info.pair} if info.pair is not None else set(),
+            )
+        if info.observed is not None and info.observed not in self._observed:
+            self._observed.add(info.observed)
+            self._carried_cands = None
+
+    def _note_names(
+        self,
+        named_objects: set[str],
+        named_classes: set[str],
+        told_in: set[tuple[str, str]],
+        tellable_objects: frozenset[str] = frozenset(),
+    ) -> None:
+        before = (len(self._named_objects), len(self._named_classes), len(self._told_in))
+        super()._note_names(named_objects, named_classes, told_in, tellable_objects)
+        if before != (len(self._named_objects), len(self._named_classes), len(self._told_in)):
+            self._carried_cands = None
+
+    def step_symbols(self, step: int, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
+        return super().step_symbols(self._slice(step), kind)
+
+    def _carried_candidates(self, step: int) -> list[tuple[Carried, clingo.Symbol]]:
+        """As the per-step program's, with the observed atoms only of fluents told (or carried
+        in): an ``observed(exists(C,R))`` comes from a told exists-fact and inertia alone, an
+        ``observed_not(in(O,R))`` from a told not-in fact; built again only when the names
+        grow, the atoms kept by the program (its step never changes)."""
+        self._slice(step)
+        if self._carried_cands is None:
+            made, F, at = self._carry_atom, clingo.Function, clingo.Number(_SLICE)
+            cands: list[tuple[Carried, clingo.Symbol]] = []
+            for pred, kind in CARRIED_KINDS:
+                if pred in (HOLDS, "-" + HOLDS):
+                    atoms = self.step_symbols(step, kind)
+                    fluents = self._fluents_of(kind)
+                    cands += [((pred, fl), sym) for (_, fl), (_, sym) in zip(fluents, atoms)]
+            for carried in self._observed:
+                atom = made.get(carried)
+                if atom is None:
+                    atom = made[carried] = F(carried[0], [carried[1], at])
+                cands.append((carried, atom))
+            self._carried_cands = cands
+        return self._carried_cands
+
+    def carried_state(self, step: int, assumptions: Sequence[int]) -> list[Carried]:
+        self._slice(step)
+        key = tuple(assumptions)
+        if self._state is not None and self._state[:2] == (self._version, key):
+            return list(self._state[2])
+        found = super().carried_state(step, assumptions)
+        self._state = (self._version, key, list(found))
+        return found
+
+    def _solve_step(
+        self, assumptions: Sequence[int], read: int | None, kinds: Iterable[Kind], on_core: bool
+    ) -> tuple[bool, set[int] | None, set[StepAtom] | None]:
+        """One solve at the current step: (satisfiable, core, what of ``kinds`` holds at
+        ``read``), keeping the carried atoms of its model for the next :meth:`roll`."""
+        self._configure(cautious=False)
+        reads = []
+        if read is not None:
+            reads = [c for k in sorted(kinds) for c in self.step_symbols(read, k)]
+        carry = self._carried_candidates(self.horizon)
+        found: list[set[StepAtom]] = []
+        kept: list[list[Carried]] = []
+        cores: list[Sequence[int]] = []
+
+        def on_model(model: clingo.Model) -> None:
+            contains = model.contains
+            found[:] = [{key for key, sym in reads if contains(sym)}]
+            kept[:] = [[c for c, sym in carry if contains(sym)]]
+
+        result = self._ctl.solve(
+            assumptions=list(assumptions),
+            on_model=on_model,
+            on_core=cores.append if on_core else None,
+        )
+        if result.satisfiable and found:
+            self._state = (self._version, tuple(assumptions), kept[0])
+            return True, None, found[0] if read is not None else None
+        return False, (set(cores[0]) if cores else set()), None
+
+    def check(
+        self, assumptions: Sequence[int], read: int | None = None, kinds: Iterable[Kind] = KINDS
+    ) -> tuple[set[int] | None, set[StepAtom] | None]:
+        if not self.live:  # no step yet: the statics alone, which have an answer set
+            return None, (set() if read is not None else None)
+        sat, core, found = self._solve_step(assumptions, read, kinds, on_core=True)
+        return (None, found) if sat else (core, None)
+
+    def true_step_atoms(
+        self, step: int, assumptions: Sequence[int], cautious: bool, kinds: Iterable[Kind] = KINDS
+    ) -> set[StepAtom] | None:
+        if not self.live and step == self.horizon:
+            return set()
+        self._slice(step)
+        sat, _, found = self._solve_step(assumptions, step, kinds, on_core=False)
+        return found if sat else None

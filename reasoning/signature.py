@@ -76,6 +76,9 @@ CARRY_PARTS: dict[str, str] = {
     OBSERVED: "carry_observed",
     OBSERVED_NOT: "carry_observed_not",
 }
+#: The part declaring every atom a window could carry as an external, at one step (the rolling
+#: program's: :class:`reasoning.kbprogram.RollingProgram`).
+CARRY_EXTERNALS = "carry_externals"
 #: What the inertia rules look back at: (carried predicate, the fluent kind it applies to).
 CARRIED_KINDS: tuple[tuple[str, Kind], ...] = (
     ("holds", ("in", True)),
@@ -98,4 +101,5 @@ def part_arities() -> dict[str, int]:
     parts.update({t.part: FLUENT_ARITY[name] + 1 for (name, _), t in TOLD.items()})
     parts.update({part: 1 for part in TELLABLE_PARTS.values()})
     parts.update({part: 2 for part in CARRY_PARTS.values()})
+    parts[CARRY_EXTERNALS] = 1
     return parts

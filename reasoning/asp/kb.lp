@@ -13,7 +13,9 @@
 %   tellable_object(o), tellable_class(c)             from the next grounded step on, facts
 %                                                     about o (in/2) or c (exists/2) can be told
 %                                                     at a step already ground;
-%   step(t)                                            the told-fact externals and rules of step t.
+%   step(t)                                            the told-fact externals and rules of step t;
+%   carry_externals(t)                                the atoms inertia reads at step t, as
+%                                                     externals (the rolling program).
 % User rule files are loaded into the same program: their base part is grounded with the
 % statics, and a `#program step(t).` part in them is grounded with every new step.
 %
@@ -83,6 +85,17 @@ observed(f, t).
 
 #program carry_observed_not(f, t).
 observed_not(f, t).
+
+% The rolling program (reasoning/kbprogram.py, RollingProgram): one step ground once, with
+% every object and class tellable, and the atoms of the step before it that inertia looks back
+% at as externals, set from the last answer set at each new step instead of grounding one.
+#program carry_externals(t).
+#external holds(in(O,R), t) : object(O), room(R).
+#external holds(accessible(R), t) : room(R).
+#external -holds(accessible(R), t) : room(R).
+#external -holds(exists(C,R), t) : class(C), room(R).
+#external observed(exists(C,R), t) : class(C), room(R).
+#external observed_not(in(O,R), t) : object(O), room(R).
 
 #program tellable_object(o).
 tellable_object(o).

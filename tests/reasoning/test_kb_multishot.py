@@ -1,4 +1,7 @@
-"""Multi-shot solving: a new step grounds only itself; retracting and re-telling ground nothing."""
+"""Multi-shot solving: a new step grounds only itself; retracting and re-telling ground nothing.
+
+The per-step program's (``rolling=False``); tests/reasoning/test_kb_rolling.py has the rolling
+program's, which grounds no step at all."""
 
 from __future__ import annotations
 
@@ -38,7 +41,7 @@ class GroundSpy:
 
 def test_new_step_grounds_only_that_step(monkeypatch: pytest.MonkeyPatch) -> None:
     """Telling a fact at step 6 after step 5 grounds step(6) with that fact's external only."""
-    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY)
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, rolling=False)
     kb.tell(holds_in("o", "lab", 5))
     spy = GroundSpy(kb, monkeypatch)
     kb.tell(holds_in("o", "office", 6))
@@ -50,7 +53,9 @@ def test_retraction_and_telling_at_ground_steps_ground_nothing(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """Retracting a fact, or telling one at a ground step for a tellable name, grounds nothing."""
-    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=4, tellable=["o"])
+    kb = KnowledgeBase(
+        ["lab", "office"], OBJECTS, HIERARCHY, rolling=False, steps=4, tellable=["o"]
+    )
     kb.tell(holds_in("o", "lab", 1))
     control = kb._program._ctl
     spy = GroundSpy(kb, monkeypatch)
@@ -65,7 +70,7 @@ def test_retraction_and_telling_at_ground_steps_ground_nothing(
 
 def test_facts_at_new_steps_need_no_tellable_name(monkeypatch: pytest.MonkeyPatch) -> None:
     """A first fact about an object at a new step is grounded with its step, no rebuild."""
-    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=2)
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, rolling=False, steps=2)
     control = kb._program._ctl
     spy = GroundSpy(kb, monkeypatch)
     kb.tell(holds_in("p", "lab", 3))
@@ -77,7 +82,7 @@ def test_facts_at_new_steps_need_no_tellable_name(monkeypatch: pytest.MonkeyPatc
 def test_new_name_at_a_ground_step_rebuilds_with_the_same_facts() -> None:
     """A fact about an untellable object at an already ground step rebuilds, keeping every fact,
     and makes the object tellable."""
-    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=1)
+    kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, rolling=False, steps=1)
     kb.tell(holds_in("o", "lab", 4))
     kb.tell(holds_accessible("office", 2, negated=True))
     before = kb._program._ctl
@@ -98,10 +103,10 @@ def test_answer_sets_match_a_from_scratch_kb() -> None:
         holds_in("o", "office", 4),
         holds_in("s", "lab", 5),
     ]
-    stepwise = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY)
+    stepwise = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, rolling=False)
     for f in facts:
         stepwise.tell(f)
     stepwise.retract(holds_in("p", "office", 2))
-    at_once = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, steps=5)
+    at_once = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, rolling=False, steps=5)
     at_once.tell(*[f for f in facts if f != holds_in("p", "office", 2)])
     assert sorted(stepwise.answer_set()) == sorted(at_once.answer_set())

@@ -38,8 +38,9 @@ class SolveSpy:
 def test_tell_then_read_at_the_horizon_solves_once(monkeypatch: pytest.MonkeyPatch) -> None:
     """Without rule files the tell's conflict check is the only solve a prior needs: its model
     is the answer set, and the horizon's locations, absences and closed rooms are read from
-    it. Another kind of fluent, or another step, costs one more solve."""
-    kb = KnowledgeBase(ROOMS, OBJECTS, HIERARCHY, steps=3, tellable=["printer1"])
+    it. Another kind of fluent, or another step, costs one more solve. (The per-step program's
+    control; test_kb_rolling.py counts the rolling program's.)"""
+    kb = KnowledgeBase(ROOMS, OBJECTS, HIERARCHY, steps=3, tellable=["printer1"], rolling=False)
     kb.tell(holds_in("printer1", "lab", 1))
     spy = SolveSpy(kb, monkeypatch)
     kb.tell(holds_in("printer1", "office", 4))  # a new step

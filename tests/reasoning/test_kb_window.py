@@ -24,9 +24,11 @@ OBJECTS = {
 KNOWN = {"printer1": "lab", "scanner1": "office"}
 
 
-def make(window: int | None) -> KnowledgeBase:
+def make(window: int | None, rolling: bool = False) -> KnowledgeBase:
+    """The per-step program's window by default; ``rolling``: the rolling program where it
+    can (test_kb_rolling.py)."""
     return KnowledgeBase.from_facts(
-        ROOMS, OBJECTS, HIERARCHY, KNOWN, tellable=["printer2"], window=window
+        ROOMS, OBJECTS, HIERARCHY, KNOWN, tellable=["printer2"], window=window, rolling=rolling
     )
 
 
@@ -56,11 +58,11 @@ def conflicts(found) -> list[tuple]:
     return [(c.step, c.retracted.text, tuple(k.text for k in c.kept)) for c in found]
 
 
-def run_script(seed: int, window: int | None, steps: int = 40) -> list:
+def run_script(seed: int, window: int | None, steps: int = 40, rolling: bool = False) -> list:
     """A mission-like sequence: a tell or two per step (sources of mixed confidence), a few
     late facts and retractions, reads at the current step and sometimes an earlier one."""
     rng = np.random.default_rng(seed)
-    kb = make(window)
+    kb = make(window, rolling)
     log: list = []
     told: list[clingo.Symbol] = []
     for step in range(2, steps + 2):

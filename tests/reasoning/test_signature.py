@@ -22,9 +22,15 @@ def test_every_part_python_grounds_is_declared_with_its_arity() -> None:
     assert declared == sig.part_arities()
 
 
-def test_the_told_externals_are_the_tables() -> None:
-    externals = set(re.findall(r"#external\s+(\w+)\s*\(", _code()))
-    assert externals == {t.external for t in sig.TOLD.values()}
+def test_the_externals_are_the_tables() -> None:
+    """The told facts' externals, and the carried atoms' (the rolling program's part)."""
+    externals = set(re.findall(r"#external\s+(-?\w+)\s*\(", _code()))
+    carried = {pred for pred, _ in sig.CARRIED_KINDS}
+    assert externals == {t.external for t in sig.TOLD.values()} | carried
+    part = re.search(rf"#program\s+{sig.CARRY_EXTERNALS}\s*\(t\)\.(.*?)#program", _code(), re.S)
+    assert part is not None
+    in_part = set(re.findall(r"#external\s+(-?\w+)\s*\((\w+)\(", part.group(1)))
+    assert in_part == {(pred, kind[0]) for pred, kind in sig.CARRIED_KINDS}
 
 
 def test_every_predicate_of_the_encoding_is_in_the_table() -> None:

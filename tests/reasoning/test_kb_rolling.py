@@ -1,0 +1,202 @@
+"""The rolling program (reasoning/kbprogram.py, RollingProgram): a KB that moves on to each new
+step by setting externals answers as the per-step program does, for every read, conflict,
+retraction and answer set; it grounds no step; a closed KB's program serves the next one."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import clingo
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from reasoning import kbprogram
+from reasoning.facts import holds_accessible, holds_exists, holds_in
+from reasoning.kb import KnowledgeBase
+from reasoning.kbprogram import RollingProgram, Statics, rolling_fits
+from tests.reasoning.test_kb_window import (
+    HIERARCHY,
+    KNOWN,
+    OBJECTS,
+    ROOMS,
+    conflicts,
+    make,
+    reads,
+    run_script,
+)
+
+
+@pytest.fixture(autouse=True)
+def _empty_pool() -> Any:
+    """Each test starts and ends without released programs (so a test sees its own)."""
+    kbprogram._POOL.clear()
+    yield
+    kbprogram._POOL.clear()
+
+
+def mission_script(kb: KnowledgeBase, seed: int, steps: int = 30) -> list:
+    """What a mission tells: objects seen at each new step (now and then one seen somewhere
+    else), doors found shut or open, a human placing the target, one read of the priors' three
+    kinds per step; now and then two facts of one step that contradict each other."""
+    rng = np.random.default_rng(seed)
+    log: list = []
+    for step in range(2, steps + 2):
+        facts = [
+            holds_in(str(rng.choice(sorted(OBJECTS))), str(rng.choice(ROOMS)), step)
+            for _ in range(int(rng.integers(0, 3)))
+        ]
+        if rng.random() < 0.2:
+            facts.append(holds_accessible(str(rng.choice(ROOMS)), step, negated=rng.random() < 0.5))
+        if rng.random() < 0.1:
+            facts.append(holds_in("printer2", str(rng.choice(ROOMS)), step, negated=True))
+        if not facts:
+            kb.advance(step)
+        else:
+            confidence = float(rng.choice([0.6, 0.9, 1.0]))
+            log.append(conflicts(kb.tell(*facts, confidence=confidence)))
+        log.append(reads(kb, step))
+    log.append(sorted(kb.answer_set()))
+    log.append([f.text for f in kb.facts])
+    return log
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**31 - 1), window=st.sampled_from([1, 3, 16]))
+def test_a_rolling_kb_answers_as_the_whole_history_does(seed: int, window: int) -> None:
+    """test_kb_window.py's scripts (late facts, retractions, reads before the window: the KB
+    leaves the rolling program for a per-step one and comes back at the next new step)."""
+    assert run_script(seed, window, rolling=True) == run_script(seed, None)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_mission_on_the_rolling_program_answers_as_the_per_step_one(seed: int) -> None:
+    rolling, per_step = make(16, rolling=True), make(None)
+    assert isinstance(rolling._program, RollingProgram)
+    assert mission_script(rolling, seed) == mission_script(per_step, seed)
+
+
+def test_the_rolling_program_grounds_no_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    """After its one ground call, new steps, reads and tells at the current step set externals
+    and solve: no ground call, and one solve a step (the tell's check, whose model also holds
+    what the next step carries)."""
+    kb = make(16, rolling=True)
+    program = kb._program
+    assert isinstance(program, RollingProgram)
+    calls = {"ground": 0, "solve": 0}
+    ground, solve = program._ctl.ground, program._ctl.solve
+
+    def count(name: str, real: Any) -> Any:
+        def spy(*args: Any, **kwargs: Any) -> Any:
+            calls[name] += 1
+            return real(*args, **kwargs)
+
+        return spy
+
+    monkeypatch.setattr(program._ctl, "ground", count("ground", ground))
+    monkeypatch.setattr(program._ctl, "solve", count("solve", solve))
+    for step in range(2, 12):
+        kb.tell(holds_in("printer2", ROOMS[step % 4], step), holds_in("laptop1", "hall", step))
+        assert kb.known_locations(step)["printer2"] == ROOMS[step % 4]
+        kb.known_absent(step), kb.inaccessible_rooms(step)
+    assert calls == {"ground": 0, "solve": 10}
+    kb.tell(holds_in("scanner1", "lab", 11))  # a second tell at the current step
+    assert kb.known_locations(11)["scanner1"] == "lab"
+    assert calls == {"ground": 0, "solve": 11}
+    assert kb._program is program
+
+
+def test_a_conflict_is_resolved_on_the_per_step_program() -> None:
+    """Two reports of one step that cannot both hold: the KB resolves them as a per-step KB
+    does (the same retraction), and goes on rolling at the next step."""
+    results = []
+    for rolling in (True, False):
+        kb = make(16, rolling=rolling)
+        kb.tell(holds_in("printer2", "lab", 2))
+        found = kb.tell(
+            holds_in("printer2", "office", 3), source="sensor", confidence=0.9
+        ) + kb.tell(holds_in("printer2", "kitchen", 3), source="human", confidence=0.6)
+        after = kb.known_locations(3)
+        kb.tell(holds_in("laptop1", "hall", 4))
+        results.append((conflicts(found), after, kb.known_locations(4)))
+        if rolling:
+            assert isinstance(kb._program, RollingProgram)
+    assert results[0] == results[1]
+    assert results[0][0] and results[0][1]["printer2"] == "office"
+
+
+def test_a_closed_kbs_program_serves_the_next_kb() -> None:
+    """close() hands the program back with every external false: the next KB over the same
+    statics gets that control, and answers as a KB on a fresh program does."""
+    first = make(16, rolling=True)
+    control = first._program._ctl
+    for step in range(2, 9):
+        first.tell(holds_in("printer2", ROOMS[step % 4], step), holds_in("laptop1", "lab", step))
+        first.tell(holds_accessible("hall", step, negated=True))
+        first.known_locations(step)
+    first.close()
+    second = make(16, rolling=True)
+    assert second._program._ctl is control
+    fresh = make(16, rolling=True)
+    assert fresh._program._ctl is not control  # the pool had one
+    assert mission_script(second, 2) == mission_script(fresh, 2) == mission_script(make(None), 2)
+
+
+def test_a_closed_kb_still_answers() -> None:
+    """Read after close(): the KB grounds a per-step program on the state it had."""
+    kb, reference = make(16, rolling=True), make(None)
+    for k in (kb, reference):
+        k.tell(holds_in("printer2", "kitchen", 2))
+        k.tell(holds_exists("printer", "lab", 3, negated=True))
+    kb.close()
+    assert not isinstance(kb._program, RollingProgram)
+    assert reads(kb, 3) == reads(reference, 3)
+    assert sorted(kb.answer_set()) == sorted(reference.answer_set())
+
+
+def test_a_released_program_is_not_used_again_by_its_kb() -> None:
+    kb = make(16, rolling=True)
+    program = kb._program
+    assert isinstance(program, RollingProgram)
+    kb.close()
+    with pytest.raises(Exception, match="rolling program at step"):
+        program.step_symbols(1, ("in", True))
+
+
+def test_large_floors_keep_the_per_step_program() -> None:
+    """Every object in every room is ground once: past ROLLING_LIMIT that costs more than
+    grounding what was told at each step, and the KB grounds per step."""
+    rooms = [f"room{i}" for i in range(30)]
+    objects = {f"printer{i}": "printer" for i in range(20)}
+    big = Statics.build(rooms, objects, HIERARCHY)
+    small = Statics.build(ROOMS, OBJECTS, HIERARCHY)
+    assert rolling_fits(small) and not rolling_fits(big)
+    kb = KnowledgeBase.from_facts(rooms, objects, HIERARCHY, {"printer1": "room3"})
+    kb.tell(holds_in("printer2", "room4", 2))
+    assert not isinstance(kb._program, RollingProgram)
+    assert kb.known_locations(2) == {"printer1": "room3", "printer2": "room4"}
+
+
+def test_rule_files_and_no_window_keep_the_per_step_program(tmp_path) -> None:
+    rules = tmp_path / "r.lp"
+    rules.write_text("#program step(t).\nmoved(O) :- holds(in(O,R),t), -holds(in(O,R),t-1).\n")
+    with_rules = KnowledgeBase.from_facts(ROOMS, OBJECTS, HIERARCHY, KNOWN, rule_files=[rules])
+    whole = make(None, rolling=True)
+    for kb in (with_rules, whole):
+        kb.tell(holds_in("printer2", "lab", 2))
+        assert not isinstance(kb._program, RollingProgram)
+
+
+def test_told_externals_of_the_last_step_are_false_after_a_roll() -> None:
+    """A fact told at one step is carried by inertia, not told again at the next: after
+    printer2 is seen in the lab at step 2 and in the hall at step 3, the lab holds it at 2
+    only."""
+    kb = make(16, rolling=True)
+    kb.tell(holds_in("printer2", "lab", 2))
+    kb.tell(holds_in("printer2", "hall", 3))
+    assert kb.known_locations(3)["printer2"] == "hall"
+    atoms = kb.answer_set()
+    assert "holds(in(printer2,lab),2)" in atoms
+    assert "-holds(in(printer2,lab),3)" in atoms
+    assert clingo.__version__  # the control is clingo's own
