@@ -594,7 +594,7 @@ class KBProgram:
 class _ToldInfo(NamedTuple):
     """A told external, for the rolling program (:meth:`RollingProgram._told`)."""
 
-    at: clingo.Symbol  # the external at the ground step
+    at: int  # the external at the ground step, its program literal
     step: int  # the KB's step it is told at
     sort: str | None  # the sort of the name it makes a told-fact name, if any
     name: str  # its first argument
@@ -659,11 +659,12 @@ class RollingProgram(KBProgram):
         self._built = True
         self._key: tuple[Statics, bytes] | None = None
         self.live = False  # the ground step stands for the KB's step `horizon` (after roll())
-        self._told_free: dict[clingo.Symbol, None] = {}  # told externals not false now
-        self._carried_now: dict[clingo.Symbol, Carried] = {}  # carried externals true now
+        # externals by program literal (setting one by its symbol costs ~10x as much)
+        self._told_free: dict[int, None] = {}  # told externals not false now
+        self._carried_now: dict[int, Carried] = {}  # carried externals true now
         # told external at the KB's step -> (at the ground step, its step, names it tells of)
         self._told_info: dict[clingo.Symbol, _ToldInfo] = {}
-        self._carry_external: dict[Carried, clingo.Symbol] = {}  # at the step before the ground
+        self._carry_external: dict[Carried, int] = {}  # at the step before the ground: literal
         self._carry_atom: dict[Carried, clingo.Symbol] = {}  # at the ground step
         self._carried_cands: list[tuple[Carried, clingo.Symbol]] | None = None
         # carried observed/observed_not atoms that can hold: their fluents were told, or carried
@@ -706,8 +707,8 @@ class RollingProgram(KBProgram):
         """Every external false again (the program as ground), and the program kept for the
         next KB over the same statics; this object must not be used after."""
         assign = self._ctl.assign_external
-        for sym in [*self._told_free, *self._carried_now]:
-            assign(sym, False)
+        for lit in [*self._told_free, *self._carried_now]:
+            assign(lit, False)
         self._told_free, self._carried_now, self._state = {}, {}, None
         self._told_info = {}
         self.live = False
@@ -726,18 +727,18 @@ class RollingProgram(KBProgram):
         """Stand for the next step: ``carried`` are the atoms of the current one that inertia
         reads (:meth:`carried_state`; none before step 1); the told externals go false."""
         assign = self._ctl.assign_external
-        for sym in self._told_free:
-            assign(sym, False)
+        for lit in self._told_free:
+            assign(lit, False)
         self._told_free = {}
         new = {self._carried_external(c): c for c in carried}
         observed = {c for c in new.values() if c[0] in (OBSERVED, OBSERVED_NOT)}
         if not observed <= self._observed:
             self._observed |= observed
             self._carried_cands = None
-        for sym in new.keys() - self._carried_now.keys():
-            assign(sym, True)
-        for sym in self._carried_now.keys() - new.keys():
-            assign(sym, False)
+        for lit in new.keys() - self._carried_now.keys():
+            assign(lit, True)
+        for lit in self._carried_now.keys() - new.keys():
+            assign(lit, False)
         self._carried_now = new
         self.horizon += 1
         self.start = self.horizon
@@ -749,14 +750,14 @@ class RollingProgram(KBProgram):
         """The carried atoms the program stands on: those of the step before :attr:`horizon`."""
         return list(self._carried_now.values())
 
-    def _carried_external(self, carried: Carried) -> clingo.Symbol:
-        sym = self._carry_external.get(carried)
-        if sym is None:
+    def _carried_external(self, carried: Carried) -> int:
+        lit = self._carry_external.get(carried)
+        if lit is None:
             pred, fluent = carried
             positive = not pred.startswith("-")
             sym = clingo.Function(pred.lstrip("-"), [fluent, clingo.Number(_SLICE - 1)], positive)
-            self._carry_external[carried] = sym
-        return sym
+            lit = self._carry_external[carried] = super().literal(sym)
+        return lit
 
     def _ground_step(self, step: int) -> int:
         return self._slice(step)
@@ -773,7 +774,7 @@ class RollingProgram(KBProgram):
         info = self._told_info.get(sym)
         if info is None:
             name, args = sym.name, sym.arguments
-            at = clingo.Function(name, [*args[:-1], clingo.Number(_SLICE)])
+            at = super().literal(clingo.Function(name, [*args[:-1], clingo.Number(_SLICE)]))
             sort = _NAMING_PARTS.get(TOLD_PART[name])
             fluent = _FLUENT_OF_TOLD[name]
             carried: Carried | None = None
@@ -806,7 +807,7 @@ class RollingProgram(KBProgram):
         return self.live and sym.arguments[-1].number == self.horizon
 
     def literal(self, sym: clingo.Symbol) -> int:
-        return super().literal(self._told(sym).at)
+        return self._told(sym).at
 
     def set_told(self, sym: clingo.Symbol, value: bool | None) -> None:
         info = self._told(sym)
