@@ -125,6 +125,7 @@ class KnowledgeBase:
         self._rolling = rolling and self._window is not None and rolling_fits(self._statics)
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
+        self._step_of: dict[clingo.Symbol, int] = {}  # each atom of _active -> its step, in order
         self._lost: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
         self._seq = 0
         self._conflicts: list[Conflict] = []
@@ -271,6 +272,7 @@ class KnowledgeBase:
         if fl.step < self._program.start:
             self._whole()  # the fact's step is before the window: ground the history again
         reports = self._active.pop(sym)
+        del self._step_of[sym]
         self._program.set_told(self._external(sym), False)
         self._changed()
         if self._log is not None:
@@ -483,6 +485,7 @@ class KnowledgeBase:
         fact = ToldFact(sym, source, confidence, self._seq, added_at)
         if sym not in self._active:
             self._active[sym] = []
+            self._step_of[sym] = check_atom(sym).step
             self._program.set_told(self._external(sym), None)
             self._changed()
         self._active[sym].append(fact)
@@ -494,12 +497,12 @@ class KnowledgeBase:
 
     def _assumptions(self, only: Iterable[Hashable] | None = None) -> list[int]:
         """Literals assuming the told atoms (``only`` those, the other told ones false)."""
-        keep = set(self._active) if only is None else set(only)
-        lits = []
-        for sym in self._in_window():
-            lit = self._program.literal(self._external(sym))
-            lits.append(lit if sym in keep else -lit)
-        return lits
+        literal, external = self._program.literal, self._external
+        window = self._in_window()
+        if only is None:  # every told atom
+            return [literal(external(sym)) for sym in window]
+        keep = set(only)
+        return [literal(external(sym)) * (1 if sym in keep else -1) for sym in window]
 
     def _in_window(self) -> list[clingo.Symbol]:
         """The told atoms of the ground steps (those before a window are carried state)."""
@@ -509,7 +512,7 @@ class KnowledgeBase:
         """The told atoms of steps ``start`` and later."""
         if start == 1:
             return list(self._active)
-        return [sym for sym in self._active if check_atom(sym).step >= start]
+        return [sym for sym, step in self._step_of.items() if step >= start]
 
     def _slide(self, horizon: int, keep_from: int | None = None) -> None:
         """Before grounding new steps up to ``horizon``: when the ground steps would span more
@@ -645,6 +648,7 @@ class KnowledgeBase:
             ) from None
         for c in conflicts:
             self._lost.append((self._active.pop(c.retracted.atom), c.reason))
+            del self._step_of[c.retracted.atom]
         self._conflicts.extend(conflicts)
         if conflicts:
             self._changed()

@@ -393,9 +393,15 @@ class KBProgram:
     ) -> None:
         """Names that told facts (or their externals) now speak of: the reads test more atoms
         (:meth:`_fluents_of`)."""
-        if not (named_objects <= self._named_objects and named_classes <= self._named_classes):
-            self._in_fluents = self._absent_fluents = None  # more can hold now: read them too
-            self._forget_steps(("in", False), ("in", True), ("exists", False))
+        more_classes = not named_classes <= self._named_classes
+        if more_classes or not named_objects <= self._named_objects:
+            # more can hold now: read them too (absences depend on the classes alone; the
+            # positive in-atoms on the names only with rule files, see _fluents_of)
+            self._in_fluents = None
+            self._forget_steps(("in", False), *([("in", True)] if self.rule_files else []))
+            if more_classes:
+                self._absent_fluents = None
+                self._forget_steps(("exists", False))
             self._named_objects |= named_objects
             self._named_classes |= named_classes
         if not (told_in <= self._told_in and tellable_objects <= self.tellable_objects):
