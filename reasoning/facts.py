@@ -84,12 +84,24 @@ def _holds(fluent: clingo.Symbol, step: int, negated: bool) -> clingo.Symbol:
     return clingo.Function(HOLDS, [fluent, _step(step)], not negated)
 
 
+#: told atoms built from their parts -> the symbol (a symbol is a value: the next mission's KB
+#: tells the same ``holds(in(o, r), i)``); bounded like _CHECKED
+_BUILT: dict[tuple[str, tuple[str, ...], int, bool], clingo.Symbol] = {}
+
+
 def _built(name: str, args: tuple[str, ...], step: int, negated: bool) -> clingo.Symbol:
     """A told atom of checked parts, remembered as taken apart (:func:`check_atom` then needs
     no look at its parts, each a call into the library: ~0.1 ms an atom on a new floor)."""
+    key = (name, args, step, negated)
+    sym = _BUILT.get(key)
+    if sym is not None:  # (check_atom takes it apart again if _CHECKED was emptied since)
+        return sym
     sym = _holds(clingo.Function(name, [constant(a, w) for a, w in zip(args, FLUENTS[name])]),
                  step, negated)  # fmt: skip
     _remember(sym, Fluent(name, args, step, negated))
+    if len(_BUILT) >= _CHECKED_LIMIT:
+        _BUILT.clear()
+    _BUILT[key] = sym
     return sym
 
 

@@ -64,6 +64,7 @@ from reasoning.signature import (
     HOLDS,
     INTERNAL_PREDICATES,
     KINDS,
+    PLAIN_TOLD,
     STEP,
     TELLABLE_BY,
     TOLD,
@@ -78,6 +79,12 @@ WINDOW = 16
 #: one. Keeping 2 of 16 cost 3.8 ms a step at a mission's pace, keeping 8 of 16 5.3 ms
 #: (benchmarks/kb.py, steps 31-130, same process).
 KEEP = 2
+
+
+#: told atom -> its ``told_*`` external, for every KB of the process (a pure function of the
+#: atom; the next mission's KB tells the same atoms); emptied when full
+_EXTERNALS: dict[clingo.Symbol, clingo.Symbol] = {}
+_EXTERNALS_LIMIT = 1 << 16
 
 
 class Report(NamedTuple):
@@ -123,6 +130,7 @@ class KnowledgeBase:
         # user rules may look back further than one step: they get the whole history
         self._window = None if paths else window
         self._rolling = rolling and self._window is not None and rolling_fits(self._statics)
+        self._plain = True  # only in- and door facts told yet (a plain rolling program holds them)
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
         self._step_of: dict[clingo.Symbol, int] = {}  # each atom of _active -> its step, in order
@@ -144,6 +152,7 @@ class KnowledgeBase:
                 names.add(objects[n])
         replay = self._log.replay() if self._log is not None else []
         fluents = [self._check(r.atom) for r in replay]
+        self._note_kinds(fluents)
         horizon = max([steps, *(fl.step for fl in fluents)])
         externals = [self._external(r.atom) for r in replay]
         tellable_names = self._split_tellable(names)
@@ -246,6 +255,7 @@ class KnowledgeBase:
         symbols = [parse_atom(a) if isinstance(a, str) else a for a, _, _ in items]
         fluents = [self._check(s) for s in symbols]
         new = [fl for sym, fl in zip(symbols, fluents) if sym not in self._active]
+        self._note_kinds(new)
         if new:
             self._ground_for(new)
         now = utc_now()
@@ -437,10 +447,16 @@ class KnowledgeBase:
     def _external(self, atom: clingo.Symbol) -> clingo.Symbol:
         ext = self._externals.get(atom)
         if ext is None:
-            fl = check_atom(atom)
-            args = [constant(a) for a in fl.args]
-            name = TOLD[(fl.name, fl.negated)].external
-            ext = self._externals[atom] = clingo.Function(name, [*args, clingo.Number(fl.step)])
+            ext = _EXTERNALS.get(atom)
+            if ext is None:
+                fl = check_atom(atom)
+                args = [constant(a) for a in fl.args]
+                name = TOLD[(fl.name, fl.negated)].external
+                ext = clingo.Function(name, [*args, clingo.Number(fl.step)])
+                if len(_EXTERNALS) >= _EXTERNALS_LIMIT:
+                    _EXTERNALS.clear()
+                _EXTERNALS[atom] = ext
+            self._externals[atom] = ext
         return ext
 
     def _ground_for(self, fluents: Sequence[Fluent]) -> None:
@@ -449,8 +465,13 @@ class KnowledgeBase:
         name), else the program is rebuilt with every fact, and its name made tellable."""
         program = self._program
         steps = {fl.step for fl in fluents}
-        if isinstance(program, RollingProgram) and program.live and steps == {program.horizon}:
-            self._changed()  # its step has every name's externals
+        if (
+            isinstance(program, RollingProgram)
+            and program.live
+            and steps == {program.horizon}
+            and all(program.has_external(self._external(fl.symbol)) for fl in fluents)
+        ):
+            self._changed()  # its step has the externals
             return
         if steps == {program.horizon + 1} and self._roll():
             self._changed()
@@ -554,12 +575,19 @@ class KnowledgeBase:
         at = program.horizon
         ground = program.live if isinstance(program, RollingProgram) else at >= 1
         carried = program.carried_state(at, self._assumptions()) if ground else []
-        if not isinstance(program, RollingProgram):
+        full = not self._plain
+        if not isinstance(program, RollingProgram) or program.full != full:
             tellable = (program.tellable_objects, program.tellable_classes)
-            program = RollingProgram.checkout(self._statics, at, tellable, program.names())
-            self._prog = program
+            rolling = RollingProgram.checkout(self._statics, at, tellable, program.names(), full)
+            if isinstance(program, RollingProgram):
+                program.release()  # a plain one, for a KB told more than locations and doors
+            program = self._prog = rolling
         program.roll(carried)
         return True
+
+    def _note_kinds(self, fluents: Iterable[Fluent]) -> None:
+        if self._plain and any((fl.name, fl.negated) not in PLAIN_TOLD for fl in fluents):
+            self._plain = False
 
     def _to_standard(self) -> None:
         """Leave a rolling program for a per-step one on the same state: a window of the

@@ -21,13 +21,15 @@ from reasoning.facts import constant
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.signature import (
     CARRIED_KINDS,
-    CARRY_EXTERNALS,
     CARRY_PARTS,
     HOLDS,
     INTERNAL_PREDICATES,
     KINDS,
     OBSERVED,
     OBSERVED_NOT,
+    PLAIN_TOLD,
+    ROLLING_CARRY,
+    ROLLING_CARRY_TOLD,
     STATIC_PARTS,
     STEP,
     TELLABLE_BY,
@@ -129,8 +131,9 @@ class Statics:
 Carried = tuple[str, clingo.Symbol]
 
 
-#: A told fact's external -> its fluent's name.
+#: A told fact's external -> its fluent's name, and (fluent, negated).
 _FLUENT_OF_TOLD: dict[str, str] = {t.external: name for (name, _), t in TOLD.items()}
+_KIND_OF_TOLD: dict[str, tuple[str, bool]] = {t.external: kind for kind, t in TOLD.items()}
 #: A told fact's part -> the sort of the name it makes a told-fact name (its first argument).
 _NAMING_PARTS: dict[str, str] = {
     t.part: TELLABLE_BY[name] for (name, _), t in TOLD.items() if name in TELLABLE_BY
@@ -616,9 +619,10 @@ _SLICE = 1
 #: per-step program grounds only what was told: past this the per-step one costs less.
 ROLLING_LIMIT = 6_000
 _POOL_PER_KEY = 2
+_TOLD_INFO_LIMIT = 1 << 14
 _POOL_KEYS = 8
 # statics and encoding -> rolling programs released by KBs that closed, for the next KB
-_POOL: dict[tuple[Statics, bytes], list[RollingProgram]] = {}
+_POOL: dict[tuple[Statics, bool, bytes], list[RollingProgram]] = {}
 
 
 def rolling_fits(statics: Statics) -> bool:
@@ -634,9 +638,12 @@ class RollingProgram(KBProgram):
     """The KB's rules for one step, ground once, and moved on to each new step by setting
     externals instead of grounding (a window of one step that never grounds again).
 
-    Its step part is ground with every object and class tellable (a told-fact external for
-    each fluent) and with the atoms of the step before it that inertia reads
-    (:data:`reasoning.signature.CARRIED_KINDS`) as externals too (part ``carry_externals``).
+    Its step part is ground with a told-fact external for every fluent, and with the atoms
+    of the step before it that inertia reads (:data:`reasoning.signature.CARRIED_KINDS`) as
+    externals too (parts ``rolling_carry`` and ``rolling_carry_told``). A *plain* one holds only
+    what a history of located objects and doors needs (told ``in`` and ``accessible`` facts,
+    carried locations and doors: what missions tell), half the program, half a solve; a KB
+    told anything else moves to a full one (:data:`reasoning.signature.PLAIN_TOLD`).
     The program stands for the KB's current step :attr:`horizon`: told facts at that step are
     its told externals, and :meth:`roll` moves it to the next step, setting the carried
     externals to the atoms of the last answer set at the current one (read from the model of
@@ -654,16 +661,23 @@ class RollingProgram(KBProgram):
     handle with a per-step program (:class:`reasoning.kb.KnowledgeBase` does).
     """
 
-    def __init__(self, statics: Statics) -> None:
+    def __init__(self, statics: Statics, full: bool = True) -> None:
         super().__init__(statics)
         N = clingo.Number
+        self.full = full
         parts: list[Part] = [("base", []), *statics.parts()]
-        parts += [(TELLABLE_PARTS["object"], [constant(o)]) for o, _ in statics.objects]
-        parts += [(TELLABLE_PARTS["class"], [constant(c)]) for c in statics.classes]
-        parts += [(CARRY_EXTERNALS, [N(_SLICE - 1)]), (STEP, [N(_SLICE)])]
+        if full:
+            parts += [(TELLABLE_PARTS["object"], [constant(o)]) for o, _ in statics.objects]
+            parts += [(TELLABLE_PARTS["class"], [constant(c)]) for c in statics.classes]
+            parts += [(ROLLING_CARRY_TOLD, [N(_SLICE - 1)])]
+        else:  # told in-facts only: each one's external, as a fact at a new step brings it
+            told_in = TOLD[("in", False)].part
+            parts += [(told_in, [constant(o), constant(r), N(_SLICE)]) for o, _ in statics.objects
+                      for r in statics.rooms]  # fmt: skip
+        parts += [(ROLLING_CARRY, [N(_SLICE - 1)]), (STEP, [N(_SLICE)])]
         self._ground(parts)
         self._built = True
-        self._key: tuple[Statics, bytes] | None = None
+        self._key: tuple[Statics, bool, bytes] | None = None
         self.live = False  # the ground step stands for the KB's step `horizon` (after roll())
         # externals by program literal (setting one by its symbol costs ~10x as much)
         self._told_free: dict[int, None] = {}  # told externals not false now
@@ -685,13 +699,14 @@ class RollingProgram(KBProgram):
         horizon: int,
         tellable: tuple[Iterable[str], Iterable[str]],
         names: Names | None = None,
+        full: bool = True,
     ) -> RollingProgram:
-        """A rolling program for a KB at step ``horizon`` (not yet standing for it: the KB's
-        next step comes with :meth:`roll`), one a closed KB released if there is one. Its reads
-        test the atoms the ``names`` of the KB's per-step program name too."""
-        key = (statics, _encoding_key())
+        """A rolling program (``full``, or plain) for a KB at step ``horizon`` (not yet
+        standing for it: the KB's next step comes with :meth:`roll`), one a closed KB released
+        if there is one. Its reads test the atoms the ``names`` of the KB's program name too."""
+        key = (statics, full, _encoding_key())
         pool = _POOL.get(key)
-        prog = pool.pop() if pool else cls(statics)
+        prog = pool.pop() if pool else cls(statics, full)
         prog._key = key
         prog.horizon = prog.start = horizon
         prog.live = False
@@ -716,7 +731,8 @@ class RollingProgram(KBProgram):
         for lit in [*self._told_free, *self._carried_now]:
             assign(lit, False)
         self._told_free, self._carried_now, self._state = {}, {}, None
-        self._told_info = {}
+        if len(self._told_info) > _TOLD_INFO_LIMIT:
+            self._told_info = {}  # kept for the next KB (its atoms are the same), bounded
         self.live = False
         if self._key is None:
             return
@@ -780,6 +796,8 @@ class RollingProgram(KBProgram):
         info = self._told_info.get(sym)
         if info is None:
             name, args = sym.name, sym.arguments
+            if not self.full and _KIND_OF_TOLD[name] not in PLAIN_TOLD:
+                raise KBError(f"internal: {sym} told to a plain rolling program")
             at = super().literal(clingo.Function(name, [*args[:-1], clingo.Number(_SLICE)]))
             sort = _NAMING_PARTS.get(TOLD_PART[name])
             fluent = _FLUENT_OF_TOLD[name]
@@ -809,8 +827,10 @@ class RollingProgram(KBProgram):
         raise KBError("internal: a rolling program holds one step, not the answer set")
 
     def has_external(self, sym: clingo.Symbol) -> bool:
-        # every name's told externals are ground, at the one step
-        return self.live and sym.arguments[-1].number == self.horizon
+        # every name's told externals are ground, at the one step (a plain one's: in, doors)
+        if not self.live or sym.arguments[-1].number != self.horizon:
+            return False
+        return self.full or _KIND_OF_TOLD[sym.name] in PLAIN_TOLD
 
     def literal(self, sym: clingo.Symbol) -> int:
         return self._told(sym).at

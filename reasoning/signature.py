@@ -76,9 +76,15 @@ CARRY_PARTS: dict[str, str] = {
     OBSERVED: "carry_observed",
     OBSERVED_NOT: "carry_observed_not",
 }
-#: The part declaring every atom a window could carry as an external, at one step (the rolling
-#: program's: :class:`reasoning.kbprogram.RollingProgram`).
-CARRY_EXTERNALS = "carry_externals"
+#: The parts declaring every atom a window could carry as an external, at one step (the rolling
+#: program's: :class:`reasoning.kbprogram.RollingProgram`): locations and doors, and what told
+#: absences, presences and "not here" facts leave.
+ROLLING_CARRY = "rolling_carry"
+ROLLING_CARRY_TOLD = "rolling_carry_told"
+#: The told facts a history of located objects and doors holds (a plain rolling program's).
+PLAIN_TOLD: frozenset[tuple[str, bool]] = frozenset(
+    {("in", False), ("accessible", False), ("accessible", True)}
+)
 #: What the inertia rules look back at: (carried predicate, the fluent kind it applies to).
 CARRIED_KINDS: tuple[tuple[str, Kind], ...] = (
     ("holds", ("in", True)),
@@ -101,5 +107,5 @@ def part_arities() -> dict[str, int]:
     parts.update({t.part: FLUENT_ARITY[name] + 1 for (name, _), t in TOLD.items()})
     parts.update({part: 1 for part in TELLABLE_PARTS.values()})
     parts.update({part: 2 for part in CARRY_PARTS.values()})
-    parts[CARRY_EXTERNALS] = 1
+    parts[ROLLING_CARRY] = parts[ROLLING_CARRY_TOLD] = 1
     return parts

@@ -14,7 +14,7 @@
 %                                                     about o (in/2) or c (exists/2) can be told
 %                                                     at a step already ground;
 %   step(t)                                            the told-fact externals and rules of step t;
-%   carry_externals(t)                                the atoms inertia reads at step t, as
+%   rolling_carry(t), rolling_carry_told(t)           the atoms inertia reads at step t, as
 %                                                     externals (the rolling program).
 % User rule files are loaded into the same program: their base part is grounded with the
 % statics, and a `#program step(t).` part in them is grounded with every new step.
@@ -86,13 +86,17 @@ observed(f, t).
 #program carry_observed_not(f, t).
 observed_not(f, t).
 
-% The rolling program (reasoning/kbprogram.py, RollingProgram): one step ground once, with
-% every object and class tellable, and the atoms of the step before it that inertia looks back
-% at as externals, set from the last answer set at each new step instead of grounding one.
-#program carry_externals(t).
+% The rolling program (reasoning/kbprogram.py, RollingProgram): one step ground once, with the
+% atoms of the step before it that inertia looks back at as externals, set from the last answer
+% set at each new step instead of grounding one. rolling_carry(t): locations and doors, all a
+% history of located objects and doors carries; rolling_carry_told(t): what told absences,
+% presences and "not here" facts leave.
+#program rolling_carry(t).
 #external holds(in(O,R), t) : object(O), room(R).
 #external holds(accessible(R), t) : room(R).
 #external -holds(accessible(R), t) : room(R).
+
+#program rolling_carry_told(t).
 #external -holds(exists(C,R), t) : class(C), room(R).
 #external observed(exists(C,R), t) : class(C), room(R).
 #external observed_not(in(O,R), t) : object(O), room(R).

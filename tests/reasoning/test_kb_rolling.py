@@ -200,3 +200,29 @@ def test_told_externals_of_the_last_step_are_false_after_a_roll() -> None:
     assert "holds(in(printer2,lab),2)" in atoms
     assert "-holds(in(printer2,lab),3)" in atoms
     assert clingo.__version__  # the control is clingo's own
+
+
+def test_a_kb_told_more_than_locations_and_doors_moves_to_a_full_program() -> None:
+    """Located objects and doors: a plain rolling program (told in- and door facts only);
+    a told absence at a new step moves the KB to a full one, which carries it on; an absence
+    at the current step goes to the per-step program first. Each answers as the per-step KB."""
+    kb, reference = make(16, rolling=True), make(None)
+    log: list[list] = [[], []]
+    for i, k in enumerate((kb, reference)):
+        k.tell(holds_in("printer2", "lab", 2), holds_accessible("hall", 2, negated=True))
+        if i == 0:
+            assert isinstance(k._program, RollingProgram) and not k._program.full
+        k.tell(holds_in("scanner1", "kitchen", 3))
+        k.tell(holds_exists("printer", "office", 3, negated=True))  # the current step
+        if i == 0:
+            assert not isinstance(k._program, RollingProgram)
+        k.tell(holds_exists("imaging", "kitchen", 4, negated=True))  # a new step
+        if i == 0:
+            assert isinstance(k._program, RollingProgram) and k._program.full
+        for step in range(5, 9):
+            k.tell(holds_in("printer1", ROOMS[step % 4], step))
+            log[i].append(reads(k, step))
+        log[i].append(sorted(k.answer_set()))
+    assert log[0] == log[1]
+    # imaging told absent from the kitchen at 4: its scanners stay absent (printer1 came by)
+    assert reads(kb, 8)[1] == [("scanner", "kitchen")]

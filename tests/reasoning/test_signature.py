@@ -27,10 +27,12 @@ def test_the_externals_are_the_tables() -> None:
     externals = set(re.findall(r"#external\s+(-?\w+)\s*\(", _code()))
     carried = {pred for pred, _ in sig.CARRIED_KINDS}
     assert externals == {t.external for t in sig.TOLD.values()} | carried
-    part = re.search(rf"#program\s+{sig.CARRY_EXTERNALS}\s*\(t\)\.(.*?)#program", _code(), re.S)
-    assert part is not None
-    in_part = set(re.findall(r"#external\s+(-?\w+)\s*\((\w+)\(", part.group(1)))
-    assert in_part == {(pred, kind[0]) for pred, kind in sig.CARRIED_KINDS}
+    in_parts = set()
+    for name in (sig.ROLLING_CARRY, sig.ROLLING_CARRY_TOLD):
+        part = re.search(rf"#program\s+{name}\s*\(t\)\.(.*?)#program", _code(), re.S)
+        assert part is not None
+        in_parts |= set(re.findall(r"#external\s+(-?\w+)\s*\((\w+)\(", part.group(1)))
+    assert in_parts == {(pred, kind[0]) for pred, kind in sig.CARRIED_KINDS}
 
 
 def test_every_predicate_of_the_encoding_is_in_the_table() -> None:
