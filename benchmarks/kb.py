@@ -17,6 +17,13 @@ times, in ms, medians over ``--runs`` runs (default 25):
   the last ten (flat with a window, growing without), for the default window and, as the
   baseline in the same process, for a KB that grounds the whole history (``window_none``).
 
+With a window the KB moves on to new steps with its rolling program (reasoning/kbprogram.py,
+RollingProgram), which a KB hands to the next when it closes, as a mission's does: every KB
+here is closed after its run, so after the first the process has one to hand out, as an
+experiment's worker has. ``per_step_program`` repeats the incremental tell and the steps with
+``rolling=False`` (the KB grounding each new step, as before the rolling program), the
+baseline in the same process, and ``ratio`` gives rolling over per-step.
+
 Targets (DESIGN 5 / the foundation issue): ground_solve_ms <= 50, incremental_ms <= 10; the
 performance issue's: ground_solve_ms <= 25, incremental_ms <= 2.
 Usage: ``python benchmarks/kb.py --json``.
@@ -47,7 +54,7 @@ STEPS = 30
 
 
 def synthetic_kb(
-    seed: int = 0, window: int | None = WINDOW
+    seed: int = 0, window: int | None = WINDOW, rolling: bool = True
 ) -> tuple[KnowledgeBase, dict[str, str]]:
     """The benchmark's KB, built and solved once; also returns object -> room of everything."""
     rng = np.random.default_rng(seed)
@@ -58,7 +65,7 @@ def synthetic_kb(
     target = "printer2"
     kb = KnowledgeBase.from_facts(
         ROOMS, objects, hierarchy, {o: rooms[o] for o in known}, tellable=[target],
-        window=window,
+        window=window, rolling=rolling,
     )  # fmt: skip
     kb.advance(STEPS)
     kb.tell(holds_accessible("kitchen", 10, negated=True))
@@ -70,12 +77,13 @@ def synthetic_kb(
 
 def time_ground_solve() -> float:
     start = time.perf_counter()
-    synthetic_kb()
+    kb, _ = synthetic_kb()
+    kb.close()
     return (time.perf_counter() - start) * 1e3
 
 
-def time_incremental() -> float:
-    kb, rooms = synthetic_kb()
+def time_incremental(rolling: bool = True) -> float:
+    kb, rooms = synthetic_kb(rolling=rolling)
     moved = sorted(kb.known_locations(STEPS))[0]
     other = next(r for r in ROOMS if r != rooms[moved])
     start = time.perf_counter()
@@ -83,12 +91,13 @@ def time_incremental() -> float:
     located = kb.known_locations(STEPS + 1)
     elapsed = (time.perf_counter() - start) * 1e3
     assert located[moved] == other
+    kb.close()
     return elapsed
 
 
-def time_steps(window: int | None, n: int = 100) -> dict[str, float]:
+def time_steps(window: int | None, n: int = 100, rolling: bool = True) -> dict[str, float]:
     """A tell at each new step and a read, steps 31..30+n, in ms per step."""
-    kb, _ = synthetic_kb(window=window)
+    kb, _ = synthetic_kb(window=window, rolling=rolling)
     moved = sorted(kb.known_locations(STEPS))[0]
     times = []
     for k in range(n):
@@ -97,6 +106,7 @@ def time_steps(window: int | None, n: int = 100) -> dict[str, float]:
         kb.tell(holds_in(moved, ROOMS[k % len(ROOMS)], step), source="sensor")
         kb.known_locations(step)
         times.append((time.perf_counter() - start) * 1e3)
+    kb.close()
     return {
         "per_step_ms": round(statistics.fmean(times), 2),
         "p95_ms": round(float(np.percentile(times, 95)), 2),
@@ -113,6 +123,10 @@ def main(argv: list[str] | None = None) -> int:
     ground = statistics.median(time_ground_solve() for _ in range(args.runs))
     incremental = statistics.median(time_incremental() for _ in range(args.runs))
     windowed, whole = time_steps(WINDOW), time_steps(None)
+    per_step_incremental = statistics.median(
+        time_incremental(rolling=False) for _ in range(args.runs)
+    )
+    per_step = time_steps(WINDOW, rolling=False)
     doc = {
         "ground_solve_ms": round(ground, 2),
         "incremental_ms": round(incremental, 2),
@@ -121,6 +135,14 @@ def main(argv: list[str] | None = None) -> int:
             f"window_{WINDOW}": windowed,
             "window_none": whole,
             "per_step_ratio": round(windowed["per_step_ms"] / whole["per_step_ms"], 3),
+        },
+        "per_step_program": {
+            "incremental_ms": round(per_step_incremental, 2),
+            f"steps_31_130_window_{WINDOW}": per_step,
+            "ratio": {
+                "incremental": round(incremental / per_step_incremental, 3),
+                "per_step_ms": round(windowed["per_step_ms"] / per_step["per_step_ms"], 3),
+            },
         },
         "runs": args.runs,
         "objects": 50,
