@@ -408,9 +408,46 @@ class KBProgram:
             self._named_objects |= named_objects
             self._named_classes |= named_classes
         if not (told_in <= self._told_in and tellable_objects <= self.tellable_objects):
-            self._told_in_fluents = None
-            self._forget_steps(("in", True))
+            lists = self._told_in_fluents
+            if lists is not None and tellable_objects <= self.tellable_objects:
+                # a pair or two more (each step of a mission): the lists grow, as built
+                new = sorted(p for p in told_in - self._told_in
+                             if p[0] not in self.tellable_objects)  # fmt: skip
+                self._extend_steps(lists, _by_kinds([("in", p) for p in new]), ("in", True))
+            else:
+                self._told_in_fluents = None
+                self._forget_steps(("in", True))
             self._told_in |= told_in
+
+    def _extend_steps(
+        self,
+        lists: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]],
+        more: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]],
+        kind: Kind,
+    ) -> None:
+        """Add ``more`` fluents to ``lists`` (a candidate table of :meth:`_fluents_of`), and
+        their atoms to the step symbols built for ``kind`` from it."""
+        for k, items in more.items():
+            lists.setdefault(k, []).extend(items)
+        added = more.get(kind, [])
+        for (step, k), cached in self._step_symbols.items():
+            if k == kind:
+                cached.extend(self._holds_atoms(step, added))
+
+    def _holds_atoms(
+        self, step: int, fluents: Iterable[tuple[StepAtom, clingo.Symbol]]
+    ) -> list[tuple[StepAtom, clingo.Symbol]]:
+        """``(key, holds/-holds atom at step)`` of ``(key, fluent)`` pairs."""
+        F, number, made = clingo.Function, clingo.Number(step), _HOLDS_MADE
+        out = []
+        for key, fl in fluents:
+            # keyed by the atom's names (the key holds the polarity), not by the fluent's
+            # symbol: hashing a clingo symbol is a call into the library
+            sym = made.get((key, step))
+            if sym is None:
+                sym = made.put((key, step), F(HOLDS, [fl, number], key[2]))
+            out.append((key, sym))
+        return out
 
     def _forget_steps(self, *kinds: Kind) -> None:
         """Drop the step symbols built for ``kinds`` (their fluents changed)."""
@@ -505,17 +542,9 @@ class KBProgram:
         built once per step and kind (they depend on the fluents only, not on what is ground)."""
         cached = self._step_symbols.get((step, kind))
         if cached is None:
-            F, number, pos = clingo.Function, clingo.Number(step), kind[1]
-            made = _HOLDS_MADE
-            cached = []
-            for key, fl in self._fluents_of(kind):
-                # keyed by the atom's names (the key holds the polarity), not by the fluent's
-                # symbol: hashing a clingo symbol is a call into the library
-                sym = made.get((key, step))
-                if sym is None:
-                    sym = made.put((key, step), F(HOLDS, [fl, number], pos))
-                cached.append((key, sym))
-            self._step_symbols[(step, kind)] = cached
+            cached = self._step_symbols[(step, kind)] = self._holds_atoms(
+                step, self._fluents_of(kind)
+            )
         return cached
 
     def _reader(
