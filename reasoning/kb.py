@@ -125,6 +125,9 @@ class KnowledgeBase:
         # the program in use: a per-step one, or a rolling one (None after close(): _parked)
         self._prog: KBProgram | None = KBProgram(self._statics, paths) if paths else None
         self._parked: tuple[int, list[Carried], Names] | None = None
+        # the per-step program a rolling one took over from: freeing a control of 30 steps
+        # costs ~2 ms, which close() (or the next one retired) pays, not the tell that left it
+        self._retired: KBProgram | None = None
         if window is not None and window < 1:
             raise KBError(f"window {window!r} is not a positive number of steps")
         # user rules may look back further than one step: they get the whole history
@@ -406,6 +409,7 @@ class KnowledgeBase:
         this KB grounds a per-step program again, on the same state)."""
         if self._log is not None:
             self._log.close()
+        self._retired = None
         program = self._prog
         if isinstance(program, RollingProgram):
             self._parked = (program.horizon, program.carried_in() if program.live else [],
@@ -581,6 +585,8 @@ class KnowledgeBase:
             rolling = RollingProgram.checkout(self._statics, at, tellable, program.names(), full)
             if isinstance(program, RollingProgram):
                 program.release()  # a plain one, for a KB told more than locations and doors
+            else:
+                self._retired = program
             program = self._prog = rolling
         program.roll(carried)
         return True
@@ -661,7 +667,9 @@ class KnowledgeBase:
         def check(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:
             for sym in set(window) - set(atoms):  # lost a conflict: its external is false now
                 program.set_told(self._external(sym), False)
-            core, truth[0] = program.check(self._assumptions(atoms), read, READ_TOGETHER)
+            core, truth[0] = program.check(
+                self._assumptions(atoms), read, READ_TOGETHER, carry=self._rolling
+            )
             return core_atoms(core)
 
         def shrink(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:

@@ -230,6 +230,9 @@ class KBProgram:
         self._absent_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in: set[tuple[str, str]] = set()  # (object, room) of every told in-fact
+        self._version = 0  # bumped by every ground call and external set
+        # (version, step, assumptions, the carried atoms of step) of the last model read for them
+        self._state: tuple[int, int, tuple[int, ...], list[Carried]] | None = None
         self._ctl = self._new_control()
 
     live = True  # the per-step program stands for every step it grounds
@@ -281,6 +284,7 @@ class KBProgram:
         return text
 
     def _ground(self, parts: list[Part]) -> None:
+        self._version += 1
         try:
             self._ctl.ground(parts)
         except RuntimeError as exc:
@@ -322,7 +326,12 @@ class KBProgram:
         """The atoms of ``step`` that the next step's rules look back at (inertia: ``holds``
         of ``in/2`` and ``accessible/1``, ``-holds`` of ``accessible/1`` and ``exists/2``,
         ``observed/2``, ``observed_not/2``), from one solve: what a window starting at
-        ``step + 1`` carries. Only for a program with one answer set (no rule files)."""
+        ``step + 1`` carries. Only for a program with one answer set (no rule files). No solve
+        when the last check read them at ``step`` under the same assumptions (``carry=True``)."""
+        key = tuple(assumptions)
+        state = self._state
+        if state is not None and state[:3] == (self._version, step, key):
+            return list(state[3])
         candidates = self._carried_candidates(step)
         found: list[list[Carried]] = []
 
@@ -334,6 +343,7 @@ class KBProgram:
         result = self._ctl.solve(assumptions=list(assumptions), on_model=on_model)
         if not result.satisfiable or not found:
             raise KBError(f"the KB has no answer set at step {step} to carry into a window")
+        self._state = (self._version, step, key, list(found[0]))
         return found[0]
 
     def _carried_candidates(self, step: int) -> list[tuple[Carried, clingo.Symbol]]:
@@ -472,6 +482,7 @@ class KBProgram:
 
     def set_told(self, sym: clingo.Symbol, value: bool | None) -> None:
         """Free (``None``: assumed true at solves), or fix a told external's truth value."""
+        self._version += 1
         self._ctl.assign_external(sym, value)  # None is free (TruthValue.Free would read as True)
 
     def _fluents_of(self, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
@@ -592,11 +603,17 @@ class KBProgram:
         return self.check(assumptions)[0]
 
     def check(
-        self, assumptions: Sequence[int], read: int | None = None, kinds: Iterable[Kind] = KINDS
+        self,
+        assumptions: Sequence[int],
+        read: int | None = None,
+        kinds: Iterable[Kind] = KINDS,
+        carry: bool = False,
     ) -> tuple[set[int] | None, set[StepAtom] | None]:
         """Solve for one model: (None, what of ``kinds`` holds at step ``read`` in it) if there
         is an answer set under ``assumptions`` (None for the second item without ``read``),
-        else (an unsat core, None).
+        else (an unsat core, None). ``carry``: also keep the model's carried atoms at ``read``
+        (:meth:`carried_state` at that step then needs no solve: a KB about to go on with a
+        rolling program).
 
         For a program with one answer set that model is the answer set, so the KB's conflict
         check after a tell also answers the next query about ``read``, and saves a solve: at
@@ -607,10 +624,21 @@ class KBProgram:
         cores: list[Sequence[int]] = []
         found: list[set[StepAtom]] = []
         on_model = self._reader(read, kinds, found) if read is not None else None
+        kept: list[list[Carried]] = []
+        if carry and on_model is not None and read is not None and not self.rule_files:
+            candidates, read_model = self._carried_candidates(read), on_model
+
+            def on_model(model: clingo.Model) -> None:
+                read_model(model)
+                contains = model.contains
+                kept[:] = [[c for c, sym in candidates if contains(sym)]]
+
         result = self._ctl.solve(
             assumptions=list(assumptions), on_core=cores.append, on_model=on_model
         )
         if result.satisfiable:
+            if kept and read is not None:
+                self._state = (self._version, read, tuple(assumptions), kept[0])
             return None, (found[0] if found else None)
         return (set(cores[0]) if cores else set()), None
 
@@ -718,8 +746,6 @@ class RollingProgram(KBProgram):
         self._carried_cands: list[tuple[Carried, clingo.Symbol]] | None = None
         # carried observed/observed_not atoms that can hold: their fluents were told, or carried
         self._observed: set[Carried] = set()
-        self._version = 0  # bumped by every external set
-        self._state: tuple[int, tuple[int, ...], list[Carried]] | None = None
 
     @classmethod
     def checkout(
@@ -922,12 +948,7 @@ class RollingProgram(KBProgram):
 
     def carried_state(self, step: int, assumptions: Sequence[int]) -> list[Carried]:
         self._slice(step)
-        key = tuple(assumptions)
-        if self._state is not None and self._state[:2] == (self._version, key):
-            return list(self._state[2])
-        found = super().carried_state(step, assumptions)
-        self._state = (self._version, key, list(found))
-        return found
+        return super().carried_state(step, assumptions)
 
     def _solve_step(
         self, assumptions: Sequence[int], read: int | None, kinds: Iterable[Kind], on_core: bool
@@ -954,12 +975,16 @@ class RollingProgram(KBProgram):
             on_core=cores.append if on_core else None,
         )
         if result.satisfiable and found:
-            self._state = (self._version, tuple(assumptions), kept[0])
+            self._state = (self._version, self.horizon, tuple(assumptions), kept[0])
             return True, None, found[0] if read is not None else None
         return False, (set(cores[0]) if cores else set()), None
 
     def check(
-        self, assumptions: Sequence[int], read: int | None = None, kinds: Iterable[Kind] = KINDS
+        self,
+        assumptions: Sequence[int],
+        read: int | None = None,
+        kinds: Iterable[Kind] = KINDS,
+        carry: bool = False,
     ) -> tuple[set[int] | None, set[StepAtom] | None]:
         if not self.live:  # no step yet: the statics alone, which have an answer set
             return None, (set() if read is not None else None)
