@@ -407,7 +407,11 @@ class KBProgram:
         """Names that told facts (or their externals) now speak of: the reads test more atoms
         (:meth:`_fluents_of`)."""
         more_classes = not named_classes <= self._named_classes
-        if more_classes or not named_objects <= self._named_objects:
+        more_names = more_classes or not named_objects <= self._named_objects
+        more_told = not (told_in <= self._told_in and tellable_objects <= self.tellable_objects)
+        if more_names or more_told:
+            self._names_grew()
+        if more_names:
             # more can hold now: read them too (absences depend on the classes alone; the
             # positive in-atoms on the names only with rule files, see _fluents_of)
             self._in_fluents = None
@@ -417,7 +421,7 @@ class KBProgram:
                 self._forget_steps(("exists", False))
             self._named_objects |= named_objects
             self._named_classes |= named_classes
-        if not (told_in <= self._told_in and tellable_objects <= self.tellable_objects):
+        if more_told:
             lists = self._told_in_fluents
             if lists is not None and tellable_objects <= self.tellable_objects:
                 # a pair or two more (each step of a mission): the lists grow, as built
@@ -458,6 +462,9 @@ class KBProgram:
                 sym = made.put((key, step), F(HOLDS, [fl, number], key[2]))
             out.append((key, sym))
         return out
+
+    def _names_grew(self) -> None:
+        """Called before the names' candidate tables change (a hook)."""
 
     def _forget_steps(self, *kinds: Kind) -> None:
         """Drop the step symbols built for ``kinds`` (their fluents changed)."""
@@ -909,17 +916,8 @@ class RollingProgram(KBProgram):
             self._observed.add(info.observed)
             self._carried_cands = None
 
-    def _note_names(
-        self,
-        named_objects: set[str],
-        named_classes: set[str],
-        told_in: set[tuple[str, str]],
-        tellable_objects: frozenset[str] = frozenset(),
-    ) -> None:
-        before = (len(self._named_objects), len(self._named_classes), len(self._told_in))
-        super()._note_names(named_objects, named_classes, told_in, tellable_objects)
-        if before != (len(self._named_objects), len(self._named_classes), len(self._told_in)):
-            self._carried_cands = None
+    def _names_grew(self) -> None:
+        self._carried_cands = None
 
     def step_symbols(self, step: int, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
         return super().step_symbols(self._slice(step), kind)
