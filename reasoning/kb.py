@@ -16,6 +16,15 @@ The encoding is ``reasoning/asp/kb.lp``: sorts ``room/1``, ``object/1``, ``class
   small: a tellable ``-holds(exists(C,R),I)`` makes every object of C and of its subclasses
   possibly absent from R at every step, so a tellable class near the root costs much.
 
+New steps without grounding. A KB with a window (no rule files, a floor within
+``reasoning.kbprogram.ROLLING_LIMIT``) tells facts at each new step to a
+:class:`~reasoning.kbprogram.RollingProgram`: one step's rules ground once, moved on by setting
+the carried atoms of the last model and the new step's told facts as externals
+(:meth:`KnowledgeBase._roll`); a closed KB hands it to the next one over the same statics.
+Conflicts, tells and reads at earlier steps, retractions and whole answer sets go to a
+per-step program on the same state (:meth:`KnowledgeBase._to_standard`), so they behave as
+they always did. ``rolling=False`` keeps a KB on the per-step program.
+
 Revision. A newer observation overrides inertia by rule (4). Told facts that contradict each
 other (no answer set) are a *conflict*: the unsatisfiable core of the told facts' assumptions is
 shrunk to a minimal one, its fact of lowest confidence (then the oldest) is retracted, and a
