@@ -226,3 +226,21 @@ def test_a_kb_told_more_than_locations_and_doors_moves_to_a_full_program() -> No
     assert log[0] == log[1]
     # imaging told absent from the kitchen at 4: its scanners stay absent (printer1 came by)
     assert reads(kb, 8)[1] == [("scanner", "kitchen")]
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(first=st.integers(0, 2**31 - 1), second=st.integers(0, 2**31 - 1))
+def test_a_reused_program_keeps_nothing_of_the_kb_before(first: int, second: int) -> None:
+    """Any history on a rolling program (plain or full, conflicts, late facts), closed, then
+    another KB on the program it handed back: that KB answers as the whole history does."""
+    kb = make(16, rolling=True)
+    for step in range(2, 14):
+        rng = np.random.default_rng(first + step)
+        kb.tell(*[holds_in(str(rng.choice(sorted(OBJECTS))), str(rng.choice(ROOMS)), step)
+                  for _ in range(2)], confidence=float(rng.choice([0.6, 1.0])))  # fmt: skip
+        if rng.random() < 0.3:
+            kb.tell(holds_exists("printer", str(rng.choice(ROOMS)), step, negated=True))
+        kb.known_locations(step)
+    kb.close()
+    assert any(kbprogram._POOL.values())
+    assert run_script(second, 16, steps=20, rolling=True) == run_script(second, None, steps=20)
