@@ -336,7 +336,10 @@ class KnowledgeBase:
         if step == self._program.horizon + 1 and self._roll():
             self._changed()
             return
-        self._to_standard()
+        if isinstance(self._prog, RollingProgram):  # a jump: the per-step program, in one go
+            self._to_standard(up_to=step)
+            self._changed()
+            return
         self._slide(step)
         self._program.ground_to(step)
         self._changed()
@@ -604,9 +607,10 @@ class KnowledgeBase:
         if self._plain and any((fl.name, fl.negated) not in PLAIN_TOLD for fl in fluents):
             self._plain = False
 
-    def _to_standard(self) -> None:
+    def _to_standard(self, up_to: int | None = None) -> None:
         """Leave a rolling program for a per-step one on the same state: a window of the
-        current step, carrying what the rolling program stands on."""
+        current step (and the steps up to ``up_to``), carrying what the rolling program stands
+        on."""
         program = self._prog
         if not isinstance(program, RollingProgram):
             return
@@ -614,22 +618,23 @@ class KnowledgeBase:
         self._parked = (program.horizon, carried, program.names())
         self._prog = None
         program.release()
-        self._unpark()
+        self._unpark(up_to)
 
-    def _unpark(self) -> KBProgram:
+    def _unpark(self, up_to: int | None = None) -> KBProgram:
         """The per-step program on the state a rolling program left (:meth:`_to_standard`,
-        :meth:`close`)."""
+        :meth:`close`), ground up to ``up_to`` (default its step)."""
         if self._parked is None:
             raise KBError("internal: the KB has no program")
-        horizon, carried, names = self._parked
+        at, carried, names = self._parked
         self._parked = None
         program = self._prog = KBProgram(self._statics)
         program.adopt(names)
         tellable = (names.tellable_objects, names.tellable_classes)
-        if horizon == 0:
-            program.build(0, tellable)
+        horizon = max(at, up_to or 0)
+        if at == 0:  # no step stood for yet: nothing to carry
+            self._rebuild(horizon, tellable)
         else:
-            self._rebuild(horizon, tellable, start=horizon, carried=carried)
+            self._rebuild(horizon, tellable, start=at, carried=carried)
         return program
 
     def _rebuild(

@@ -134,6 +134,21 @@ Carried = tuple[str, clingo.Symbol]
 #: A told fact's external -> its fluent's name, and (fluent, negated).
 _FLUENT_OF_TOLD: dict[str, str] = {t.external: name for (name, _), t in TOLD.items()}
 _KIND_OF_TOLD: dict[str, tuple[str, bool]] = {t.external: kind for kind, t in TOLD.items()}
+
+
+def _observed_of(told: clingo.Symbol) -> Carried | None:
+    """The observed atom a told external starts (told exists: ``observed``, told not-in:
+    ``observed_not``), as a carried atom; None for the others."""
+    name = told.name
+    if name == TOLD[("exists", False)].external:
+        pred = OBSERVED
+    elif name == TOLD[("in", True)].external:
+        pred = OBSERVED_NOT
+    else:
+        return None
+    return (pred, clingo.Function(_FLUENT_OF_TOLD[name], told.arguments[:-1]))
+
+
 #: A told fact's part -> the sort of the name it makes a told-fact name (its first argument).
 _NAMING_PARTS: dict[str, str] = {
     t.part: TELLABLE_BY[name] for (name, _), t in TOLD.items() if name in TELLABLE_BY
@@ -190,6 +205,7 @@ class _Made(dict[Hashable, clingo.Symbol]):
 
 
 _FLUENTS_MADE = _Made(20_000)
+_OBSERVED_MADE = _Made(20_000)  # (carried, step) -> observed/observed_not atom
 _HOLDS_MADE = _Made(50_000)  # ~16 MB full
 
 
@@ -230,6 +246,10 @@ class KBProgram:
         self._absent_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
         self._told_in: set[tuple[str, str]] = set()  # (object, room) of every told in-fact
+        # carried observed/observed_not atoms that can hold: their fluents were told, or carried
+        # in (an observed(exists(C,R)) comes from a told exists-fact and inertia alone, an
+        # observed_not(in(O,R)) from a told not-in fact)
+        self._observed: set[Carried] = set()
         self._version = 0  # bumped by every ground call and external set
         # (version, step, assumptions, the carried atoms of step) of the last model read for them
         self._state: tuple[int, int, tuple[int, ...], list[Carried]] | None = None
@@ -319,7 +339,9 @@ class KBProgram:
         self.horizon = start - 1
         parts: list[Part] = [("base", []), *self.statics.parts(), *map(_fact_part, facts)]
         at = clingo.Number(start - 1)
+        carried = list(carried)
         parts += [(CARRY_PARTS[pred], [fluent, at]) for pred, fluent in carried]
+        self._note_observed(c for c in carried if c[0] in (OBSERVED, OBSERVED_NOT))
         self._ground_parts(parts, horizon, objects, classes)
 
     def carried_state(self, step: int, assumptions: Sequence[int]) -> list[Carried]:
@@ -347,18 +369,27 @@ class KBProgram:
         return found[0]
 
     def _carried_candidates(self, step: int) -> list[tuple[Carried, clingo.Symbol]]:
-        """``(carried, atom)`` of every atom of ``step`` that :meth:`carried_state` tests."""
-        number, F = clingo.Number(self._ground_step(step)), clingo.Function
+        """``(carried, atom)`` of every atom of ``step`` that :meth:`carried_state` tests: the
+        step's holds atoms, as every read builds them, and the observed atoms that can hold."""
         candidates: list[tuple[Carried, clingo.Symbol]] = []
         for pred, kind in CARRIED_KINDS:
-            if pred in (HOLDS, "-" + HOLDS):  # the step's holds atoms, as every read builds them
-                candidates += [((pred, sym.arguments[0]), sym) for _, sym in
-                               self.step_symbols(step, kind)]  # fmt: skip
-                continue
-            # observed_not(in(O,R)) comes from told "not here" facts: the wide in/2 list
-            source = self._fluents_of((kind[0], False) if pred == OBSERVED_NOT else kind)
-            candidates += [((pred, fl), F(pred, [fl, number])) for _, fl in source]
+            if pred in (HOLDS, "-" + HOLDS):
+                atoms, fluents = self.step_symbols(step, kind), self._fluents_of(kind)
+                candidates += [((pred, fl), sym) for (_, fl), (_, sym) in zip(fluents, atoms)]
+        at = self._ground_step(step)
+        F, made = clingo.Function, _OBSERVED_MADE
+        for carried in self._observed:
+            atom = made.get((carried, at))
+            if atom is None:
+                atom = made.put((carried, at), F(carried[0], [carried[1], clingo.Number(at)]))
+            candidates.append((carried, atom))
         return candidates
+
+    def _note_observed(self, observed: Iterable[Carried]) -> None:
+        new = set(observed) - self._observed
+        if new:
+            self._names_grew()
+            self._observed |= new
 
     def ground_to(
         self,
@@ -491,6 +522,10 @@ class KBProgram:
         """Free (``None``: assumed true at solves), or fix a told external's truth value."""
         self._version += 1
         self._ctl.assign_external(sym, value)  # None is free (TruthValue.Free would read as True)
+        if value is not False:
+            observed = _observed_of(sym)
+            if observed is not None and observed not in self._observed:
+                self._note_observed((observed,))
 
     def _fluents_of(self, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
         """Every fluent of ``kind`` that can hold at some step, as ``(key, fluent)``:
@@ -749,10 +784,7 @@ class RollingProgram(KBProgram):
         # told external at the KB's step -> (at the ground step, its step, names it tells of)
         self._told_info: dict[clingo.Symbol, _ToldInfo] = {}
         self._carry_external: dict[Carried, int] = {}  # at the step before the ground: literal
-        self._carry_atom: dict[Carried, clingo.Symbol] = {}  # at the ground step
         self._carried_cands: list[tuple[Carried, clingo.Symbol]] | None = None
-        # carried observed/observed_not atoms that can hold: their fluents were told, or carried
-        self._observed: set[Carried] = set()
 
     @classmethod
     def checkout(
@@ -815,10 +847,7 @@ class RollingProgram(KBProgram):
             assign(lit, False)
         self._told_free = {}
         new = {self._carried_external(c): c for c in carried}
-        observed = {c for c in new.values() if c[0] in (OBSERVED, OBSERVED_NOT)}
-        if not observed <= self._observed:
-            self._observed |= observed
-            self._carried_cands = None
+        self._note_observed(c for c in new.values() if c[0] in (OBSERVED, OBSERVED_NOT))
         for lit in new.keys() - self._carried_now.keys():
             assign(lit, True)
         for lit in self._carried_now.keys() - new.keys():
@@ -913,8 +942,7 @@ class RollingProgram(KBProgram):
                 {info.pair} if info.pair is not None else set(),
             )
         if info.observed is not None and info.observed not in self._observed:
-            self._observed.add(info.observed)
-            self._carried_cands = None
+            self._note_observed((info.observed,))
 
     def _names_grew(self) -> None:
         self._carried_cands = None
@@ -923,25 +951,11 @@ class RollingProgram(KBProgram):
         return super().step_symbols(self._slice(step), kind)
 
     def _carried_candidates(self, step: int) -> list[tuple[Carried, clingo.Symbol]]:
-        """As the per-step program's, with the observed atoms only of fluents told (or carried
-        in): an ``observed(exists(C,R))`` comes from a told exists-fact and inertia alone, an
-        ``observed_not(in(O,R))`` from a told not-in fact; built again only when the names
-        grow, the atoms kept by the program (its step never changes)."""
+        """The per-step program's, built again only when the names grow (the program's step
+        never changes)."""
         self._slice(step)
         if self._carried_cands is None:
-            made, F, at = self._carry_atom, clingo.Function, clingo.Number(_SLICE)
-            cands: list[tuple[Carried, clingo.Symbol]] = []
-            for pred, kind in CARRIED_KINDS:
-                if pred in (HOLDS, "-" + HOLDS):
-                    atoms = self.step_symbols(step, kind)
-                    fluents = self._fluents_of(kind)
-                    cands += [((pred, fl), sym) for (_, fl), (_, sym) in zip(fluents, atoms)]
-            for carried in self._observed:
-                atom = made.get(carried)
-                if atom is None:
-                    atom = made[carried] = F(carried[0], [carried[1], at])
-                cands.append((carried, atom))
-            self._carried_cands = cands
+            self._carried_cands = super()._carried_candidates(step)
         return self._carried_cands
 
     def carried_state(self, step: int, assumptions: Sequence[int]) -> list[Carried]:
