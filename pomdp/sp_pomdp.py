@@ -272,6 +272,8 @@ class SceneProcessor:
         self.context = ctx
         self.info_value = cfg.info_value if info_value is None else float(info_value)
         self.prior = b0 / b0.sum()
+        with np.errstate(divide="ignore"):  # a region the prior rules out: -inf, as it stays
+            self._log_prior = np.log(self.prior)
         d = ctx.distance_m
         bearing = np.zeros(n_r) if ctx.bearing_deg is None else np.abs(ctx.bearing_deg)
         # rates[o, r, x] for x = target, distractor, other, empty at each region's place
@@ -293,10 +295,8 @@ class SceneProcessor:
         log_m = top[:, 0] + np.log(np.exp(lm - top).sum(axis=1))
         self._w = np.exp(lm - log_m[:, None])  # p(region state | e, target not there)
         log_ratio = self._log_l[:, 0] - log_m
-        logs = np.full(n_r + 1, -np.inf)
-        with np.errstate(divide="ignore"):
-            logs[:n_r] = np.log(self.prior[:n_r]) + log_ratio
-            logs[n_r] = np.log(self.prior[n_r])
+        logs = self._log_prior.copy()
+        logs[:n_r] += log_ratio
         logs -= logs.max()
         marg = np.exp(logs)
         self._marginal = marg / marg.sum()
