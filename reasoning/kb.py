@@ -91,7 +91,8 @@ KEEP = 2
 
 
 #: told atom -> its ``told_*`` external, for every KB of the process (a pure function of the
-#: atom; the next mission's KB tells the same atoms); emptied when full
+#: atom; the next mission's KB tells the same atoms; building one validates the atom again,
+#: which made every solve's assumptions cost ~1 ms at 30 told facts); emptied when full
 _EXTERNALS: dict[clingo.Symbol, clingo.Symbol] = {}
 _EXTERNALS_LIMIT = 1 << 16
 
@@ -153,9 +154,6 @@ class KnowledgeBase:
         self._model: list[clingo.Symbol] | None = None
         # step -> kind -> the arguments of the fluent literals of that kind holding there
         self._step_truth: dict[int, dict[Kind, set[tuple[str, ...]]]] = {}
-        # told atom -> its ``told_*`` external: building one validates the atom again
-        # (check_atom), which made every solve's assumptions cost ~1 ms at 30 told facts.
-        self._externals: dict[clingo.Symbol, clingo.Symbol] = {}
         self._log = KBJournal(journal_path) if journal_path is not None else None
         names = set()
         for n in tellable:
@@ -422,12 +420,7 @@ class KnowledgeBase:
         if self._log is not None:
             self._log.close()
         self._retired = None
-        program = self._prog
-        if isinstance(program, RollingProgram):
-            self._parked = (program.horizon, program.carried_in() if program.live else [],
-                            program.names())  # fmt: skip
-            self._prog = None
-            program.release()
+        self._park()
 
     @property
     def _program(self) -> KBProgram:
@@ -460,19 +453,17 @@ class KnowledgeBase:
                 raise KBError(f"tellable name {n!r} is neither an object nor a class of the KB")
         return objects, classes
 
-    def _external(self, atom: clingo.Symbol) -> clingo.Symbol:
-        ext = self._externals.get(atom)
+    @staticmethod
+    def _external(atom: clingo.Symbol) -> clingo.Symbol:
+        ext = _EXTERNALS.get(atom)
         if ext is None:
-            ext = _EXTERNALS.get(atom)
-            if ext is None:
-                fl = check_atom(atom)
-                args = [constant(a) for a in fl.args]
-                name = TOLD[(fl.name, fl.negated)].external
-                ext = clingo.Function(name, [*args, clingo.Number(fl.step)])
-                if len(_EXTERNALS) >= _EXTERNALS_LIMIT:
-                    _EXTERNALS.clear()
-                _EXTERNALS[atom] = ext
-            self._externals[atom] = ext
+            fl = check_atom(atom)
+            args = [constant(a) for a in fl.args]
+            name = TOLD[(fl.name, fl.negated)].external
+            ext = clingo.Function(name, [*args, clingo.Number(fl.step)])
+            if len(_EXTERNALS) >= _EXTERNALS_LIMIT:
+                _EXTERNALS.clear()
+            _EXTERNALS[atom] = ext
         return ext
 
     def _ground_for(self, fluents: Sequence[Fluent]) -> None:
@@ -611,14 +602,20 @@ class KnowledgeBase:
         """Leave a rolling program for a per-step one on the same state: a window of the
         current step (and the steps up to ``up_to``), carrying what the rolling program stands
         on."""
+        if self._park():
+            self._unpark(up_to)
+
+    def _park(self) -> bool:
+        """Hand a rolling program back, keeping the state it stood on for :meth:`_unpark`;
+        False if the KB has none."""
         program = self._prog
         if not isinstance(program, RollingProgram):
-            return
+            return False
         carried = program.carried_in() if program.live else []
         self._parked = (program.horizon, carried, program.names())
         self._prog = None
         program.release()
-        self._unpark(up_to)
+        return True
 
     def _unpark(self, up_to: int | None = None) -> KBProgram:
         """The per-step program on the state a rolling program left (:meth:`_to_standard`,

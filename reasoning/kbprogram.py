@@ -231,29 +231,36 @@ class KBProgram:
         self.horizon = 0
         self.start = 1  # the first ground step (a window's: what came before is carried)
         self._built = False
-        # names of objects and classes with told-fact externals (tellable, or told)
-        self._named_objects: set[str] = set()
-        self._named_classes: set[str] = set()
         self.tellable_objects: frozenset[str] = frozenset()
         self.tellable_classes: frozenset[str] = frozenset()
         self._messages: list[str] = []
         self._literals: dict[clingo.Symbol, int] = {}
-        self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         self._cautious_mode: bool | None = None  # the solve configuration set last
-        # the fluents each read tests, by kind (_fluents_of); None: to be built again
+        # the fluents of statics each read tests, by kind (_fluents_of)
         self._static_fluents: dict[str, dict[Kind, list[tuple[StepAtom, clingo.Symbol]]]] = {}
-        self._in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
-        self._absent_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
-        self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._version = 0  # bumped by every ground call and external set
+        self._forget_reads()
+        self._ctl = self._new_control()
+
+    def _forget_reads(self) -> None:
+        """What the reads learnt of the told facts (the names they speak of, the candidate
+        atoms built from them, the last carried state read), as for a program told nothing."""
+        # names of objects and classes with told-fact externals (tellable, or told)
+        self._named_objects: set[str] = set()
+        self._named_classes: set[str] = set()
         self._told_in: set[tuple[str, str]] = set()  # (object, room) of every told in-fact
         # carried observed/observed_not atoms that can hold: their fluents were told, or carried
         # in (an observed(exists(C,R)) comes from a told exists-fact and inertia alone, an
         # observed_not(in(O,R)) from a told not-in fact)
         self._observed: set[Carried] = set()
-        self._version = 0  # bumped by every ground call and external set
+        # the fluents each read tests, by kind (_fluents_of); None: to be built again
+        self._in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._absent_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._told_in_fluents: dict[Kind, list[tuple[StepAtom, clingo.Symbol]]] | None = None
+        self._step_symbols: dict[tuple[int, Kind], list[tuple[StepAtom, clingo.Symbol]]] = {}
         # (version, step, assumptions, the carried atoms of step) of the last model read for them
         self._state: tuple[int, int, tuple[int, ...], list[Carried]] | None = None
-        self._ctl = self._new_control()
+        self._names_grew()
 
     live = True  # the per-step program stands for every step it grounds
 
@@ -775,7 +782,6 @@ class RollingProgram(KBProgram):
                       for r in statics.rooms]  # fmt: skip
         parts += [(ROLLING_CARRY, [N(_SLICE - 1)]), (STEP, [N(_SLICE)])]
         self._ground(parts)
-        self._built = True
         self._key: tuple[Statics, bool, bytes] | None = None
         self.live = False  # the ground step stands for the KB's step `horizon` (after roll())
         # externals by program literal (setting one by its symbol costs ~10x as much)
@@ -784,7 +790,6 @@ class RollingProgram(KBProgram):
         # told external at the KB's step -> (at the ground step, its step, names it tells of)
         self._told_info: dict[clingo.Symbol, _ToldInfo] = {}
         self._carry_external: dict[Carried, int] = {}  # at the step before the ground: literal
-        self._carried_cands: list[tuple[Carried, clingo.Symbol]] | None = None
 
     @classmethod
     def checkout(
@@ -804,18 +809,12 @@ class RollingProgram(KBProgram):
         prog._key = key
         prog.horizon = prog.start = horizon
         prog.live = False
+        prog._forget_reads()
         objects, classes = (frozenset(t) for t in tellable)
         prog.tellable_objects, prog.tellable_classes = objects, classes
-        prog._named_objects, prog._named_classes, prog._told_in = set(objects), set(classes), set()
+        prog._note_names(set(objects), set(classes), set())
         if names is not None:
-            prog._named_objects |= names.named_objects
-            prog._named_classes |= names.named_classes
-            prog._told_in |= names.told_in
-        prog._in_fluents = prog._absent_fluents = prog._told_in_fluents = None
-        prog._step_symbols = {}
-        prog._carried_cands = None
-        prog._observed = set()
-        prog._state = None
+            prog.adopt(names)
         return prog
 
     def release(self) -> None:
@@ -891,15 +890,9 @@ class RollingProgram(KBProgram):
                 raise KBError(f"internal: {sym} told to a plain rolling program")
             at = super().literal(clingo.Function(name, [*args[:-1], clingo.Number(_SLICE)]))
             sort = _NAMING_PARTS.get(TOLD_PART[name])
-            fluent = _FLUENT_OF_TOLD[name]
-            carried: Carried | None = None
-            if name == TOLD[("exists", False)].external:
-                carried = (OBSERVED, clingo.Function(fluent, args[:-1]))
-            elif name == TOLD[("in", True)].external:
-                carried = (OBSERVED_NOT, clingo.Function(fluent, args[:-1]))
             pair = (args[0].name, args[1].name) if name == TOLD[("in", False)].external else None
             info = self._told_info[sym] = _ToldInfo(
-                at, args[-1].number, sort, args[0].name, pair, carried
+                at, args[-1].number, sort, args[0].name, pair, _observed_of(sym)
             )
         self._slice(info.step)
         return info
@@ -945,7 +938,7 @@ class RollingProgram(KBProgram):
             self._note_observed((info.observed,))
 
     def _names_grew(self) -> None:
-        self._carried_cands = None
+        self._carried_cands: list[tuple[Carried, clingo.Symbol]] | None = None
 
     def step_symbols(self, step: int, kind: Kind) -> list[tuple[StepAtom, clingo.Symbol]]:
         return super().step_symbols(self._slice(step), kind)
@@ -962,35 +955,6 @@ class RollingProgram(KBProgram):
         self._slice(step)
         return super().carried_state(step, assumptions)
 
-    def _solve_step(
-        self, assumptions: Sequence[int], read: int | None, kinds: Iterable[Kind], on_core: bool
-    ) -> tuple[bool, set[int] | None, set[StepAtom] | None]:
-        """One solve at the current step: (satisfiable, core, what of ``kinds`` holds at
-        ``read``), keeping the carried atoms of its model for the next :meth:`roll`."""
-        self._configure(cautious=False)
-        reads = []
-        if read is not None:
-            reads = [c for k in sorted(kinds) for c in self.step_symbols(read, k)]
-        carry = self._carried_candidates(self.horizon)
-        found: list[set[StepAtom]] = []
-        kept: list[list[Carried]] = []
-        cores: list[Sequence[int]] = []
-
-        def on_model(model: clingo.Model) -> None:
-            contains = model.contains
-            found[:] = [{key for key, sym in reads if contains(sym)}]
-            kept[:] = [[c for c, sym in carry if contains(sym)]]
-
-        result = self._ctl.solve(
-            assumptions=list(assumptions),
-            on_model=on_model,
-            on_core=cores.append if on_core else None,
-        )
-        if result.satisfiable and found:
-            self._state = (self._version, self.horizon, tuple(assumptions), kept[0])
-            return True, None, found[0] if read is not None else None
-        return False, (set(cores[0]) if cores else set()), None
-
     def check(
         self,
         assumptions: Sequence[int],
@@ -998,10 +962,11 @@ class RollingProgram(KBProgram):
         kinds: Iterable[Kind] = KINDS,
         carry: bool = False,
     ) -> tuple[set[int] | None, set[StepAtom] | None]:
+        """As the per-step program's, always keeping the carried atoms of the model (for the
+        next :meth:`roll`)."""
         if not self.live:  # no step yet: the statics alone, which have an answer set
             return None, (set() if read is not None else None)
-        sat, core, found = self._solve_step(assumptions, read, kinds, on_core=True)
-        return (None, found) if sat else (core, None)
+        return super().check(assumptions, read, kinds, carry=True)
 
     def true_step_atoms(
         self, step: int, assumptions: Sequence[int], cautious: bool, kinds: Iterable[Kind] = KINDS
@@ -1009,5 +974,5 @@ class RollingProgram(KBProgram):
         if not self.live and step == self.horizon:
             return set()
         self._slice(step)
-        sat, _, found = self._solve_step(assumptions, step, kinds, on_core=False)
-        return found if sat else None
+        core, found = self.check(assumptions, step, kinds)
+        return found if core is None else None
