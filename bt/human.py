@@ -11,6 +11,7 @@ KB the answer; the mission supplies the truth the simulated human knows and char
 
 from __future__ import annotations
 
+import math
 from collections.abc import Set
 from typing import Any
 
@@ -33,6 +34,10 @@ class Asking:
         # whether the next merge is that answer's
         self._heard_rooms: FloatArray | None = None
         self._heard_pending = False
+        # the entropy triggers' values with a human near, about the threshold: the highest at
+        # or below it and the lowest above it (threshold_range)
+        self._h_below = -math.inf
+        self._h_above = math.inf
 
     def look(self, rng: np.random.Generator, presence_prob: float) -> bool:
         """Draw whether a human is near for this step (the human stream)."""
@@ -58,6 +63,11 @@ class Asking:
         """The entropy trigger with the re-ask rule (module docstring); draws nothing."""
         h = normalized_entropy(belief)
         need = present and h > entropy_threshold
+        if present:
+            if need:
+                self._h_above = min(self._h_above, h)
+            else:
+                self._h_below = max(self._h_below, h)
         reason = (
             f"human {'near' if present else 'away'}, H/lnN={h:.2f} "
             f"(threshold {entropy_threshold:.2f})"
@@ -69,6 +79,14 @@ class Asking:
                 reason += f", answered and belief moved {tv:.2f} <= {limit:.2f}"
         self.reason = reason
         return need
+
+    def threshold_range(self) -> tuple[float, float]:
+        """``(lo, hi)``: every entropy threshold ``t`` with ``lo <= t < hi`` would have made each
+        trigger so far decide as it did (the threshold is compared only with a human near, as
+        ``H > t``, and no such ``H`` lies between ``t`` and the mission's threshold), so a
+        mission at ``t``, with the same seed and settings, is this one, draw for draw. Infinite
+        bounds: no trigger on that side."""
+        return self._h_below, self._h_above
 
     def question(
         self,

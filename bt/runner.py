@@ -7,6 +7,7 @@ seed gives the same run.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
@@ -321,8 +322,13 @@ def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, An
         "merge": m.config.merge,
         "existence": m.config.existence,
         "events": m.events,
+        "entropy_threshold_range": [_finite(x) for x in m.asking.threshold_range()],
         "wall_s": round(wall_s, 3),
     }
+
+
+def _finite(x: float) -> float | None:
+    return None if math.isinf(x) else x
 
 
 def _shortest_view_path_m(run: MissionRun, true_cell: list[int] | None) -> float:

@@ -2,13 +2,16 @@
 trials faster, not different, must leave it as it was.
 
     python scripts/trial_digest.py [--seeds 12] [--experiments h1-combined,...] [--out FILE]
-        [--jobs 1]
+        [--jobs 1] [--alone]
 
 Runs the first ``--seeds`` seeds (from 0) of every point of each experiment (default: the
 five grid ones, h1-asp included), as ``asppomdp experiment`` would run them, and prints
 ``{"trials": n, "sha256": ...}`` of their rows as JSON lines (sorted keys, in spec order)
-without ``wall_s`` and ``planning_s_per_decision``; ``--out`` keeps the lines, for a ``diff``
-against another tree's. Run it on the tree before the change and on the tree after: the same
+without ``wall_s``, ``planning_s_per_decision`` and ``same_as``; ``--out`` keeps the lines, for a
+``diff`` against another tree's. The trials run as an experiment runs them (H2's thresholds a
+group, a mission's row taken for every threshold it stands for: bt/experiments/trials.py);
+``--alone`` runs every trial by itself, so the two digests agree when that reuse is exact.
+Run it on the tree before the change and on the tree after: the same
 digest says every trial ended the same way, trial for trial. Issue 9's speed changes were
 checked with ``--seeds 12`` (516 trials, ~35 s on one core).
 """
@@ -22,17 +25,21 @@ import sys
 from pathlib import Path
 
 from bt.experiments import EXPERIMENTS
-from bt.experiments.trials import run_pool, run_trial
+from bt.experiments.trials import execute, run_pool, run_trial
 
 GRID = ("h1-combined", "h2-human", "h3-absent", "merging", "h1-asp")
-#: what may differ between two runs of the same trial: how long it took
-TIMINGS = ("wall_s", "planning_s_per_decision")
+#: what may differ between two runs of the same trial: how long it took, and whether its row
+#: was another threshold's mission
+TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
 
 
-def digest_lines(names: list[str], seeds: int, jobs: int = 1) -> list[str]:
+def digest_lines(names: list[str], seeds: int, jobs: int = 1, alone: bool = False) -> list[str]:
     """One JSON line a trial, every point of each experiment for seeds ``0..seeds-1``."""
     specs = [s for name in names for s in EXPERIMENTS[name].specs(seeds, 0)]
-    rows = run_pool(run_trial, specs, jobs, lambda _row: None)
+    if alone:
+        rows = run_pool(run_trial, specs, jobs, lambda _row: None)
+    else:
+        rows = execute(specs, jobs, "local", lambda _spec, _row: None)
     return [
         json.dumps({k: v for k, v in r.items() if k not in TIMINGS}, sort_keys=True, default=str)
         for r in rows
@@ -45,6 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--experiments", default=",".join(GRID), help="comma-separated names")
     ap.add_argument("--out", type=Path, help="write the rows here, one JSON line each")
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--alone", action="store_true", help="run every trial by itself")
     args = ap.parse_args(argv)
     names = [n for n in args.experiments.split(",") if n]
     unknown = [n for n in names if n not in EXPERIMENTS]
@@ -52,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
         what = f"unknown experiment {unknown[0]!r}" if unknown else "--seeds must be at least 1"
         print(f"trial_digest: {what}", file=sys.stderr)
         return 2
-    lines = digest_lines(names, args.seeds, args.jobs)
+    lines = digest_lines(names, args.seeds, args.jobs, args.alone)
     text = "".join(line + "\n" for line in lines)
     if args.out is not None:
         args.out.write_text(text, encoding="utf-8")

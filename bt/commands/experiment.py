@@ -244,10 +244,14 @@ def _write(
     assert isinstance(exp, Experiment)
     summary = summarise(exp, rows)
     summary.update({"trials_per_point": trials, "scenario": scenario or exp.scenario, **meta})
+    # the others took another threshold's mission (bt/experiments/trials.py, run_group)
+    ran = [r for r in rows if r.get("same_as") is None]
+    if len(ran) < len(rows):
+        summary["trials_reused"] = len(rows) - len(ran)
     if wall is not None:
         summary["wall_s"] = wall
     else:  # run in a shared pool: the trials' own time, summed over workers
-        summary["trial_wall_s_sum"] = round(sum(float(r.get("wall_s") or 0.0) for r in rows), 3)
+        summary["trial_wall_s_sum"] = round(sum(float(r.get("wall_s") or 0.0) for r in ran), 3)
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "trials.csv", rows)
     png = plot(exp, rows, summary, out / f"{exp.name}.png")

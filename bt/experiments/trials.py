@@ -4,6 +4,13 @@ A :class:`TrialSpec` is plain, picklable data; :func:`run_trial` builds the worl
 trial's seed (independent streams spawned from it draw the world and the robot's start, the
 sensing, the policy's ties and the human: :class:`bt.streams.RandomStreams`) and returns a flat
 row for the CSV.
+
+Trials alike but for their entropy thresholds (a seed's points of H2's sweep) run as one group
+(:func:`run_group`): a mission's threshold is only ever compared with the normalized entropy at
+a trigger with a human near, so a mission stands for every threshold on the same side of all
+those entropies (:meth:`bt.human.Asking.threshold_range`); a trial whose threshold lies in the
+range of one already run is that mission, draw for draw, and takes its row (``same_as`` names
+the point that ran it) instead of running it again.
 """
 
 from __future__ import annotations
@@ -13,7 +20,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from asppomdp.errors import AspPomdpError
@@ -63,16 +70,62 @@ ROW_KEYS = (
 
 def run_trial(spec: TrialSpec) -> dict[str, Any]:
     """Run one trial; the row holds the spec's fields and the outcome's."""
+    return _trial(spec)[0]
+
+
+def _trial(spec: TrialSpec) -> tuple[dict[str, Any], tuple[float, float] | None]:
+    """:func:`run_trial`'s row, and the entropy thresholds its mission stands for (None for
+    the ASP-only mode)."""
     row: dict[str, Any] = {k: v for k, v in asdict(spec).items()}
     if spec.mode == "asp":
         row.update(_asp_only(spec))
-        return row
+        return row, None
     run, doc = run_spec(spec)
     true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
     row.update({k: doc.get(k) for k in ROW_KEYS if k in doc})
     row["true_room"] = true_room
     row["asp_rank"] = None
-    return row
+    row["same_as"] = None
+    return row, run.mission.asking.threshold_range()
+
+
+def sweep_key(spec: TrialSpec) -> TrialSpec | None:
+    """What trials of one :func:`run_group` share: the spec but its point and threshold (None
+    for a trial that runs alone: the ASP-only mode, no threshold set)."""
+    if spec.mode != "mission" or spec.entropy_threshold is None:
+        return None
+    return replace(spec, point="", entropy_threshold=None)
+
+
+def run_group(items: Sequence[tuple[int, TrialSpec]]) -> list[tuple[int, dict[str, Any]]]:
+    """Indexed trials of one :func:`sweep_key`, lowest threshold first: a trial whose threshold
+    lies in the range of a mission already run takes that mission's row, with its own point
+    and threshold and ``same_as`` the point that ran (timings included: they are that
+    mission's);
+    the others run. The rows, indexed, in ``items``' order."""
+    ran: list[tuple[tuple[float, float], dict[str, Any]]] = []
+    out: dict[int, dict[str, Any]] = {}
+    for i, spec in sorted(items, key=lambda item: item[1].entropy_threshold or 0.0):
+        t = spec.entropy_threshold
+        source = next((r for (lo, hi), r in ran if t is not None and lo <= t < hi), None)
+        if source is None:
+            row, span = _trial(spec)
+            if span is not None:
+                ran.append((span, row))
+        else:
+            row = {**source, "point": spec.point, "entropy_threshold": t}
+            row["same_as"] = source["point"]
+        out[i] = row
+    return [(i, out[i]) for i, _ in items]
+
+
+def _groups(specs: Sequence[TrialSpec]) -> list[list[tuple[int, TrialSpec]]]:
+    """The indexed specs in :func:`run_group`'s groups, in the order each group first comes."""
+    groups: dict[object, list[tuple[int, TrialSpec]]] = {}
+    for i, spec in enumerate(specs):
+        key = sweep_key(spec)
+        groups.setdefault(i if key is None else key, []).append((i, spec))
+    return list(groups.values())
 
 
 def run_spec(spec: TrialSpec) -> tuple[MissionRun, dict[str, Any]]:
@@ -212,15 +265,16 @@ def time_left(elapsed_s: float, done: int, total: int) -> str:
     return f", about {left / 60:.0f} min left" if left >= 90 else f", about {left:.0f} s left"
 
 
-def _run_indexed(item: tuple[int, TrialSpec]) -> tuple[int, dict[str, Any]]:
-    return item[0], run_trial(item[1])
-
-
 def _local(specs: Sequence[TrialSpec], jobs: int, on_row: OnRow) -> list[dict[str, Any]]:
-    def seen(result: tuple[int, dict[str, Any]]) -> None:
-        on_row(specs[result[0]], result[1])
+    def seen(result: list[tuple[int, dict[str, Any]]]) -> None:
+        for i, row in result:
+            on_row(specs[i], row)
 
-    return [row for _, row in run_pool(_run_indexed, list(enumerate(specs)), jobs, seen)]
+    out: list[dict[str, Any] | None] = [None] * len(specs)
+    for result in run_pool(run_group, _groups(specs), jobs, seen):
+        for i, row in result:
+            out[i] = row
+    return [r for r in out if r is not None]
 
 
 def _ray(specs: Sequence[TrialSpec], jobs: int, on_row: OnRow) -> list[dict[str, Any]]:
@@ -233,15 +287,13 @@ def _ray(specs: Sequence[TrialSpec], jobs: int, on_row: OnRow) -> list[dict[str,
     if not ray.is_initialized():
         address = os.environ.get("RAY_ADDRESS")
         ray.init(address=address, num_cpus=None if address else jobs, log_to_driver=False)
-    remote = ray.remote(run_trial)
-    refs = [remote.remote(s) for s in specs]
-    index = {ref: i for i, ref in enumerate(refs)}
-    out: list[dict[str, Any] | None] = [None] * len(refs)
-    pending = list(refs)
+    remote = ray.remote(run_group)
+    pending = [remote.remote(group) for group in _groups(specs)]
+    out: list[dict[str, Any] | None] = [None] * len(specs)
     while pending:
         done, pending = ray.wait(pending, num_returns=1)
         for ref in done:
-            row = ray.get(ref)
-            on_row(specs[index[ref]], row)
-            out[index[ref]] = row
+            for i, row in ray.get(ref):
+                on_row(specs[i], row)
+                out[i] = row
     return [r for r in out if r is not None]

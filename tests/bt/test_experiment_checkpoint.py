@@ -131,7 +131,7 @@ def test_a_stopped_run_holds_whole_seeds_and_reports_them_as_a_smaller_run(
 
     out = tmp_path / "run"
     argv = ["experiment", "merging", "--trials", "3", "--jobs", "1", "--scenario", "apartment"]
-    real, ran = trials_mod.run_trial, []
+    real, ran = trials_mod._trial, []
 
     def stopped_after_seven(spec):
         if len(ran) == 7:
@@ -139,7 +139,7 @@ def test_a_stopped_run_holds_whole_seeds_and_reports_them_as_a_smaller_run(
         ran.append((spec.point, spec.seed))
         return real(spec)
 
-    monkeypatch.setattr(trials_mod, "run_trial", stopped_after_seven)
+    monkeypatch.setattr(trials_mod, "_trial", stopped_after_seven)
     assert main([*argv, "--out", str(out)]) != 0  # the CLI reports the interruption
     monkeypatch.undo()
     capsys.readouterr()

@@ -44,6 +44,27 @@ def test_local_executor_keeps_spec_order():
     assert sorted(seen) == [(p, p) for p in ("0", "1", "2", "3")]  # each row with its spec
 
 
+def test_a_threshold_sweep_takes_a_run_mission_only_for_thresholds_it_stands_for():
+    """H2's points of a seed run as one group: a trial whose threshold the mission of a lower
+    one stands for takes its row (same_as its point), and every row is what running that trial
+    alone gives, timings aside; other experiments' trials all run."""
+    specs = EXPERIMENTS["h2-human"].specs(6, 0) + EXPERIMENTS["merging"].specs(1, 0)
+    rows = execute(specs, 2, "local", lambda spec, row: None)
+    alone = [run_trial(s) for s in specs]
+    timing = ("wall_s", "planning_s_per_decision", "same_as")
+    for row, solo in zip(rows, alone):
+        assert {k: v for k, v in row.items() if k not in timing} == {
+            k: v for k, v in solo.items() if k not in timing
+        }
+    reused = [r for r in rows if r["same_as"] is not None]
+    assert 0 < len(reused) < 66 and all(r["experiment"] == "h2-human" for r in reused)
+    by = {(r["seed"], r["point"]): r for r in rows if r["experiment"] == "h2-human"}
+    for r in reused:  # the mission it took ran at a lower threshold of the same seed
+        source = by[(r["seed"], r["same_as"])]
+        assert source["same_as"] is None and source["entropy_threshold"] < r["entropy_threshold"]
+        assert source["wall_s"] == r["wall_s"]
+
+
 def test_ray_executor_without_ray_is_a_clear_error(monkeypatch, capsys):
     """--executor ray without Ray installed exits 2 naming the extra to install."""
     import builtins

@@ -7,7 +7,7 @@ import pytest
 
 from bt.human import Asking
 from bt.runner import RunOptions, build_run
-from pomdp.human import Answer, HumanRates, Question, SimulatedHuman
+from pomdp.human import Answer, HumanRates, Question, SimulatedHuman, normalized_entropy
 from robot.scenario import load_scenario
 
 ROOMS = ("lab", "office", "kitchen", "conference")
@@ -32,6 +32,23 @@ def test_the_trigger_needs_a_human_near_and_a_high_entropy():
     assert not a.need(False, FLAT, rooms, set(), 0.6, 0.3) and "away" in a.reason
     peaked = np.r_[1.0, np.zeros(99)]
     assert not a.need(True, peaked, rooms, set(), 0.6, 0.3) and "H/lnN=0.00" in a.reason
+
+
+def test_the_threshold_range_holds_every_threshold_that_decides_the_same():
+    """Only triggers with a human near count; the range is [highest H at or below the
+    threshold, lowest H above it), and a threshold in it decides each of them the same."""
+    a, rooms = _asking(), np.full(4, 0.25)
+    assert a.threshold_range() == (-np.inf, np.inf)
+    beliefs = [np.r_[np.full(k, 0.5 / k), np.full(100 - k, 0.5 / (100 - k))] for k in (2, 10, 40)]
+    hs = [normalized_entropy(b) for b in beliefs]
+    a.need(False, FLAT, rooms, set(), 0.6, None)  # away: H = 1 is not compared
+    asked = [a.need(True, b, rooms, set(), hs[1], None) for b in beliefs]
+    assert asked == [False, False, True]  # H equal to the threshold does not ask
+    lo, hi = a.threshold_range()
+    assert (lo, hi) == (hs[1], hs[2])
+    for t in (lo, (lo + hi) / 2, np.nextafter(hi, 0)):
+        assert [h > t for h in hs] == asked
+    assert [h > hi for h in hs] != asked and [h > np.nextafter(lo, 0) for h in hs] != asked
 
 
 def test_a_heard_answer_holds_the_question_until_the_room_belief_moves(kb):

@@ -21,6 +21,14 @@ def test_the_same_trials_give_the_same_digest_without_their_timings(tmp_path, ca
     assert rows[0]["outcome"] in ("found", "absent", "timeout")
 
 
+def test_a_threshold_sweep_gives_the_digest_of_its_trials_run_alone(capsys):
+    m = load_script("trial_digest")
+    args = ["--seeds", "2", "--experiments", "h2-human"]
+    assert m.main(args) == 0 and m.main([*args, "--alone"]) == 0
+    grouped, alone = (json.loads(line) for line in capsys.readouterr().out.splitlines())
+    assert grouped == alone and grouped["trials"] == 22
+
+
 def test_an_unknown_experiment_is_refused_with_status_2(capsys):
     assert load_script("trial_digest").main(["--experiments", "merging,nope"]) == 2
     assert "unknown experiment 'nope'" in capsys.readouterr().err
