@@ -34,14 +34,18 @@ class Asking:
         # whether the next merge is that answer's
         self._heard_rooms: FloatArray | None = None
         self._heard_pending = False
-        # the entropy triggers' values with a human near, about the threshold: the highest at
-        # or below it and the lowest above it (threshold_range)
-        self._h_below = -math.inf
-        self._h_above = math.inf
+        # every trigger so far: (the step's presence draw, H, a human near) (decides_as); the
+        # last draw and the settings the triggers were decided with
+        self.triggers: list[tuple[float, float, bool]] = []
+        self._draw = math.inf
+        self._presence_prob = 0.0
+        self._threshold = 1.0
+        self._reask_tv: float | None = None
 
     def look(self, rng: np.random.Generator, presence_prob: float) -> bool:
         """Draw whether a human is near for this step (the human stream)."""
-        self.near = bool(rng.random() < presence_prob)
+        self._draw, self._presence_prob = float(rng.random()), presence_prob
+        self.near = self._draw < presence_prob
         return self.near
 
     def belief_moved(self, rooms_now: FloatArray) -> float | None:
@@ -63,11 +67,8 @@ class Asking:
         """The entropy trigger with the re-ask rule (module docstring); draws nothing."""
         h = normalized_entropy(belief)
         need = present and h > entropy_threshold
-        if present:
-            if need:
-                self._h_above = min(self._h_above, h)
-            else:
-                self._h_below = max(self._h_below, h)
+        self.triggers.append((self._draw, h, present))
+        self._threshold, self._reask_tv = entropy_threshold, reask_tv
         reason = (
             f"human {'near' if present else 'away'}, H/lnN={h:.2f} "
             f"(threshold {entropy_threshold:.2f})"
@@ -80,13 +81,36 @@ class Asking:
         self.reason = reason
         return need
 
+    def decides_as(
+        self, presence_prob: float, entropy_threshold: float, reask_tv: float | None
+    ) -> bool:
+        """Whether a mission with these human settings, the same seed and all else the same,
+        would have decided every trigger so far as this one did, and so is this mission, draw
+        for draw (the settings are read nowhere else, and the presence draw is made whatever
+        they are): the same "a human near and ``H`` above the threshold" at each trigger (the
+        step's presence draw below the presence probability), and the same re-ask bound if any
+        trigger got that far."""
+        p, t = self._presence_prob, self._threshold
+        got_far = False
+        for draw, h, present in self.triggers:
+            if present != (draw < p):
+                return False  # told of a human the draw did not make: nothing to go on
+            here = present and h > t
+            if here != (draw < presence_prob and h > entropy_threshold):
+                return False
+            got_far = got_far or here
+        return not got_far or reask_tv == self._reask_tv
+
     def threshold_range(self) -> tuple[float, float]:
         """``(lo, hi)``: every entropy threshold ``t`` with ``lo <= t < hi`` would have made each
-        trigger so far decide as it did (the threshold is compared only with a human near, as
-        ``H > t``, and no such ``H`` lies between ``t`` and the mission's threshold), so a
-        mission at ``t``, with the same seed and settings, is this one, draw for draw. Infinite
-        bounds: no trigger on that side."""
-        return self._h_below, self._h_above
+        trigger so far decide as it did (:meth:`decides_as` at this presence probability: no
+        ``H`` of a trigger with a human near lies between ``t`` and this mission's threshold).
+        Infinite bounds: no trigger on that side."""
+        t = self._threshold
+        near = [h for _, h, present in self.triggers if present]
+        return max((h for h in near if h <= t), default=-math.inf), min(
+            (h for h in near if h > t), default=math.inf
+        )
 
     def question(
         self,

@@ -5,12 +5,12 @@ trial's seed (independent streams spawned from it draw the world and the robot's
 sensing, the policy's ties and the human: :class:`bt.streams.RandomStreams`) and returns a flat
 row for the CSV.
 
-Trials alike but for their entropy thresholds (a seed's points of H2's sweep) run as one group
-(:func:`run_group`): a mission's threshold is only ever compared with the normalized entropy at
-a trigger with a human near, so a mission stands for every threshold on the same side of all
-those entropies (:meth:`bt.human.Asking.threshold_range`); a trial whose threshold lies in the
-range of one already run is that mission, draw for draw, and takes its row (``same_as`` names
-the point that ran it) instead of running it again.
+Trials alike but for their human settings (a seed's points of H2's sweep, and H1-combined's
+point of H2's knowledge) run as one group (:func:`run_group`): those settings are read only by
+the trigger for asking a human, so a trial whose settings a mission already run would have
+decided every trigger with as that mission did is that mission, draw for draw
+(:meth:`bt.human.Asking.decides_as`), and takes its row (``same_as`` names the
+``experiment:point`` that ran it) instead of running it again.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ from asppomdp.errors import AspPomdpError
 from asppomdp.settings import DEFAULTS
 
 if TYPE_CHECKING:
+    from bt.human import Asking
     from bt.runner import MissionRun, RunOptions
 
 T = TypeVar("T")
@@ -73,8 +74,8 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     return _trial(spec)[0]
 
 
-def _trial(spec: TrialSpec) -> tuple[dict[str, Any], tuple[float, float] | None]:
-    """:func:`run_trial`'s row, and the entropy thresholds its mission stands for (None for
+def _trial(spec: TrialSpec) -> tuple[dict[str, Any], Asking | None]:
+    """:func:`run_trial`'s row, and its mission's record of its questions' triggers (None for
     the ASP-only mode)."""
     row: dict[str, Any] = {k: v for k, v in asdict(spec).items()}
     if spec.mode == "asp":
@@ -86,35 +87,49 @@ def _trial(spec: TrialSpec) -> tuple[dict[str, Any], tuple[float, float] | None]
     row["true_room"] = true_room
     row["asp_rank"] = None
     row["same_as"] = None
-    return row, run.mission.asking.threshold_range()
+    return row, run.mission.asking
 
 
 def sweep_key(spec: TrialSpec) -> TrialSpec | None:
-    """What trials of one :func:`run_group` share: the spec but its point and threshold (None
-    for a trial that runs alone: the ASP-only mode, no threshold set)."""
-    if spec.mode != "mission" or spec.entropy_threshold is None:
+    """What trials of one :func:`run_group` share: the spec but its experiment, point and human
+    settings (None for a trial that runs alone: the ASP-only mode)."""
+    if spec.mode != "mission":
         return None
-    return replace(spec, point="", entropy_threshold=None)
+    return replace(
+        spec, experiment="", point="", human_presence_prob=None, entropy_threshold=None,
+        reask_tv=None,
+    )  # fmt: skip
+
+
+def _human_settings(spec: TrialSpec) -> tuple[float, float, float | None]:
+    """The presence probability, entropy threshold and re-ask bound a trial's mission runs
+    with (its scenario's where the spec sets none)."""
+    from bt.runner import mission_config
+    from robot.scenario import load_scenario_shared
+
+    cfg = mission_config(load_scenario_shared(spec.scenario), run_options(spec))
+    return cfg.human_presence_prob, cfg.entropy_threshold, cfg.reask_tv
 
 
 def run_group(items: Sequence[tuple[int, TrialSpec]]) -> list[tuple[int, dict[str, Any]]]:
-    """Indexed trials of one :func:`sweep_key`, lowest threshold first: a trial whose threshold
-    lies in the range of a mission already run takes that mission's row, with its own point
-    and threshold and ``same_as`` the point that ran (timings included: they are that
-    mission's);
-    the others run. The rows, indexed, in ``items``' order."""
-    ran: list[tuple[tuple[float, float], dict[str, Any]]] = []
+    """Indexed trials of one :func:`sweep_key`, lowest entropy threshold first: a trial whose
+    human settings a mission already run would have decided every trigger with as it did
+    (:meth:`bt.human.Asking.decides_as`) is that mission and takes its row, with its own
+    spec's fields and ``same_as`` the ``experiment:point`` that ran (timings included: they
+    are that mission's); the others run. The rows, indexed, in ``items``' order."""
+    ran: list[tuple[TrialSpec, Asking, dict[str, Any]]] = []
     out: dict[int, dict[str, Any]] = {}
-    for i, spec in sorted(items, key=lambda item: item[1].entropy_threshold or 0.0):
-        t = spec.entropy_threshold
-        source = next((r for (lo, hi), r in ran if t is not None and lo <= t < hi), None)
+    settings = {i: _human_settings(spec) for i, spec in items} if len(items) > 1 else {}
+    for i, spec in sorted(items, key=lambda item: settings.get(item[0], (0.0, 0.0))[1]):
+        source = next((r for r in ran if i in settings and r[1].decides_as(*settings[i])), None)
         if source is None:
-            row, span = _trial(spec)
-            if span is not None:
-                ran.append((span, row))
+            row, asking = _trial(spec)
+            if asking is not None:
+                ran.append((spec, asking, row))
         else:
-            row = {**source, "point": spec.point, "entropy_threshold": t}
-            row["same_as"] = source["point"]
+            theirs = asdict(source[0])
+            row = {**source[2], **{k: v for k, v in asdict(spec).items() if v != theirs[k]}}
+            row["same_as"] = f"{source[0].experiment}:{source[0].point}"
         out[i] = row
     return [(i, out[i]) for i, _ in items]
 

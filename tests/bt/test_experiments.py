@@ -44,11 +44,16 @@ def test_local_executor_keeps_spec_order():
     assert sorted(seen) == [(p, p) for p in ("0", "1", "2", "3")]  # each row with its spec
 
 
-def test_a_threshold_sweep_takes_a_run_mission_only_for_thresholds_it_stands_for():
-    """H2's points of a seed run as one group: a trial whose threshold the mission of a lower
-    one stands for takes its row (same_as its point), and every row is what running that trial
-    alone gives, timings aside; other experiments' trials all run."""
-    specs = EXPERIMENTS["h2-human"].specs(6, 0) + EXPERIMENTS["merging"].specs(1, 0)
+def test_trials_alike_but_for_the_human_take_a_mission_that_decides_as_they_would():
+    """H2's points of a seed and H1-combined's at H2's knowledge run as one group: a trial
+    whose human settings a mission already run would have decided every trigger with as it did
+    takes its row (same_as the experiment and point that ran), and every row is what running
+    that trial alone gives, timings aside; other trials all run."""
+    specs = [
+        *EXPERIMENTS["h2-human"].specs(5, 0),
+        *EXPERIMENTS["h1-combined"].specs(5, 0),
+        *EXPERIMENTS["merging"].specs(1, 0),
+    ]
     rows = execute(specs, 2, "local", lambda spec, row: None)
     alone = [run_trial(s) for s in specs]
     timing = ("wall_s", "planning_s_per_decision", "same_as")
@@ -57,12 +62,13 @@ def test_a_threshold_sweep_takes_a_run_mission_only_for_thresholds_it_stands_for
             k: v for k, v in solo.items() if k not in timing
         }
     reused = [r for r in rows if r["same_as"] is not None]
-    assert 0 < len(reused) < 66 and all(r["experiment"] == "h2-human" for r in reused)
-    by = {(r["seed"], r["point"]): r for r in rows if r["experiment"] == "h2-human"}
-    for r in reused:  # the mission it took ran at a lower threshold of the same seed
-        source = by[(r["seed"], r["same_as"])]
-        assert source["same_as"] is None and source["entropy_threshold"] < r["entropy_threshold"]
-        assert source["wall_s"] == r["wall_s"]
+    by = {(r["experiment"], r["point"], r["seed"]): r for r in rows}
+    assert any(not r["same_as"].startswith(r["experiment"] + ":") for r in reused)
+    assert all(r["experiment"] == "h2-human" or r["point"] == "0.2" for r in reused)
+    assert 0 < len(reused) < 55 + 5
+    for r in reused:  # the mission it took ran, for the same seed
+        source = by[(*r["same_as"].split(":"), r["seed"])]
+        assert source["same_as"] is None and source["wall_s"] == r["wall_s"]
 
 
 def test_ray_executor_without_ray_is_a_clear_error(monkeypatch, capsys):

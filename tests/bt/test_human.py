@@ -51,6 +51,31 @@ def test_the_threshold_range_holds_every_threshold_that_decides_the_same():
     assert [h > hi for h in hs] != asked and [h > np.nextafter(lo, 0) for h in hs] != asked
 
 
+def test_a_mission_decides_as_human_settings_that_would_have_decided_each_trigger_the_same():
+    """decides_as: the same "near and H above the threshold" at every trigger (the presence
+    draws below the other probability), and the re-ask bound only once a trigger asked."""
+    a, rooms = _asking(), np.full(4, 0.25)
+    rng = np.random.default_rng(3)
+    for belief in (FLAT, np.r_[0.9, np.full(99, 0.1 / 99)], FLAT):
+        a.look(rng, 0.5)
+        a.need(a.near, belief, rooms, set(), 0.6, None)
+    draws = [d for d, _, _ in a.triggers]
+    asked = [d < 0.5 and h > 0.6 for d, h, _ in a.triggers]
+    assert a.decides_as(0.5, 0.6, None)
+    for p, t in ((0.0, 0.6), (1.0, 0.6), (0.5, 0.0), (0.5, 1.0), (min(draws), 0.6)):
+        same = all(x == (d < p and h > t) for x, (d, h, _) in zip(asked, a.triggers))
+        assert a.decides_as(p, t, None) is same
+    assert a.decides_as(0.5, 0.6, 0.3) is not any(asked)  # the bound only matters once asked
+    b = _asking()
+    b.look(rng, 0.0)  # no human near at any trigger
+    b.need(b.near, FLAT, rooms, set(), 0.6, None)
+    assert b.decides_as(0.0, 0.6, 0.3) and b.decides_as(0.9, 1.0, None)
+    assert not b.decides_as(1.0, 0.6, None)  # a sure human and a flat belief would have asked
+    c = _asking()
+    c.need(True, FLAT, rooms, set(), 0.6, None)  # told of a human no draw made
+    assert not c.decides_as(0.0, 0.6, None) and not c.decides_as(1.0, 0.6, None)
+
+
 def test_a_heard_answer_holds_the_question_until_the_room_belief_moves(kb):
     """After a "where" answer the KB already held, the human is asked again only once the
     room belief has moved by more than reask_tv; a closed room not yet answered for asks."""
