@@ -7,7 +7,10 @@ target's class seen absent from a room (step 20), a human placing the target (st
 times, in ms, medians over ``--runs`` runs (default 25):
 
 * ``ground_solve_ms``: build the KB (statics, steps 1..30, every fact) and solve it, reading
-  the known locations at step 30;
+  the known locations at step 30. The KB goes from step 1 to 30 on its rolling program (the
+  state repeats from step 2, so nothing is ground: ``KnowledgeBase._jump``), and the facts at
+  the earlier steps ground a window from step 10, the first of them, on the state the jump saw;
+  ``per_step_program`` grounds steps 1..30 for it, alternated with it;
 * ``incremental_ms``: tell one fact at a new step (31) and solve again (the tell's conflict
   check), then read the locations at step 31. The 30 steps before it span more than the
   window, so this tell also slides it (a new program over the newest steps, carrying the
@@ -75,9 +78,9 @@ def synthetic_kb(
     return kb, rooms
 
 
-def time_ground_solve() -> float:
+def time_ground_solve(rolling: bool = True) -> float:
     start = time.perf_counter()
-    kb, _ = synthetic_kb()
+    kb, _ = synthetic_kb(rolling=rolling)
     kb.close()
     return (time.perf_counter() - start) * 1e3
 
@@ -120,7 +123,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--runs", type=int, default=25, help="runs per median (>= 20)")
     args = parser.parse_args(argv)
     time_ground_solve()  # warm up imports and clingo
-    ground = statistics.median(time_ground_solve() for _ in range(args.runs))
+    # alternated with the per-step program's, the baseline in the same process
+    grounds = [(time_ground_solve(), time_ground_solve(rolling=False)) for _ in range(args.runs)]
+    ground = statistics.median(g for g, _ in grounds)
+    per_step_ground = statistics.median(g for _, g in grounds)
     incremental = statistics.median(time_incremental() for _ in range(args.runs))
     windowed, whole = time_steps(WINDOW), time_steps(None)
     per_step_incremental = statistics.median(
@@ -137,9 +143,11 @@ def main(argv: list[str] | None = None) -> int:
             "per_step_ratio": round(windowed["per_step_ms"] / whole["per_step_ms"], 3),
         },
         "per_step_program": {
+            "ground_solve_ms": round(per_step_ground, 2),
             "incremental_ms": round(per_step_incremental, 2),
             f"steps_31_130_window_{WINDOW}": per_step,
             "ratio": {
+                "ground_solve": round(ground / per_step_ground, 3),
                 "incremental": round(incremental / per_step_incremental, 3),
                 "per_step_ms": round(windowed["per_step_ms"] / per_step["per_step_ms"], 3),
             },

@@ -88,6 +88,10 @@ WINDOW = 16
 #: one. Keeping 2 of 16 cost 3.8 ms a step at a mission's pace, keeping 8 of 16 5.3 ms
 #: (benchmarks/kb.py, steps 31-130, same process).
 KEEP = 2
+#: Steps a jump of the rolling program rolls, at most, for the carried state to repeat
+#: (KnowledgeBase._jump): inertia carries every fluent and observed atom as it was, so the
+#: state of a step told nothing is the step before's, from the first on tests' scripts
+JUMP_ROLLS = 3
 
 
 #: told atom -> its ``told_*`` external, for every KB of the process (a pure function of the
@@ -138,6 +142,10 @@ class KnowledgeBase:
         # the per-step program a rolling one took over from: freeing a control of 30 steps
         # costs ~2 ms, which close() (or the next one retired) pays, not the tell that left it
         self._retired: KBProgram | None = None
+        # carried states a jump saw: (first step, last step, the state each of them carries),
+        # cut back when a fact at one of them (or before) is told or withdrawn (_jump)
+        self._carried_at: list[tuple[int, int, tuple[Carried, ...]]] = []
+        self._replay_to: int | None = None  # the KB's step while it replays a late fact
         if window is not None and window < 1:
             raise KBError(f"window {window!r} is not a positive number of steps")
         # user rules may look back further than one step: they get the whole history
@@ -273,7 +281,12 @@ class KnowledgeBase:
             self._add_active(sym, source, float(confidence), now)
             for sym, (_, source, confidence) in zip(symbols, items)
         ]
-        conflicts = self._resolve() if new else []
+        try:
+            conflicts = self._resolve() if new else []
+        finally:
+            horizon, self._replay_to = self._replay_to, None
+        if horizon is not None:  # facts told late, on the rolling program: on to the KB's step
+            self.advance(horizon)
         self._journal_write(added, conflicts)
         if new:
             self._revisions += 1
@@ -292,7 +305,7 @@ class KnowledgeBase:
         if fl.step < self._program.start:
             self._whole()  # the fact's step is before the window: ground the history again
         reports = self._active.pop(sym)
-        del self._step_of[sym]
+        self._history_changed(self._step_of.pop(sym))
         self._program.set_told(self._external(sym), False)
         self._changed()
         if self._log is not None:
@@ -331,11 +344,9 @@ class KnowledgeBase:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
         if step <= self._program.horizon:
             return  # nothing is ground: what was read still holds
-        if step == self._program.horizon + 1 and self._roll():
-            self._changed()
-            return
-        if isinstance(self._prog, RollingProgram):  # a jump: the per-step program, in one go
-            self._to_standard(up_to=step)
+        if self._roll():  # the next step on the rolling program, and on from there
+            if step > self._program.horizon and not self._jump(step):
+                self._to_standard(up_to=step)  # a state still changing: in one go
             self._changed()
             return
         self._slide(step)
@@ -483,15 +494,24 @@ class KnowledgeBase:
         if steps == {program.horizon + 1} and self._roll():
             self._changed()
             return
+        externals = [self._external(fl.symbol) for fl in fluents]
+        horizon = max(fl.step for fl in fluents)
+        first = min(fl.step for fl in fluents)
+        carried = self._carried_before(first) if first < self._program.start else None
+        if carried is not None:  # facts before the program's steps, on a state a jump saw
+            at = self._program.horizon
+            if first == horizon and self._rolling and self._nothing_told_between(first, at):
+                self._replay(first, carried, at)
+            else:
+                self._window_at(first, carried, horizon, fluents, externals)
+            return
         self._to_standard()
         program = self._program
-        externals = [self._external(fl.symbol) for fl in fluents]
         late = [
             fl
             for fl, ext in zip(fluents, externals)
             if fl.step <= program.horizon and not program.has_external(ext)
         ]
-        horizon = max(fl.step for fl in fluents)
         if late:
             objects, classes = self._split_tellable(
                 n for fl in late for n in self._tellable_names(fl)
@@ -506,6 +526,60 @@ class KnowledgeBase:
             program.ground_to(horizon, facts=externals)
         self._changed()
 
+    def _nothing_told_between(self, first: int, last: int) -> bool:
+        """Whether no fact is told at steps after ``first`` up to ``last``."""
+        return all(not first < step <= last for step in self._step_of.values())
+
+    def _replay(self, step: int, carried: Sequence[Carried], horizon: int) -> None:
+        """Facts of ``step``, before the KB's ``horizon`` with nothing told after it, on the
+        state of ``step - 1`` a jump saw: the rolling program stands for ``step`` on it with
+        that step's facts told, and once they are checked (:meth:`_tell`) goes on to
+        ``horizon`` as a jump does: the steps between are told nothing. No step is ground."""
+        program = self._program
+        full = not self._plain
+        if not isinstance(program, RollingProgram) or program.full != full:
+            tellable = (program.tellable_objects, program.tellable_classes)
+            rolling = RollingProgram.checkout(
+                self._statics, step - 1, tellable, program.names(), full
+            )
+            if isinstance(program, RollingProgram):
+                program.release()
+            else:
+                self._retired = program
+            program = self._prog = rolling
+        program.stand(step, carried)
+        for sym in self._told_from(step):
+            program.set_told(self._external(sym), None)
+        self._replay_to = horizon
+        self._changed()
+
+    def _window_at(
+        self,
+        start: int,
+        carried: Sequence[Carried],
+        horizon: int,
+        fluents: Sequence[Fluent],
+        externals: Sequence[clingo.Symbol],
+    ) -> None:
+        """A per-step program from ``start`` on ``carried`` (the state of ``start - 1``), ground
+        to ``horizon`` (or the KB's step) with the externals of ``fluents``, about to be told:
+        for facts before the program's first step on a state a jump saw, in place of the
+        whole history."""
+        program = self._program
+        at, names = program.horizon, program.names()
+        if self._park():  # a rolling program: a per-step one in its place
+            self._parked = None
+            program = self._prog = KBProgram(self._statics)
+            program.adopt(names)
+        objects, classes = self._split_tellable(
+            n for fl in fluents for n in self._tellable_names(fl)
+        )
+        tellable = (names.tellable_objects | objects, names.tellable_classes | classes)
+        self._rebuild(
+            max(horizon, at), tellable, start=start, carried=carried, extra=externals
+        )  # fmt: skip
+        self._changed()
+
     def _add_active(
         self, sym: clingo.Symbol, source: str, confidence: float, added_at: str
     ) -> ToldFact:
@@ -513,7 +587,8 @@ class KnowledgeBase:
         fact = ToldFact(sym, source, confidence, self._seq, added_at)
         if sym not in self._active:
             self._active[sym] = []
-            self._step_of[sym] = check_atom(sym).step
+            self._step_of[sym] = step = check_atom(sym).step
+            self._history_changed(step)
             self._program.set_told(self._external(sym), None)
             self._changed()
         self._active[sym].append(fact)
@@ -593,6 +668,41 @@ class KnowledgeBase:
             program = self._prog = rolling
         program.roll(carried)
         return True
+
+    def _jump(self, step: int) -> bool:
+        """Go on to ``step``, past the next one, on the rolling program, nothing told between:
+        roll while the carried state changes; once a step carries what the one before it did,
+        every later one would too (a step reads only the step before and what is told at it),
+        and the program stands for ``step`` on that state. The states seen are kept
+        (:attr:`_carried_at`) for facts told late. False if it still changed after
+        :data:`JUMP_ROLLS` steps (rolled that far)."""
+        program = self._prog
+        assert isinstance(program, RollingProgram)
+        if not program.live:
+            return False
+        at = program.horizon
+        state = program.carried_state(at, self._assumptions())
+        for _ in range(JUMP_ROLLS):
+            program.roll(state)
+            at += 1
+            after = state if at == step else program.carried_state(at, self._assumptions())
+            if set(after) == set(state):
+                program.skip(step)
+                self._carried_at.append((at - 1, step - 1, tuple(state)))
+                return True
+            self._carried_at.append((at - 1, at - 1, tuple(state)))
+            state = after
+        return False
+
+    def _carried_before(self, step: int) -> tuple[Carried, ...] | None:
+        """The carried state of ``step - 1`` (what a window from ``step`` stands on) if a jump
+        saw it, with the facts told since (:meth:`_jump`); None if not known."""
+        return next((c for a, b, c in self._carried_at if a <= step - 1 <= b), None)
+
+    def _history_changed(self, step: int) -> None:
+        """A fact told or withdrawn at ``step``: the carried states of ``step`` and later that
+        :meth:`_jump` kept no longer hold."""
+        self._carried_at = [(a, min(b, step - 1), c) for a, b, c in self._carried_at if a < step]
 
     def _note_kinds(self, fluents: Iterable[Fluent]) -> None:
         if self._plain and any((fl.name, fl.negated) not in PLAIN_TOLD for fl in fluents):
@@ -695,7 +805,7 @@ class KnowledgeBase:
             ) from None
         for c in conflicts:
             self._lost.append((self._active.pop(c.retracted.atom), c.reason))
-            del self._step_of[c.retracted.atom]
+            self._history_changed(self._step_of.pop(c.retracted.atom))
         self._conflicts.extend(conflicts)
         if conflicts:
             self._changed()

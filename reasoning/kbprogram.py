@@ -841,6 +841,12 @@ class RollingProgram(KBProgram):
     def roll(self, carried: Iterable[Carried]) -> None:
         """Stand for the next step: ``carried`` are the atoms of the current one that inertia
         reads (:meth:`carried_state`; none before step 1); the told externals go false."""
+        self.stand(self.horizon + 1, carried)
+
+    def stand(self, step: int, carried: Iterable[Carried]) -> None:
+        """Stand for ``step`` on ``carried``, the atoms of the step before it that inertia reads
+        (:meth:`roll`'s, for any step: a KB telling facts late on a state it kept); the told
+        externals go false."""
         assign = self._ctl.assign_external
         for lit in self._told_free:
             assign(lit, False)
@@ -852,9 +858,19 @@ class RollingProgram(KBProgram):
         for lit in self._carried_now.keys() - new.keys():
             assign(lit, False)
         self._carried_now = new
-        self.horizon += 1
-        self.start = self.horizon
+        self.horizon = self.start = step
         self.live = True
+        self._version += 1
+        self._state = None
+
+    def skip(self, step: int) -> None:
+        """Stand for ``step``, later than :attr:`horizon`, on the carried atoms it stands on:
+        for the caller who saw this step, told nothing, carry them on unchanged (each step
+        between would then have carried them too: a step's answer reads only the step before
+        and what is told at it)."""
+        if not self.live or step < self.horizon or self._told_free:
+            raise KBError(f"internal: the rolling program at step {self.horizon} skipped")
+        self.horizon = self.start = step
         self._version += 1
         self._state = None
 

@@ -23,6 +23,7 @@ from tests.reasoning.test_kb_window import (
     ROOMS,
     conflicts,
     make,
+    random_fact,
     reads,
     run_script,
 )
@@ -75,6 +76,83 @@ def test_a_mission_on_the_rolling_program_answers_as_the_per_step_one(seed: int)
     rolling, per_step = make(16, rolling=True), make(None)
     assert isinstance(rolling._program, RollingProgram)
     assert mission_script(rolling, seed) == mission_script(per_step, seed)
+
+
+def jump_script(kb: KnowledgeBase, seed: int, jumps: int = 8) -> list:
+    """Jumps over steps told nothing, then facts at the new step and late ones (often at the
+    jumped steps), a retraction now and then, reads now and at an earlier step."""
+    rng = np.random.default_rng(seed)
+    log: list = []
+    told: list[clingo.Symbol] = []
+    step = 1
+    for _ in range(jumps):
+        step += int(rng.integers(2, 12))
+        kb.advance(step)
+        log.append(reads(kb, step))
+        facts = [random_fact(rng, step) for _ in range(int(rng.integers(0, 2)))]
+        late = int(rng.integers(2, step))  # a step or two the jump passed
+        facts += [random_fact(rng, late + int(rng.integers(2))) for _ in range(rng.integers(3))]
+        for fact in facts:  # one tell each: a late one at a time
+            log.append(conflicts(kb.tell(fact, confidence=float(rng.choice([0.6, 1.0])))))
+            told.append(fact)
+            log.append(reads(kb, step))
+        if told and rng.random() < 0.2:
+            victim = told[int(rng.integers(len(told)))]
+            log.append(("retract", str(victim), kb.retract(victim)))
+        log.append(reads(kb, int(rng.integers(1, step + 1))))
+    log.append(sorted(kb.answer_set()))
+    log.append([f.text for f in kb.facts])
+    return log
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**31 - 1), window=st.sampled_from([3, 16]))
+def test_a_kb_jumping_steps_answers_as_the_whole_history_does(seed: int, window: int) -> None:
+    """A jump rolls to where the carried state repeats and stands for the new step on it;
+    facts told later at the jumped steps ground a window from the first of them on the state
+    the jump saw. Every read, conflict, retraction and the answer set as the whole history's."""
+    assert jump_script(make(window, rolling=True), seed) == jump_script(make(None), seed)
+
+
+def test_late_facts_after_a_jump_ground_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
+    """benchmarks/kb.py's history: a jump from step 1 to 30 and facts at steps 10, 20, 25 told
+    after it, nothing told after each: the rolling program stands for the fact's step on the
+    state the jump saw and goes on to step 30 again, grounding no step; every read as the
+    whole history's."""
+    kb, whole = make(16, rolling=True), make(None)
+    built: list[int] = []
+    real = kbprogram.KBProgram.build
+    monkeypatch.setattr(
+        kbprogram.KBProgram, "build", lambda self, *a, **k: built.append(1) or real(self, *a, **k)
+    )
+    for k in (kb, whole):
+        k.advance(30)
+    built.clear()
+    late = [
+        holds_accessible("kitchen", 10, negated=True),
+        holds_exists("printer", "office", 20, negated=True),
+        holds_in("printer2", "office", 25),
+    ]
+    for fact in late:
+        kb.tell(fact, source="human", confidence=0.7)
+        assert isinstance(kb._program, RollingProgram) and kb.current_step == 30 and not built
+        whole.tell(fact, source="human", confidence=0.7)
+        assert reads(kb, 30) == reads(whole, 30)
+    assert reads(kb, 12) == reads(whole, 12)  # a read of the past: the history, as ever
+    assert sorted(kb.answer_set()) == sorted(whole.answer_set())
+
+
+def test_a_late_fact_before_later_ones_grounds_a_window_from_its_step() -> None:
+    """A fact at a step a jump passed, with facts told after it: a window from its step on the
+    state the jump saw, not the history from step 1."""
+    kb, whole = make(16, rolling=True), make(None)
+    for k in (kb, whole):
+        k.advance(30)
+        k.tell(holds_in("printer2", "lab", 30))
+        k.tell(holds_in("laptop1", "office", 10))
+    assert (kb._program.start, kb._program.horizon) == (10, 30)
+    assert reads(kb, 30) == reads(whole, 30) and reads(kb, 10) == reads(whole, 10)
+    assert sorted(kb.answer_set()) == sorted(whole.answer_set())
 
 
 def test_the_rolling_program_grounds_no_step(monkeypatch: pytest.MonkeyPatch) -> None:
