@@ -157,7 +157,9 @@ class Mission:
     def look_for_human(self) -> bool:
         """Whether a human is near for this search step: the simulation's draw (the human
         stream), made once a step by its own node so the condition that reads it draws
-        nothing."""
+        nothing. The presence probability, entropy threshold and re-ask bound are read here and
+        in :meth:`need_human` only: experiments take one mission's row for trials alike but
+        for them (:meth:`bt.human.Asking.decides_as`, bt/experiments/trials.py)."""
         return self.asking.look(self.streams.human, self.config.human_presence_prob)
 
     def need_human(self, present: bool) -> bool:
