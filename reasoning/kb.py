@@ -535,18 +535,7 @@ class KnowledgeBase:
         state of ``step - 1`` a jump saw: the rolling program stands for ``step`` on it with
         that step's facts told, and once they are checked (:meth:`_tell`) goes on to
         ``horizon`` as a jump does: the steps between are told nothing. No step is ground."""
-        program = self._program
-        full = not self._plain
-        if not isinstance(program, RollingProgram) or program.full != full:
-            tellable = (program.tellable_objects, program.tellable_classes)
-            rolling = RollingProgram.checkout(
-                self._statics, step - 1, tellable, program.names(), full
-            )
-            if isinstance(program, RollingProgram):
-                program.release()
-            else:
-                self._retired = program
-            program = self._prog = rolling
+        program = self._rolling_at(step - 1)
         program.stand(step, carried)
         for sym in self._told_from(step):
             program.set_told(self._external(sym), None)
@@ -569,8 +558,7 @@ class KnowledgeBase:
         at, names = program.horizon, program.names()
         if self._park():  # a rolling program: a per-step one in its place
             self._parked = None
-            program = self._prog = KBProgram(self._statics)
-            program.adopt(names)
+            self._per_step(names)
         objects, classes = self._split_tellable(
             n for fl in fluents for n in self._tellable_names(fl)
         )
@@ -578,7 +566,6 @@ class KnowledgeBase:
         self._rebuild(
             max(horizon, at), tellable, start=start, carried=carried, extra=externals
         )  # fmt: skip
-        self._changed()
 
     def _add_active(
         self, sym: clingo.Symbol, source: str, confidence: float, added_at: str
@@ -657,17 +644,25 @@ class KnowledgeBase:
         at = program.horizon
         ground = program.live if isinstance(program, RollingProgram) else at >= 1
         carried = program.carried_state(at, self._assumptions()) if ground else []
-        full = not self._plain
-        if not isinstance(program, RollingProgram) or program.full != full:
-            tellable = (program.tellable_objects, program.tellable_classes)
-            rolling = RollingProgram.checkout(self._statics, at, tellable, program.names(), full)
-            if isinstance(program, RollingProgram):
-                program.release()  # a plain one, for a KB told more than locations and doors
-            else:
-                self._retired = program
-            program = self._prog = rolling
-        program.roll(carried)
+        self._rolling_at(at).roll(carried)
         return True
+
+    def _rolling_at(self, at: int) -> RollingProgram:
+        """The KB's program as a rolling one of the KB's kind (plain or full) for a KB at step
+        ``at``: the one in use, or one checked out in its place (a plain one released, for a KB
+        told more than locations and doors; a per-step one retired)."""
+        program = self._program
+        full = not self._plain
+        if isinstance(program, RollingProgram) and program.full == full:
+            return program
+        tellable = (program.tellable_objects, program.tellable_classes)
+        rolling = RollingProgram.checkout(self._statics, at, tellable, program.names(), full)
+        if isinstance(program, RollingProgram):
+            program.release()
+        else:
+            self._retired = program
+        self._prog = rolling
+        return rolling
 
     def _jump(self, step: int) -> bool:
         """Go on to ``step``, past the next one, on the rolling program, nothing told between:
@@ -702,7 +697,9 @@ class KnowledgeBase:
     def _history_changed(self, step: int) -> None:
         """A fact told or withdrawn at ``step``: the carried states of ``step`` and later that
         :meth:`_jump` kept no longer hold."""
-        self._carried_at = [(a, min(b, step - 1), c) for a, b, c in self._carried_at if a < step]
+        if self._carried_at:  # empty for a mission's KB, which never jumps
+            kept = self._carried_at
+            self._carried_at = [(a, min(b, step - 1), c) for a, b, c in kept if a < step]
 
     def _note_kinds(self, fluents: Iterable[Fluent]) -> None:
         if self._plain and any((fl.name, fl.negated) not in PLAIN_TOLD for fl in fluents):
@@ -734,14 +731,19 @@ class KnowledgeBase:
             raise KBError("internal: the KB has no program")
         at, carried, names = self._parked
         self._parked = None
-        program = self._prog = KBProgram(self._statics)
-        program.adopt(names)
+        program = self._per_step(names)
         tellable = (names.tellable_objects, names.tellable_classes)
         horizon = max(at, up_to or 0)
         if at == 0:  # no step stood for yet: nothing to carry
             self._rebuild(horizon, tellable)
         else:
             self._rebuild(horizon, tellable, start=at, carried=carried)
+        return program
+
+    def _per_step(self, names: Names) -> KBProgram:
+        """A new per-step program in use, reading what ``names`` name (not yet ground)."""
+        program = self._prog = KBProgram(self._statics)
+        program.adopt(names)
         return program
 
     def _rebuild(
