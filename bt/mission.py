@@ -57,6 +57,39 @@ class MissionConfig(MissionSettings):
     human_rates: HumanRates = field(default_factory=HumanRates)
 
 
+@dataclass(frozen=True)
+class Ending:
+    """What decides a mission is over beyond what every mission shares (the target found, the
+    time limit, no viewpoint left): its existence strategy, and whether the time limit claims
+    the target absent."""
+
+    existence: str
+    absent_at_time_limit: bool
+
+
+@dataclass(frozen=True)
+class EndState:
+    """What the outcome document reads of a mission once it ended (:meth:`Mission.end_state`);
+    ``at_s`` is when (``time.perf_counter``)."""
+
+    ending: Ending
+    outcome: str | None
+    claimed_cell: Cell | None
+    time_units: float
+    operator_units: float
+    path_length_m: float
+    human_queries: int
+    kb_revisions: int
+    kb_conflicts: int
+    decisions: int
+    planning_s: float
+    p_absent: float
+    belief_max: float
+    events: tuple[dict[str, Any], ...]
+    threshold_range: tuple[float, float]
+    at_s: float
+
+
 class MissionHook(Protocol):
     """What an experiment adds to a mission (:attr:`Mission.hooks`, e.g.
     :class:`bt.knowledge.KnowledgeAdditions`)."""
@@ -112,6 +145,11 @@ class Mission:
         self.steps = 0
         self.outcome: str | None = None
         self.claimed_cell: Cell | None = None
+        self.ending = Ending(config.existence, config.absent_at_time_limit)
+        # how the mission would have ended under other endings (:meth:`watch`): those still
+        # open, and the states of those that ended
+        self._watching: list[Ending] = []
+        self.ended: dict[Ending, EndState] = {}
         self.events: list[dict[str, Any]] = []
         self.action: VSAction | None = None
         self.nav: Navigation | None = None
@@ -315,28 +353,99 @@ class Mission:
         return self.search.p_absent
 
     def check_termination(self) -> str | None:
-        if self.outcome is not None:
+        """Decide found / absent / timeout (DESIGN 6), for this mission's ending and every one
+        it watches; the outcome, or None to go on."""
+        if self.outcome is not None:  # decided before the check (no viewpoint left)
+            self._end_watched(self.outcome)
             return self.outcome
-        t = termination(
-            self.search.belief,
-            self.p_absent,
-            self.config.found_threshold,
-            self.config.absent_threshold,
-            self.search.grid,
-        )
-        if t is not None:
-            self.outcome = t.outcome
-            self.claimed_cell = t.cell
-            if t.outcome == "found" and t.cell is not None:
-                self._tell_found(t.cell, t.probability)
-        elif (
-            self.config.time_limit_units is not None
-            and self.time_units >= self.config.time_limit_units
-        ) or self.steps + self.failed_steps >= self.config.max_steps:
-            self.outcome = "absent" if self.config.absent_at_time_limit else "timeout"
-        if self.outcome in ("timeout",) and self.search.belief.size:
-            self.claimed_cell = self.search.grid.cell_of_state(int(np.argmax(self.search.belief)))
+        mine = self._decision(self.ending)
+        theirs = [(e, self._decision(e)) for e in self._watching]
+        for e, d in theirs:  # before the KB hears of a find
+            if d is not None and d[0] != "found":
+                self._end(e, *d[:2])
+        if mine is not None:
+            self.outcome, self.claimed_cell, probability = mine
+            if self.outcome == "found" and self.claimed_cell is not None:
+                self._tell_found(self.claimed_cell, probability)
+        for e, d in theirs:
+            if d is not None and d[0] == "found":
+                if self.outcome == "found" or self.config.fixed_kb:
+                    self._end(e, *d[:2])  # the KB heard what its own mission would tell it
+                else:  # its find would tell the KB what this one's does not: not recorded
+                    self._watching.remove(e)
         return self.outcome
+
+    def _decision(self, ending: Ending) -> tuple[str, Cell | None, float] | None:
+        """The outcome, the claimed cell and its belief a mission with ``ending`` decides now,
+        or None to go on."""
+        c, s = self.config, self.search
+        t = termination(
+            s.belief, s.p_absent_of(ending.existence), c.found_threshold, c.absent_threshold,
+            s.grid,
+        )  # fmt: skip
+        if t is not None:
+            return t.outcome, t.cell, t.probability
+        limit = c.time_limit_units is not None and self.time_units >= c.time_limit_units
+        if not limit and self.steps + self.failed_steps < c.max_steps:
+            return None
+        if ending.absent_at_time_limit:
+            return "absent", None, 0.0
+        cell = s.grid.cell_of_state(int(np.argmax(s.belief))) if s.belief.size else None
+        return "timeout", cell, 0.0
+
+    # ------------------------------------------------------------------ other endings
+    def watch(self, endings: Iterable[Ending]) -> None:
+        """Also decide, at every check, how a mission with each of ``endings`` would end (the
+        rest is the same mission: the existence strategy only tracks p(¬E) and is read only
+        here), and keep the state it would end in (:attr:`ended`) until this one ends. Call it
+        before the first tick."""
+        for e in endings:
+            if e != self.ending and e not in self._watching and e not in self.ended:
+                self.search.track(e.existence)
+                self._watching.append(e)
+
+    def give_up(self, outcome: str) -> None:
+        """End the mission with ``outcome`` unless it has one (the run's tick bound), and every
+        watched ending still open with ``outcome`` too."""
+        self.outcome = self.outcome or outcome
+        self._end_watched(outcome)
+
+    def _end_watched(self, outcome: str) -> None:
+        """Every watched ending still open ends now with ``outcome``, claiming no cell (as
+        its own mission would: no viewpoint left, the tick bound)."""
+        for e in list(self._watching):
+            self._end(e, outcome, None)
+
+    def _end(self, ending: Ending, outcome: str, cell: Cell | None) -> None:
+        self._watching.remove(ending)
+        self.ended[ending] = self.end_state(ending, outcome, cell)
+
+    def end_state(
+        self, ending: Ending | None = None, outcome: str | None = None, cell: Cell | None = None
+    ) -> EndState:
+        """The mission as it stands, ended with ``outcome`` claiming ``cell`` under ``ending``
+        (by default its own ending, outcome and claim)."""
+        if ending is None:
+            ending, outcome, cell = self.ending, self.outcome, self.claimed_cell
+        b = self.search.belief
+        return EndState(
+            ending=ending,
+            outcome=outcome,
+            claimed_cell=cell,
+            time_units=self.time_units,
+            operator_units=self.operator_units,
+            path_length_m=self.path_length_m,
+            human_queries=self.human_queries,
+            kb_revisions=self.kb.revisions,
+            kb_conflicts=len(self.kb.conflicts),
+            decisions=self.decisions,
+            planning_s=self.planning_s,
+            p_absent=self.search.p_absent_of(ending.existence),
+            belief_max=float(b.max()) if b.size else 0.0,
+            events=tuple(dict(e) for e in self.events),
+            threshold_range=self.asking.threshold_range(),
+            at_s=time.perf_counter(),
+        )
 
     def _tell_found(self, cell: Cell, probability: float) -> None:
         """The KB learns where the target was found (a later mission starts from it)."""

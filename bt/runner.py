@@ -21,7 +21,7 @@ from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
 from asppomdp.settings import DEFAULTS, RUN_OVERRIDES, RUN_SETTINGS, SearchSettings
 from bt.knowledge import KnowledgeAdditions, open_mission_kb
-from bt.mission import Mission, MissionConfig, MissionHook, search_grid
+from bt.mission import EndState, Mission, MissionConfig, MissionHook, search_grid
 from bt.recorder import ViewRecorder
 from bt.streams import RandomStreams
 from bt.trace import TextSink, TraceWriter
@@ -195,6 +195,7 @@ class MissionRun:
     tree: py_trees.trees.BehaviourTree
     options: RunOptions
     seed: int
+    started_s: float | None = None  # when run_mission began (time.perf_counter)
 
     def identity(self) -> dict[str, Any]:
         """What names this mission in its outcome and its trace: scenario, simulator, seed,
@@ -244,7 +245,7 @@ def run_mission(
 
     With a ``trace``, each tick line also carries what the run's viewer needs
     (:mod:`bt.recorder`), and camera frames are saved in ``frames_dir`` when one is given."""
-    t0 = time.perf_counter()
+    t0 = run.started_s = time.perf_counter()
     writer = None
     recorder = None
     if trace is not None:
@@ -271,7 +272,7 @@ def run_mission(
             if progress is not None:
                 progress(run.mission, ticks)
             if ticks >= run.options.max_ticks:
-                run.mission.outcome = run.mission.outcome or "timeout"
+                run.mission.give_up("timeout")
                 break
     finally:
         run.mission.backend.close()
@@ -279,50 +280,55 @@ def run_mission(
     return outcome_document(run, ticks, time.perf_counter() - t0)
 
 
-def outcome_document(run: MissionRun, ticks: int, wall_s: float) -> dict[str, Any]:
+def outcome_document(
+    run: MissionRun, ticks: int | None, wall_s: float, end: EndState | None = None
+) -> dict[str, Any]:
+    """The outcome document of ``run`` (DESIGN 9 keys), as its mission ended, or as ``end`` says
+    it would have under another ending (:meth:`bt.mission.Mission.watch`)."""
     m = run.mission
+    e = m.end_state() if end is None else end
     target = run.world.target
     true_cell = list(run.world.object(target.name).cell) if target.present else None
-    claimed = list(m.claimed_cell) if m.claimed_cell is not None else None
+    claimed = list(e.claimed_cell) if e.claimed_cell is not None else None
     error = None
     if true_cell is not None and claimed is not None:
         error = max(abs(true_cell[0] - claimed[0]), abs(true_cell[1] - claimed[1]))
     if target.present:
-        success = m.outcome == "found" and error is not None and error <= 1
+        success = e.outcome == "found" and error is not None and error <= 1
     else:
-        success = m.outcome == "absent"
+        success = e.outcome == "absent"
     shortest = _shortest_view_path_m(run, true_cell)
     spl: float | None = None  # no path is shortest to an absent target (DESIGN 10)
     if target.present:
         spl = 0.0
         if success:
-            spl = 1.0 if shortest == 0 else shortest / max(m.path_length_m, shortest)
+            spl = 1.0 if shortest == 0 else shortest / max(e.path_length_m, shortest)
     return {
         **run.identity(),
         "target_present": target.present,
-        "outcome": m.outcome,
+        "outcome": e.outcome,
         "claimed_cell": claimed,
         "true_cell": true_cell,
         "error_cells": error,
         "success": bool(success),
         "spl": None if spl is None else round(spl, 6),
-        "time_units": round(m.time_units, 6),
-        "operator_units": round(m.operator_units, 6),
-        "path_length_m": round(m.path_length_m, 6),
+        "time_units": round(e.time_units, 6),
+        "operator_units": round(e.operator_units, 6),
+        "path_length_m": round(e.path_length_m, 6),
         "shortest_path_m": round(shortest, 6),
-        "human_queries": m.human_queries,
-        "kb_revisions": m.kb.revisions,
-        "kb_conflicts": len(m.kb.conflicts),
+        "human_queries": e.human_queries,
+        "kb_revisions": e.kb_revisions,
+        "kb_conflicts": e.kb_conflicts,
         "ticks": ticks,
-        "decisions": m.decisions,
-        "planning_s_per_decision": round(m.planning_s / max(1, m.decisions), 9),
-        "p_absent": round(m.p_absent, 6),
-        "belief_max": round(float(m.search.belief.max()) if m.search.belief.size else 0.0, 6),
+        "decisions": e.decisions,
+        "planning_s_per_decision": round(e.planning_s / max(1, e.decisions), 9),
+        "p_absent": round(e.p_absent, 6),
+        "belief_max": round(e.belief_max, 6),
         "policy": m.config.policy,
         "merge": m.config.merge,
-        "existence": m.config.existence,
-        "events": m.events,
-        "entropy_threshold_range": [_finite(x) for x in m.asking.threshold_range()],
+        "existence": e.ending.existence,
+        "events": list(e.events),
+        "entropy_threshold_range": [_finite(x) for x in e.threshold_range],
         "wall_s": round(wall_s, 3),
     }
 

@@ -5,7 +5,8 @@ A :class:`SearchState` owns what a mission's search accumulates on its :class:`S
 - ``belief``: the belief the policy searches with (the evidence combined with the ASP prior);
 - ``evidence``: the belief updated by observations alone, from uniform (DESIGN 6's merging);
 - ``existence``: p(¬E) (paper section 3.4), with the prior part it was last given, so a new
-  prior replaces that part and keeps the evidence gathered since (:meth:`merge`);
+  prior replaces that part and keeps the evidence gathered since (:meth:`merge`); ``watched``,
+  p(¬E) as other strategies would have it on the same beliefs (:meth:`track`);
 - ``sibling_log_odds``: per state, log-odds evidence that the cell holds a same-class object
   that is not the target (it persists: a sibling seen once explains the next look's hits);
 - the VS-POMDP of the grid and the views already taken (one image gives one answer).
@@ -60,13 +61,42 @@ class SearchState:
         self.evidence: FloatArray = grid.uniform_belief()
         mode: Literal["paper", "exact"] = "exact" if existence == "exact" else "paper"
         self.existence = ExistenceTracker(0.0, sensing.vs.false_positive, mode)
+        # p(¬E) as other strategies would track it on the same beliefs (:meth:`track`)
+        self.watched: dict[str, ExistenceTracker] = {}
         self._absent_prior: float | None = None
         self.sibling_log_odds: FloatArray = np.zeros(grid.n_states)
         self.views_taken: list[tuple[Cell, Cell]] = []
 
     @property
     def p_absent(self) -> float:
-        return 0.0 if self.existence_mode == "off" else self.existence.p_absent
+        return self.p_absent_of(self.existence_mode)
+
+    def p_absent_of(self, existence: str) -> float:
+        """p(¬E) as strategy ``existence`` has it: this state's own, one it tracks (:meth:`track`),
+        or 0 for ``"off"``."""
+        if existence == "off":
+            return 0.0
+        if existence == self.existence_mode:
+            return self.existence.p_absent
+        return self.watched[existence].p_absent
+
+    def track(self, existence: str) -> None:
+        """Also track p(¬E) as strategy ``existence`` would, from here on the same beliefs
+        (existence reads nothing else and nothing reads it but the ending: an experiment
+        watches how one mission would have ended under other strategies). Call it before the
+        first merge, so the tracker starts where this state's own did."""
+        if existence in ("off", self.existence_mode) or existence in self.watched:
+            return
+        if existence not in ("paper", "exact"):
+            raise ValueError(f"unknown existence strategy {existence!r} (paper, exact, off)")
+        if self._absent_prior is not None:
+            raise RuntimeError("track() after the first merge: the tracker would start late")
+        mode: Literal["paper", "exact"] = "exact" if existence == "exact" else "paper"
+        self.watched[existence] = ExistenceTracker(0.0, self.sensing.vs.false_positive, mode)
+
+    def _trackers(self) -> list[ExistenceTracker]:
+        own = [] if self.existence_mode == "off" else [self.existence]
+        return own + list(self.watched.values())
 
     # ------------------------------------------------------------------ the grid changes
     def rebase(self, grid: SearchGrid) -> None:
@@ -100,14 +130,13 @@ class SearchState:
 
     def _reprior_absent(self, new_prior: float) -> None:
         """Swap the prior part of p(¬E), keeping the evidence gathered since (as an odds ratio)."""
-        if self.existence_mode == "off":
-            return
-        if self._absent_prior is None:
-            self.existence.reset(new_prior)
-        else:
-            evidence = _odds(self.existence.p_absent) / max(_odds(self._absent_prior), 1e-300)
-            o = _odds(new_prior) * evidence
-            self.existence.reset(o / (1.0 + o) if math.isfinite(o) else 1.0)
+        for tracker in self._trackers():
+            if self._absent_prior is None:
+                tracker.reset(new_prior)
+            else:
+                evidence = _odds(tracker.p_absent) / max(_odds(self._absent_prior), 1e-300)
+                o = _odds(new_prior) * evidence
+                tracker.reset(o / (1.0 + o) if math.isfinite(o) else 1.0)
         self._absent_prior = new_prior
 
     # ------------------------------------------------------------------ a look
@@ -128,8 +157,8 @@ class SearchState:
 
     def observe(self, k: int, obs: VSObservation) -> None:
         """Update p(¬E), the belief and the evidence with action ``k``'s observation."""
-        if self.existence_mode != "off":
-            self.existence.observe(self.vs, self.belief, k, obs)
+        for tracker in self._trackers():
+            tracker.observe(self.vs, self.belief, k, obs)
         self.belief, _ = self.vs.update(self.belief, k, obs)
         self.evidence, _ = self.vs.update(self.evidence, k, obs)
 

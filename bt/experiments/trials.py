@@ -28,6 +28,7 @@ from asppomdp.settings import DEFAULTS
 
 if TYPE_CHECKING:
     from bt.human import Asking
+    from bt.mission import Ending
     from bt.runner import MissionRun, RunOptions
 
 T = TypeVar("T")
@@ -74,61 +75,92 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     return _trial(spec)[0]
 
 
-def _trial(spec: TrialSpec) -> tuple[dict[str, Any], Asking | None]:
-    """:func:`run_trial`'s row, and its mission's record of its questions' triggers (None for
-    the ASP-only mode)."""
+def _trial(
+    spec: TrialSpec, watch: Sequence[Ending] = ()
+) -> tuple[dict[str, Any], Asking | None, dict[Ending, dict[str, Any]]]:
+    """:func:`run_trial`'s row, its mission's record of its questions' triggers (None for the
+    ASP-only mode), and the rows its mission would have had under each of the endings it
+    watched (``watch``) and saw to their end (:meth:`bt.mission.Mission.watch`; the spec's fields
+    are this trial's, the wall time the mission's until that ending)."""
+    from bt.runner import outcome_document
+
     row: dict[str, Any] = {k: v for k, v in asdict(spec).items()}
     if spec.mode == "asp":
         row.update(_asp_only(spec))
-        return row, None
-    run, doc = run_spec(spec)
+        return row, None, {}
+    run, doc = run_spec(spec, watch)
     true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
-    row.update({k: doc.get(k) for k in ROW_KEYS if k in doc})
-    row["true_room"] = true_room
-    row["asp_rank"] = None
-    row["same_as"] = None
-    return row, run.mission.asking
+
+    def filled(doc: dict[str, Any]) -> dict[str, Any]:
+        out = {**row, **{k: doc.get(k) for k in ROW_KEYS if k in doc}}
+        out.update(true_room=true_room, asp_rank=None, same_as=None)
+        return out
+
+    assert run.started_s is not None
+    others = {
+        e: filled(outcome_document(run, None, end.at_s - run.started_s, end))
+        for e, end in run.mission.ended.items()
+    }
+    return filled(doc), run.mission.asking, others
 
 
 def sweep_key(spec: TrialSpec) -> TrialSpec | None:
-    """What trials of one :func:`run_group` share: the spec but its experiment, point and human
-    settings (None for a trial that runs alone: the ASP-only mode)."""
+    """What trials of one :func:`run_group` share: the spec but its experiment, point, human
+    settings and ending (None for a trial that runs alone: the ASP-only mode)."""
     if spec.mode != "mission":
         return None
     return replace(
         spec, experiment="", point="", human_presence_prob=None, entropy_threshold=None,
-        reask_tv=None,
+        reask_tv=None, existence=None, absent_at_time_limit=False,
     )  # fmt: skip
 
 
-def _human_settings(spec: TrialSpec) -> tuple[float, float, float | None]:
+def _settings(spec: TrialSpec) -> tuple[tuple[float, float, float | None], Ending]:
     """The presence probability, entropy threshold and re-ask bound a trial's mission runs
-    with (its scenario's where the spec sets none)."""
+    with, and its ending (its scenario's where the spec sets none)."""
+    from bt.mission import Ending
     from bt.runner import mission_config
     from robot.scenario import load_scenario_shared
 
     cfg = mission_config(load_scenario_shared(spec.scenario), run_options(spec))
-    return cfg.human_presence_prob, cfg.entropy_threshold, cfg.reask_tv
+    human = (cfg.human_presence_prob, cfg.entropy_threshold, cfg.reask_tv)
+    return human, Ending(cfg.existence, cfg.absent_at_time_limit)
 
 
 def run_group(items: Sequence[tuple[int, TrialSpec]]) -> list[tuple[int, dict[str, Any]]]:
-    """Indexed trials of one :func:`sweep_key`, lowest entropy threshold first: a trial whose
-    human settings a mission already run would have decided every trigger with as it did
-    (:meth:`bt.human.Asking.decides_as`) is that mission and takes its row, with its own
-    spec's fields and ``same_as`` the ``experiment:point`` that ran (timings included: they
-    are that mission's); the others run. The rows, indexed, in ``items``' order."""
-    ran: list[tuple[TrialSpec, Asking, dict[str, Any]]] = []
+    """Indexed trials of one :func:`sweep_key`: those alike but for their human settings and
+    their ending. They run as few missions as can stand for them all: a mission watches every
+    other ending of the group (:meth:`bt.mission.Mission.watch`; one without existence
+    tracking runs first, as no other ending outlasts it), lowest entropy threshold first. A
+    trial whose ending a mission run saw to its end, and whose human settings would have
+    decided every trigger as that mission did (:meth:`bt.human.Asking.decides_as`), is that
+    mission (until its ending) and takes its row, with its own spec's fields and ``same_as``
+    the ``experiment:point`` that ran (timings included: they are that mission's, until the
+    ending); the others run. The rows, indexed, in ``items``' order."""
+    ran: list[tuple[TrialSpec, Asking, dict[Ending, dict[str, Any]]]] = []
     out: dict[int, dict[str, Any]] = {}
-    settings = {i: _human_settings(spec) for i, spec in items} if len(items) > 1 else {}
-    for i, spec in sorted(items, key=lambda item: settings.get(item[0], (0.0, 0.0))[1]):
-        source = next((r for r in ran if i in settings and r[1].decides_as(*settings[i])), None)
+    settings = {i: _settings(spec) for i, spec in items} if len(items) > 1 else {}
+    endings = list(dict.fromkeys(ending for _, ending in settings.values()))
+
+    def order(item: tuple[int, TrialSpec]) -> tuple[bool, float]:
+        if item[0] not in settings:
+            return False, 0.0
+        human, ending = settings[item[0]]
+        return ending.existence != "off", human[1]
+
+    for i, spec in sorted(items, key=order):
+        source = None
+        if i in settings:
+            human, ending = settings[i]
+            source = next((r for r in ran if ending in r[2] and r[1].decides_as(*human)), None)
         if source is None:
-            row, asking = _trial(spec)
-            if asking is not None:
-                ran.append((spec, asking, row))
+            row, asking, others = _trial(spec, endings)
+            if asking is not None and i in settings:
+                ran.append((spec, asking, {settings[i][1]: row, **others}))
         else:
             theirs = asdict(source[0])
-            row = {**source[2], **{k: v for k, v in asdict(spec).items() if v != theirs[k]}}
+            mine = {k: v for k, v in asdict(spec).items() if v != theirs[k]}
+            row = {**source[2][settings[i][1]], **mine}
             row["same_as"] = f"{source[0].experiment}:{source[0].point}"
         out[i] = row
     return [(i, out[i]) for i, _ in items]
@@ -143,13 +175,14 @@ def _groups(specs: Sequence[TrialSpec]) -> list[list[tuple[int, TrialSpec]]]:
     return list(groups.values())
 
 
-def run_spec(spec: TrialSpec) -> tuple[MissionRun, dict[str, Any]]:
-    """Build and run the mission of ``spec`` (not the ASP-only mode): the run (its world, its
-    mission) and the outcome document."""
+def run_spec(spec: TrialSpec, watch: Sequence[Ending] = ()) -> tuple[MissionRun, dict[str, Any]]:
+    """Build and run the mission of ``spec`` (not the ASP-only mode), watching the endings
+    ``watch``: the run (its world, its mission) and the outcome document."""
     from bt.runner import build_run, run_mission
     from robot.scenario import load_scenario_shared
 
     run = build_run(load_scenario_shared(spec.scenario), run_options(spec))
+    run.mission.watch(watch)
     return run, run_mission(run)
 
 

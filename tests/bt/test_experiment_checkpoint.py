@@ -133,11 +133,11 @@ def test_a_stopped_run_holds_whole_seeds_and_reports_them_as_a_smaller_run(
     argv = ["experiment", "merging", "--trials", "3", "--jobs", "1", "--scenario", "apartment"]
     real, ran = trials_mod._trial, []
 
-    def stopped_after_seven(spec):
+    def stopped_after_seven(spec, watch=()):
         if len(ran) == 7:
             raise KeyboardInterrupt  # the stop, mid-run
         ran.append((spec.point, spec.seed))
-        return real(spec)
+        return real(spec, watch)
 
     monkeypatch.setattr(trials_mod, "_trial", stopped_after_seven)
     assert main([*argv, "--out", str(out)]) != 0  # the CLI reports the interruption

@@ -71,6 +71,32 @@ def test_trials_alike_but_for_the_human_take_a_mission_that_decides_as_they_woul
         assert source["same_as"] is None and source["wall_s"] == r["wall_s"]
 
 
+def test_an_h3_seeds_strategies_are_one_mission_watched_to_each_ending():
+    """H3's existence strategies of a seed and case run one mission, without existence
+    tracking, that watches the other two endings: each takes the row the mission had when it
+    would have ended (same_as the point that ran), which is what running it alone gives,
+    timings aside; an absent target's paper strategy ends before the time limit."""
+    specs = EXPERIMENTS["h3-absent"].specs(4, 0)
+    rows = execute(specs, 1, "local", lambda spec, row: None)
+    alone = [run_trial(s) for s in specs]
+    timing = ("wall_s", "planning_s_per_decision", "same_as")
+    for row, solo in zip(rows, alone):
+        assert {k: v for k, v in row.items() if k not in timing} == {
+            k: v for k, v in solo.items() if k not in timing
+        }
+    by = {(r["point"], r["seed"]): r for r in rows}
+    for r in rows:
+        strategy, _, case = r["point"].partition("/")
+        if strategy == "off":
+            assert r["same_as"] is None
+            continue
+        assert r["same_as"] == f"h3-absent:off/{case}"
+        source = by[(f"off/{case}", r["seed"])]
+        assert r["time_units"] <= source["time_units"] and r["wall_s"] <= source["wall_s"]
+    earlier = [r for r in rows if r["point"] == "paper/absent" and r["outcome"] == "absent"]
+    assert any(r["time_units"] < by[("off/absent", r["seed"])]["time_units"] for r in earlier)
+
+
 def test_ray_executor_without_ray_is_a_clear_error(monkeypatch, capsys):
     """--executor ray without Ray installed exits 2 naming the extra to install."""
     import builtins

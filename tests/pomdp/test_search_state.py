@@ -115,6 +115,38 @@ def test_existence_off_reads_zero_and_tracks_nothing():
     assert s.p_absent == 0.0 and s.existence.p_absent == 0.0
 
 
+@pytest.mark.parametrize("own", ["off", "paper", "exact"])
+def test_a_tracked_strategy_has_the_p_absent_its_own_state_would_have(own):
+    """p(¬E) tracked beside another strategy, through merges (a new absence prior) and looks
+    that see and miss, is bit for bit what a state of that strategy holds; the beliefs are
+    the same whatever is tracked."""
+    watcher = _state(existence=own)
+    for mode in ("paper", "exact", "off"):
+        watcher.track(mode)
+    alone = {mode: _state(existence=mode) for mode in ("paper", "exact", "off")}
+    for s in (watcher, *alone.values()):
+        s.merge(PRIOR, 5.0, 0.2)
+        for k, seen in ((0, False), (4, False), (9, True), (2, False)):
+            s.observe(k, VSObservation(seen))
+        s.merge(PRIOR[::-1], 5.0, 0.4)
+        s.observe(5, VSObservation(False))
+    for mode, s in alone.items():
+        assert watcher.p_absent_of(mode) == s.p_absent
+        assert np.array_equal(watcher.belief, s.belief)
+    assert watcher.p_absent == alone[own].p_absent
+    assert alone["paper"].p_absent != alone["exact"].p_absent  # the strategies differ here
+
+
+def test_tracking_starts_before_the_first_merge_and_names_a_strategy():
+    """A tracker added after a merge would start late, and an unknown strategy is refused."""
+    s = _state(existence="off")
+    with pytest.raises(ValueError, match="unknown existence strategy 'maybe'"):
+        s.track("maybe")
+    s.merge(PRIOR, 5.0, 0.2)
+    with pytest.raises(RuntimeError, match="after the first merge"):
+        s.track("exact")
+
+
 def test_observe_updates_belief_and_evidence_by_the_same_likelihood():
     """One look updates both beliefs; with a uniform prior they stay equal."""
     s = _state(merge="none")
