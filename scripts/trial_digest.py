@@ -9,7 +9,8 @@ five grid ones, h1-asp included), as ``asppomdp experiment`` would run them, and
 ``{"trials": n, "sha256": ...}`` of their rows as JSON lines (sorted keys, in spec order)
 without ``wall_s``, ``planning_s_per_decision`` and ``same_as``; ``--out`` keeps the lines, for a
 ``diff`` against another tree's. The trials run as an experiment runs them (H2's thresholds a
-group, a mission's row taken for every threshold it stands for: bt/experiments/trials.py);
+group, a mission's row taken for every threshold it stands for; H3's existence strategies of a
+seed one mission, watched to each strategy's ending: bt/experiments/trials.py);
 ``--alone`` runs every trial by itself, so the two digests agree when that reuse is exact.
 Run it on the tree before the change and on the tree after: the same
 digest says every trial ended the same way, trial for trial. Issue 9's speed changes were

@@ -10,7 +10,10 @@ point of H2's knowledge) run as one group (:func:`run_group`): those settings ar
 the trigger for asking a human, so a trial whose settings a mission already run would have
 decided every trigger with as that mission did is that mission, draw for draw
 (:meth:`bt.human.Asking.decides_as`), and takes its row (``same_as`` names the
-``experiment:point`` that ran it) instead of running it again.
+``experiment:point`` that ran it) instead of running it again. Trials alike but for their
+ending (H3's existence strategies of a seed and case) are one mission until each ends: the
+mission without existence tracking runs and watches the others (:meth:`bt.mission.Mission.watch`),
+and each takes the row the mission had when it would have ended.
 """
 
 from __future__ import annotations
