@@ -98,3 +98,44 @@ def test_trace_replays_tick_by_tick(tmp_path):
         assert state.blackboard.get("time_units", 0.0) >= clock
         clock = state.blackboard.get("time_units", 0.0)
     assert clock == pytest.approx(doc["time_units"])
+
+
+ENDINGS = [("paper", False), ("exact", False)]
+
+
+def _watched_docs(**opts) -> tuple[dict, dict]:
+    """The outcome documents a mission without existence tracking would have had under each of
+    ENDINGS (watched), and those of the missions run with them; timings and ticks aside."""
+    from bt.mission import Ending
+    from bt.runner import outcome_document
+
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", existence="off", **opts))
+    run.mission.watch(Ending(*e) for e in ENDINGS)
+    run_mission(run)
+    skip = ("wall_s", "ticks", "planning_s_per_decision")
+    watched, alone = {}, {}
+    for existence, at_limit in ENDINGS:
+        end = run.mission.ended[Ending(existence, at_limit)]
+        doc = outcome_document(run, None, 0.0, end)
+        watched[existence] = {k: v for k, v in doc.items() if k not in skip}
+        solo, _ = _run("office", existence=existence, absent_at_time_limit=at_limit, **opts)
+        alone[existence] = {k: v for k, v in solo.items() if k not in skip}
+    return watched, alone
+
+
+@pytest.mark.parametrize(
+    "opts",
+    [
+        {"seed": 3},  # found: the KB that learns hears of it in both
+        # paper: absent at 46 units, mid-mission; exact: the time limit
+        {"seed": 4, "target": "absent:printer", "time_limit_units": 100.0},
+        {"seed": 2, "max_ticks": 9},  # the tick bound ends every open ending
+    ],
+)
+def test_a_watched_ending_is_the_mission_of_that_ending(opts):
+    """A mission without existence tracking that watches the paper and exact strategies keeps,
+    for each, the outcome document that strategy's own mission gives, draw for draw."""
+    watched, alone = _watched_docs(**opts)
+    assert watched == alone
+    if "target" in opts:
+        assert watched["paper"]["time_units"] < 60 < 100 < watched["exact"]["time_units"]
