@@ -277,14 +277,15 @@ class BulletNavigation:
             self.index += 1
             return self._control(pose, dt)
         err = wrap_angle(math.atan2(cy - pose.y, cx - pose.x) - pose.yaw)
-        omega = float(np.clip(cfg.turn_gain * err, -cfg.max_turn_rad_s, cfg.max_turn_rad_s))
+        # min(max(...)): np.clip's floats, without its cost per call (this runs every step)
+        omega = min(max(cfg.turn_gain * err, -cfg.max_turn_rad_s), cfg.max_turn_rad_s)
         if abs(err) > cfg.turn_in_place_rad:
             v_target = 0.0
         else:
             slow = 1.2 * dist + 0.04 if (last or self.corners[self.index]) else cfg.max_speed_m_s
             v_target = min(cfg.max_speed_m_s, slow) * math.cos(err)
         step = cfg.accel_m_s2 * dt
-        self.v_cmd = float(np.clip(v_target, self.v_cmd - step, self.v_cmd + step))
+        self.v_cmd = min(max(v_target, self.v_cmd - step), self.v_cmd + step)
         self.robot.command(self.v_cmd, omega)
 
     def step(self) -> NavStatus:

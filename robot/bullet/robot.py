@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 import pybullet as p
 from pybullet_utils.bullet_client import BulletClient
 
@@ -54,6 +53,10 @@ class DiffDriveRobot:
     ) -> None:
         self.client = client
         self.config = config or DriveConfig()
+        # the client's calls of every physics step, looked up once: BulletClient builds a new
+        # partial (bound to its physics client) on every attribute access
+        self._base_pose = client.getBasePositionAndOrientation
+        self._motors = client.setJointMotorControlArray
         self.body = client.loadURDF(
             str(robot_urdf_path()),
             basePosition=[pose.x, pose.y, 0.002],
@@ -79,7 +82,7 @@ class DiffDriveRobot:
         self.command(0.0, 0.0)
 
     def pose(self) -> Pose2D:
-        pos, quat = self.client.getBasePositionAndOrientation(self.body)
+        pos, quat = self._base_pose(self.body)
         yaw = p.getEulerFromQuaternion(quat)[2]
         return Pose2D(float(pos[0]), float(pos[1]), float(yaw))
 
@@ -93,16 +96,15 @@ class DiffDriveRobot:
         """Set wheel velocity targets for the body twist ``(v, ω)`` (clipped to the limits)."""
         c = self.config
         half = omega_rad_s * c.wheel_separation_m / 2
-        speeds = np.clip(
-            np.array([v_m_s - half, v_m_s + half]) / c.wheel_radius_m,
-            -c.max_wheel_speed_rad_s,
-            c.max_wheel_speed_rad_s,
-        )
-        self.client.setJointMotorControlArray(
+        top = c.max_wheel_speed_rad_s
+        # clipped as np.clip does (the same floats, signed zeros included), without NumPy's
+        # cost per call: this runs every physics step
+        speeds = [min(max(w / c.wheel_radius_m, -top), top) for w in (v_m_s - half, v_m_s + half)]
+        self._motors(
             self.body,
             self.wheels,
             p.VELOCITY_CONTROL,
-            targetVelocities=speeds.tolist(),
+            targetVelocities=speeds,
             forces=[c.max_wheel_torque_nm] * 2,
         )
 

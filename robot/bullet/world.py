@@ -111,6 +111,7 @@ class BulletWorld:
             with _stdout_silenced():
                 self.client = BulletClient(connection_mode=mode)
         c = self.client
+        self._step_simulation = c.stepSimulation  # looked up once (see step)
         c.setRealTimeSimulation(0)
         c.setGravity(0, 0, -self.config.gravity_m_s2)
         c.setTimeStep(self.config.time_step_s)
@@ -270,8 +271,11 @@ class BulletWorld:
 
     # -- running -------------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
+        # the client's stepSimulation, bound once: BulletClient makes a new partial on every
+        # attribute access, and a mission steps tens of thousands of times
+        step = self._step_simulation
         for _ in range(n):
-            self.client.stepSimulation()
+            step()
         self.sim_time_s += n * self.config.time_step_s
 
     def ray_test(

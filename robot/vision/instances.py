@@ -18,6 +18,7 @@ and is not matched: the operator then scores 0 rather than guess.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -198,8 +199,13 @@ def match_blob(
         tmpl = cv2.resize(t.grey, (tw, th), interpolation=cv2.INTER_AREA)
         tmask = cv2.resize(t.mask, (tw, th), interpolation=cv2.INTER_NEAREST)
         res = cv2.matchTemplate(win, tmpl, cv2.TM_CCOEFF_NORMED, mask=tmask)
-        res = np.nan_to_num(res, nan=-1.0, posinf=-1.0, neginf=-1.0)
-        best = max(best, float(res.max()))
+        # a placement the mask leaves flat scores NaN or an infinity, which count as -1; a
+        # finite maximum of at least -1 is the maximum they give (the common case, without
+        # replacing them in a copy)
+        top = float(res.max())
+        if not (math.isfinite(top) and top >= -1.0):
+            top = float(np.nan_to_num(res, nan=-1.0, posinf=-1.0, neginf=-1.0).max())
+        best = max(best, top)
     return best
 
 
