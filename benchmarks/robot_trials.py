@@ -1,0 +1,125 @@
+"""PyBullet trial throughput: the robot baselines' trials of a few seeds (every strategy and
+target), in one process, as JSON: seconds a trial (median and total) and a digest of the rows
+without their timings, so two trees can be checked to run the same trials.
+
+    python benchmarks/robot_trials.py --json [--seeds 1] [--seed0 0] [--trials N]
+    python benchmarks/robot_trials.py --tree base=/path/to/old/checkout --tree main=. \\
+        [--rounds 3] [--seeds 1]
+
+``--trials N`` runs only the first N of them.
+
+With ``--tree`` each tree runs this script in a fresh process (its code first on the import
+path), alternated round by round as ``benchmarks/mission_ab.py`` does, and the medians, their
+ratio to the first tree's and whether every tree's rows agree are printed. The robot
+baselines are the part of ``asppomdp experiment all`` that runs on PyBullet (450 trials at 30 a
+target, about a third of its trial time), and a change there must leave PyBullet's trials as
+they were: they are the truth the grid's sensing is calibrated on.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
+
+
+def measure(seeds: int, seed0: int, limit: int | None = None) -> dict[str, Any]:
+    """Run the trials of seeds ``seed0 .. seed0 + seeds - 1`` here (the first ``limit``)."""
+    from bt.experiments import EXPERIMENTS
+    from bt.experiments.trials import run_trial
+
+    specs = EXPERIMENTS["robot-baselines"].specs(seeds, seed0)[:limit]
+    run_trial(specs[0])  # warm-up: imports, the SP policy, model fits read from the cache
+    walls, lines = [], []
+    for i, spec in enumerate(specs):
+        t0 = time.perf_counter()
+        row = run_trial(spec)
+        walls.append(time.perf_counter() - t0)
+        kept = {k: v for k, v in row.items() if k not in TIMINGS}
+        lines.append(json.dumps(kept, sort_keys=True, default=str))
+        print(f"[robot_trials] {i + 1}/{len(specs)} {spec.point} {spec.target}", file=sys.stderr)
+    return {
+        "trials": len(specs),
+        "s_per_trial_median": round(statistics.median(walls), 4),
+        "s_total": round(sum(walls), 3),
+        "rows_sha256": hashlib.sha256("\n".join(lines).encode()).hexdigest(),
+    }
+
+
+def compare(
+    trees: dict[str, Path], rounds: int, seeds: int, seed0: int, limit: int | None = None
+) -> dict[str, Any]:
+    runs: dict[str, list[dict[str, Any]]] = {name: [] for name in trees}
+    order = list(trees.items())
+    script = str(Path(__file__).resolve())
+    for i in range(rounds):
+        for name, path in order if i % 2 == 0 else order[::-1]:
+            env = {**os.environ, "PYTHONPATH": str(path)}
+            argv = [sys.executable, script, "--json", "--seeds", str(seeds), "--seed0", str(seed0)]
+            if limit is not None:
+                argv += ["--trials", str(limit)]
+            out = subprocess.run(
+                argv, cwd=path, env=env, capture_output=True, text=True, check=True
+            ).stdout
+            runs[name].append(json.loads(out))
+            total = runs[name][-1]["s_total"]
+            print(f"[robot_trials] round {i + 1}/{rounds} {name}: {total} s", file=sys.stderr)
+    doc: dict[str, Any] = {"rounds": rounds, "seeds": seeds, "seed0": seed0, "trees": {}}
+    doc["trials"] = runs[order[0][0]][0]["trials"]
+    for name, rs in runs.items():
+        doc["trees"][name] = {
+            "path": str(trees[name]),
+            "s_total_median": statistics.median(r["s_total"] for r in rs),
+            "s_total_best": min(r["s_total"] for r in rs),
+            "s_per_trial_median": statistics.median(r["s_per_trial_median"] for r in rs),
+            "rows_sha256": sorted({r["rows_sha256"] for r in rs}),
+        }
+    first = doc["trees"][order[0][0]]["s_total_median"]
+    doc["speedup_over_" + order[0][0]] = {
+        name: round(first / t["s_total_median"], 3) for name, t in doc["trees"].items()
+    }
+    digests = {d for t in doc["trees"].values() for d in t["rows_sha256"]}
+    doc["same_rows"] = len(digests) == 1
+    return doc
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print the JSON only")
+    ap.add_argument("--seeds", type=int, default=1, help="seeds, 15 trials each (1)")
+    ap.add_argument("--seed0", type=int, default=0)
+    ap.add_argument("--trials", type=int, help="only the first N trials")
+    ap.add_argument("--tree", action="append", default=[], metavar="NAME=PATH")
+    ap.add_argument("--rounds", type=int, default=3)
+    args = ap.parse_args(argv)
+    if args.seeds < 1 or args.rounds < 1 or (args.trials is not None and args.trials < 1):
+        print("robot_trials: --seeds, --rounds and --trials must be at least 1", file=sys.stderr)
+        return 2
+    if not args.tree:
+        doc = measure(args.seeds, args.seed0, args.trials)
+        print(json.dumps(doc, indent=None if args.json else 1))
+        return 0
+    trees: dict[str, Path] = {}
+    for item in args.tree:
+        name, sep, path = item.partition("=")
+        root = Path(path).resolve()
+        if not sep or not name or not (root / "bt").is_dir():
+            print(f"robot_trials: --tree {item!r}: expected NAME=PATH of a checkout",
+                  file=sys.stderr)  # fmt: skip
+            return 2
+        trees[name] = root
+    print(json.dumps(compare(trees, args.rounds, args.seeds, args.seed0, args.trials), indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,31 @@
+"""benchmarks/robot_trials.py: PyBullet trials of trees, alternated, with a digest of their rows."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from tests.conftest import REPO, load_script
+
+
+def _bench():
+    return load_script("robot_trials", folder="benchmarks")
+
+
+def test_bad_arguments_are_refused_with_status_2(tmp_path, capsys):
+    assert _bench().main(["--tree", f"old={tmp_path}"]) == 2
+    assert "--tree 'old=" in capsys.readouterr().err
+    assert _bench().main(["--trials", "0"]) == 2
+    assert "at least 1" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_same_tree_twice_runs_the_same_trials(capsys):
+    """Two runs of one tree, in fresh processes, give the same rows and a speed-up near 1."""
+    argv = ["--tree", f"a={REPO}", "--tree", f"b={REPO}", "--rounds", "1", "--trials", "1"]
+    assert _bench().main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["trials"] == 1 and set(doc["trees"]) == {"a", "b"}
+    assert doc["same_rows"] and len(doc["trees"]["a"]["rows_sha256"]) == 1
+    assert doc["speedup_over_a"]["a"] == 1.0 and doc["speedup_over_a"]["b"] > 0
