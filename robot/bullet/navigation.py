@@ -294,8 +294,8 @@ class BulletNavigation:
             return self.status
         dt = self.world.config.time_step_s
         n = max(1, round(self.config.step_s / dt))
+        pose = self.robot.pose()
         for i in range(n):
-            pose = self.robot.pose()
             if i % 6 == 0 and self.backoff_until_s < 0:
                 room = self._closed_door_ahead()
                 if room is not None:
@@ -307,7 +307,8 @@ class BulletNavigation:
                 self.world.step(12)  # let the wheels stop before reporting
                 return self._final_status()
             self.world.step(1)
-            x, y = self._xy()
+            pose = self.robot.pose()  # the next control step's too: nothing moves in between
+            x, y = pose.x, pose.y
             self.path_length_m += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
             self._last_xy = (x, y)
         if self.world.sim_time_s - self.t_start_s > self.budget_s:
