@@ -44,6 +44,16 @@ def test_local_executor_keeps_spec_order():
     assert sorted(seen) == [(p, p) for p in ("0", "1", "2", "3")]  # each row with its spec
 
 
+def _assert_rows_are_the_trials_run_alone(rows, specs):
+    """Each row is what running its trial by itself gives, timings and ``same_as`` aside."""
+    timing = ("wall_s", "planning_s_per_decision", "same_as")
+    for row, spec in zip(rows, specs, strict=True):
+        solo = run_trial(spec)
+        assert {k: v for k, v in row.items() if k not in timing} == {
+            k: v for k, v in solo.items() if k not in timing
+        }
+
+
 def test_trials_alike_but_for_the_human_take_a_mission_that_decides_as_they_would():
     """H2's points of a seed and H1-combined's at H2's knowledge run as one group: a trial
     whose human settings a mission already run would have decided every trigger with as it did
@@ -55,12 +65,7 @@ def test_trials_alike_but_for_the_human_take_a_mission_that_decides_as_they_woul
         *EXPERIMENTS["merging"].specs(1, 0),
     ]
     rows = execute(specs, 2, "local", lambda spec, row: None)
-    alone = [run_trial(s) for s in specs]
-    timing = ("wall_s", "planning_s_per_decision", "same_as")
-    for row, solo in zip(rows, alone):
-        assert {k: v for k, v in row.items() if k not in timing} == {
-            k: v for k, v in solo.items() if k not in timing
-        }
+    _assert_rows_are_the_trials_run_alone(rows, specs)
     reused = [r for r in rows if r["same_as"] is not None]
     by = {(r["experiment"], r["point"], r["seed"]): r for r in rows}
     assert any(not r["same_as"].startswith(r["experiment"] + ":") for r in reused)
@@ -78,12 +83,7 @@ def test_an_h3_seeds_strategies_are_one_mission_watched_to_each_ending():
     timings aside; an absent target's paper strategy ends before the time limit."""
     specs = EXPERIMENTS["h3-absent"].specs(4, 0)
     rows = execute(specs, 1, "local", lambda spec, row: None)
-    alone = [run_trial(s) for s in specs]
-    timing = ("wall_s", "planning_s_per_decision", "same_as")
-    for row, solo in zip(rows, alone):
-        assert {k: v for k, v in row.items() if k not in timing} == {
-            k: v for k, v in solo.items() if k not in timing
-        }
+    _assert_rows_are_the_trials_run_alone(rows, specs)
     by = {(r["point"], r["seed"]): r for r in rows}
     for r in rows:
         strategy, _, case = r["point"].partition("/")
