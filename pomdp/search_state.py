@@ -59,8 +59,7 @@ class SearchState:
         self.merger: Merger = make_merger(merge, grid)
         self.belief: FloatArray = grid.uniform_belief()
         self.evidence: FloatArray = grid.uniform_belief()
-        mode: Literal["paper", "exact"] = "exact" if existence == "exact" else "paper"
-        self.existence = ExistenceTracker(0.0, sensing.vs.false_positive, mode)
+        self.existence = self._new_tracker(existence)
         # p(¬E) as other strategies would track it on the same beliefs (:meth:`track`)
         self.watched: dict[str, ExistenceTracker] = {}
         self._absent_prior: float | None = None
@@ -91,8 +90,13 @@ class SearchState:
             raise ValueError(f"unknown existence strategy {existence!r} (paper, exact, off)")
         if self._absent_prior is not None:
             raise RuntimeError("track() after the first merge: the tracker would start late")
+        self.watched[existence] = self._new_tracker(existence)
+
+    def _new_tracker(self, existence: str) -> ExistenceTracker:
+        """A tracker of strategy ``existence`` from p(¬E) = 0 (the paper's equations for
+        ``"off"``, which reads none)."""
         mode: Literal["paper", "exact"] = "exact" if existence == "exact" else "paper"
-        self.watched[existence] = ExistenceTracker(0.0, self.sensing.vs.false_positive, mode)
+        return ExistenceTracker(0.0, self.sensing.vs.false_positive, mode)
 
     def _trackers(self) -> list[ExistenceTracker]:
         own = [] if self.existence_mode == "off" else [self.existence]
