@@ -6,7 +6,10 @@ without their timings, so two trees can be checked to run the same trials.
     python benchmarks/robot_trials.py --tree base=/path/to/old/checkout --tree main=. \\
         [--rounds 3] [--seeds 1]
 
-``--trials N`` runs only the first N of them.
+``--trials N`` runs only the first N of them. ``--jobs N`` runs them in N worker processes, as
+``asppomdp experiment --jobs N`` does (``s_total`` is then the pool's wall time, the workers'
+start included, and ``s_per_trial_median`` the median of the rows' mission times): PyBullet
+trials side by side on every core are what the experiments' time is made of.
 
 With ``--tree`` each tree runs this script in a fresh process (its code first on the import
 path), alternated round by round as ``benchmarks/mission_ab.py`` does, and the medians, their
@@ -32,31 +35,54 @@ from typing import Any
 TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
 
 
-def measure(seeds: int, seed0: int, limit: int | None = None) -> dict[str, Any]:
-    """Run the trials of seeds ``seed0 .. seed0 + seeds - 1`` here (the first ``limit``)."""
+def measure(seeds: int, seed0: int, limit: int | None = None, jobs: int = 1) -> dict[str, Any]:
+    """Run the trials of seeds ``seed0 .. seed0 + seeds - 1`` (the first ``limit``), here or
+    in ``jobs`` worker processes."""
     from bt.experiments import EXPERIMENTS
-    from bt.experiments.trials import run_trial
+    from bt.experiments.trials import run_pool, run_trial
 
     specs = EXPERIMENTS["robot-baselines"].specs(seeds, seed0)[:limit]
-    run_trial(specs[0])  # warm-up: imports, the SP policy, model fits read from the cache
-    walls, lines = [], []
-    for i, spec in enumerate(specs):
+    done = [0]
+
+    def seen(row: dict[str, Any]) -> None:
+        done[0] += 1
+        print(f"[robot_trials] {done[0]}/{len(specs)} {row['point']} {row['target']}",
+              file=sys.stderr)  # fmt: skip
+
+    if jobs > 1:
         t0 = time.perf_counter()
-        row = run_trial(spec)
-        walls.append(time.perf_counter() - t0)
-        kept = {k: v for k, v in row.items() if k not in TIMINGS}
-        lines.append(json.dumps(kept, sort_keys=True, default=str))
-        print(f"[robot_trials] {i + 1}/{len(specs)} {spec.point} {spec.target}", file=sys.stderr)
+        rows = run_pool(run_trial, specs, jobs, seen)
+        total = time.perf_counter() - t0
+        walls = [float(row["wall_s"]) for row in rows]
+    else:
+        run_trial(specs[0])  # warm-up: imports, the SP policy, model fits read from the cache
+        rows, walls = [], []
+        for spec in specs:
+            t0 = time.perf_counter()
+            rows.append(run_trial(spec))
+            walls.append(time.perf_counter() - t0)
+            seen(rows[-1])
+        total = sum(walls)
+    lines = [
+        json.dumps({k: v for k, v in row.items() if k not in TIMINGS}, sort_keys=True, default=str)
+        for row in rows
+    ]
     return {
         "trials": len(specs),
+        "jobs": jobs,
         "s_per_trial_median": round(statistics.median(walls), 4),
-        "s_total": round(sum(walls), 3),
+        "s_total": round(total, 3),
         "rows_sha256": hashlib.sha256("\n".join(lines).encode()).hexdigest(),
     }
 
 
 def compare(
-    trees: dict[str, Path], rounds: int, seeds: int, seed0: int, limit: int | None = None
+    trees: dict[str, Path],
+    rounds: int,
+    seeds: int,
+    seed0: int,
+    limit: int | None = None,
+    jobs: int = 1,
 ) -> dict[str, Any]:
     runs: dict[str, list[dict[str, Any]]] = {name: [] for name in trees}
     order = list(trees.items())
@@ -65,6 +91,7 @@ def compare(
         for name, path in order if i % 2 == 0 else order[::-1]:
             env = {**os.environ, "PYTHONPATH": str(path)}
             argv = [sys.executable, script, "--json", "--seeds", str(seeds), "--seed0", str(seed0)]
+            argv += ["--jobs", str(jobs)]
             if limit is not None:
                 argv += ["--trials", str(limit)]
             out = subprocess.run(
@@ -73,7 +100,9 @@ def compare(
             runs[name].append(json.loads(out))
             total = runs[name][-1]["s_total"]
             print(f"[robot_trials] round {i + 1}/{rounds} {name}: {total} s", file=sys.stderr)
-    doc: dict[str, Any] = {"rounds": rounds, "seeds": seeds, "seed0": seed0, "trees": {}}
+    doc: dict[str, Any] = {
+        "rounds": rounds, "seeds": seeds, "seed0": seed0, "jobs": jobs, "trees": {},
+    }  # fmt: skip
     doc["trials"] = runs[order[0][0]][0]["trials"]
     for name, rs in runs.items():
         doc["trees"][name] = {
@@ -100,12 +129,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trials", type=int, help="only the first N trials")
     ap.add_argument("--tree", action="append", default=[], metavar="NAME=PATH")
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (1: this one)")
     args = ap.parse_args(argv)
-    if args.seeds < 1 or args.rounds < 1 or (args.trials is not None and args.trials < 1):
-        print("robot_trials: --seeds, --rounds and --trials must be at least 1", file=sys.stderr)
+    counts = (args.seeds, args.rounds, args.jobs, 1 if args.trials is None else args.trials)
+    if min(counts) < 1:
+        print("robot_trials: --seeds, --rounds, --jobs and --trials must be at least 1",
+              file=sys.stderr)  # fmt: skip
         return 2
     if not args.tree:
-        doc = measure(args.seeds, args.seed0, args.trials)
+        doc = measure(args.seeds, args.seed0, args.trials, args.jobs)
         print(json.dumps(doc, indent=None if args.json else 1))
         return 0
     trees: dict[str, Path] = {}
@@ -117,7 +149,8 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)  # fmt: skip
             return 2
         trees[name] = root
-    print(json.dumps(compare(trees, args.rounds, args.seeds, args.seed0, args.trials), indent=1))
+    doc = compare(trees, args.rounds, args.seeds, args.seed0, args.trials, args.jobs)
+    print(json.dumps(doc, indent=1))
     return 0
 
 

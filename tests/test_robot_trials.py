@@ -18,6 +18,8 @@ def test_bad_arguments_are_refused_with_status_2(tmp_path, capsys):
     assert "--tree 'old=" in capsys.readouterr().err
     assert _bench().main(["--trials", "0"]) == 2
     assert "at least 1" in capsys.readouterr().err
+    assert _bench().main(["--jobs", "0"]) == 2
+    assert "--jobs" in capsys.readouterr().err
 
 
 @pytest.mark.slow
@@ -29,3 +31,14 @@ def test_the_same_tree_twice_runs_the_same_trials(capsys):
     assert doc["trials"] == 1 and set(doc["trees"]) == {"a", "b"}
     assert doc["same_rows"] and len(doc["trees"]["a"]["rows_sha256"]) == 1
     assert doc["speedup_over_a"]["a"] == 1.0 and doc["speedup_over_a"]["b"] > 0
+
+
+@pytest.mark.slow
+def test_trials_in_worker_processes_are_the_trials_run_here():
+    """In two worker processes PyBullet's trials give the rows they give in this process, as
+    ``experiment --jobs 2`` runs them: the truth does not depend on how it is run."""
+    bench = _bench()
+    here = bench.measure(1, 0, limit=2)
+    pooled = bench.measure(1, 0, limit=2, jobs=2)
+    assert pooled["jobs"] == 2 and pooled["trials"] == here["trials"] == 2
+    assert pooled["rows_sha256"] == here["rows_sha256"]
