@@ -11,6 +11,12 @@ without their timings, so two trees can be checked to run the same trials.
 start included, and ``s_per_trial_median`` the median of the rows' mission times): PyBullet
 trials side by side on every core are what the experiments' time is made of.
 
+``--parts`` (in this process) also says where the trials' time goes: the physics steps
+(``BulletWorld.step``, PyBullet's solver), the mission camera's renders (TinyRenderer) and
+OpenCV's template matching (the instance matcher and the feature operator), each as seconds,
+calls and a share of the total; ``rest`` is everything else (Python, clingo, NumPy). The first
+three are C work that only shrinks by changing what PyBullet simulates or perceives.
+
 With ``--tree`` each tree runs this script in a fresh process (its code first on the import
 path), alternated round by round as ``benchmarks/mission_ab.py`` does, and the medians, their
 ratio to the first tree's and whether every tree's rows agree are printed. The robot
@@ -22,6 +28,7 @@ they were: they are the truth the grid's sensing is calibrated on.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import hashlib
 import json
 import os
@@ -29,15 +36,55 @@ import statistics
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
 
 
-def measure(seeds: int, seed0: int, limit: int | None = None, jobs: int = 1) -> dict[str, Any]:
+@contextlib.contextmanager
+def _timed_parts() -> Iterator[dict[str, list[float]]]:
+    """Time, while open, what a PyBullet trial spends its C work in: per part ``[seconds,
+    calls]``. (PyBullet's own functions cannot be wrapped: its client hands its id only to
+    built-in functions, so the physics is timed at ``BulletWorld.step``.)"""
+    import cv2
+
+    import robot.bullet.backend as backend
+    from robot.bullet.world import BulletWorld
+
+    parts: dict[str, list[float]] = {}
+    wrapped = []
+    for part, owner, name in (
+        ("physics", BulletWorld, "step"),
+        ("render", backend, "render"),
+        ("match", cv2, "matchTemplate"),
+    ):
+        inner = getattr(owner, name)
+        acc = parts[part] = [0.0, 0]
+
+        def timed(*args: Any, _inner: Any = inner, _acc: list[float] = acc, **kw: Any) -> Any:
+            t0 = time.perf_counter()
+            try:
+                return _inner(*args, **kw)
+            finally:
+                _acc[0] += time.perf_counter() - t0
+                _acc[1] += 1
+
+        wrapped.append((owner, name, inner))
+        setattr(owner, name, timed)
+    try:
+        yield parts
+    finally:
+        for owner, name, inner in wrapped:
+            setattr(owner, name, inner)
+
+
+def measure(
+    seeds: int, seed0: int, limit: int | None = None, jobs: int = 1, parts: bool = False
+) -> dict[str, Any]:
     """Run the trials of seeds ``seed0 .. seed0 + seeds - 1`` (the first ``limit``), here or
-    in ``jobs`` worker processes."""
+    in ``jobs`` worker processes; with ``parts`` (here only) where their time went."""
     from bt.experiments import EXPERIMENTS
     from bt.experiments.trials import run_pool, run_trial
 
@@ -49,6 +96,7 @@ def measure(seeds: int, seed0: int, limit: int | None = None, jobs: int = 1) -> 
         print(f"[robot_trials] {done[0]}/{len(specs)} {row['point']} {row['target']}",
               file=sys.stderr)  # fmt: skip
 
+    timed = None
     if jobs > 1:
         t0 = time.perf_counter()
         rows = run_pool(run_trial, specs, jobs, seen)
@@ -57,23 +105,36 @@ def measure(seeds: int, seed0: int, limit: int | None = None, jobs: int = 1) -> 
     else:
         run_trial(specs[0])  # warm-up: imports, the SP policy, model fits read from the cache
         rows, walls = [], []
-        for spec in specs:
-            t0 = time.perf_counter()
-            rows.append(run_trial(spec))
-            walls.append(time.perf_counter() - t0)
-            seen(rows[-1])
+        with _timed_parts() if parts else contextlib.nullcontext() as timed:
+            for spec in specs:
+                t0 = time.perf_counter()
+                rows.append(run_trial(spec))
+                walls.append(time.perf_counter() - t0)
+                seen(rows[-1])
         total = sum(walls)
     lines = [
         json.dumps({k: v for k, v in row.items() if k not in TIMINGS}, sort_keys=True, default=str)
         for row in rows
     ]
-    return {
+    doc = {
         "trials": len(specs),
         "jobs": jobs,
         "s_per_trial_median": round(statistics.median(walls), 4),
         "s_total": round(total, 3),
         "rows_sha256": hashlib.sha256("\n".join(lines).encode()).hexdigest(),
     }
+    if timed is not None:
+        spent = {part: s for part, (s, _) in timed.items()}
+        spent["rest"] = total - sum(spent.values())
+        doc["parts"] = {
+            part: {
+                "s": round(s, 3),
+                "share": round(s / total, 4),
+                **({"calls": int(timed[part][1])} if part in timed else {}),
+            }
+            for part, s in spent.items()
+        }
+    return doc
 
 
 def compare(
@@ -130,14 +191,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tree", action="append", default=[], metavar="NAME=PATH")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (1: this one)")
+    ap.add_argument("--parts", action="store_true", help="where the time goes (one job)")
     args = ap.parse_args(argv)
     counts = (args.seeds, args.rounds, args.jobs, 1 if args.trials is None else args.trials)
     if min(counts) < 1:
         print("robot_trials: --seeds, --rounds, --jobs and --trials must be at least 1",
               file=sys.stderr)  # fmt: skip
         return 2
+    if args.parts and (args.jobs > 1 or args.tree):
+        print("robot_trials: --parts times this process: not with --jobs or --tree",
+              file=sys.stderr)  # fmt: skip
+        return 2
     if not args.tree:
-        doc = measure(args.seeds, args.seed0, args.trials, args.jobs)
+        doc = measure(args.seeds, args.seed0, args.trials, args.jobs, args.parts)
         print(json.dumps(doc, indent=None if args.json else 1))
         return 0
     trees: dict[str, Path] = {}

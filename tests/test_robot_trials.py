@@ -20,6 +20,8 @@ def test_bad_arguments_are_refused_with_status_2(tmp_path, capsys):
     assert "at least 1" in capsys.readouterr().err
     assert _bench().main(["--jobs", "0"]) == 2
     assert "--jobs" in capsys.readouterr().err
+    assert _bench().main(["--parts", "--jobs", "2"]) == 2
+    assert "--parts" in capsys.readouterr().err
 
 
 @pytest.mark.slow
@@ -42,3 +44,25 @@ def test_trials_in_worker_processes_are_the_trials_run_here():
     pooled = bench.measure(1, 0, limit=2, jobs=2)
     assert pooled["jobs"] == 2 and pooled["trials"] == here["trials"] == 2
     assert pooled["rows_sha256"] == here["rows_sha256"]
+
+
+@pytest.mark.slow
+def test_parts_say_where_a_trials_time_went_and_leave_the_code_as_it_was():
+    """--parts: the physics steps, renders and template matches of a PyBullet trial, each
+    called and timed, and the rest, adding up to the trials' time; the rows as without it, and
+    nothing left wrapped afterwards."""
+    import cv2
+
+    import robot.bullet.backend as backend
+    from robot.bullet.world import BulletWorld
+
+    before = (BulletWorld.step, backend.render, cv2.matchTemplate)
+    bench = _bench()
+    doc = bench.measure(1, 0, limit=1, parts=True)
+    assert (BulletWorld.step, backend.render, cv2.matchTemplate) == before
+    parts = doc["parts"]
+    assert set(parts) == {"physics", "render", "match", "rest"}
+    assert all(parts[p]["calls"] > 0 and parts[p]["s"] > 0 for p in ("physics", "render", "match"))
+    assert sum(p["s"] for p in parts.values()) == pytest.approx(doc["s_total"], abs=0.01)
+    assert parts["rest"]["s"] > 0
+    assert doc["rows_sha256"] == bench.measure(1, 0, limit=1)["rows_sha256"]
