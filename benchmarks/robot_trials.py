@@ -40,6 +40,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+# bt.experiments.trials.TIMINGS and digest_line, written out: with --tree this script runs on
+# older checkouts, which lack them
 TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
 
 
@@ -124,16 +126,12 @@ def measure(
         "rows_sha256": hashlib.sha256("\n".join(lines).encode()).hexdigest(),
     }
     if timed is not None:
-        spent = {part: s for part, (s, _) in timed.items()}
-        spent["rest"] = total - sum(spent.values())
+        rest = total - sum(s for s, _ in timed.values())
         doc["parts"] = {
-            part: {
-                "s": round(s, 3),
-                "share": round(s / total, 4),
-                **({"calls": int(timed[part][1])} if part in timed else {}),
-            }
-            for part, s in spent.items()
-        }
+            **{p: {"s": round(s, 3), "share": round(s / total, 4), "calls": int(n)}
+               for p, (s, n) in timed.items()},
+            "rest": {"s": round(rest, 3), "share": round(rest / total, 4)},
+        }  # fmt: skip
     return doc
 
 

@@ -26,12 +26,9 @@ import sys
 from pathlib import Path
 
 from bt.experiments import EXPERIMENTS
-from bt.experiments.trials import execute, run_pool, run_trial
+from bt.experiments.trials import digest_line, execute, run_pool, run_trial
 
 GRID = ("h1-combined", "h2-human", "h3-absent", "merging", "h1-asp")
-#: what may differ between two runs of the same trial: how long it took, and whether its row
-#: was another threshold's mission
-TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
 
 
 def digest_lines(names: list[str], seeds: int, jobs: int = 1, alone: bool = False) -> list[str]:
@@ -41,10 +38,7 @@ def digest_lines(names: list[str], seeds: int, jobs: int = 1, alone: bool = Fals
         rows = run_pool(run_trial, specs, jobs, lambda _row: None)
     else:
         rows = execute(specs, jobs, "local", lambda _spec, _row: None)
-    return [
-        json.dumps({k: v for k, v in r.items() if k not in TIMINGS}, sort_keys=True, default=str)
-        for r in rows
-    ]
+    return [digest_line(r) for r in rows]
 
 
 def main(argv: list[str] | None = None) -> int:

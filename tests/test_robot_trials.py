@@ -35,19 +35,24 @@ def test_the_same_tree_twice_runs_the_same_trials(capsys):
     assert doc["speedup_over_a"]["a"] == 1.0 and doc["speedup_over_a"]["b"] > 0
 
 
+@pytest.fixture(scope="module")
+def run_here():
+    """The first two trials of seed 0, run in this process without --parts."""
+    return _bench().measure(1, 0, limit=2)
+
+
 @pytest.mark.slow
-def test_trials_in_worker_processes_are_the_trials_run_here():
+def test_trials_in_worker_processes_are_the_trials_run_here(run_here):
     """In two worker processes PyBullet's trials give the rows they give in this process, as
     ``experiment --jobs 2`` runs them: the truth does not depend on how it is run."""
-    bench = _bench()
-    here = bench.measure(1, 0, limit=2)
-    pooled = bench.measure(1, 0, limit=2, jobs=2)
+    here = run_here
+    pooled = _bench().measure(1, 0, limit=2, jobs=2)
     assert pooled["jobs"] == 2 and pooled["trials"] == here["trials"] == 2
     assert pooled["rows_sha256"] == here["rows_sha256"]
 
 
 @pytest.mark.slow
-def test_parts_say_where_a_trials_time_went_and_leave_the_code_as_it_was():
+def test_parts_say_where_a_trials_time_went_and_leave_the_code_as_it_was(run_here):
     """--parts: the physics steps, renders and template matches of a PyBullet trial, each
     called and timed, and the rest, adding up to the trials' time; the rows as without it, and
     nothing left wrapped afterwards."""
@@ -57,12 +62,11 @@ def test_parts_say_where_a_trials_time_went_and_leave_the_code_as_it_was():
     from robot.bullet.world import BulletWorld
 
     before = (BulletWorld.step, backend.render, cv2.matchTemplate)
-    bench = _bench()
-    doc = bench.measure(1, 0, limit=1, parts=True)
+    doc = _bench().measure(1, 0, limit=2, parts=True)
     assert (BulletWorld.step, backend.render, cv2.matchTemplate) == before
     parts = doc["parts"]
     assert set(parts) == {"physics", "render", "match", "rest"}
     assert all(parts[p]["calls"] > 0 and parts[p]["s"] > 0 for p in ("physics", "render", "match"))
     assert sum(p["s"] for p in parts.values()) == pytest.approx(doc["s_total"], abs=0.01)
     assert parts["rest"]["s"] > 0
-    assert doc["rows_sha256"] == bench.measure(1, 0, limit=1)["rows_sha256"]
+    assert doc["rows_sha256"] == run_here["rows_sha256"]

@@ -18,6 +18,7 @@ and each takes the row the mission had when it would have ended.
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 import time
@@ -71,6 +72,16 @@ ROW_KEYS = (
     "human_queries", "kb_revisions", "decisions", "planning_s_per_decision", "target",
     "target_present", "true_room", "asp_rank", "wall_s",
 )  # fmt: skip
+#: what may differ between two runs of the same trial: how long it took, and whether its row
+#: was another trial's mission
+TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
+
+
+def digest_line(row: dict[str, Any]) -> str:
+    """``row`` as one JSON line without its :data:`TIMINGS`: the same trial gives the same line
+    however, wherever and with whatever else it runs (what digests of trials compare)."""
+    kept = {k: v for k, v in row.items() if k not in TIMINGS}
+    return json.dumps(kept, sort_keys=True, default=str)
 
 
 def run_trial(spec: TrialSpec) -> dict[str, Any]:

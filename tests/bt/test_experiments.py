@@ -10,7 +10,14 @@ import pytest
 from bt.cli import main
 from bt.experiments import EXPERIMENTS
 from bt.experiments.report import markdown_table, wilson, write_csv
-from bt.experiments.trials import TrialSpec, execute, progress_lines, run_trial, time_left
+from bt.experiments.trials import (
+    TIMINGS,
+    TrialSpec,
+    execute,
+    progress_lines,
+    run_trial,
+    time_left,
+)
 from tests.conftest import REPO
 
 TWO_ROOMS = str(REPO / "tests" / "scenarios" / "two_rooms.toml")
@@ -46,11 +53,10 @@ def test_local_executor_keeps_spec_order():
 
 def _assert_rows_are_the_trials_run_alone(rows, specs):
     """Each row is what running its trial by itself gives, timings and ``same_as`` aside."""
-    timing = ("wall_s", "planning_s_per_decision", "same_as")
     for row, spec in zip(rows, specs, strict=True):
         solo = run_trial(spec)
-        assert {k: v for k, v in row.items() if k not in timing} == {
-            k: v for k, v in solo.items() if k not in timing
+        assert {k: v for k, v in row.items() if k not in TIMINGS} == {
+            k: v for k, v in solo.items() if k not in TIMINGS
         }
 
 
