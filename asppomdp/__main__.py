@@ -1,5 +1,5 @@
 import sys
 
-from bt.cli import main
+from bt.cli.main import main
 
 sys.exit(main())

@@ -1,6 +1,6 @@
 """The ``default=`` of ``json.dump`` for the project's exact JSON (command output, checkpoints):
 NumPy scalars and arrays become plain numbers and lists, sets and tuples lists; anything else is
-refused. (The trace, which summarises arrays, has its own: ``bt.trace``.)"""
+refused. (The trace, which summarises arrays, has its own: ``bt.record.trace``.)"""
 
 from __future__ import annotations
 

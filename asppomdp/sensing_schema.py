@@ -1,7 +1,7 @@
 """The sensing-model JSON (DESIGN 6 and 7): one pydantic model, written and read.
 
-Calibration builds a :class:`SensingDocument` and dumps it (:func:`pomdp.calibration.
-fit_sensing_model`, written to disk by :mod:`bt.calibrate`); :func:`pomdp.sensing.
+Calibration builds a :class:`SensingDocument` and dumps it (:func:`bt.calibration.fit.model.
+fit_sensing_model`, written to disk by :mod:`bt.calibration.pipeline`); :func:`pomdp.sensing.
 load_sensing_model` validates a file with it and builds the runtime models from it. What the
 numbers mean is in :mod:`pomdp.sensing`'s docstring. Schema (versions 1 and 2)::
 

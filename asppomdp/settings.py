@@ -1,6 +1,7 @@
 """The search's settings, declared once: names, types, bounds, defaults and what they mean.
 
-- :class:`SearchSettings` is a scenario's ``[search]`` section (DESIGN 3, 6): ``robot.scenario``
+- :class:`SearchSettings` is a scenario's ``[search]`` section (DESIGN 3, 6):
+``robot.scenario.load``
   validates the TOML table as this dataclass (pydantic reads the bounds in the annotations; a
   key not declared here is refused) and the scenario carries it as ``Scenario.search``.
 - :class:`MissionSettings` adds what a mission reads beyond the section; ``bt.mission``'s
@@ -59,7 +60,7 @@ class MissionSettings(SearchSettings):
     max_steps: int = 400
     # every ``knowledge_additions_every`` actions the KB is told the rooms of
     # ``knowledge_additions_count`` objects it did not know (learning from elsewhere, paper §4;
-    # bt.knowledge.KnowledgeAdditions, a hook the runner adds)
+    # bt.hooks.KnowledgeAdditions, a hook the runner adds)
     knowledge_additions_every: int = 0
     knowledge_additions_count: int = 2
     # a "where" question already answered is not asked again until the belief over rooms has

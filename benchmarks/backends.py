@@ -20,8 +20,8 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from bt.runner import RunOptions, build_run, run_mission
-from robot.expectations import parse_seed_text
-from robot.scenario import load_scenario
+from robot.scenario.expect import parse_seed_text
+from robot.scenario.load import load_scenario
 
 
 def _claimed_sibling(run_doc: dict[str, Any], world: Any) -> bool:

@@ -28,8 +28,8 @@ import numpy as np
 
 from robot.bullet.backend import BulletBackend
 from robot.bullet.camera import render
-from robot.generator import build_world
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
+from robot.scenario.worlds import build_world
 from robot.vision.operators import OPERATORS
 
 GOALS = [(4, 3), (4, 11), (10, 3), (10, 11), (0, 0)]

@@ -13,7 +13,7 @@ import sys
 import time
 
 from bt.runner import RunOptions, build_run, run_mission
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 
 def _mission(scenario, **opts) -> tuple[dict, float]:

@@ -1,12 +1,12 @@
 """Scale: grid missions on generated floors, from the office's 15x15 up to 60x60 cells.
 
 Each size is ``ROWSxCOLS/ROOMS/OBJECTS`` (primary classes: one per ten objects, at least ten:
-``robot.scenariogen.default_classes``). For each seed ``s`` the floor is what
+``robot.scenario.generate.default_classes``). For each seed ``s`` the floor is what
 ``asppomdp scenario generate --rooms ROOMS --size ROWSxCOLS --objects OBJECTS --seed s`` writes,
 and the mission is what ``asppomdp run FILE --sim grid --seed s`` runs (world, target, start
 and every choice drawn from ``s``; the scenario's defaults: knowledge 0.5, a human near half
 the time). **Time limit**: 100 units x rows x cols / 225 (the office's 100 units on its 15x15
-cells), written into each generated scenario (``robot.scenariogen.time_limit_units``).
+cells), written into each generated scenario (``robot.scenario.generate.time_limit_units``).
 
 Per size, over the seeds:
 
@@ -54,7 +54,7 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
-from robot.expectations import parse_seed_text
+from robot.scenario.expect import parse_seed_text
 
 DEFAULT_SIZES = "15x15/4/50,25x25/8/100,41x56/20/200,60x60/30/300"
 REPO = Path(__file__).resolve().parent.parent
@@ -64,7 +64,7 @@ TELLS = 10
 
 
 def _sizes(text: str, seeds: list[int]) -> list[dict[str, Any]]:
-    from robot.scenariogen import parse_size
+    from robot.scenario.generate import parse_size
 
     out = []
     for item in text.split(","):
@@ -111,8 +111,8 @@ def _scenario(task: dict[str, Any], seed: int) -> Any:
     """The seed's generated floor, or the bundled scenario of a reference row."""
     import tomllib
 
-    from robot.scenario import load_scenario, parse_scenario
-    from robot.scenariogen import GenerateRequest, generate_scenario
+    from robot.scenario.generate import GenerateRequest, generate_scenario
+    from robot.scenario.load import load_scenario, parse_scenario
 
     if "bundled" in task:
         return load_scenario(task["bundled"])
@@ -126,8 +126,8 @@ def run_size(task: dict[str, Any]) -> dict[str, Any]:
     import numpy as np
 
     from bt.runner import RunOptions, build_run, run_mission
-    from robot.generator import build_world
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
+    from robot.scenario.worlds import build_world
 
     label, seeds = task["label"], task["seeds"]
     target = "*" if "bundled" in task else None

@@ -92,7 +92,7 @@ class EndState:
 
 class MissionHook(Protocol):
     """What an experiment adds to a mission (:attr:`Mission.hooks`, e.g.
-    :class:`bt.knowledge.KnowledgeAdditions`)."""
+    :class:`bt.hooks.KnowledgeAdditions`)."""
 
     def after_look(self, mission: Mission) -> None:
         """Called after each look's update, once what the look taught is queued for the KB."""

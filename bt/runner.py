@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 import py_trees
@@ -20,19 +20,20 @@ import py_trees
 from asppomdp.errors import AspPomdpError
 from asppomdp.grid import Cell
 from asppomdp.settings import DEFAULTS, RUN_OVERRIDES, RUN_SETTINGS, SearchSettings
-from bt.knowledge import KnowledgeAdditions, open_mission_kb
+from bt.hooks import KnowledgeAdditions
+from bt.knowledge import open_mission_kb
 from bt.mission import EndState, Mission, MissionConfig, MissionHook, search_grid
-from bt.recorder import ViewRecorder
+from bt.record.recorder import ViewRecorder
+from bt.record.trace import TextSink, TraceWriter
 from bt.streams import RandomStreams
-from bt.trace import TextSink, TraceWriter
 from bt.tree import MissionTree, build_tree
 from pomdp.human import HumanRates
 from pomdp.sensing import SensingModel, load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
-from robot.generator import build_world
 from robot.grid import GridBackend, GridSensing
 from robot.occlusion import Camera, TargetView, object_boxes, target_view
-from robot.scenario import Scenario
+from robot.scenario.load import Scenario
+from robot.scenario.worlds import build_world
 from robot.world import World
 
 SIMS = ("bullet", "grid")
@@ -244,7 +245,7 @@ def run_mission(
     """Tick the tree until the mission is decided; the outcome document (DESIGN 9 keys).
 
     With a ``trace``, each tick line also carries what the run's viewer needs
-    (:mod:`bt.recorder`), and camera frames are saved in ``frames_dir`` when one is given."""
+    (:mod:`bt.record.recorder`), and camera frames are saved in ``frames_dir`` when one is given."""
     t0 = run.started_s = time.perf_counter()
     writer = None
     recorder = None
@@ -359,7 +360,7 @@ def write_artifacts(run: MissionRun, doc: dict[str, Any], out_dir: Path) -> dict
     """outcome.json and the mission PNG (belief heat map, path, target, claim)."""
     import json
 
-    from bt.plots import plot_mission
+    from bt.record.plots import plot_mission
 
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "outcome.json").write_text(json.dumps(doc, indent=2) + "\n")
@@ -378,4 +379,65 @@ def write_artifacts(run: MissionRun, doc: dict[str, Any], out_dir: Path) -> dict
     return {"outcome": str(out_dir / "outcome.json"), "plot": str(png)}
 
 
-__all__ = ["SIMS", "MissionRun", "RandomStreams", "RunOptions", "build_run", "run_mission"]
+class _Tee:
+    """One text sink writing to several files."""
+
+    def __init__(self, streams: Sequence[IO[str]]) -> None:
+        self.streams = streams
+
+    def write(self, text: str) -> int:
+        for s in self.streams:
+            s.write(text)
+        return len(text)
+
+    def flush(self) -> None:
+        for s in self.streams:
+            s.flush()
+
+
+def run_to_folder(
+    run: MissionRun,
+    out_dir: Path | None,
+    *,
+    trace_copy: Path | None = None,
+    progress: Callable[[Mission, int], None] | None = None,
+) -> dict[str, Any]:
+    """Run ``run`` as ``asppomdp run`` does: with ``out_dir``, write the run's folder
+    (``outcome.json``, ``trace.jsonl``, ``frames/``, ``mission.png``, ``viewer.html``:
+    DESIGN 9); with ``trace_copy``, write the trace there too. The outcome document, with
+    ``artifacts`` naming what was written."""
+    from bt.record.viewer import write_viewer
+
+    trace_paths = [out_dir / "trace.jsonl"] if out_dir is not None else []
+    if trace_copy is not None:
+        trace_paths.append(trace_copy)
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    streams = [open(p, "w", encoding="utf-8") for p in trace_paths]
+    try:
+        frames = out_dir / "frames" if out_dir is not None else None
+        tee = _Tee(streams) if streams else None
+        doc = run_mission(run, trace=tee, progress=progress, frames_dir=frames)
+    finally:
+        for s in streams:
+            s.close()
+    artifacts = {}
+    if out_dir is not None:
+        artifacts = write_artifacts(run, doc, out_dir)
+        artifacts["trace"] = str(out_dir / "trace.jsonl")
+        artifacts["viewer"] = str(write_viewer(out_dir / "trace.jsonl", outcome=doc).path)
+    if trace_copy is not None:
+        artifacts["trace_copy"] = str(trace_copy)
+    doc["artifacts"] = artifacts
+    return doc
+
+
+__all__ = [
+    "SIMS",
+    "MissionRun",
+    "RandomStreams",
+    "RunOptions",
+    "build_run",
+    "run_mission",
+    "run_to_folder",
+]

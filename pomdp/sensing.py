@@ -30,7 +30,7 @@ siblings. Siblings differ by the code of their labels, and two codes drawn from 
 be close: the operator, looking for one, then says "yes" to the other from most sides, in
 every view of it. So this is a property of the pair, not of a view. ``pairs[target][other]``
 is the share of ``other``'s studio views on which ``target``'s matcher said "yes"
-(:mod:`robot.bullet.resemblance`); in a mission's view the operator fires on a region holding
+(:mod:`bt.calibration.rigs.resemblance`); in a mission's view the operator fires on a region holding
 ``other`` at ``scale * pairs[target][other] * p_target``, where ``p_target`` is its calibrated
 rate on the target itself at that distance and bearing. A pair the table does not hold (a
 scenario's own names) gets a rate drawn once from its names: with probability ``share`` one of
@@ -45,7 +45,7 @@ and from one viewpoint it stays so. The share seen is computed from where the ob
 stand, their boxes (``boxes_m``, per class and model variant) in their cell quadrants
 (:mod:`robot.occlusion`); ``log_odds[op][b]`` is added to the log-odds of the operator's
 calibrated rate on the target when that share falls in bin ``b`` of ``fraction_edges``, fitted
-by maximum likelihood on calibration's views of the target (:func:`pomdp.calibration.
+by maximum likelihood on calibration's views of the target (:func:`bt.calibration.fit.model.
 fit_visibility`). Optionally (``asppomdp calibrate --oblique``; not in the shipped model),
 ``oblique_log_odds[op][b]`` is added as well when the label's obliqueness, the angle between
 the sight line and the target box's nearest face normal (0 to 45 degrees,

@@ -47,7 +47,7 @@ class Door:
 @dataclass(frozen=True)
 class FloorPlan:
     """An immutable floor plan. Parse it from text with :meth:`parse` (as
-    :func:`robot.scenario.load_scenario` does), or build it directly from rows already valid
+    :func:`robot.scenario.load.load_scenario` does), or build it directly from rows already valid
     (rectangular, known characters, one room per door).
     """
 

@@ -138,7 +138,7 @@ def label_regions(
     region's cells (2 m ahead without any). ``objects`` are the (name, class) of the objects in
     view, with their regions, distances and bearings; the ``cell_*`` arrays are the viewed
     cells'. The grid samples operators from these states (:meth:`GridScene.apply`), and
-    :mod:`bt.look_fit` labels any backend's looks with them."""
+    :mod:`bt.calibration.fit.looks` labels any backend's looks with them."""
     rank = {"target": 0, "distractor": 1, "other": 2}
     best: list[tuple[int, float, float]] = [(3, math.inf, 0.0)] * n_regions
     siblings: list[list[RegionObject]] = [[] for _ in range(n_regions)]

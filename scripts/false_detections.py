@@ -31,8 +31,8 @@ from bt.experiments import EXPERIMENTS
 from bt.experiments.trials import progress_lines, run_options, run_pool
 from bt.mission import Mission
 from bt.runner import build_run, run_mission
-from robot.expectations import parse_seeds
-from robot.scenario import load_scenario
+from robot.scenario.expect import parse_seeds
+from robot.scenario.load import load_scenario
 
 
 def _log_odds(p: float) -> float:

@@ -62,7 +62,7 @@ def main(argv: list[str]) -> int:
     from asppomdp.errors import AspPomdpError
     from bt.runner import RunOptions, build_run, run_mission
     from robot.bullet.backend import BulletBackend
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
 
     out = Path(args.out)
     if not out.parent.is_dir():

@@ -43,7 +43,7 @@ def _trial(job: tuple[str, float, int]) -> dict:
     from bt.runner import RunOptions, build_run, run_mission
     from pomdp.human import HumanRates, SimulatedHuman
     from pomdp.vs_pomdp import TimeModel
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
 
     base = next(s for s in EXPERIMENTS["h2-human"].specs(1, seed) if s.point == "0.0")
     opts = RunOptions(

@@ -44,7 +44,7 @@ def _greedy_detection(spec: TrialSpec) -> dict:
     trial spec does not carry, so it is set on the mission after the run is built)."""
     from bt.runner import build_run, run_mission
     from pomdp.policies import make_policy
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
 
     run = build_run(load_scenario(spec.scenario), run_options(spec))
     run.mission.policy = make_policy("greedy", run.mission.streams.policy, reward="detection")

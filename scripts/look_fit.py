@@ -1,7 +1,8 @@
 """Does the grid predict PyBullet's perception where the policy looks?
 
 Runs an experiment's own trials (its first ``--trials`` a point, of ``--point`` only if given)
-on ``--sim`` with :class:`bt.look_fit.FitRecorder`, and prints, per operator and region state,
+on ``--sim`` with :class:`bt.calibration.fit.looks.FitRecorder`, and prints, per operator and
+region state,
 the positives observed against those the grid's sampling model expects on the same looks
 (labelled as the grid labels regions, from the robot's pose), with z-scores and per distance
 bin. On ``--sim grid`` the two agree up to chance; on ``--sim bullet`` the difference is what
@@ -25,9 +26,9 @@ import sys
 import time
 from pathlib import Path
 
+from bt.calibration.fit.looks import STATES, collect_look_fit, summarise
 from bt.experiments import EXPERIMENTS
 from bt.experiments.trials import progress_lines
-from bt.look_fit import STATES, collect_look_fit, summarise
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -54,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"--only: no such trials among the first {args.trials}", file=sys.stderr)
             return 2
     from pomdp.sensing import load_sensing_model
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
 
     model = load_sensing_model(load_scenario(specs[0].scenario).sensing_model)
     edges = next((o.rates.edges_m for o in model.sp.operators if o.rates is not None), ())

@@ -3,7 +3,8 @@
 Reads a ``scripts/look_fit.py --sim bullet`` run (its ``--out`` directory, or a kept
 ``NAME.json`` beside ``NAME.looks.csv.gz``), and for every look at the target stands the
 robot at the look's recorded pose by hand, level on its wheels, as calibration stands it
-(:func:`bt.look_fit.replay_looks`), renders the view again and applies each operator the
+(:func:`bt.calibration.fit.looks.replay_looks`), renders the view again and applies each operator
+the
 mission applied to the target's region. The answers are set side by side, look by look:
 where the mission missed and the rig matched, the difference is how the robot stood after
 driving there, not what the view holds. With ``--attitude`` the robot is tilted to the
@@ -34,10 +35,10 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
+from bt.calibration.fit.looks import binned, replay_looks
+from bt.calibration.fit.model import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
 from bt.experiments import EXPERIMENTS
 from bt.experiments.trials import progress_lines, run_pool
-from bt.look_fit import binned, replay_looks
-from pomdp.calibration import OBLIQUE_EDGES_DEG, VISIBLE_FRACTION_EDGES
 
 DISTANCE_BANDS_M = (0.0, 1.5, 2.5, 10.0)
 SIDE_EDGES = (0, 1, 2, 3, 4)  # robot.occlusion.facing_side: bins "0-1" (side 0) to "3-4" (side 3)

@@ -37,7 +37,7 @@ POINTS = (
 
 def _scenario_for(variant: str, work: Path) -> str:
     """The office, or a copy of it with the variant's [generate] or [sensing] setting."""
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
 
     office = load_scenario("office")
     text = Path(office.source).read_text(encoding="utf-8")

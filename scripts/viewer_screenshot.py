@@ -30,7 +30,7 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
 
 def scene_tick(trace: Path) -> int:
     """The tick of the last operator of the second scene (of the first, if only one)."""
-    from bt.trace import load_trace
+    from bt.record.trace import load_trace
 
     scene = 0
     best: dict[int, int] = {}
@@ -50,8 +50,8 @@ def main(argv: list[str]) -> int:
     from PIL import Image
 
     from asppomdp.errors import AspPomdpError
-    from bt.browser import screenshot
-    from bt.viewer import locate, write_viewer
+    from bt.record.browser import screenshot
+    from bt.record.viewer import locate, write_viewer
 
     try:
         width, height = (int(v) for v in args.size.lower().split("x"))

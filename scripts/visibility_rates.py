@@ -7,7 +7,8 @@ views, each with every operator's positive rate (and its Wilson 95% interval):
 * ``by_pixels``: within each distance band, the quartiles of ``target_px`` (fewer pixels: cut
   by the image's edge or hidden behind nearer objects);
 * ``by_share``: the share of the target's silhouette a camera there sees from where the objects
-  stand (:func:`bt.calibrate.add_visibility`, the computation the sensing model's visibility
+  stand (:func:`bt.calibration.pipeline.add_visibility`, the computation the sensing model's
+  visibility
   is fitted on; the worlds are rebuilt from the records' seeds), in the model's bins, with the
   correlation of that share with the rendered pixels (relative to the whole targets' median in
   each band).
@@ -112,8 +113,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, required=True, help="the JSON document")
     args = ap.parse_args(argv)
     from asppomdp.errors import AspPomdpError
-    from bt.calibrate import add_visibility, read_records
-    from pomdp.calibration import VISIBLE_FRACTION_EDGES
+    from bt.calibration.fit.model import VISIBLE_FRACTION_EDGES
+    from bt.calibration.pipeline import add_visibility, read_records
 
     try:
         records, meta = read_records(args.records)

@@ -42,10 +42,10 @@ def office_path() -> Path:
 
 
 def pytest_configure(config):
-    """The asppomdp plugin (bt/pytest_plugin.py) comes from its pytest11 entry point once the
+    """The asppomdp plugin (asppomdp/pytest_plugin.py) comes from its pytest11 entry point once the
     package is installed; with entry points off (PYTEST_DISABLE_PLUGIN_AUTOLOAD) it is
     registered here, so the scenario files' [[expect]] tables are still collected."""
-    import bt.pytest_plugin as plugin
+    import asppomdp.pytest_plugin as plugin
 
     pm = config.pluginmanager
     if not pm.is_registered(plugin) and not pm.is_blocked("asppomdp"):

@@ -1,10 +1,12 @@
-"""The packages' import graph, every import counted (inside functions too, not under
-``TYPE_CHECKING``): no cycle between modules, and the layers of docs/ARCHITECTURE.md."""
+"""The packages' import graph, every import counted (inside functions and under
+``TYPE_CHECKING`` too): no cycle between modules, and the layers of docs/DESIGN.md section 2."""
 
 from __future__ import annotations
 
 import ast
 from pathlib import Path
+
+import pytest
 
 from tests.conftest import REPO
 
@@ -21,18 +23,12 @@ def _modules() -> dict[str, Path]:
     return out
 
 
-def _type_checking_only(node: ast.AST) -> bool:
-    return isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)
-
-
 def _imported(path: Path, name: str) -> set[str]:
     """Every module name ``path`` imports (and, for ``from m import x``, ``m.x``)."""
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found: set[str] = set()
 
     def visit(node: ast.AST) -> None:
-        if _type_checking_only(node):
-            return
         if isinstance(node, ast.Import):
             found.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -107,15 +103,84 @@ def test_the_cycle_finder_finds_one():
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
 
 
+# Layers, lowest first: a module imports only its own layer and the ones below. The longest
+# prefix of a module's name places it.
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("asppomdp",),  # foundation: errors, files, grid geometry, settings, the sensing schema
+    ("reasoning", "pomdp", "robot"),  # the KB; the POMDPs; the world, backends and vision
+    ("bt",),  # the executive: tree, behaviours, mission, knowledge, human, scene, streams
+    ("bt.record",),  # run recording and viewing
+    ("bt.runner",),  # one mission, built from a scenario and run
+    ("bt.experiments", "bt.check", "bt.calibration"),  # what runs missions by the many
+    ("bt.cli",),  # the command line
+    ("asppomdp.api", "asppomdp.pytest_plugin", "asppomdp.__main__"),  # the entry points
+)
+# Within the second layer, and inside calibration: who never imports whom
+NEVER = {
+    "pomdp": ("robot", "reasoning"),
+    "reasoning": ("pomdp", "robot"),
+    "robot": ("pomdp",),
+    "bt.calibration.rigs": ("pomdp", "bt.calibration.fit"),
+}
+
+
+def _prefix(name: str, prefixes) -> str | None:
+    best = None
+    for p in prefixes:
+        if (name == p or name.startswith(p + ".")) and (best is None or len(p) > len(best)):
+            best = p
+    return best
+
+
+def layer(name: str) -> int:
+    """The index in ``LAYERS`` of the module ``name``."""
+    prefix = _prefix(name, [p for group in LAYERS for p in group])
+    assert prefix is not None, name
+    return next(i for i, group in enumerate(LAYERS) if prefix in group)
+
+
+def _violations(graph: dict[str, set[str]]) -> list[tuple[str, str]]:
+    bad = []
+    for name, deps in sorted(graph.items()):
+        never = NEVER.get(_prefix(name, NEVER) or "", ())
+        for d in sorted(deps):
+            if layer(d) > layer(name) or _prefix(d, never):
+                bad.append((name, d))
+    return bad
+
+
 def test_layers():
-    """``pomdp`` and ``reasoning`` import only ``asppomdp`` (and themselves); ``robot`` never
-    imports ``pomdp`` or ``bt``."""
-    allowed = {"pomdp": {"pomdp", "asppomdp"}, "reasoning": {"reasoning", "asppomdp"}}
-    forbidden = {"robot": {"pomdp", "bt"}}
-    for name, deps in _graph().items():
-        top = name.split(".")[0]
-        for d in deps:
-            d_top = d.split(".")[0]
-            if top in allowed:
-                assert d_top in allowed[top], (name, d)
-            assert d_top not in forbidden.get(top, set()), (name, d)
+    """Every import goes down the layers or stays in its own (docs/DESIGN.md section 2)."""
+    assert _violations(_graph()) == []
+
+
+def test_every_module_has_a_layer():
+    for name in _graph():
+        assert 0 <= layer(name) < len(LAYERS), name
+
+
+@pytest.mark.parametrize(
+    ("graph", "bad"),
+    [
+        ({"pomdp.a": {"bt.mission"}, "bt.mission": set()}, [("pomdp.a", "bt.mission")]),
+        ({"robot.a": {"pomdp.b"}, "pomdp.b": set()}, [("robot.a", "pomdp.b")]),
+        ({"bt.runner": {"bt.cli.run"}, "bt.cli.run": {"bt.runner"}}, [("bt.runner", "bt.cli.run")]),
+        (
+            {
+                "bt.calibration.rigs.views": {"bt.calibration.fit.model"},
+                "bt.calibration.fit.model": set(),
+            },
+            [("bt.calibration.rigs.views", "bt.calibration.fit.model")],
+        ),
+        (
+            {
+                "asppomdp.api": {"bt.runner"},
+                "bt.runner": {"asppomdp.errors"},
+                "asppomdp.errors": set(),
+            },
+            [],
+        ),
+    ],
+)
+def test_the_layer_check_finds_upward_imports(graph, bad):
+    assert _violations(graph) == bad

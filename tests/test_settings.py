@@ -13,7 +13,7 @@ from asppomdp.settings import DEFAULTS, RUN_OVERRIDES, RUN_SETTINGS, SearchSetti
 from bt.experiments.trials import TrialSpec
 from bt.mission import MissionConfig
 from bt.runner import RunOptions, mission_config
-from robot.scenario import load_scenario, parse_scenario, resolve_scenario_path
+from robot.scenario.load import load_scenario, parse_scenario, resolve_scenario_path
 
 # the trial CSV's first columns (a contract: DESIGN 10)
 TRIAL_COLUMNS = [

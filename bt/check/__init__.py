@@ -2,5 +2,5 @@
 
 ``runs`` plans, runs and judges the expectations; ``report`` prints them (a table, JSON, JUnit
 XML); ``record`` writes what the runs measured back into a file as expectations. The command
-is ``asppomdp check`` (``bt/commands/check.py``) and the pytest plugin ``bt/pytest_plugin.py``.
+is ``asppomdp check`` (``bt/cli/check.py``) and the pytest plugin ``asppomdp/pytest_plugin.py``.
 """

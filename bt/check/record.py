@@ -47,8 +47,8 @@ from bt.check.runs import (
     judge_run,
     load_files,
 )
-from robot.expectations import Expectation, check_target, parse_seed_text, parse_seeds
-from robot.scenario import parse_scenario
+from robot.scenario.expect import Expectation, check_target, parse_seed_text, parse_seeds
+from robot.scenario.load import parse_scenario
 
 RUN_BOUNDS = ("outcome", "max_error_cells", "max_time_units")
 _EXPECT_HEADER = re.compile(r"[ \t]*\[\[[ \t]*expect[ \t]*\]\][ \t]*(#.*)?")

@@ -21,8 +21,8 @@ from typing import Any
 import tomllib
 
 from asppomdp.errors import AspPomdpError, ScenarioError
-from robot.expectations import Expectation, KBAtom
-from robot.scenario import Scenario, load_scenario, resolve_scenario_path
+from robot.scenario.expect import Expectation, KBAtom
+from robot.scenario.load import Scenario, load_scenario, resolve_scenario_path
 
 #: slack on the share of seeds, so 0.6 of 5 seeds (3 runs) is met by 3 runs in floating point
 _SHARE_EPS = 1e-9
@@ -224,7 +224,7 @@ def draw_world(scenario: Scenario, e: Expectation) -> None:
     """Draw the world of ``e``'s first seed (raises the ScenarioError a run would)."""
     import numpy as np
 
-    from robot.generator import build_world
+    from robot.scenario.worlds import build_world
 
     targets = [e.target] if e.target else None
     build_world(scenario, np.random.default_rng(e.seeds[0]), targets=targets)
@@ -250,8 +250,8 @@ def run_task(task: RunTask, scenario: Scenario | None = None) -> RunRecord:
     import clingo
     import py_trees
 
+    from bt.record.viewer import write_viewer
     from bt.runner import RunOptions, build_run, run_mission, write_artifacts
-    from bt.viewer import write_viewer
 
     t0 = time.perf_counter()
     if scenario is None:

@@ -134,7 +134,7 @@ def _settings(spec: TrialSpec) -> tuple[tuple[float, float, float | None], Endin
     with, and its ending (its scenario's where the spec sets none)."""
     from bt.mission import Ending
     from bt.runner import mission_config
-    from robot.scenario import load_scenario_shared
+    from robot.scenario.load import load_scenario_shared
 
     cfg = mission_config(load_scenario_shared(spec.scenario), run_options(spec))
     human = (cfg.human_presence_prob, cfg.entropy_threshold, cfg.reask_tv)
@@ -193,7 +193,7 @@ def run_spec(spec: TrialSpec, watch: Sequence[Ending] = ()) -> tuple[MissionRun,
     """Build and run the mission of ``spec`` (not the ASP-only mode), watching the endings
     ``watch``: the run (its world, its mission) and the outcome document."""
     from bt.runner import build_run, run_mission
-    from robot.scenario import load_scenario_shared
+    from robot.scenario.load import load_scenario_shared
 
     run = build_run(load_scenario_shared(spec.scenario), run_options(spec))
     run.mission.watch(watch)
@@ -214,8 +214,8 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
 
     from bt.knowledge import world_prior
     from bt.runner import RandomStreams
-    from robot.generator import build_world
-    from robot.scenario import load_scenario_shared
+    from robot.scenario.load import load_scenario_shared
+    from robot.scenario.worlds import build_world
 
     scenario = load_scenario_shared(spec.scenario)
     # the world a mission of this seed would search (the same stream and draws)
@@ -266,8 +266,8 @@ def preflight(specs: Sequence[TrialSpec]) -> None:
     """Load each scenario and draw one world per named target (raises a ScenarioError)."""
     import numpy as np
 
-    from robot.generator import build_world
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
+    from robot.scenario.worlds import build_world
 
     checked: set[tuple[str, str]] = set()
     for spec in specs:

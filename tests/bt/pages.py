@@ -6,7 +6,7 @@ from html.parser import HTMLParser
 
 import pytest
 
-from bt.browser import find_chromium
+from bt.record.browser import find_chromium
 
 _VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source"}
 

@@ -9,7 +9,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from bt.calibrate import (
+from bt.calibration.pipeline import (
     class_names,
     collect_records,
     draw_views,
@@ -19,13 +19,13 @@ from bt.calibrate import (
     world_seeds,
     write_records,
 )
-from bt.cli import main
+from bt.calibration.rigs.views import without_timing
+from bt.cli.main import main
 from bt.mission import search_grid
 from pomdp.sensing import load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
-from robot.calibration import without_timing
-from robot.generator import build_world
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
+from robot.scenario.worlds import build_world
 
 
 def _office(seed: int):
@@ -184,7 +184,7 @@ def test_the_shipped_model_is_the_fit_of_its_records(tmp_path):
     import gzip
     from importlib import resources
 
-    from bt.calibrate import refit
+    from bt.calibration.pipeline import refit
     from tests.conftest import REPO
 
     src = REPO / "benchmarks" / "results" / "calibration" / "sensing_default.records.jsonl.gz"
@@ -205,7 +205,7 @@ def test_the_labels_obliqueness_predicts_held_out_views_better(tmp_path):
     log-loss) than by the shipped share-only section (measured: 0.315 against 0.388)."""
     from importlib import resources
 
-    from bt.calibrate import refit
+    from bt.calibration.pipeline import refit
     from tests.conftest import REPO
 
     src = REPO / "benchmarks" / "results" / "calibration" / "sensing_default.records.jsonl.gz"

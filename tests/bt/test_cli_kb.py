@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from bt.cli import main
+from bt.cli.main import main
 
 RULES = Path(__file__).parents[1] / "reasoning" / "data" / "climbstairs.lp"
 

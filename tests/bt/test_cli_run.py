@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from bt.cli import main
+from bt.cli.main import main
 from tests.conftest import REPO
 
 DESIGN_KEYS = {
@@ -33,7 +33,7 @@ def test_run_grid_json_and_artifacts(tmp_path, capsys):
 def test_runs_started_in_the_same_second_get_folders_of_their_own(tmp_path, capsys, monkeypatch):
     """Without --out a run makes runs/<timestamp>-<scenario>/ itself; a second run in the same
     second makes ``-2`` instead of writing into the first one's folder."""
-    import bt.commands.run as run_cmd
+    import bt.cli.run as run_cmd
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(run_cmd.time, "strftime", lambda fmt: "20261220-020658")

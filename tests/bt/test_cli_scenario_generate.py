@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from bt.cli import main
+from bt.cli.main import main
 
 ARGS = ["scenario", "generate", "--rooms", "6", "--size", "21x24", "--objects", "40"]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import json
 
-from bt.cli import main
+from bt.cli.main import main
 from bt.experiments import EXPERIMENTS
 from bt.experiments.checkpoint import FILE, Checkpoint
 from bt.experiments.trials import run_trial

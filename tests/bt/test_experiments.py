@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from bt.cli import main
+from bt.cli.main import main
 from bt.experiments import EXPERIMENTS
 from bt.experiments.report import markdown_table, wilson, write_csv
 from bt.experiments.trials import (

@@ -8,7 +8,7 @@ import pytest
 from bt.human import Asking
 from bt.runner import RunOptions, build_run
 from pomdp.human import Answer, HumanRates, Question, SimulatedHuman, normalized_entropy
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 ROOMS = ("lab", "office", "kitchen", "conference")
 FLAT = np.full(100, 0.01)  # normalized entropy 1

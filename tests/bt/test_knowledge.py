@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from bt.knowledge import KnowledgeAdditions
+from bt.hooks import KnowledgeAdditions
 from bt.runner import RunOptions, build_run, mission_hooks, run_mission
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 
 @pytest.fixture

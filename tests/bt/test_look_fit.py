@@ -7,10 +7,10 @@ import math
 
 import pytest
 
+from bt.calibration.fit.looks import FitRecorder, collect_look_fit, replay_looks, summarise
 from bt.experiments import EXPERIMENTS
-from bt.look_fit import FitRecorder, collect_look_fit, replay_looks, summarise
 from bt.runner import RunOptions, build_run, grid_sensing, run_mission
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 
 def test_on_the_grid_each_record_is_labelled_and_rated_as_the_backend_sampled_it():

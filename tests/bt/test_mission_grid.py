@@ -8,7 +8,7 @@ import json
 import pytest
 
 from bt.runner import RunOptions, build_run, run_mission
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 BUNDLED = ["office", "apartment", "wing"]
 
@@ -74,7 +74,7 @@ def test_same_seed_same_outcome(name):
 
 def test_trace_replays_tick_by_tick(tmp_path):
     """The trace holds one line per tick and replays to the outcome at its last tick."""
-    from bt.trace import state_at
+    from bt.record.trace import state_at
 
     buf = io.StringIO()
     doc, _ = _run("apartment", trace=buf)

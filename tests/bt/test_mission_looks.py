@@ -7,9 +7,9 @@ import json
 
 import pytest
 
-from bt.mission_looks import LookRecorder
+from bt.calibration.fit.mission_looks import LookRecorder
 from bt.runner import RunOptions, build_run, run_mission
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 
 def test_each_look_records_the_instance_operators_answers_on_sibling_regions():
@@ -50,7 +50,7 @@ def test_each_look_records_the_instance_operators_answers_on_sibling_regions():
 def test_calibration_collects_pybullet_missions_looks_in_seed_order():
     """collect_mission_looks runs one PyBullet mission a seed (an absent target for an even
     seed) and returns their records, each naming its seed."""
-    from bt.mission_looks import collect_mission_looks
+    from bt.calibration.fit.mission_looks import collect_mission_looks
 
     recs = collect_mission_looks([100000])
     assert recs and {r["seed"] for r in recs} == {100000}

@@ -9,7 +9,7 @@ import pytest
 
 from bt.runner import RunOptions, build_run, run_mission
 from pomdp.human import HumanRates, SimulatedHuman
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 
 @pytest.fixture

@@ -11,8 +11,8 @@ import pytest
 from bt.experiments import EXPERIMENTS
 from bt.experiments.trials import TrialSpec, run_trial
 from bt.runner import RandomStreams, RunOptions, build_run, run_mission
-from robot.generator import build_world
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
+from robot.scenario.worlds import build_world
 
 OFFICE = load_scenario("office")
 

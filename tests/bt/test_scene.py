@@ -6,7 +6,7 @@ import numpy as np
 
 from bt.runner import RunOptions, build_run
 from bt.scene import placed_objects
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 from tests.pomdp.worlds import office
 
 G = office()

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from bt.cli import main
+from bt.cli.main import main
 from bt.tree import build_tree, render
 
 SNAPSHOT = Path(__file__).parent / "snapshots" / "tree_ascii.txt"
@@ -62,7 +62,7 @@ def test_svg_with_graphviz(tmp_path):
 def test_tree_blackboard_shows_each_keys_writers_and_readers(capsys):
     """`tree --blackboard` lists every key with the behaviours that write and read it: the
     search step's action goes from "Select VS action" to the three that act on it."""
-    from bt.cli import main
+    from bt.cli.main import main
 
     assert main(["tree", "--blackboard", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)

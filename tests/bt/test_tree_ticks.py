@@ -8,7 +8,7 @@ from py_trees.common import Status
 
 from bt.runner import RunOptions, build_run, run_mission
 from bt.tree import MissionTree
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 S, F, R, INV = Status.SUCCESS, Status.FAILURE, Status.RUNNING, Status.INVALID
 

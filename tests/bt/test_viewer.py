@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bt.browser import load_page
-from bt.cli import main
-from bt.recorder import dequantize_belief, quantize_belief
-from bt.trace import load_trace, replay
-from robot.scenario import load_scenario
+from bt.cli.main import main
+from bt.record.browser import load_page
+from bt.record.recorder import dequantize_belief, quantize_belief
+from bt.record.trace import load_trace, replay
+from robot.scenario.load import load_scenario
 from tests.bt.pages import body_attrs, element, needs_chromium, text
 from tests.conftest import REPO
 

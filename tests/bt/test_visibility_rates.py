@@ -1,5 +1,5 @@
 """scripts/visibility_rates.py on calibration's shipped records: the operators' rates on the
-target by rendered pixels and by the share seen (bt.calibrate.add_visibility)."""
+target by rendered pixels and by the share seen (bt.calibration.pipeline.add_visibility)."""
 
 from __future__ import annotations
 

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from pomdp.calibration import fit_sensing_model, replay, write_plots
+from bt.calibration.fit.model import fit_sensing_model, replay, write_plots
 from pomdp.sensing import parse_sensing_model
 from pomdp.sp_pomdp import SPConfig
 
@@ -126,7 +126,7 @@ def test_a_bin_without_views_borrows_its_states_rate():
     """'Sparse bins borrow from their neighbours' evidence' (the module's docstring): an
     operator that never fired on thousands of empty regions is not given a 10% false-positive
     rate in a distance bin no view happened to fall in."""
-    from pomdp.calibration import fit_rates
+    from bt.calibration.fit.model import fit_rates
 
     rng = np.random.default_rng(5)
     records = []
@@ -155,7 +155,7 @@ def test_resemblance_is_the_studio_rate_scaled_to_what_mission_views_saw():
     and a scale fitted from the training regions that hold a resembling sibling: where the
     instance operator fired on a fifth of them, scale x studio rate x its rate on the target
     comes out near a fifth."""
-    from pomdp.calibration import fit_rates, fit_resemblance
+    from bt.calibration.fit.model import fit_rates, fit_resemblance
 
     rng = np.random.default_rng(3)
     train = []
@@ -212,7 +212,7 @@ def test_visibility_shifts_explain_the_answers_in_each_bin_of_the_share_seen():
     fires nine times in ten when all of it is: per bin, the fitted log-odds shift on the
     calibrated target rate gives back the bin's observed rate (half a count besides), and a
     bin with no views gets no shift."""
-    from pomdp.calibration import fit_rates, fit_visibility
+    from bt.calibration.fit.model import fit_rates, fit_visibility
 
     rng = np.random.default_rng(5)
     train = []
@@ -246,7 +246,7 @@ def test_obliqueness_and_share_shifts_are_fitted_together():
     three in ten onto its corner, hidden ones never: the obliqueness bin past 30° gets the
     shift that, added to its share bin's, gives back its rate, the first bin's is 0, and
     without the obliqueness the fit is the share-only one."""
-    from pomdp.calibration import OBLIQUE_KEY, fit_rates, fit_visibility
+    from bt.calibration.fit.model import OBLIQUE_KEY, fit_rates, fit_visibility
 
     rng = np.random.default_rng(7)
     train = []

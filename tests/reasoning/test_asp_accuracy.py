@@ -7,8 +7,8 @@ import pytest
 
 from bt.knowledge import build_kb
 from reasoning.priors import compute_prior
-from robot.generator import build_world
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
+from robot.scenario.worlds import build_world
 
 
 def _trial(scenario, seed: int, fraction: float):

@@ -191,7 +191,7 @@ def test_the_studio_measures_which_siblings_the_instance_matcher_mistakes():
     """camera6's label is close to camera1's and far from camera5's: the studio's records say
     camera6's matcher takes camera1 for it in over a third of camera1's views and camera5 in
     none, each ordered pair once, views counted per reference distance."""
-    from robot.bullet.resemblance import resemblance_records
+    from bt.calibration.rigs.resemblance import resemblance_records
     from robot.bullet.studio import INSTANCE_DISTANCES_M, INSTANCE_YAWS
 
     recs = resemblance_records({"camera": ["camera6", "camera1", "camera5"]})

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from robot.calibration import (
+from bt.calibration.rigs.views import (
     REGION_STATES,
     CalibrationRig,
     ViewSpec,

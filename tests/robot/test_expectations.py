@@ -6,8 +6,8 @@ import pytest
 import tomllib
 
 from asppomdp.errors import ScenarioError
-from robot.expectations import parse_kb_atom, parse_seeds
-from robot.scenario import load_scenario, parse_scenario
+from robot.scenario.expect import parse_kb_atom, parse_seeds
+from robot.scenario.load import load_scenario, parse_scenario
 from tests.conftest import SCENARIOS
 
 NAMES = {"object": {"printer1"}, "class": {"printer", "imaging"}, "room": {"lab", "office"}}
@@ -82,7 +82,7 @@ def test_kb_atoms(text, fluent, shown):
 
 def test_seed_text_of_a_command_line():
     """``--seeds``: a range or a list; anything else is a ScenarioError naming the option."""
-    from robot.expectations import parse_seed_text
+    from robot.scenario.expect import parse_seed_text
 
     assert parse_seed_text("100-102") == (100, 101, 102)
     assert parse_seed_text("3,1,2") == (3, 1, 2)

@@ -8,7 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from asppomdp.grid import distance_field
-from robot.floorgen import (
+from robot.floorplan import FloorPlan
+from robot.scenario.floors import (
     MAX_ROOMS,
     MIN_ROOM_CELLS,
     MIN_SIDE,
@@ -17,7 +18,6 @@ from robot.floorgen import (
     max_rooms,
     split_sizes,
 )
-from robot.floorplan import FloorPlan
 
 
 def _plan(layout: FloorLayout) -> FloorPlan:

@@ -7,8 +7,8 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from robot.generator import build_world
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
+from robot.scenario.worlds import build_world
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +90,7 @@ def test_full_home_rooms_overflow_into_rooms_with_space(office):
     cell; no cell takes more than its share, and the same seed gives the same world."""
     from dataclasses import replace
 
-    from robot.generator import MAX_OBJECTS_PER_CELL
+    from robot.scenario.worlds import MAX_OBJECTS_PER_CELL
 
     crowded = replace(office, generate=replace(office.generate, per_class=30, p_home=1.0))
     a = build_world(crowded, np.random.default_rng(3))

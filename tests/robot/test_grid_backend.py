@@ -10,10 +10,10 @@ import pytest
 
 from bt.runner import grid_sensing
 from pomdp.sensing import load_sensing_model
-from robot.generator import build_world
 from robot.grid import GridBackend, GridScene
 from robot.occlusion import TargetView
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
+from robot.scenario.worlds import build_world
 
 
 @pytest.fixture
@@ -126,9 +126,9 @@ def test_object_room_is_the_worlds_truth_and_none_for_an_absent_object():
     """What a simulated human knows of where an object is comes from the simulator."""
     import numpy as np
 
-    from robot.generator import build_world
     from robot.grid import GridBackend
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
+    from robot.scenario.worlds import build_world
 
     sc = load_scenario("office")
     world = build_world(sc, np.random.default_rng(0), targets=["absent:printer"])

@@ -127,7 +127,7 @@ def test_the_objects_in_front_are_those_whose_boxes_hide_part_of_the_target():
     """Looking down a column of the office at the target's quadrant: an object one cell
     nearer on the line of sight hides part of it; one two columns aside, one behind it and a
     flat one in front do not; a target out of the image has none."""
-    from robot.scenario import load_scenario
+    from robot.scenario.load import load_scenario
     from robot.world import PlacedObject
 
     plan = load_scenario("office").floorplan

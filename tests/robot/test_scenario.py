@@ -9,7 +9,7 @@ import pytest
 import tomllib
 
 from asppomdp.errors import ScenarioError
-from robot.scenario import load_scenario, load_scenario_shared, parse_scenario
+from robot.scenario.load import load_scenario, load_scenario_shared, parse_scenario
 from tests.conftest import SCENARIOS
 
 BUNDLED = sorted(p.stem for p in SCENARIOS.glob("*.toml"))
@@ -223,7 +223,7 @@ def test_missing_file_is_refused():
 def test_validate_and_run_agree_on_a_name_that_is_two_things(tmp_path: Path, capsys):
     """A generated object named like a room is refused by `scenario validate` as by `run`,
     before anything runs, naming the file and the key."""
-    from bt.cli import main
+    from bt.cli.main import main
 
     text = (SCENARIOS / "office.toml").read_text(encoding="utf-8")
     bad = tmp_path / "clash.toml"

@@ -10,9 +10,7 @@ import pytest
 import tomllib
 
 from asppomdp.grid import distance_field
-from robot.generator import build_world
-from robot.scenario import load_scenario
-from robot.scenariogen import (
+from robot.scenario.generate import (
     MAX_CLASSES,
     GenerateError,
     GenerateRequest,
@@ -22,6 +20,8 @@ from robot.scenariogen import (
     parse_size,
     time_limit_units,
 )
+from robot.scenario.load import load_scenario
+from robot.scenario.worlds import build_world
 from tests.conftest import SCENARIOS
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from bt.runner import RunOptions, build_run, run_mission
-from robot.scenario import load_scenario
+from robot.scenario.load import load_scenario
 
 HERE = Path(__file__).parent
 

@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from bt.cli import main
+from bt.cli.main import main
 from tests.bt.check.worlds import FAILING, PASSING, WORLD, write_world
 from tests.conftest import REPO
 

@@ -9,7 +9,7 @@ import pytest
 import tomllib
 
 from bt.check.record import error_bound, rewrite, share_bound, time_bound
-from bt.cli import main
+from bt.cli.main import main
 from tests.bt.check.worlds import FAILING, PASSING, WORLD, write_world
 
 COMMENTED = """

@@ -1,0 +1,1 @@
+"""Calibration, one home: PyBullet rigs render (``rigs``), the sensing model is fitted (``fit``)."""

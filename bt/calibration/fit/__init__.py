@@ -1,0 +1,1 @@
+"""Fitting: the sensing model from the rigs' records and from missions' looks."""

@@ -1,0 +1,45 @@
+"""``asppomdp prior SCENARIO --target OBJ``: the ASP prior of one target (DESIGN 9)."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from bt.cli._common import add_json_flag, print_json
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("prior", help="the prior over rooms the KB gives a target")
+    p.add_argument("scenario", nargs="?", default="office", help="scenario file or bundled name")
+    p.add_argument("--target", help="target object, or absent:<class> (default: the scenario's)")
+    p.add_argument("--seed", type=int, help="RNG seed of the world (default: the scenario's)")
+    p.add_argument("--kb", metavar="FILE", help="SQLite KB journal to read (and extend)")
+    add_json_flag(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from bt.knowledge import world_prior
+    from robot.scenario.load import load_scenario
+    from robot.scenario.worlds import build_world
+
+    scenario = load_scenario(args.scenario)
+    seed = scenario.seed if args.seed is None else args.seed
+    targets = [args.target] if args.target else None
+    world = build_world(scenario, np.random.default_rng(seed), targets=targets)
+    facts, prior = world_prior(scenario, world, args.kb)
+    t = world.target
+    doc = {"target": t.name, "step": facts.step, **prior.as_json()}
+    if args.json:
+        print_json(doc)
+        return 0
+    print(f"prior for {t.name} ({t.cls}) at KB step {facts.step}:")
+    print(f"  {'room':<12} {'alpha':>8} {'dirichlet':>10} {'p(E_k|B)':>9}")
+    for k, room in enumerate(prior.rooms):
+        print(
+            f"  {room:<12} {prior.alpha[k]:8.3f} {prior.dirichlet[k]:10.3f} "
+            f"{prior.p_exists_room[k]:9.3f}"
+        )
+    print(f"  p(absent) = {prior.p_absent:.3f}")
+    return 0

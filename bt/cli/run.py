@@ -1,0 +1,141 @@
+"""``asppomdp run``: one mission on the grid or PyBullet backend (DESIGN 9)."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import sys
+import time
+from pathlib import Path
+from typing import get_args
+
+from asppomdp.names import ExistenceName, MergeName, PolicyName
+from bt.cli._common import add_json_flag, print_json
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("run", help="run one mission (default: the office on PyBullet)")
+    p.add_argument("scenario", nargs="?", default="office", help="scenario file or bundled name")
+    p.add_argument("--sim", choices=("bullet", "grid"), default="bullet")
+    p.add_argument("--seed", type=int, help="RNG seed (default: the scenario's)")
+    p.add_argument("--target", help="target object, or absent:<class> (default: the scenario's)")
+    p.add_argument("--policy", choices=get_args(PolicyName))
+    p.add_argument("--merge", choices=get_args(MergeName))
+    p.add_argument("--existence", choices=get_args(ExistenceName))
+    p.add_argument(
+        "--knowledge", type=float, metavar="FRACTION", help="override knowledge.fraction"
+    )
+    p.add_argument("--time-limit", type=float, metavar="UNITS", help="override the time limit")
+    p.add_argument("--trace", metavar="FILE", help="also write the trace here")
+    p.add_argument("--kb", metavar="FILE", help="SQLite KB journal to start from and append to")
+    p.add_argument("--out", metavar="DIR", help="artifact folder (default runs/<timestamp>/)")
+    p.add_argument("--no-artifacts", action="store_true", help="write no artifact folder")
+    p.add_argument("--gui", action="store_true", help="open the PyBullet window (needs a display)")
+    add_json_flag(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from asppomdp.errors import AspPomdpError
+    from bt.runner import RunOptions, build_run, run_to_folder
+    from robot.scenario.load import load_scenario
+
+    if args.knowledge is not None and not 0.0 <= args.knowledge <= 1.0:
+        raise AspPomdpError(f"--knowledge: {args.knowledge} is not in [0, 1]")
+    scenario = load_scenario(args.scenario)
+    opts = RunOptions(
+        sim=args.sim,
+        seed=args.seed,
+        target=args.target,
+        policy=args.policy,
+        merge=args.merge,
+        existence=args.existence,
+        knowledge_fraction=args.knowledge,
+        kb_path=args.kb,
+        gui=args.gui,
+        time_limit_units=args.time_limit,
+    )
+    mission_run = build_run(scenario, opts)
+    out_dir = None
+    if not args.no_artifacts:
+        if args.out:
+            out_dir = Path(args.out)
+            out_dir.mkdir(parents=True, exist_ok=True)
+        else:
+            out_dir = fresh_run_dir(
+                Path("runs"), f"{time.strftime('%Y%m%d-%H%M%S')}-{scenario.name}"
+            )
+    progress = None if args.json else _progress_printer()
+    try:
+        doc = run_to_folder(
+            mission_run,
+            out_dir,
+            trace_copy=Path(args.trace) if args.trace else None,
+            progress=progress,
+        )
+    finally:
+        if progress is not None:
+            sys.stderr.write("\n")
+    if args.json:
+        print_json(doc)
+    else:
+        _print_summary(doc)
+    return 0
+
+
+def _progress_printer():
+    last = [0.0]
+
+    def show(mission, ticks: int) -> None:
+        now = time.monotonic()
+        if now - last[0] < 0.5 and mission.outcome is None:
+            return
+        last[0] = now
+        belief = mission.search.belief
+        sys.stderr.write(
+            f"\rtick {ticks:5d}  actions {mission.steps:3d}  time {mission.time_units:6.1f}  "
+            f"belief max {float(belief.max()) if belief.size else 0:.2f}  "
+            f"p(absent) {mission.p_absent:.2f}"
+        )
+        sys.stderr.flush()
+
+    return show
+
+
+def _print_summary(doc: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{doc['scenario']} ({doc['sim']}, seed {doc['seed']})", show_header=False)
+    for key in (
+        "target",
+        "outcome",
+        "claimed_cell",
+        "true_cell",
+        "error_cells",
+        "success",
+        "time_units",
+        "path_length_m",
+        "human_queries",
+        "kb_revisions",
+        "ticks",
+        "wall_s",
+    ):
+        table.add_row(key, str(doc[key]))
+    console = Console()
+    console.print(table)
+    for name, path in doc.get("artifacts", {}).items():
+        console.print(f"{name}: {path}")
+
+
+def fresh_run_dir(parent: Path, name: str) -> Path:
+    """A new folder ``parent/name`` made by this run alone: when another run made it first
+    (two runs started in the same second), ``name-2``, ``name-3``, ..."""
+    parent.mkdir(parents=True, exist_ok=True)
+    path, k = parent / name, 1
+    while True:
+        with contextlib.suppress(FileExistsError):
+            path.mkdir()
+            return path
+        k += 1
+        path = parent / f"{name}-{k}"

@@ -1,0 +1,1 @@
+"""Run recording and viewing: the trace, the viewer's recording and page, plots."""
