@@ -8,7 +8,6 @@ cost 1 for straight and sqrt(2) for diagonal steps, in cells.
 from __future__ import annotations
 
 import heapq
-import itertools
 import math
 from collections.abc import Iterator
 
@@ -136,8 +135,3 @@ def astar(passable: npt.NDArray[np.bool_], start: Cell, goal: Cell) -> list[Cell
                 came[nxt] = cell
                 heapq.heappush(heap, (nd + h(nxt), nd, nxt))
     return None
-
-
-def path_length(path: list[Cell]) -> float:
-    """Length of a cell path in cells (diagonal steps count sqrt(2))."""
-    return float(sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in itertools.pairwise(path)))

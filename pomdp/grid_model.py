@@ -124,13 +124,6 @@ class SearchGrid:
         return cells
 
     @cached_property
-    def state_flat(self) -> IntArray:
-        """Flat (row-major) grid index of each state."""
-        flat = np.flatnonzero(self.state_mask).astype(np.int64)
-        flat.setflags(write=False)
-        return flat
-
-    @cached_property
     def state_of_cell(self) -> IntArray:
         """HxW: the state index of each cell, ``-1`` for cells that are not states."""
         out = np.full(self.shape, -1, dtype=np.int64)

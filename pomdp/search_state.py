@@ -27,14 +27,11 @@ import numpy as np
 import numpy.typing as npt
 
 from asppomdp.grid import Cell
-from asppomdp.names import ExistenceName
 from pomdp.existence import ExistenceTracker
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.merging import Merger, make_merger
 from pomdp.sensing import SensingModel
 from pomdp.vs_pomdp import TimeModel, VSObservation, VSPomdp
-
-ExistenceMode = ExistenceName
 
 
 class SearchState:

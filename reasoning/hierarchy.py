@@ -90,10 +90,3 @@ class ClassHierarchy:
                 return path
             path.append(node)
         return None
-
-    def siblings_of(self, cls_name: str) -> tuple[str, ...]:
-        """Classes sharing ``cls_name``'s parent (``cls_name`` excluded)."""
-        p = self.parent.get(cls_name)
-        if p is None:
-            return ()
-        return tuple(s for s in self.children[p] if s != cls_name)

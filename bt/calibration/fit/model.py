@@ -65,7 +65,7 @@ from asppomdp.sensing_schema import (
     VisibilityDoc,
     VSDoc,
 )
-from pomdp.sensing import CameraModel, RateTable, Resemblance, bin_at, bins_at, sp_sensing_from
+from pomdp.sensing import RateTable, Resemblance, bin_at, bins_at, sp_sensing_from
 from pomdp.sp_pomdp import SceneContext, SceneProcessor, SPConfig
 
 DISTANCE_EDGES_M = (0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
@@ -767,18 +767,6 @@ def heldout_check(
         "false_positive_predicted": vs.false_positive,
         "pipeline": _pipeline_summary(outcomes),
         "operators": ops_check,
-    }
-
-
-def camera_fields(camera: CameraModel) -> dict[str, Any]:
-    return {
-        "horizontal_fov_deg": camera.horizontal_fov_deg,
-        "range_m": camera.range_m,
-        "width_px": camera.width_px,
-        "height_px": camera.height_px,
-        "height_m": camera.height_m,
-        "pitch_deg": camera.pitch_deg,
-        "object_height_m": camera.object_height_m,
     }
 
 
