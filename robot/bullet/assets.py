@@ -1,8 +1,8 @@
 """Where the robot URDF and the object models are found at run time.
 
-Search order for the ``urdf`` folder: ``$ASPPOMDP_URDF_DIR``; the repository's top-level
-``urdf/`` (source checkouts and editable installs); ``<sys.prefix>/share/asppomdp/urdf`` (an
-installed wheel that ships the folder as data files). Object models missing from that folder
+Search order for the ``urdf`` folder: ``$ASPPOMDP_URDF_DIR``; the installed package data
+(:func:`robot.bullet.paths.packaged_urdf_dir`: the repository's ``urdf/`` in a source checkout
+or an editable install). Object models missing from that folder
 (for classes outside the ten office classes, say) are written on first use into a per-user
 cache, ``$XDG_CACHE_HOME/asppomdp/models`` (or ``~/.cache/...``), by :mod:`robot.bullet.models`.
 """
@@ -10,12 +10,11 @@ cache, ``$XDG_CACHE_HOME/asppomdp/models`` (or ``~/.cache/...``), by :mod:`robot
 from __future__ import annotations
 
 import os
-import sys
 from functools import cache
 from pathlib import Path
 
 from asppomdp.errors import AspPomdpError
-from robot.bullet.paths import repo_urdf_dir
+from robot.bullet.paths import packaged_urdf_dir
 from robot.world import model_variant
 
 ROBOT_URDF = "robot.urdf"
@@ -27,7 +26,7 @@ def urdf_dir() -> Path:
     candidates = []
     if env := os.environ.get("ASPPOMDP_URDF_DIR"):
         candidates.append(Path(env))
-    candidates += [repo_urdf_dir(), Path(sys.prefix) / "share" / "asppomdp" / "urdf"]
+    candidates.append(packaged_urdf_dir())
     for c in candidates:
         if (c / ROBOT_URDF).is_file():
             return c

@@ -41,7 +41,7 @@ import numpy as np
 import trimesh
 
 from asppomdp.files import write_atomic
-from robot.bullet.paths import repo_urdf_dir
+from robot.bullet.paths import packaged_urdf_dir
 from robot.world import MODEL_VARIANTS
 
 MAX_FOOTPRINT_M = 0.22
@@ -373,7 +373,7 @@ def write_models(out_dir: Path, classes: list[str] | None = None) -> list[Path]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description="write the office-object URDF and OBJ models")
-    ap.add_argument("--out", type=Path, default=repo_urdf_dir() / "objects")
+    ap.add_argument("--out", type=Path, default=packaged_urdf_dir() / "objects")
     args = ap.parse_args()
     paths = write_models(args.out)
     print(f"wrote {len(paths)} models to {args.out}")

@@ -1,12 +1,15 @@
-"""Where the repository keeps the robot's and the objects' models (a source checkout's
-``urdf/``). Both :mod:`robot.bullet.assets` (the run-time search) and :mod:`robot.bullet.models`
-(which writes the models there) use it, so neither imports the other for it."""
+"""Where the robot's and the objects' models are installed: the package data of
+``asppomdp.urdf`` (the repository's ``urdf/`` folder, which pyproject.toml maps to that package).
+Both :mod:`robot.bullet.assets` (the run-time search) and :mod:`robot.bullet.models` (which
+writes the models there) use it, so neither imports the other for it."""
 
 from __future__ import annotations
 
+import importlib.resources
 from pathlib import Path
 
 
-def repo_urdf_dir() -> Path:
-    """The ``urdf/`` folder next to the ``robot`` package (a source checkout)."""
-    return Path(__file__).resolve().parents[2] / "urdf"
+def packaged_urdf_dir() -> Path:
+    """The installed ``asppomdp.urdf`` package's folder (in a source checkout or an editable
+    install, the repository's ``urdf/``)."""
+    return Path(str(importlib.resources.files("asppomdp.urdf")))
