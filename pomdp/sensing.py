@@ -417,17 +417,21 @@ def load_sensing_model(path_or_name: str = DEFAULT_NAME) -> SensingModel:
 
     Raises :class:`~asppomdp.errors.CalibrationError` naming the file and the key at fault.
     """
+    label, text = sensing_model_text(path_or_name)
+    return _model_of_text(text, label)
+
+
+def sensing_model_text(path_or_name: str = DEFAULT_NAME) -> tuple[str, str]:
+    """The file a sensing model is read from (as it is named in messages) and its text."""
     if path_or_name == DEFAULT_NAME:
         ref = resources.files("pomdp").joinpath("data", _PACKAGED)
-        label = f"pomdp/data/{_PACKAGED}"
-        text = ref.read_text(encoding="utf-8")
-    else:
-        label = str(path_or_name)
-        try:
-            text = Path(path_or_name).read_text(encoding="utf-8")
-        except OSError as exc:
-            raise CalibrationError(f"{label}: cannot read sensing model: {exc.strerror}") from exc
-    return _model_of_text(text, label)
+        return f"pomdp/data/{_PACKAGED}", ref.read_text(encoding="utf-8")
+    try:
+        return str(path_or_name), Path(path_or_name).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CalibrationError(
+            f"{path_or_name}: cannot read sensing model: {exc.strerror}"
+        ) from exc
 
 
 @lru_cache(maxsize=8)

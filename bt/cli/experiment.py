@@ -146,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
     by_name: dict[str, list[dict]] = {name: [] for name in names}
     for row in rows:
         by_name[row["experiment"]].append(row)
-    meta = _meta(args)
+    meta = _meta(args, plan)
     if done:
         meta["resumed_trials"] = len(done)  # the wall time is this invocation's
     if args.name != "all":
@@ -156,7 +156,7 @@ def run(args: argparse.Namespace) -> int:
         if args.json:
             print_json(summary)
         else:
-            _print(summary)
+            _print(summary, out)
         return 0
     summaries = [
         _write(exp, by_name[exp.name], out / exp.name, trials, args.scenario, meta, None)
@@ -168,14 +168,23 @@ def run(args: argparse.Namespace) -> int:
         print_json(index)
     else:
         for summary in summaries:
-            _print(summary)
-        print(f"all: {len(all_specs)} trials in {wall:.0f} s; index: {index['files']['md']}")
+            _print(summary, out / summary["experiment"])
+        print(f"all: {len(all_specs)} trials in {wall:.0f} s; index: {out / index['files']['md']}")
     return 0
 
 
-def _meta(args: argparse.Namespace) -> dict:
-    """What every summary of a run records of how it ran."""
-    return {"seed0": args.seed, "executor": args.executor, "jobs": args.jobs}
+def _meta(args: argparse.Namespace, plan: list) -> dict:
+    """What every summary of a run records of how it ran, and what made it (the version, the
+    source commit, the sensing models)."""
+    from bt.experiments.provenance import provenance
+
+    scenarios = [args.scenario or exp.scenario for exp, _, _ in plan]
+    return {
+        "seed0": args.seed,
+        "executor": args.executor,
+        "jobs": args.jobs,
+        "provenance": provenance(scenarios),
+    }
 
 
 def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) -> int:
@@ -188,7 +197,7 @@ def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) ->
     whole run, at ``k`` trials a point."""
     from bt.experiments.checkpoint import spec_key
 
-    meta = {**_meta(args), "partial_run": True}
+    meta = {**_meta(args, plan), "partial_run": True}
     entries = []
     for exp, trials, specs in plan:
         keys = [spec_key(s) for s in specs]
@@ -197,7 +206,8 @@ def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) ->
         folder = out / exp.name if args.name == "all" else out
         if have == len(keys):
             rows = [done[k] for k in keys]
-            entry["files"] = _write(exp, rows, folder, trials, args.scenario, meta, None)["files"]
+            written = _write(exp, rows, folder, trials, args.scenario, meta, None)
+            entry["files"] = _under(written["files"], folder, out)
         elif have:
             first, seeds = _whole_seeds(specs, keys, done)
             entry["seeds_done"] = seeds
@@ -206,19 +216,24 @@ def _report_done(plan: list, done: dict, out: Path, args: argparse.Namespace) ->
                 part = {**meta, "of_trials_per_point": trials}
                 written = _write(exp, rows, folder / f"partial-{seeds}", seeds, args.scenario,
                                  part, None)  # fmt: skip
-                entry["partial_files"] = written["files"]
+                entry["partial_files"] = _under(written["files"], folder / f"partial-{seeds}", out)
         entries.append(entry)
     if args.json:
         print_json({"experiments": entries, "out": str(out)})
     else:
         for e in entries:
-            state = f"written to {Path(e['files']['summary']).parent}" if "files" in e else (
+            state = f"written to {out / e['files']['summary']}" if "files" in e else (
                 f"{e['trials'] - e['done']} trials to go")  # fmt: skip
             if "partial_files" in e:
-                where = Path(e["partial_files"]["summary"]).parent
+                where = out / e["partial_files"]["summary"]
                 state += f"; its first {e['seeds_done']} trials a point written to {where}"
             print(f"{e['experiment']}: {e['done']}/{e['trials']} trials done, {state}")
     return 0
+
+
+def _under(files: dict[str, str], folder: Path, out: Path) -> dict[str, str]:
+    """``files`` (relative to ``folder``) relative to ``out``."""
+    return {k: (folder / v).relative_to(out).as_posix() for k, v in files.items()}
 
 
 def _whole_seeds(specs: list, keys: list[str], done: dict) -> tuple[int, int]:
@@ -255,10 +270,11 @@ def _write(
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "trials.csv", rows)
     png = plot(exp, rows, summary, out / f"{exp.name}.png")
+    # relative to the summary's folder: a record names no path of the machine that made it
     summary["files"] = {
-        "csv": str(out / "trials.csv"),
-        "summary": str(out / "summary.json"),
-        "plot": str(png),
+        "csv": "trials.csv",
+        "summary": "summary.json",
+        "plot": png.relative_to(out).as_posix(),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
@@ -280,7 +296,7 @@ def _index(summaries: list[dict], wall: float, meta: dict, out: Path) -> dict:
             "paper": s["paper"],
             "trials_per_point": s["trials_per_point"],
             "points": s["points"],
-            "files": s["files"],
+            "files": {k: f"{s['experiment']}/{v}" for k, v in s["files"].items()},
         }
         entry.update({k: s[k] for k in _HEADLINES if k in s})
         entries.append(entry)
@@ -292,16 +308,15 @@ def _index(summaries: list[dict], wall: float, meta: dict, out: Path) -> dict:
         for k in _HEADLINES:
             if k in e:
                 lines.append(f"\n{k}: `{json.dumps(e[k])}`")
-        plot = Path(e["files"]["plot"]).relative_to(out)
-        lines += ["", f"![{e['experiment']}]({plot.as_posix()})", ""]
+        lines += ["", f"![{e['experiment']}]({e['files']['plot']})", ""]
     out.mkdir(parents=True, exist_ok=True)
-    doc["files"] = {"json": str(out / "index.json"), "md": str(out / "index.md")}
+    doc["files"] = {"json": "index.json", "md": "index.md"}
     (out / "index.json").write_text(json.dumps(doc, indent=2) + "\n")
     (out / "index.md").write_text("\n".join(lines) + "\n")
     return doc
 
 
-def _print(summary: dict) -> None:
+def _print(summary: dict, folder: Path) -> None:
     from rich.console import Console
     from rich.table import Table
 
@@ -322,4 +337,4 @@ def _print(summary: dict) -> None:
         if key in summary:
             console.print(f"{key}: {summary[key]}")
     for name, path in summary["files"].items():
-        console.print(f"{name}: {path}")
+        console.print(f"{name}: {folder / path}")

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
+from pathlib import Path
 
 import pytest
 
+import asppomdp
 from bt.cli.main import main
 from bt.experiments import EXPERIMENTS
 from bt.experiments.report import markdown_table, wilson, write_csv
@@ -175,6 +178,20 @@ def test_experiment_writes_csv_json_and_png(name, tmp_path, capsys):
     assert all(line.count("|") == table[0].count("|") for line in table)
     if name == "h1-combined":
         assert table[2].startswith("| 0% | ")
+    # the record names its files relative to its folder, and what made it
+    assert all((out / f).is_file() for f in summary["files"].values())
+    assert not any(Path(f).is_absolute() for f in summary["files"].values())
+    made = summary["provenance"]
+    assert made["version"] == asppomdp.__version__
+    assert made["commit"] is None or len(made["commit"]) == 40
+    model = made["sensing_models"]["apartment"]
+    assert model["file"] == "pomdp/data/sensing_default.json"
+    assert (
+        model["sha256"]
+        == hashlib.sha256(
+            (REPO / "pomdp" / "data" / "sensing_default.json").read_bytes()
+        ).hexdigest()
+    )
 
 
 @pytest.mark.slow
@@ -331,6 +348,7 @@ def test_experiment_all_runs_the_six_with_an_index(tmp_path, capsys):
         assert summary["experiment"] == e["experiment"]
         assert (folder / f"{e['experiment']}.png").read_bytes()[:4] == b"\x89PNG"
         assert f"({e['experiment']}/{e['experiment']}.png)" in md
+        assert all((out / f).is_file() for f in e["files"].values())
         assert markdown_table(summary) in md  # the tables docs/EXPERIMENTS.md gives
         assert all(p["trials"] >= 1 for p in e["points"].values())
     robot = next(e for e in index["experiments"] if e["experiment"] == "robot-baselines")
