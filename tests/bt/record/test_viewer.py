@@ -18,7 +18,7 @@ from bt.record.browser import load_page
 from bt.record.recorder import dequantize_belief, quantize_belief
 from bt.record.trace import load_trace, replay
 from robot.scenario.load import load_scenario
-from tests.bt.pages import body_attrs, element, needs_chromium, text
+from tests.bt.record.pages import body_attrs, element, needs_chromium, text
 from tests.conftest import REPO
 
 

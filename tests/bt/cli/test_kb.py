@@ -12,7 +12,7 @@ import pytest
 
 from bt.cli.main import main
 
-RULES = Path(__file__).parents[1] / "reasoning" / "data" / "climbstairs.lp"
+RULES = Path(__file__).parents[2] / "reasoning" / "data" / "climbstairs.lp"
 
 SCENARIO = """
 [scenario]
