@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
 from asppomdp.errors import KBError
 from bt.cli._common import add_json_flag, print_json
 
@@ -35,6 +33,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bt.knowledge import build_kb
+    from bt.streams import RandomStreams
     from reasoning.facts import parse_atom
     from robot.scenario.load import load_scenario
     from robot.scenario.worlds import build_world
@@ -44,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
         raise KBError(f"--step {args.step}: steps count from 1")
     scenario = load_scenario(args.scenario)
     seed = scenario.seed if args.seed is None else args.seed
-    world = build_world(scenario, np.random.default_rng(seed))
+    world = build_world(scenario, RandomStreams.from_seed(seed).world)
     kb = build_kb(scenario, world, args.kb)
     try:
         conflicts = kb.tell(*told, source="user") if told else []

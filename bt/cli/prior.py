@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
 from bt.cli._common import add_json_flag, print_json
 
 
@@ -21,13 +19,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bt.knowledge import world_prior
+    from bt.streams import RandomStreams
     from robot.scenario.load import load_scenario
     from robot.scenario.worlds import build_world
 
     scenario = load_scenario(args.scenario)
     seed = scenario.seed if args.seed is None else args.seed
     targets = [args.target] if args.target else None
-    world = build_world(scenario, np.random.default_rng(seed), targets=targets)
+    world = build_world(scenario, RandomStreams.from_seed(seed).world, targets=targets)
     facts, prior = world_prior(scenario, world, args.kb)
     t = world.target
     doc = {"target": t.name, "step": facts.step, **prior.as_json()}

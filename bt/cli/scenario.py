@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
 from bt.cli._common import add_json_flag, print_json
 from bt.cli.scenario_generate import add_generate_parser
 
@@ -23,12 +21,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run_validate(args: argparse.Namespace) -> int:
+    from bt.streams import RandomStreams
     from robot.scenario.load import load_scenario
     from robot.scenario.worlds import build_world
 
     scenario = load_scenario(args.file)
     # drawing the world also checks what only a draw can show (a room too full for its objects)
-    world = build_world(scenario, np.random.default_rng(scenario.seed))
+    world = build_world(scenario, RandomStreams.from_seed(scenario.seed).world)
     rows, cols = scenario.floorplan.shape
     rooms = list(scenario.floorplan.rooms)
     targets = [t.name for t in world.targets]
