@@ -8,8 +8,9 @@ The probabilistic half of the architecture, as a library that imports neither ``
 - :mod:`pomdp.visibility`: viewpoints, viewed sets Λ(a) by ray casting, the VS action set.
 - :mod:`pomdp.vs_pomdp`: Bayes update, entropy, information gain, the time-cost model.
 - :mod:`pomdp.policies`: ``info-gain``, ``lookahead``, ``heuristic``, ``random``.
-- :mod:`pomdp.pbvi`: a point-based solver (PBVI) on generic tensors, checked on Tiger.
-- :mod:`pomdp.sp_pomdp`: the scene-processing POMDP over image regions and operators.
+- :mod:`pomdp.sp_pomdp`: the scene-processing POMDP over image regions and operators, its
+  actions chosen online by a two-step lookahead (the offline PBVI baseline is
+  ``benchmarks/pbvi.py``).
 - :mod:`pomdp.existence`: p(¬E) from positive and negative observations; termination.
 - :mod:`pomdp.merging`: Bayesian merging of ASP priors and baselines.
 - :mod:`pomdp.human`: when and what to ask a human; a simulated human.

@@ -10,25 +10,33 @@ Paper section 3.2 (the SP level of the hierarchy). One scene is one camera image
   (``n_ops·R + R``). Rewards are in time units: declaring the right region earns ``reward_found``,
   a right ``not-here`` ``reward_not_here``; a wrong declaration costs ``false_alarm`` and a wrong
   ``not-here`` ``miss`` (both negative: they waste search time at the VS level).
-- observations: operator output positive / negative, ``p(pos | r) = tpr`` when the target is in
-  the region processed and ``fpr`` otherwise; terminal actions observe nothing.
+- observations: operator output positive / negative; terminal actions observe nothing.
 
-The policy is solved offline with :func:`pomdp.pbvi.solve_pbvi` and cached per model (the
-configuration is frozen and hashable). :func:`vs_to_sp_belief` projects the VS cell belief into
-regions; :func:`sp_to_vs_observation` turns the terminal decision into the VS observation.
+Two models share these spaces. The summary model (:func:`sp_tensors`, tensors ``T, Z, R``) has
+``p(pos | r) = tpr`` when the target is in the region processed and ``fpr`` otherwise, and
+counts an operator run again on a region as fresh evidence. The exact model, the one that acts,
+is :class:`SceneProcessor`'s: each region's non-target state (distractor, other objects,
+nothing) is part of the belief, an operator's rate depends on the region's state, distance and
+bearing (:meth:`pomdp.sensing.OperatorModel.p_positive`), and each (operator, region) pair
+answers once per image. The scene's actions are chosen online, at each decision, by a two-step
+expectimax on that exact belief which also values what an operator teaches the VS level
+(:meth:`SceneProcessor.action_values`, its loops compiled in :mod:`pomdp.sp_kernels`); no
+policy is solved offline. The paper's offline PBVI policy of the summary model is a benchmark
+baseline (``benchmarks/pbvi.py``, compared with the lookahead by ``benchmarks/sp_policy.py``).
+
+:func:`vs_to_sp_belief` projects the VS cell belief into regions; :func:`sp_to_vs_observation`
+turns the terminal decision into the VS observation.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from functools import lru_cache
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
 
 from pomdp.grid_model import FloatArray
-from pomdp.pbvi import AlphaPolicy, solve_pbvi
 from pomdp.sensing import REGION_STATES, OperatorModel, SPSensing
 from pomdp.sp_kernels import bisect_increments, lookahead_values
 from pomdp.vs_pomdp import VSObservation
@@ -44,11 +52,10 @@ class SPConfig:
     reward_not_here: float = 2.0
     false_alarm: float = -5.0
     miss: float = -5.0
-    discount: float = 0.95
+    discount: float = 0.95  # the summary model's; the online lookahead does not discount
     max_operator_steps: int = 12  # a scene is abandoned to its best terminal action after this
     # time units an operator's information is worth per nat (the VS level's exchange rate)
     info_value: float = 7.0
-    n_points_seed: int = 0
 
     @classmethod
     def from_sensing(cls, sp: SPSensing, **kwargs: float | int) -> SPConfig:
@@ -104,39 +111,6 @@ def sp_tensors(cfg: SPConfig) -> tuple[FloatArray, FloatArray, FloatArray]:
     R[-1, :done] = cfg.miss
     R[-1, n_r] = cfg.reward_not_here
     return T, Z, R
-
-
-def _seed_beliefs(n_r: int, rng: np.random.Generator) -> FloatArray:
-    """Points typical of scenes: corners, uniform, 'mostly not here', and random draws."""
-    n_s = n_r + 2
-    rows = [np.eye(n_s)[i] for i in range(n_r + 1)]
-    for q in (0.0, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99):
-        b = np.zeros(n_s)
-        b[:n_r] = (1.0 - q) / n_r
-        b[n_r] = q
-        rows.append(b)
-    rand = np.zeros((60, n_s))
-    rand[:, : n_r + 1] = rng.dirichlet(np.ones(n_r + 1), size=60)
-    return np.vstack([np.array(rows), rand])
-
-
-def solve_sp(cfg: SPConfig) -> AlphaPolicy:
-    """The SP policy of ``cfg``, solved once per model and cached (the step cap is no part
-    of the model: it only acts when the policy runs)."""
-    return _solve_cached(replace(cfg, max_operator_steps=0))
-
-
-@lru_cache(maxsize=16)
-def _solve_cached(cfg: SPConfig) -> AlphaPolicy:
-    T, Z, R = sp_tensors(cfg)
-    rng = np.random.default_rng(cfg.n_points_seed)
-    # Terminal actions lead to 'done' (value 0), so their rewards are exact alpha vectors: a
-    # tight start that spares the solver the slow decay of a -R/(1-γ) bound.
-    terminal = np.arange(cfg.n_apply, T.shape[0])
-    return solve_pbvi(
-        T, Z, R, cfg.discount, rng, _seed_beliefs(cfg.n_regions, rng),
-        initial_alphas=(R[terminal], terminal), n_expansions=2, max_points=300, tol=1e-6,
-    )  # fmt: skip
 
 
 NON_TARGET_STATES = REGION_STATES[1:]  # distractor, other, empty
@@ -247,11 +221,10 @@ class SceneProcessor:
 
     Each (operator, region) pair runs at most once (one image gives one answer): the controller
     never picks a pair again and :meth:`update` ignores a repeat. The controller is a two-step
-    expectimax on this exact model (:meth:`action_values`). The PBVI policy of the summary
-    model (:func:`sp_tensors`, :func:`solve_sp`) is not what acts: that model lets an operator
-    run again on one region as fresh evidence, so its values overrate every belief and made the
-    controller spend its steps on the cheapest operator everywhere; it stays the offline model
-    of the paper's SP level and is solved by the same (Tiger-checked) PBVI.
+    expectimax on this exact model (:meth:`action_values`), computed online at each decision.
+    The summary model (:func:`sp_tensors`) is not what acts: it lets an operator run again on
+    one region as fresh evidence, so a policy solved on it overrates every belief; its offline
+    PBVI policy is the baseline of ``benchmarks/sp_policy.py``.
     """
 
     def __init__(

@@ -1,5 +1,5 @@
-"""The SP controller acts on a one-step lookahead over its alpha vectors, so beliefs the point
-set never covered (a scene mostly 'not here') still get sound actions."""
+"""The SP controller's online two-step lookahead on the exact scene belief: terminal actions are
+worth their rewards, a region found empty is not examined again, a target in view is declared."""
 
 from __future__ import annotations
 

@@ -8,7 +8,6 @@ import pytest
 from pomdp.sp_pomdp import (
     SceneProcessor,
     SPConfig,
-    solve_sp,
     sp_tensors,
     sp_to_vs_observation,
     vs_to_sp_belief,
@@ -37,11 +36,6 @@ def test_tensors_are_stochastic_and_sized():
     np.testing.assert_allclose(T.sum(axis=2), 1.0)
     np.testing.assert_allclose(Z.sum(axis=2), 1.0)
     assert R[CFG.n_apply + 4, 4] == CFG.reward_found and R[-1, 9] == CFG.reward_not_here
-
-
-def test_policy_is_cached_per_model():
-    """Solving the same configuration twice returns the cached policy object."""
-    assert solve_sp(CFG) is solve_sp(CFG)
 
 
 def test_scene_processor_beats_the_prior():

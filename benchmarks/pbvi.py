@@ -1,5 +1,12 @@
 """Point-based value iteration (Pineau, Gordon and Thrun 2003) on generic POMDP tensors, numpy.
 
+The offline baseline of the SP level, kept out of the package: no mission runs it. The robot's
+SP controller is an online two-step lookahead on the exact scene model
+(:meth:`pomdp.sp_pomdp.SceneProcessor.action_values`); :func:`solve_sp` solves the paper's
+summary SP-POMDP (:func:`pomdp.sp_pomdp.sp_tensors`) offline, and ``benchmarks/sp_policy.py``
+compares the two. A library module of ``benchmarks/``, not a script: import it from a script in
+this folder (``from pbvi import solve_sp``).
+
 A POMDP is given as tensors (DESIGN 6 asks for PBVI or Perseus; this is PBVI):
 
 - ``T[a, s, s']``: transition probabilities;
@@ -18,12 +25,14 @@ are added.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
 
 from pomdp.grid_model import FloatArray, IntArray
+from pomdp.sp_pomdp import SPConfig, sp_tensors
 
 
 @dataclass(frozen=True)
@@ -218,3 +227,37 @@ def tiger_model(
         [[-listen_cost, -listen_cost], [-penalty, reward], [reward, -penalty]], dtype=np.float64
     )
     return T, Z, R
+
+
+def _seed_beliefs(n_r: int, rng: np.random.Generator) -> FloatArray:
+    """Points typical of scenes: corners, uniform, 'mostly not here', and random draws."""
+    n_s = n_r + 2
+    rows = [np.eye(n_s)[i] for i in range(n_r + 1)]
+    for q in (0.0, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99):
+        b = np.zeros(n_s)
+        b[:n_r] = (1.0 - q) / n_r
+        b[n_r] = q
+        rows.append(b)
+    rand = np.zeros((60, n_s))
+    rand[:, : n_r + 1] = rng.dirichlet(np.ones(n_r + 1), size=60)
+    return np.vstack([np.array(rows), rand])
+
+
+def solve_sp(cfg: SPConfig, seed: int = 0) -> AlphaPolicy:
+    """The PBVI policy of ``cfg``'s summary SP-POMDP, solved once per model and ``seed`` (of the
+    belief points) and cached (the step cap is no part of the model: it only acts when the
+    policy runs)."""
+    return _solve_cached(replace(cfg, max_operator_steps=0), seed)
+
+
+@lru_cache(maxsize=16)
+def _solve_cached(cfg: SPConfig, seed: int) -> AlphaPolicy:
+    T, Z, R = sp_tensors(cfg)
+    rng = np.random.default_rng(seed)
+    # Terminal actions lead to 'done' (value 0), so their rewards are exact alpha vectors: a
+    # tight start that spares the solver the slow decay of a -R/(1-γ) bound.
+    terminal = np.arange(cfg.n_apply, T.shape[0])
+    return solve_pbvi(
+        T, Z, R, cfg.discount, rng, _seed_beliefs(cfg.n_regions, rng),
+        initial_alphas=(R[terminal], terminal), n_expansions=2, max_points=300, tol=1e-6,
+    )  # fmt: skip

@@ -1,11 +1,18 @@
-"""Tests of the point-based solver on the Tiger problem and of its building blocks."""
+"""benchmarks/pbvi.py: the point-based solver on the Tiger problem, its building blocks, and
+the SP-POMDP's offline policy."""
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from pomdp.pbvi import belief_update, solve_pbvi, tiger_model
+from benchmarks.pbvi import belief_update, solve_pbvi, solve_sp, tiger_model
+from pomdp.sp_pomdp import SPConfig
+from tests.pomdp.worlds import PARAMETRIC
+
+SP = SPConfig.from_sensing(PARAMETRIC.sp)
 
 # Optimal infinite-horizon value of the standard Tiger problem (listen -1, wrong door -100,
 # right door +10, listening accuracy 0.85, discount 0.95) at the uniform belief: 19.37, as
@@ -55,3 +62,20 @@ def test_belief_update_and_bad_inputs():
         solve_pbvi(T, Z[:, :1], R, 0.95, np.random.default_rng(0))
     with pytest.raises(ValueError):
         solve_pbvi(T, Z, R, 1.0, np.random.default_rng(0))
+
+
+def test_sp_policy_is_cached_per_model():
+    """Solving the same SP configuration twice returns the cached policy object, the step cap
+    being no part of the model."""
+    assert solve_sp(SP) is solve_sp(replace(SP, max_operator_steps=3))
+
+
+def test_sp_policy_decides_when_the_belief_is_sure():
+    """At a belief sure of region 4 the SP policy declares it; sure of 'not here', it says so;
+    its value there is the terminal reward (nothing to gain by looking)."""
+    policy = solve_sp(SP)
+    n_r = SP.n_regions
+    sure = np.eye(n_r + 2)
+    assert policy.action(sure[4]) == SP.n_apply + 4
+    assert policy.action(sure[n_r]) == SP.n_apply + n_r
+    assert policy.value(sure[4]) == pytest.approx(SP.reward_found)
