@@ -29,7 +29,7 @@ def main() -> int:
     ap.add_argument("--no-bullet", action="store_true")
     args = ap.parse_args()
     office = load_scenario("office")
-    _mission(office, sim="grid", seed=0, target="*")  # warm-up: SP policy solve, imports
+    _mission(office, sim="grid", seed=0, target="*")  # warm-up: imports, compiled kernels, model caches
     walls, decisions, success = [], [], []
     for seed in range(args.grid_trials):
         doc, wall = _mission(office, sim="grid", seed=seed, target="*", human_presence_prob=0.0)
