@@ -8,7 +8,7 @@ times, in ms, medians over ``--runs`` runs (default 25):
 
 * ``ground_solve_ms``: build the KB (statics, steps 1..30, every fact) and solve it, reading
   the known locations at step 30. The KB goes from step 1 to 30 on its rolling program (the
-  state repeats from step 2, so nothing is ground: ``KnowledgeBase._jump``), and the facts at
+  state repeats from step 2, so nothing is ground: ``KnowledgeBase._jump_to``), and the facts at
   the earlier steps ground a window from step 10, the first of them, on the state the jump saw;
   ``per_step_program`` grounds steps 1..30 for it, alternated with it;
 * ``incremental_ms``: tell one fact at a new step (31) and solve again (the tell's conflict
@@ -20,10 +20,10 @@ times, in ms, medians over ``--runs`` runs (default 25):
   the last ten (flat with a window, growing without), for the default window and, as the
   baseline in the same process, for a KB that grounds the whole history (``window_none``).
 
-With a window the KB moves on to new steps with its rolling program (reasoning/kbprogram.py,
-RollingProgram), which a KB hands to the next when it closes, as a mission's does: every KB
-here is closed after its run, so after the first the process has one to hand out, as an
-experiment's worker has. ``per_step_program`` repeats the incremental tell and the steps with
+With a window the KB goes on to new steps with its rolling program (reasoning/kbrolling.py,
+RollingProgram), which a KB returns to a pool for the next when it closes, as a mission's does:
+every KB here is closed after its run, so after the first the process has one in the pool, as
+an experiment's worker has. ``per_step_program`` repeats the incremental tell and the steps with
 ``rolling=False`` (the KB grounding each new step, as before the rolling program), the
 baseline in the same process, and ``ratio`` gives rolling over per-step.
 

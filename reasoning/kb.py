@@ -17,13 +17,15 @@ The encoding is ``reasoning/asp/kb.lp``: sorts ``room/1``, ``object/1``, ``class
   possibly absent from R at every step, so a tellable class near the root costs much.
 
 New steps without grounding. A KB with a window (no rule files, a floor within
-``reasoning.kbprogram.ROLLING_LIMIT``) tells facts at each new step to a
-:class:`~reasoning.kbprogram.RollingProgram`: one step's rules ground once, moved on by setting
-the carried atoms of the last model and the new step's told facts as externals
-(:meth:`KnowledgeBase._roll`); a closed KB hands it to the next one over the same statics.
-Conflicts, tells and reads at earlier steps, retractions and whole answer sets go to a
-per-step program on the same state (:meth:`KnowledgeBase._to_standard`), so they behave as
-they always did. ``rolling=False`` keeps a KB on the per-step program.
+``reasoning.kbrolling.ROLLING_LIMIT``) tells facts at each new step to a
+:class:`~reasoning.kbrolling.RollingProgram`: one step's rules ground once, set to each new step
+by setting the carried atoms of the last model and the new step's told facts as externals
+(:meth:`KnowledgeBase._next_step_on_rolling`); a closed KB returns it to a pool for the next one
+over the same statics. Conflicts, tells and reads at earlier steps, retractions and whole answer
+sets go to a :class:`~reasoning.kbprogram.PerStepProgram` on the same state
+(:meth:`KnowledgeBase._to_per_step`), so they behave as they always did. ``rolling=False`` keeps
+a KB on the per-step program. Both programs hold a :class:`~reasoning.kbcontrol.KBControl` (the
+clingo control and the reads of its models); neither derives from the other.
 
 Revision. A newer observation overrides inertia by rule (4). Told facts that contradict each
 other (no answer set) are a *conflict*: the unsatisfiable core of the told facts' assumptions is
@@ -59,15 +61,9 @@ from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
 from reasoning.facts import Fluent, check_atom, constant, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.journal import Journal, KBJournal, utc_now
-from reasoning.kbprogram import (
-    Carried,
-    KBProgram,
-    Names,
-    RollingProgram,
-    Statics,
-    StepAtom,
-    rolling_fits,
-)
+from reasoning.kbatoms import Carried, Names, Statics, StepAtom
+from reasoning.kbprogram import PerStepProgram
+from reasoning.kbrolling import RollingProgram, rolling_fits
 from reasoning.signature import (
     FLUENTS,
     HOLDS,
@@ -80,18 +76,18 @@ from reasoning.signature import (
     Kind,
 )
 
-#: The most steps a KB keeps ground (:meth:`KnowledgeBase._slide`): a solve and a ground step
-#: cost clasp and gringo work over the whole ground program, so without a window a tell at step
-#: 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
+#: The most steps a KB keeps ground (:meth:`KnowledgeBase._slide_window`): a solve and a ground
+#: step cost clasp and gringo work over the whole ground program, so without a window a tell at
+#: step 100 costs ~9x one at step 1 (benchmarks/kb.py). ``None``: the whole history.
 WINDOW = 16
 #: Steps a slide keeps ground: the horizon's (read and told at by the next batch) and the new
 #: one. Keeping 2 of 16 cost 3.8 ms a step at a mission's pace, keeping 8 of 16 5.3 ms
 #: (benchmarks/kb.py, steps 31-130, same process).
 KEEP = 2
-#: Steps a jump of the rolling program rolls, at most, for the carried state to repeat
-#: (KnowledgeBase._jump): inertia carries every fluent and observed atom as it was, so the
+#: Steps a jump sets the rolling program to one by one, at most, for the carried state to repeat
+#: (KnowledgeBase._jump_to): inertia carries every fluent and observed atom as it was, so the
 #: state of a step told nothing is the step before's, from the first on tests' scripts
-JUMP_ROLLS = 3
+JUMP_STEPS = 3
 
 
 #: told atom -> its ``told_*`` external, for every KB of the process (a pure function of the
@@ -99,6 +95,18 @@ JUMP_ROLLS = 3
 #: which made every solve's assumptions cost ~1 ms at 30 told facts); emptied when full
 _EXTERNALS: dict[clingo.Symbol, clingo.Symbol] = {}
 _EXTERNALS_LIMIT = 1 << 16
+
+#: The program a KB uses: both hold a clingo control (reasoning.kbcontrol.KBControl) and answer
+#: the same reads; only the per-step one grounds new steps and whole answer sets.
+Program = PerStepProgram | RollingProgram
+
+
+class _ReleasedState(NamedTuple):
+    """What a rolling program returned to the pool was set on, for a per-step program."""
+
+    step: int  # the KB's step it was set to (0: none yet)
+    carried: list[Carried]  # the carried atoms of the step before
+    names: Names  # what its reads tested
 
 
 class Report(NamedTuple):
@@ -136,16 +144,22 @@ class KnowledgeBase:
     ) -> None:
         self._statics = Statics.build(rooms, objects, hierarchy)
         paths = tuple(Path(p) for p in rule_files)
-        # the program in use: a per-step one, or a rolling one (None after close(): _parked)
-        self._prog: KBProgram | None = KBProgram(self._statics, paths) if paths else None
-        self._parked: tuple[int, list[Carried], Names] | None = None
-        # the per-step program a rolling one took over from: freeing a control of 30 steps
-        # costs ~2 ms, which close() (or the next one retired) pays, not the tell that left it
-        self._retired: KBProgram | None = None
+        self._rule_files = paths
+        # built first: a rule file that cannot be loaded fails before the journal is opened
+        per_step = PerStepProgram(self._statics, paths) if paths else None
+        # the program in use; None once a rolling one went back to the pool (close()), when
+        # _released holds the state it was set on, for a per-step program to be ground on
+        self._current: Program | None = per_step
+        self._released: _ReleasedState | None = None
+        # the per-step program a rolling one replaced: freeing a long history's control costs
+        # milliseconds, which close() (or the next one replaced) pays, not the tell that left it
+        self._replaced: PerStepProgram | None = None
         # carried states a jump saw: (first step, last step, the state each of them carries),
-        # cut back when a fact at one of them (or before) is told or withdrawn (_jump)
-        self._carried_at: list[tuple[int, int, tuple[Carried, ...]]] = []
-        self._replay_to: int | None = None  # the KB's step while it replays a late fact
+        # cut back when a fact at one of them (or before) is told or withdrawn (_jump_to)
+        self._jump_states: list[tuple[int, int, tuple[Carried, ...]]] = []
+        # the KB's step while facts told late are checked on the rolling program set back to
+        # their step (_tell_late_on_rolling), to go on to after the check
+        self._return_to: int | None = None
         if window is not None and window < 1:
             raise KBError(f"window {window!r} is not a positive number of steps")
         # user rules may look back further than one step: they get the whole history
@@ -155,7 +169,7 @@ class KnowledgeBase:
         # atom -> its reports in force, oldest first (one external per atom)
         self._active: dict[clingo.Symbol, list[ToldFact]] = {}
         self._step_of: dict[clingo.Symbol, int] = {}  # each atom of _active -> its step, in order
-        self._lost: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
+        self._unjournaled: list[tuple[list[ToldFact], str]] = []  # retracted, not yet journaled
         self._seq = 0
         self._conflicts: list[Conflict] = []
         self._revisions = 0
@@ -175,14 +189,14 @@ class KnowledgeBase:
         externals = [self._external(r.atom) for r in replay]
         tellable_names = self._split_tellable(names)
         if self._rolling and not replay and horizon <= 1:
-            rolling_program = RollingProgram.checkout(self._statics, 0, tellable_names)
+            rolling_program = RollingProgram.from_pool(self._statics, 0, tellable_names)
             if horizon == 1:
-                rolling_program.roll(())
-            self._prog = rolling_program
+                rolling_program.set_next_step(())
+            self._current = rolling_program
         else:
-            if self._prog is None:
-                self._prog = KBProgram(self._statics, paths)
-            self._prog.build(horizon, tellable_names, externals)
+            if per_step is None:
+                per_step = self._current = PerStepProgram(self._statics, paths)
+            per_step.build(horizon, tellable_names, externals)
         for r in replay:
             fact = self._add_active(r.atom, r.source, r.confidence, r.added_at)
             if self._log is not None:
@@ -284,7 +298,7 @@ class KnowledgeBase:
         try:
             conflicts = self._resolve() if new else []
         finally:
-            horizon, self._replay_to = self._replay_to, None
+            horizon, self._return_to = self._return_to, None
         if horizon is not None:  # facts told late, on the rolling program: on to the KB's step
             self.advance(horizon)
         self._journal_write(added, conflicts)
@@ -301,12 +315,13 @@ class KnowledgeBase:
         fl = self._check(sym)
         if sym not in self._active:
             return False
-        self._to_standard()
-        if fl.step < self._program.start:
-            self._whole()  # the fact's step is before the window: ground the history again
+        program = self._to_per_step()
+        if fl.step < program.start:
+            # the fact's step is before the window: ground the history again
+            program = self._ground_whole_history()
         reports = self._active.pop(sym)
-        self._history_changed(self._step_of.pop(sym))
-        self._program.set_told(self._external(sym), False)
+        self._forget_jump_states_from(self._step_of.pop(sym))
+        program.set_told(self._external(sym), False)
         self._changed()
         if self._log is not None:
             self._log.retract(reports, reason)
@@ -344,13 +359,15 @@ class KnowledgeBase:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""
         if step <= self._program.horizon:
             return  # nothing is ground: what was read still holds
-        if self._roll():  # the next step on the rolling program, and on from there
-            if step > self._program.horizon and not self._jump(step):
-                self._to_standard(up_to=step)  # a state still changing: in one go
+        rolling = self._next_step_on_rolling()
+        if rolling is not None:  # the next step on the rolling program, and on from there
+            if step > rolling.horizon and not self._jump_to(rolling, step):
+                self._to_per_step(up_to=step)  # a state still changing: in one go
             self._changed()
             return
-        self._slide(step)
-        self._program.ground_to(step)
+        program = self._to_per_step()  # a KB that uses no rolling program
+        self._slide_window(program, step)
+        program.ground_to(step)
         self._changed()
 
     def symbols(self, step: int | None = None) -> list[clingo.Symbol]:
@@ -359,9 +376,9 @@ class KnowledgeBase:
         if step is not None:
             if step > self.current_step:
                 self.advance(step)
-        self._whole()
+        program = self._ground_whole_history()
         if self._model is None:
-            model = self._program.consequences(self._assumptions(), self._cautious)
+            model = program.consequences(self._assumptions(), self._cautious)
             if model is None:  # _resolve keeps the told facts satisfiable
                 raise KBError("the KB has no answer set")
             self._model = sorted(s for s in model if s.name not in INTERNAL_PREDICATES)
@@ -388,14 +405,14 @@ class KnowledgeBase:
     def _cautious(self) -> bool:
         # The KB's own program has one answer set whenever it has one (inertia looks one step
         # back and rules (1)-(3) are stratified within a step); user rules may add choices.
-        return bool(self._program.rule_files)
+        return bool(self._rule_files)
 
     def _fluents_at(self, step: int | None, name: str, positive: bool) -> list[tuple[str, ...]]:
         at = self.current_step if step is None else step
         if at > self.current_step:
             self.advance(at)
         elif at < self._program.start:
-            self._whole()
+            self._ground_whole_history()
         kind = (name, positive)
         truth = self._step_truth.setdefault(at, {})
         if kind not in truth:
@@ -426,18 +443,20 @@ class KnowledgeBase:
         return {r for (r,) in self._fluents_at(step, "accessible", False)}
 
     def close(self) -> None:
-        """Close the journal, and hand a rolling program back for the next KB (a later use of
-        this KB grounds a per-step program again, on the same state)."""
+        """Close the journal, and return a rolling program to the pool for the next KB (a later
+        use of this KB grounds a per-step program again, on the same state)."""
         if self._log is not None:
             self._log.close()
-        self._retired = None
-        self._park()
+        self._replaced = None
+        self._release_rolling()
 
     @property
-    def _program(self) -> KBProgram:
-        program = self._prog
+    def _program(self) -> Program:
+        """The program in use; after a rolling one went back to the pool, a per-step one ground
+        on the state it left."""
+        program = self._current
         if program is None:
-            program = self._unpark()
+            program = self._per_step_on_released()
         return program
 
     # -- internals ------------------------------------------------------------------------------
@@ -485,28 +504,27 @@ class KnowledgeBase:
         steps = {fl.step for fl in fluents}
         if (
             isinstance(program, RollingProgram)
-            and program.live
+            and program.has_step
             and steps == {program.horizon}
             and all(program.has_external(self._external(fl.symbol)) for fl in fluents)
         ):
             self._changed()  # its step has the externals
             return
-        if steps == {program.horizon + 1} and self._roll():
+        if steps == {program.horizon + 1} and self._next_step_on_rolling() is not None:
             self._changed()
             return
         externals = [self._external(fl.symbol) for fl in fluents]
         horizon = max(fl.step for fl in fluents)
         first = min(fl.step for fl in fluents)
-        carried = self._carried_before(first) if first < self._program.start else None
+        carried = self._jump_state_before(first) if first < self._program.start else None
         if carried is not None:  # facts before the program's steps, on a state a jump saw
             at = self._program.horizon
             if first == horizon and self._rolling and self._nothing_told_between(first, at):
-                self._replay(first, carried, at)
+                self._tell_late_on_rolling(first, carried, at)
             else:
-                self._window_at(first, carried, horizon, fluents, externals)
+                self._window_from(first, carried, horizon, fluents, externals)
             return
-        self._to_standard()
-        program = self._program
+        program = self._to_per_step()
         late = [
             fl
             for fl, ext in zip(fluents, externals)
@@ -517,12 +535,13 @@ class KnowledgeBase:
                 n for fl in late for n in self._tellable_names(fl)
             )
             self._rebuild(
+                program,
                 max(horizon, program.horizon),
                 (program.tellable_objects | objects, program.tellable_classes | classes),
                 extra=externals,
             )
         else:
-            self._slide(horizon, keep_from=min(fl.step for fl in fluents))
+            self._slide_window(program, horizon, keep_from=min(fl.step for fl in fluents))
             program.ground_to(horizon, facts=externals)
         self._changed()
 
@@ -530,19 +549,19 @@ class KnowledgeBase:
         """Whether no fact is told at steps after ``first`` up to ``last``."""
         return all(not first < step <= last for step in self._step_of.values())
 
-    def _replay(self, step: int, carried: Sequence[Carried], horizon: int) -> None:
+    def _tell_late_on_rolling(self, step: int, carried: Sequence[Carried], horizon: int) -> None:
         """Facts of ``step``, before the KB's ``horizon`` with nothing told after it, on the
-        state of ``step - 1`` a jump saw: the rolling program stands for ``step`` on it with
+        state of ``step - 1`` a jump saw: the rolling program is set back to ``step`` on it with
         that step's facts told, and once they are checked (:meth:`_tell`) goes on to
         ``horizon`` as a jump does: the steps between are told nothing. No step is ground."""
-        program = self._rolling_at(step - 1)
-        program.stand(step, carried)
+        program = self._rolling_of_kind(step - 1)
+        program.set_step(step, carried)
         for sym in self._told_from(step):
             program.set_told(self._external(sym), None)
-        self._replay_to = horizon
+        self._return_to = horizon
         self._changed()
 
-    def _window_at(
+    def _window_from(
         self,
         start: int,
         carried: Sequence[Carried],
@@ -556,15 +575,16 @@ class KnowledgeBase:
         whole history."""
         program = self._program
         at, names = program.horizon, program.names()
-        if self._park():  # a rolling program: a per-step one in its place
-            self._parked = None
-            self._per_step(names)
+        if isinstance(program, RollingProgram):  # a per-step one in its place, on `carried`
+            self._release_rolling()
+            self._released = None
+            program = self._new_per_step(names)
         objects, classes = self._split_tellable(
             n for fl in fluents for n in self._tellable_names(fl)
         )
         tellable = (names.tellable_objects | objects, names.tellable_classes | classes)
         self._rebuild(
-            max(horizon, at), tellable, start=start, carried=carried, extra=externals
+            program, max(horizon, at), tellable, start=start, carried=carried, extra=externals
         )  # fmt: skip
 
     def _add_active(
@@ -575,7 +595,7 @@ class KnowledgeBase:
         if sym not in self._active:
             self._active[sym] = []
             self._step_of[sym] = step = check_atom(sym).step
-            self._history_changed(step)
+            self._forget_jump_states_from(step)
             self._program.set_told(self._external(sym), None)
             self._changed()
         self._active[sym].append(fact)
@@ -588,13 +608,13 @@ class KnowledgeBase:
     def _assumptions(self, only: Iterable[Hashable] | None = None) -> list[int]:
         """Literals assuming the told atoms (``only`` those, the other told ones false)."""
         literal, external = self._program.literal, self._external
-        window = self._in_window()
+        window = self._told_in_program()
         if only is None:  # every told atom
             return [literal(external(sym)) for sym in window]
         keep = set(only)
         return [literal(external(sym)) * (1 if sym in keep else -1) for sym in window]
 
-    def _in_window(self) -> list[clingo.Symbol]:
+    def _told_in_program(self) -> list[clingo.Symbol]:
         """The told atoms of the ground steps (those before a window are carried state)."""
         return self._told_from(self._program.start)
 
@@ -604,14 +624,18 @@ class KnowledgeBase:
             return list(self._active)
         return [sym for sym, step in self._step_of.items() if step >= start]
 
-    def _slide(self, horizon: int, keep_from: int | None = None) -> None:
+    # -- the program in use: windows, the rolling program, jumps --------------------------------
+
+    def _slide_window(
+        self, program: PerStepProgram, horizon: int, keep_from: int | None = None
+    ) -> None:
         """Before grounding new steps up to ``horizon``: when the ground steps would span more
-        than the window, start a new program at the newest steps (the current horizon and the
-        new ones: :data:`KEEP`; not after ``keep_from``, the first step of facts being told),
-        carrying what the step before it left; only when that drops half a window or more. A
-        tell, retraction or read before the window grounds the whole history again
-        (:meth:`_whole`)."""
-        program, window = self._program, self._window
+        than the window, ground ``program`` again from the newest steps (the current horizon and
+        the new ones: :data:`KEEP`; not after ``keep_from``, the first step of facts being
+        told), carrying what the step before them left; only when that drops half a window or
+        more. A tell, retraction or read before the window grounds the whole history again
+        (:meth:`_ground_whole_history`)."""
+        window = self._window
         if window is None or horizon <= program.horizon:
             return
         if horizon - program.start + 1 <= window:
@@ -623,131 +647,137 @@ class KnowledgeBase:
             return  # not worth a new program (a jump over steps from a short history)
         carried = program.carried_state(start - 1, self._assumptions())
         tellable = (program.tellable_objects, program.tellable_classes)
-        self._rebuild(program.horizon, tellable, start=start, carried=carried)
+        self._rebuild(program, program.horizon, tellable, start=start, carried=carried)
 
-    def _whole(self) -> None:
-        """Ground the whole history again (steps 1.. with every told fact), if a window starts
-        later: for reads, tells and retractions before the window."""
-        self._to_standard()
-        program = self._program
-        if program.start == 1:
-            return
-        self._rebuild(program.horizon, (program.tellable_objects, program.tellable_classes))
+    def _ground_whole_history(self) -> PerStepProgram:
+        """The per-step program over the whole history (steps 1.. with every told fact), ground
+        again if its window starts later: for reads, tells and retractions before the window."""
+        program = self._to_per_step()
+        if program.start > 1:
+            tellable = (program.tellable_objects, program.tellable_classes)
+            self._rebuild(program, program.horizon, tellable)
+        return program
 
-    def _roll(self) -> bool:
-        """Go on to the next step with a rolling program (:class:`RollingProgram`), if this KB
-        may use one: the rolling program's next step, or one entered on the state the per-step
-        program leaves at its horizon. False if it may not (a per-step program grounds it)."""
+    def _next_step_on_rolling(self) -> RollingProgram | None:
+        """Set a rolling program to the KB's next step, if this KB may use one: the rolling
+        program in use, or one taken from the pool and set on the state the per-step program
+        leaves at its horizon. None if it may not (a per-step program grounds the step)."""
         if not self._rolling:
-            return False
+            return None
         program = self._program
         at = program.horizon
-        ground = program.live if isinstance(program, RollingProgram) else at >= 1
-        carried = program.carried_state(at, self._assumptions()) if ground else []
-        self._rolling_at(at).roll(carried)
-        return True
+        has_step = program.has_step if isinstance(program, RollingProgram) else at >= 1
+        carried = program.carried_state(at, self._assumptions()) if has_step else []
+        rolling = self._rolling_of_kind(at)
+        rolling.set_next_step(carried)
+        return rolling
 
-    def _rolling_at(self, at: int) -> RollingProgram:
+    def _rolling_of_kind(self, at: int) -> RollingProgram:
         """The KB's program as a rolling one of the KB's kind (plain or full) for a KB at step
-        ``at``: the one in use, or one checked out in its place (a plain one released, for a KB
-        told more than locations and doors; a per-step one retired)."""
+        ``at``: the one in use, or one from the pool in its place (a plain one returned to the
+        pool, for a KB told more than locations and doors; a per-step one kept in
+        :attr:`_replaced` until close)."""
         program = self._program
         full = not self._plain
         if isinstance(program, RollingProgram) and program.full == full:
             return program
         tellable = (program.tellable_objects, program.tellable_classes)
-        rolling = RollingProgram.checkout(self._statics, at, tellable, program.names(), full)
+        rolling = RollingProgram.from_pool(self._statics, at, tellable, program.names(), full)
         if isinstance(program, RollingProgram):
-            program.release()
+            program.return_to_pool()
         else:
-            self._retired = program
-        self._prog = rolling
+            self._replaced = program
+        self._current = rolling
         return rolling
 
-    def _jump(self, step: int) -> bool:
-        """Go on to ``step``, past the next one, on the rolling program, nothing told between:
-        roll while the carried state changes; once a step carries what the one before it did,
-        every later one would too (a step reads only the step before and what is told at it),
-        and the program stands for ``step`` on that state. The states seen are kept
-        (:attr:`_carried_at`) for facts told late. False if it still changed after
-        :data:`JUMP_ROLLS` steps (rolled that far)."""
-        program = self._prog
-        assert isinstance(program, RollingProgram)
-        if not program.live:
+    def _jump_to(self, program: RollingProgram, step: int) -> bool:
+        """Go on to ``step``, past the next one, on the rolling ``program``, nothing told between:
+        set it to one step after another while the carried state changes; once a step carries
+        what the one before it did, every later one would too (a step reads only the step
+        before and what is told at it), and the program is set to ``step`` on that state. The
+        states seen are kept (:attr:`_jump_states`) for facts told late. False if it still
+        changed after :data:`JUMP_STEPS` steps (the program is set that far)."""
+        if not program.has_step:
             return False
         at = program.horizon
         state = program.carried_state(at, self._assumptions())
-        for _ in range(JUMP_ROLLS):
-            program.roll(state)
+        for _ in range(JUMP_STEPS):
+            program.set_next_step(state)
             at += 1
             after = state if at == step else program.carried_state(at, self._assumptions())
             if set(after) == set(state):
-                program.skip(step)
-                self._carried_at.append((at - 1, step - 1, tuple(state)))
+                program.keep_state_to(step)
+                self._jump_states.append((at - 1, step - 1, tuple(state)))
                 return True
-            self._carried_at.append((at - 1, at - 1, tuple(state)))
+            self._jump_states.append((at - 1, at - 1, tuple(state)))
             state = after
         return False
 
-    def _carried_before(self, step: int) -> tuple[Carried, ...] | None:
-        """The carried state of ``step - 1`` (what a window from ``step`` stands on) if a jump
-        saw it, with the facts told since (:meth:`_jump`); None if not known."""
-        return next((c for a, b, c in self._carried_at if a <= step - 1 <= b), None)
+    def _jump_state_before(self, step: int) -> tuple[Carried, ...] | None:
+        """The carried state of ``step - 1`` (what a window from ``step`` is ground on) if a
+        jump saw it, with the facts told since (:meth:`_jump_to`); None if not known."""
+        return next((c for a, b, c in self._jump_states if a <= step - 1 <= b), None)
 
-    def _history_changed(self, step: int) -> None:
+    def _forget_jump_states_from(self, step: int) -> None:
         """A fact told or withdrawn at ``step``: the carried states of ``step`` and later that
-        :meth:`_jump` kept no longer hold."""
-        if self._carried_at:  # empty for a mission's KB, which never jumps
-            kept = self._carried_at
-            self._carried_at = [(a, min(b, step - 1), c) for a, b, c in kept if a < step]
+        :meth:`_jump_to` kept no longer hold."""
+        if self._jump_states:  # empty for a mission's KB, which never jumps
+            kept = self._jump_states
+            self._jump_states = [(a, min(b, step - 1), c) for a, b, c in kept if a < step]
 
     def _note_kinds(self, fluents: Iterable[Fluent]) -> None:
         if self._plain and any((fl.name, fl.negated) not in PLAIN_TOLD for fl in fluents):
             self._plain = False
 
-    def _to_standard(self, up_to: int | None = None) -> None:
-        """Leave a rolling program for a per-step one on the same state: a window of the
-        current step (and the steps up to ``up_to``), carrying what the rolling program stands
-        on."""
-        if self._park():
-            self._unpark(up_to)
+    def _to_per_step(self, up_to: int | None = None) -> PerStepProgram:
+        """The per-step program in use. A rolling one in use goes back to the pool for a
+        per-step one on the same state: a window from the current step (to ``up_to``, if
+        later), carrying what the rolling program was set on."""
+        program = self._current
+        if isinstance(program, PerStepProgram):
+            return program
+        self._release_rolling()
+        return self._per_step_on_released(up_to)
 
-    def _park(self) -> bool:
-        """Hand a rolling program back, keeping the state it stood on for :meth:`_unpark`;
-        False if the KB has none."""
-        program = self._prog
+    def _release_rolling(self) -> bool:
+        """Return a rolling program in use to the pool, keeping the state it was set on in
+        :attr:`_released` (for :meth:`_per_step_on_released`); False if none is in use."""
+        program = self._current
         if not isinstance(program, RollingProgram):
             return False
-        carried = program.carried_in() if program.live else []
-        self._parked = (program.horizon, carried, program.names())
-        self._prog = None
-        program.release()
+        carried = program.carried_into_horizon() if program.has_step else []
+        self._released = _ReleasedState(program.horizon, carried, program.names())
+        self._current = None
+        program.return_to_pool()
         return True
 
-    def _unpark(self, up_to: int | None = None) -> KBProgram:
-        """The per-step program on the state a rolling program left (:meth:`_to_standard`,
-        :meth:`close`), ground up to ``up_to`` (default its step)."""
-        if self._parked is None:
+    def _per_step_on_released(self, up_to: int | None = None) -> PerStepProgram:
+        """A per-step program in use, ground on the state a rolling program returned to the pool
+        was set on (:meth:`_to_per_step`, :meth:`close`): a window from its step, up to
+        ``up_to`` (default its step)."""
+        if self._released is None:
             raise KBError("internal: the KB has no program")
-        at, carried, names = self._parked
-        self._parked = None
-        program = self._per_step(names)
+        at, carried, names = self._released
+        self._released = None
+        program = self._new_per_step(names)
         tellable = (names.tellable_objects, names.tellable_classes)
         horizon = max(at, up_to or 0)
-        if at == 0:  # no step stood for yet: nothing to carry
-            self._rebuild(horizon, tellable)
+        if at == 0:  # not set to a step yet: nothing to carry
+            self._rebuild(program, horizon, tellable)
         else:
-            self._rebuild(horizon, tellable, start=at, carried=carried)
+            self._rebuild(program, horizon, tellable, start=at, carried=carried)
         return program
 
-    def _per_step(self, names: Names) -> KBProgram:
-        """A new per-step program in use, reading what ``names`` name (not yet ground)."""
-        program = self._prog = KBProgram(self._statics)
-        program.adopt(names)
+    def _new_per_step(self, names: Names) -> PerStepProgram:
+        """A new per-step program in use, testing what ``names`` name (not yet ground)."""
+        program = PerStepProgram(self._statics)
+        program.add_names(names)
+        self._current = program
         return program
 
     def _rebuild(
         self,
+        program: PerStepProgram,
         horizon: int,
         tellable: tuple[Iterable[str], Iterable[str]],
         *,
@@ -755,13 +785,14 @@ class KnowledgeBase:
         carried: Iterable[Carried] = (),
         extra: Sequence[clingo.Symbol] = (),
     ) -> None:
-        """A new program over steps ``start``..``horizon`` with the externals of the told facts
-        of those steps (and ``extra`` ones, about to be told), each told one free again."""
+        """Ground ``program`` again over steps ``start``..``horizon`` with the externals of the
+        told facts of those steps (and ``extra`` ones, about to be told), each told one free
+        again."""
         kept = self._told_from(start)
         facts = [*map(self._external, kept), *extra]
-        self._program.build(horizon, tellable, facts, start=start, carried=carried)
+        program.build(horizon, tellable, facts, start=start, carried=carried)
         for sym in kept:
-            self._program.set_told(self._external(sym), None)
+            program.set_told(self._external(sym), None)
         self._changed()
 
     def _resolve(self) -> list[Conflict]:
@@ -774,40 +805,40 @@ class KnowledgeBase:
                 if found is not None:
                     self._step_truth[program.horizon] = _by_kind(found, READ_TOGETHER)
                 return []
-            self._to_standard()  # a conflict: resolved on the per-step program, as always
-            program = self._program
+        # a conflict on the rolling program is resolved on the per-step program, as always
+        per_step = self._to_per_step()
         # Without rule files the model of the satisfiable check is the answer set: read the
         # horizon's fluents from it (the step queries usually ask about) instead of solving again.
         read = None if self._cautious else self.current_step
-        window = self._in_window()
+        window = self._told_in_program()
         truth: list[set[StepAtom] | None] = [None]
 
         def core_atoms(core: set[int] | None) -> set[clingo.Symbol] | None:
             if core is None:
                 return None
-            return {sym for sym in window if program.literal(self._external(sym)) in core}
+            return {sym for sym in window if per_step.literal(self._external(sym)) in core}
 
         def check(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:
             for sym in set(window) - set(atoms):  # lost a conflict: its external is false now
-                program.set_told(self._external(sym), False)
-            core, truth[0] = program.check(
+                per_step.set_told(self._external(sym), False)
+            core, truth[0] = per_step.check(
                 self._assumptions(atoms), read, READ_TOGETHER, carry=self._rolling
             )
             return core_atoms(core)
 
         def shrink(atoms: Sequence[Hashable]) -> set[clingo.Symbol] | None:
-            return core_atoms(program.core(self._assumptions(atoms)))
+            return core_atoms(per_step.core(self._assumptions(atoms)))
 
         try:
             conflicts = resolve({sym: self._active[sym] for sym in window}, check, shrink)
         except NoAnswerSetError:
             raise KBError(
                 "the KB has no answer set even without told facts: check the rule files "
-                + ", ".join(str(p) for p in program.rule_files)
+                + ", ".join(str(p) for p in per_step.rule_files)
             ) from None
         for c in conflicts:
-            self._lost.append((self._active.pop(c.retracted.atom), c.reason))
-            self._history_changed(self._step_of.pop(c.retracted.atom))
+            self._unjournaled.append((self._active.pop(c.retracted.atom), c.reason))
+            self._forget_jump_states_from(self._step_of.pop(c.retracted.atom))
         self._conflicts.extend(conflicts)
         if conflicts:
             self._changed()
@@ -817,7 +848,7 @@ class KnowledgeBase:
 
     def _journal_write(self, added: list[ToldFact], conflicts: list[Conflict]) -> None:
         """Journal one change: the new reports, the conflicts' retractions and records."""
-        lost, self._lost = self._lost, []
+        lost, self._unjournaled = self._unjournaled, []
         if self._log is not None:
             self._log.record(added, lost, conflicts)
 

@@ -2,7 +2,8 @@
 names when it speaks to clingo, in one table.
 
 :mod:`reasoning.facts` builds and checks told atoms from :data:`FLUENTS`,
-:mod:`reasoning.kbprogram` grounds the parts named here and reads the atoms named here, and
+:mod:`reasoning.kbprogram` and :mod:`reasoning.kbrolling` ground the parts named here,
+:mod:`reasoning.kbatoms` and :mod:`reasoning.kbcontrol` read the atoms named here, and
 :mod:`reasoning.kb` maps a told fact to its external through :data:`TOLD`. Nothing else spells a
 predicate of the encoding. ``tests/reasoning/test_signature.py`` reads kb.lp and checks that its
 ``#program`` parts, ``#external`` declarations and predicates are exactly the table's.
@@ -77,7 +78,7 @@ CARRY_PARTS: dict[str, str] = {
     OBSERVED_NOT: "carry_observed_not",
 }
 #: The parts declaring every atom a window could carry as an external, at one step (the rolling
-#: program's: :class:`reasoning.kbprogram.RollingProgram`): locations and doors, and what told
+#: program's: :class:`reasoning.kbrolling.RollingProgram`): locations and doors, and what told
 #: absences, presences and "not here" facts leave.
 ROLLING_CARRY = "rolling_carry"
 ROLLING_CARRY_TOLD = "rolling_carry_told"

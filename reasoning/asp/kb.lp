@@ -72,7 +72,7 @@ subclass(c1, c2).
 #program fact_not_accessible(r, t).
 #external told_not_accessible(r, t).
 
-% A window's start (reasoning/kbprogram.py, KBProgram.build): the atoms of the step before it
+% A window's start (reasoning/kbprogram.py, PerStepProgram.build): the atoms of the step before it
 % that inertia looks back at, one fact each; the steps before are not ground.
 #program carry_holds(f, t).
 holds(f, t).
@@ -86,7 +86,7 @@ observed(f, t).
 #program carry_observed_not(f, t).
 observed_not(f, t).
 
-% The rolling program (reasoning/kbprogram.py, RollingProgram): one step ground once, with the
+% The rolling program (reasoning/kbrolling.py, RollingProgram): one step ground once, with the
 % atoms of the step before it that inertia looks back at as externals, set from the last answer
 % set at each new step instead of grounding one. rolling_carry(t): locations and doors, all a
 % history of located objects and doors carries; rolling_carry_told(t): what told absences,

@@ -25,15 +25,15 @@ class GroundSpy:
     def __init__(self, kb: KnowledgeBase, monkeypatch: pytest.MonkeyPatch) -> None:
         self.calls: list[list[tuple[str, str]]] = []
         self.controls: list[clingo.Control] = []
-        program = kb._program
-        real = program._ground
+        control = kb._program.control
+        real = control.ground
 
         def spy(parts: Sequence[tuple[str, Sequence[clingo.Symbol]]]) -> Any:
             self.calls.append([(n, ",".join(map(str, a))) for n, a in parts])
-            self.controls.append(program._ctl)
+            self.controls.append(control.ctl)
             return real(list(parts))
 
-        monkeypatch.setattr(program, "_ground", spy)
+        monkeypatch.setattr(control, "ground", spy)
 
     def parts(self) -> list[tuple[str, str]]:
         return [p for call in self.calls for p in call]
@@ -57,13 +57,13 @@ def test_retraction_and_telling_at_ground_steps_ground_nothing(
         ["lab", "office"], OBJECTS, HIERARCHY, rolling=False, steps=4, tellable=["o"]
     )
     kb.tell(holds_in("o", "lab", 1))
-    control = kb._program._ctl
+    control = kb._program.control.ctl
     spy = GroundSpy(kb, monkeypatch)
     kb.tell(holds_in("o", "office", 3))
     kb.tell(holds_accessible("lab", 2, negated=True))
     kb.retract(holds_in("o", "office", 3))
     assert spy.calls == []
-    assert kb._program._ctl is control
+    assert kb._program.control.ctl is control
     assert kb.known_locations(4) == {"o": "lab"}
     assert kb.inaccessible_rooms(4) == {"lab"}
 
@@ -71,11 +71,11 @@ def test_retraction_and_telling_at_ground_steps_ground_nothing(
 def test_facts_at_new_steps_need_no_tellable_name(monkeypatch: pytest.MonkeyPatch) -> None:
     """A first fact about an object at a new step is grounded with its step, no rebuild."""
     kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, rolling=False, steps=2)
-    control = kb._program._ctl
+    control = kb._program.control.ctl
     spy = GroundSpy(kb, monkeypatch)
     kb.tell(holds_in("p", "lab", 3))
     assert spy.parts() == [("fact_in", "p,lab,3"), ("step", "3")]
-    assert kb._program._ctl is control
+    assert kb._program.control.ctl is control
     assert kb.known_locations(3) == {"p": "lab"}
 
 
@@ -85,9 +85,9 @@ def test_new_name_at_a_ground_step_rebuilds_with_the_same_facts() -> None:
     kb = KnowledgeBase(["lab", "office"], OBJECTS, HIERARCHY, rolling=False, steps=1)
     kb.tell(holds_in("o", "lab", 4))
     kb.tell(holds_accessible("office", 2, negated=True))
-    before = kb._program._ctl
+    before = kb._program.control.ctl
     kb.tell(holds_in("p", "office", 2))
-    assert kb._program._ctl is not before
+    assert kb._program.control.ctl is not before
     assert "p" in kb._program.tellable_objects
     assert kb.known_locations(4) == {"o": "lab", "p": "office"}
     assert kb.inaccessible_rooms(4) == {"office"}

@@ -25,7 +25,7 @@ class SolveSpy:
 
     def __init__(self, kb: KnowledgeBase, monkeypatch: pytest.MonkeyPatch) -> None:
         self.calls = 0
-        ctl = kb._program._ctl
+        ctl = kb._program.control.ctl
         real = ctl.solve
 
         def spy(*args: Any, **kwargs: Any) -> Any:
@@ -123,7 +123,7 @@ def test_a_dropped_kb_frees_its_control_without_the_cyclic_gc() -> None:
     (not in whatever code runs when the cyclic garbage collector next triggers)."""
     kb = KnowledgeBase(ROOMS, OBJECTS, HIERARCHY, steps=2)
     kb.tell(holds_in("printer1", "lab", 1))
-    ref = weakref.ref(kb._program._ctl)
+    ref = weakref.ref(kb._program.control.ctl)
     enabled = gc.isenabled()
     gc.disable()
     try:

@@ -1,5 +1,5 @@
-"""The rolling program (reasoning/kbprogram.py, RollingProgram): a KB that moves on to each new
-step by setting externals answers as the per-step program does, for every read, conflict,
+"""The rolling program (reasoning/kbrolling.py, RollingProgram): a KB that is set to each new
+step by externals answers as the per-step program does, for every read, conflict,
 retraction and answer set; it grounds no step; a closed KB's program serves the next one."""
 
 from __future__ import annotations
@@ -12,10 +12,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from reasoning import kbprogram
+from reasoning import kbprogram, kbrolling
 from reasoning.facts import holds_accessible, holds_exists, holds_in
 from reasoning.kb import KnowledgeBase
-from reasoning.kbprogram import RollingProgram, Statics, rolling_fits
+from reasoning.kbatoms import Statics
+from reasoning.kbrolling import RollingProgram, rolling_fits
 from tests.reasoning.test_kb_window import (
     HIERARCHY,
     KNOWN,
@@ -31,10 +32,10 @@ from tests.reasoning.test_kb_window import (
 
 @pytest.fixture(autouse=True)
 def _empty_pool() -> Any:
-    """Each test starts and ends without released programs (so a test sees its own)."""
-    kbprogram._POOL.clear()
+    """Each test starts and ends with an empty pool (so a test sees its own programs)."""
+    kbrolling._POOL.clear()
     yield
-    kbprogram._POOL.clear()
+    kbrolling._POOL.clear()
 
 
 def mission_script(kb: KnowledgeBase, seed: int, steps: int = 30) -> list:
@@ -108,22 +109,25 @@ def jump_script(kb: KnowledgeBase, seed: int, jumps: int = 8) -> list:
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 2**31 - 1), window=st.sampled_from([3, 16]))
 def test_a_kb_jumping_steps_answers_as_the_whole_history_does(seed: int, window: int) -> None:
-    """A jump rolls to where the carried state repeats and stands for the new step on it;
-    facts told later at the jumped steps ground a window from the first of them on the state
-    the jump saw. Every read, conflict, retraction and the answer set as the whole history's."""
+    """A jump sets the program step by step until the carried state repeats, then to the new
+    step on it; facts told later at the jumped steps ground a window from the first of them on
+    the state the jump saw. Every read, conflict, retraction and the answer set as the whole
+    history's."""
     assert jump_script(make(window, rolling=True), seed) == jump_script(make(None), seed)
 
 
 def test_late_facts_after_a_jump_ground_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
     """benchmarks/kb.py's history: a jump from step 1 to 30 and facts at steps 10, 20, 25 told
-    after it, nothing told after each: the rolling program stands for the fact's step on the
+    after it, nothing told after each: the rolling program is set back to the fact's step on the
     state the jump saw and goes on to step 30 again, grounding no step; every read as the
     whole history's."""
     kb, whole = make(16, rolling=True), make(None)
     built: list[int] = []
-    real = kbprogram.KBProgram.build
+    real = kbprogram.PerStepProgram.build
     monkeypatch.setattr(
-        kbprogram.KBProgram, "build", lambda self, *a, **k: built.append(1) or real(self, *a, **k)
+        kbprogram.PerStepProgram,
+        "build",
+        lambda self, *a, **k: built.append(1) or real(self, *a, **k),
     )
     for k in (kb, whole):
         k.advance(30)
@@ -163,7 +167,7 @@ def test_the_rolling_program_grounds_no_step(monkeypatch: pytest.MonkeyPatch) ->
     program = kb._program
     assert isinstance(program, RollingProgram)
     calls = {"ground": 0, "solve": 0}
-    ground, solve = program._ctl.ground, program._ctl.solve
+    ground, solve = program.control.ctl.ground, program.control.ctl.solve
 
     def count(name: str, real: Any) -> Any:
         def spy(*args: Any, **kwargs: Any) -> Any:
@@ -172,8 +176,8 @@ def test_the_rolling_program_grounds_no_step(monkeypatch: pytest.MonkeyPatch) ->
 
         return spy
 
-    monkeypatch.setattr(program._ctl, "ground", count("ground", ground))
-    monkeypatch.setattr(program._ctl, "solve", count("solve", solve))
+    monkeypatch.setattr(program.control.ctl, "ground", count("ground", ground))
+    monkeypatch.setattr(program.control.ctl, "solve", count("solve", solve))
     for step in range(2, 12):
         kb.tell(holds_in("printer2", ROOMS[step % 4], step), holds_in("laptop1", "hall", step))
         assert kb.known_locations(step)["printer2"] == ROOMS[step % 4]
@@ -205,19 +209,19 @@ def test_a_conflict_is_resolved_on_the_per_step_program() -> None:
 
 
 def test_a_closed_kbs_program_serves_the_next_kb() -> None:
-    """close() hands the program back with every external false: the next KB over the same
+    """close() returns the program to the pool with every external false: the next KB over the same
     statics gets that control, and answers as a KB on a fresh program does."""
     first = make(16, rolling=True)
-    control = first._program._ctl
+    control = first._program.control.ctl
     for step in range(2, 9):
         first.tell(holds_in("printer2", ROOMS[step % 4], step), holds_in("laptop1", "lab", step))
         first.tell(holds_accessible("hall", step, negated=True))
         first.known_locations(step)
     first.close()
     second = make(16, rolling=True)
-    assert second._program._ctl is control
+    assert second._program.control.ctl is control
     fresh = make(16, rolling=True)
-    assert fresh._program._ctl is not control  # the pool had one
+    assert fresh._program.control.ctl is not control  # the pool had one
     assert mission_script(second, 2) == mission_script(fresh, 2) == mission_script(make(None), 2)
 
 
@@ -233,13 +237,13 @@ def test_a_closed_kb_still_answers() -> None:
     assert sorted(kb.answer_set()) == sorted(reference.answer_set())
 
 
-def test_a_released_program_is_not_used_again_by_its_kb() -> None:
+def test_a_program_returned_to_the_pool_is_not_used_again_by_its_kb() -> None:
     kb = make(16, rolling=True)
     program = kb._program
     assert isinstance(program, RollingProgram)
     kb.close()
     with pytest.raises(Exception, match="rolling program at step"):
-        program.step_symbols(1, ("in", True))
+        program.carried_state(1, [])
 
 
 def test_large_floors_keep_the_per_step_program() -> None:
@@ -266,7 +270,7 @@ def test_rule_files_and_no_window_keep_the_per_step_program(tmp_path) -> None:
         assert not isinstance(kb._program, RollingProgram)
 
 
-def test_told_externals_of_the_last_step_are_false_after_a_roll() -> None:
+def test_told_externals_of_the_last_step_are_false_at_the_next_step() -> None:
     """A fact told at one step is carried by inertia, not told again at the next: after
     printer2 is seen in the lab at step 2 and in the hall at step 3, the lab holds it at 2
     only."""
@@ -310,7 +314,7 @@ def test_a_kb_told_more_than_locations_and_doors_moves_to_a_full_program() -> No
 @given(first=st.integers(0, 2**31 - 1), second=st.integers(0, 2**31 - 1))
 def test_a_reused_program_keeps_nothing_of_the_kb_before(first: int, second: int) -> None:
     """Any history on a rolling program (plain or full, conflicts, late facts), closed, then
-    another KB on the program it handed back: that KB answers as the whole history does."""
+    another KB on the program it returned to the pool: that KB answers as the whole history does."""
     kb = make(16, rolling=True)
     for step in range(2, 14):
         rng = np.random.default_rng(first + step)
@@ -320,5 +324,5 @@ def test_a_reused_program_keeps_nothing_of_the_kb_before(first: int, second: int
             kb.tell(holds_exists("printer", str(rng.choice(ROOMS)), step, negated=True))
         kb.known_locations(step)
     kb.close()
-    assert any(kbprogram._POOL.values())
+    assert any(kbrolling._POOL.values())
     assert run_script(second, 16, steps=20, rolling=True) == run_script(second, None, steps=20)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 
 from reasoning import signature as sig
-from reasoning.kbprogram import ENCODING
+from reasoning.kbcontrol import ENCODING
 
 
 def _code() -> str:
