@@ -19,6 +19,7 @@ import clingo
 import numpy as np
 
 from asppomdp.grid import Cell
+from reasoning.conflicts import ToldFact
 from reasoning.facts import holds_accessible, holds_in
 from reasoning.hierarchy import ClassHierarchy
 from reasoning.kb import Conflict, KnowledgeBase, Report
@@ -54,10 +55,11 @@ class _Pending:
 
 
 class MissionKB:
-    """The KB of one mission, for target ``target``."""
+    """The KB of one mission, for target ``target``: what the mission tells it is queued and
+    told in batches (:meth:`flush`); what the KB holds is read through the methods below."""
 
     def __init__(self, kb: KnowledgeBase, target: str, classes: dict[str, str]) -> None:
-        self.kb = kb
+        self._kb = kb
         self.target = target
         self.classes = classes
         self.step = max(1, kb.current_step)
@@ -77,18 +79,18 @@ class MissionKB:
         self.step += 1
         reports = [Report(p.symbol(self.step), p.source, p.confidence) for p in self._pending]
         self._pending = []
-        return self.kb.tell(*reports)
+        return self._kb.tell(*reports)
 
     def snapshot(self) -> KBFacts:
         self.flush()
-        locations = self.kb.known_locations(self.step)
+        locations = self._kb.known_locations(self.step)
         self._believed = dict(locations)
         target_room = locations.get(self.target)
         return KBFacts(
             step=self.step,
             locations=locations,
-            absent=frozenset(self.kb.known_absent(self.step)),
-            inaccessible=frozenset(self.kb.inaccessible_rooms(self.step)),
+            absent=frozenset(self._kb.known_absent(self.step)),
+            inaccessible=frozenset(self._kb.inaccessible_rooms(self.step)),
             target_rooms=(target_room,) if target_room else (),
         )
 
@@ -150,15 +152,43 @@ class MissionKB:
 
     @property
     def revisions(self) -> int:
-        return self.kb.revisions + (1 if self._pending else 0)
+        """The KB's revisions, and one for the pending batch if there is one."""
+        return self._kb.revisions + (1 if self._pending else 0)
+
+    @property
+    def told_revisions(self) -> int:
+        """The tell and retract calls that changed the KB (the pending batch not counted)."""
+        return self._kb.revisions
 
     @property
     def conflicts(self) -> tuple[Conflict, ...]:
-        return self.kb.conflicts
+        return self._kb.conflicts
+
+    @property
+    def facts(self) -> tuple[ToldFact, ...]:
+        """The told facts (reports) in force, oldest first; the pending ones not yet."""
+        return self._kb.facts
+
+    @property
+    def current_step(self) -> int:
+        """The KB's last ground step (:attr:`step` once the pending facts are told)."""
+        return self._kb.current_step
+
+    def known_locations(self, step: int | None = None) -> dict[str, str]:
+        """Object -> room as the KB holds it at ``step`` (default its last step)."""
+        return self._kb.known_locations(step)
+
+    def holds(self, atom: clingo.Symbol | str) -> bool | None:
+        """True if the KB's answer set holds ``atom``, False if its complement, None if neither."""
+        return self._kb.holds(atom)
+
+    def answer_set(self, step: int | None = None) -> frozenset[str]:
+        """The KB's answer set up to ``step`` (default its last step), as strings."""
+        return self._kb.answer_set(step)
 
     def close(self) -> None:
         self.flush()
-        self.kb.close()
+        self._kb.close()
 
 
 def world_objects(world: World) -> dict[str, str]:

@@ -271,7 +271,7 @@ def run_task(task: RunTask, scenario: Scenario | None = None) -> RunRecord:
         write_viewer(run_dir / "trace.jsonl", outcome=doc)  # the run folder's viewer.html
     else:
         doc = run_mission(run)
-    kb = run.mission.kb.kb  # the mission closed its journal, not its answer sets
+    kb = run.mission.kb  # the mission closed its journal, not its answer sets
     held: dict[str, bool] = {}
     for text, symbol, fluent in task.kb_atoms:
         atom = KBAtom(text, clingo.parse_term(symbol), fluent)

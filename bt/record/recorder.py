@@ -87,7 +87,7 @@ def world_header(run: WatchedRun) -> dict[str, Any]:
             "cell_size_m": plan.cell_size_m,
         },
         "objects": [[o.name, o.cls, list(o.cell)] for o in world.objects],
-        "kb_facts": [_fact(f) for f in run.mission.kb.kb.facts],
+        "kb_facts": [_fact(f) for f in run.mission.kb.facts],
     }
 
 
@@ -194,7 +194,7 @@ class ViewRecorder:
         self._sp_key: Any = None
         self._events = 0
         self._kb_key: Any = None
-        self._fact_seqs: dict[int, Any] = {f.seq: f for f in run.mission.kb.kb.facts}
+        self._fact_seqs: dict[int, Any] = {f.seq: f for f in run.mission.kb.facts}
         self._conflicts = len(run.mission.kb.conflicts)
 
     @property
@@ -302,8 +302,8 @@ class ViewRecorder:
         return rec
 
     def _kb_changes(self) -> dict[str, Any]:
-        kb = self.mission.kb.kb
-        key = (kb.revisions, len(kb.conflicts))
+        kb = self.mission.kb
+        key = (kb.told_revisions, len(kb.conflicts))
         if key == self._kb_key:
             return {}
         self._kb_key = key

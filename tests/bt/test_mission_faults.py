@@ -19,7 +19,7 @@ def test_closed_door_on_likely_room_is_learned_and_mission_ends():
     """The KB points at the lab, whose door is closed: the robot finds it shut, tells the KB the
     lab is inaccessible, drops the lab from the search and still finds the target elsewhere."""
     run = build_run(load_scenario(CLOSED_LAB), RunOptions(sim="grid"))
-    kb = run.mission.kb.kb
+    kb = run.mission.kb
     doc = run_mission(run)
     events = [e["event"] for e in doc["events"]]
     assert "door-closed" in events
@@ -55,7 +55,7 @@ def test_accessibility_question_about_a_closed_room():
     question, answer = m.ask_human()
     assert (question.kind, question.room) == ("accessible", "lab")
     m.kb.flush()  # what one question teaches is told as one batch
-    told = [f for f in m.kb.kb.facts if f.source == "human"]
+    told = [f for f in m.kb.facts if f.source == "human"]
     assert answer.unknown or (told and "accessible(lab)" in told[-1].text)
     # a room already answered for is not asked about again
     q2, _ = m.ask_human()
@@ -92,8 +92,8 @@ def test_kb_outlives_the_mission(tmp_path):
     with sqlite3.connect(journal) as db:
         assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
     second = build_run(scenario, RunOptions(sim="grid", kb_path=str(journal)))
-    facts = {f.text for f in second.mission.kb.kb.facts}
-    learned = {f.text for f in first.mission.kb.kb.facts if f.source != "initial"}
+    facts = {f.text for f in second.mission.kb.facts}
+    learned = {f.text for f in first.mission.kb.facts if f.source != "initial"}
     assert learned and learned <= facts
     assert second.mission.kb.step >= first.mission.kb.step
     run_mission(second)

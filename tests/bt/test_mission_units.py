@@ -78,7 +78,7 @@ def test_found_target_is_told_to_the_kb():
     doc = run_mission(run)
     assert doc["outcome"] == "found"
     room = run.world.object(doc["target"]).room
-    assert run.mission.kb.kb.known_locations().get(doc["target"]) == room
+    assert run.mission.kb.known_locations().get(doc["target"]) == room
 
 
 def _asking_mission(reask_tv):
