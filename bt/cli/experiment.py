@@ -97,6 +97,8 @@ def run(args: argparse.Namespace) -> int:
     if args.resume and not args.out:
         raise AspPomdpError("--resume: name the stopped run's folder with --out")
     out = Path(args.out) if args.out else Path("runs") / "experiments" / f"{label}-{stamp}"
+    if out.exists() and not out.is_dir():
+        raise AspPomdpError(f"--out: {out} is a file, not a folder")
     all_specs = [spec for _, _, specs in plan for spec in specs]
     checkpoint = Checkpoint(out)
     if checkpoint.exists() and not args.resume:
@@ -107,6 +109,9 @@ def run(args: argparse.Namespace) -> int:
     if args.report_done and not args.resume:
         raise AspPomdpError("--report-done: only with --resume (it reads the run's checkpoint)")
     done = checkpoint.load(all_specs) if args.resume else {}
+    if args.resume and not checkpoint.exists():
+        print(f"{label}: --resume: {checkpoint.path} holds no trials; starting afresh",
+              file=sys.stderr)  # fmt: skip
     if args.report_done:
         return _report_done(plan, done, out, args)
     # seed by seed, every point of a seed together: a stopped run then holds whole seeds of

@@ -7,14 +7,18 @@ DIR`` reads it back and runs only the trials it lacks. A line stands for a trial
 field of the trial's :class:`~bt.experiments.trials.TrialSpec` is equal in both, so a row of a
 run with other settings (another seed, point or scenario) is never taken for one of this run.
 
-A run stopped mid-write leaves a partial last line: it is dropped (that trial runs again). Any
-other line that is not a row is an error naming the file and the line. The checkpoint is
-removed once the run's CSV, summaries and plots are written.
+A run stopped mid-write leaves a partial last line: it is dropped (that trial runs again), and
+cut from the file when the resumed run appends its first row. Any other line that is not a row
+(not UTF-8, not JSON, not a trial) or is a trial of another run (another experiment, seed or
+setting) is an error naming the file and the line, and the file is left as it was: removing
+the checkpoint at the end would lose that run's rows. The checkpoint is removed once the run's
+CSV, summaries and plots are written.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import sys
 from collections.abc import Sequence
 from dataclasses import asdict, astuple, fields
@@ -44,43 +48,60 @@ class Checkpoint:
     def __init__(self, folder: Path) -> None:
         self.path = folder / FILE
         self._fh: TextIO | None = None
+        self._torn_at: int | None = None  # where a partial last row begins (load found one)
 
     def exists(self) -> bool:
+        """Whether an earlier run left rows here (an error when the name is a folder's)."""
+        if self.path.is_dir():
+            raise AspPomdpError(f"{self.path}: a folder, not a checkpoint file")
         return self.path.is_file() and self.path.stat().st_size > 0
 
     def load(self, specs: Sequence[TrialSpec]) -> dict[str, dict[str, Any]]:
-        """The rows of ``specs`` the checkpoint holds, by :func:`spec_key`; rows of other trials
-        are left out (and counted on stderr)."""
-        if not self.path.is_file():
+        """The rows of ``specs`` the checkpoint holds, by :func:`spec_key`. A line that is not
+        a row, or a row of a trial not in ``specs``, raises an error naming the line."""
+        if not self.exists():
             return {}
         wanted = {spec_key(s) for s in specs}
         done: dict[str, dict[str, Any]] = {}
-        other = 0
-        lines = self.path.read_text(encoding="utf-8").splitlines(keepends=True)
-        for number, line in enumerate(lines, start=1):
-            entry = self._parse(line, number, last=number == len(lines))
+        data = self.path.read_bytes()
+        lines = data.splitlines(keepends=True)
+        offset = 0
+        for number, raw in enumerate(lines, start=1):
+            entry = self._parse(raw, number, last=number == len(lines))
+            if entry is None and number == len(lines) and not raw.endswith(b"\n"):
+                self._torn_at = offset  # cut when this run appends (a row must start a line)
+            offset += len(raw)
             if entry is None:
                 continue
             key = _key(entry["spec"])
-            if key in wanted:
-                done[key] = {**entry["spec"], **entry["row"]}
-            else:
-                other += 1
-        if other:
-            print(f"{self.path}: {other} rows of other trials left out", file=sys.stderr)
+            if key not in wanted:
+                raise AspPomdpError(f"{self.path}:{number}: {_not_this_run(entry['spec'], specs)}")
+            done[key] = {**entry["spec"], **entry["row"]}
         return done
 
-    def _parse(self, line: str, number: int, last: bool) -> dict[str, dict[str, Any]] | None:
+    def _parse(self, raw: bytes, number: int, last: bool) -> dict[str, dict[str, Any]] | None:
+        torn = last and not raw.endswith(b"\n")
+        try:
+            line = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            if torn:
+                self._dropped(number)
+                return None
+            raise AspPomdpError(
+                f"{self.path}:{number}: not UTF-8 text (byte {exc.start + 1} of the line); "
+                "the file was left as it is"
+            ) from None
         if not line.strip():
             return None
         try:
             row = json.loads(line)
         except json.JSONDecodeError as exc:
-            if last and not line.endswith("\n"):
-                print(f"{self.path}:{number}: partial last row dropped (the run stopped while "
-                      "writing it); that trial runs again", file=sys.stderr)  # fmt: skip
+            if torn:
+                self._dropped(number)
                 return None
-            raise AspPomdpError(f"{self.path}:{number}: not a JSON row ({exc.msg})") from None
+            raise AspPomdpError(
+                f"{self.path}:{number}: not a JSON row ({exc.msg}); the file was left as it is"
+            ) from None
         spec = row.get("spec") if isinstance(row, dict) else None
         if not isinstance(spec, dict) or not isinstance(row.get("row"), dict):
             raise AspPomdpError(f"{self.path}:{number}: not a trial (no 'spec' and 'row')")
@@ -89,11 +110,20 @@ class Checkpoint:
             raise AspPomdpError(f"{self.path}:{number}: spec has no {', '.join(missing[:3])}")
         return {"spec": spec, "row": row["row"]}
 
+    def _dropped(self, number: int) -> None:
+        print(f"{self.path}:{number}: partial last row dropped (the run stopped while writing "
+              "it); that trial runs again", file=sys.stderr)  # fmt: skip
+
     def append(self, spec: TrialSpec, row: dict[str, Any]) -> None:
         """Add one finished trial, on disk before this returns."""
         if self._fh is None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
+            if self._torn_at is not None:
+                os.truncate(self.path, self._torn_at)
+                self._torn_at = None
             self._fh = self.path.open("a", encoding="utf-8")
+            if self._fh.tell() > 0 and not _ends_a_line(self.path):
+                self._fh.write("\n")  # a whole last row that lost only its newline
         fields_ = asdict(spec)
         # the row repeats the spec's fields: keep only what the trial added or changed
         own = {k: v for k, v in row.items() if k not in fields_ or fields_[k] != v}
@@ -109,6 +139,27 @@ class Checkpoint:
     def remove(self) -> None:
         self.close()
         self.path.unlink(missing_ok=True)
+
+
+def _ends_a_line(path: Path) -> bool:
+    with path.open("rb") as fh:
+        fh.seek(-1, os.SEEK_END)
+        return fh.read(1) == b"\n"
+
+
+def _not_this_run(spec: dict[str, Any], specs: Sequence[TrialSpec]) -> str:
+    """Why a checkpoint row's spec is none of ``specs``: the first field whose value no trial
+    of this run has."""
+    for name in _SPEC_FIELDS:
+        values = {json.dumps(getattr(s, name)) for s in specs}
+        if json.dumps(spec[name]) not in values:
+            ours = sorted(values)
+            shown = ", ".join(ours[:4]) + (", ..." if len(ours) > 4 else "")
+            return (
+                f"a trial of another run ({name} {json.dumps(spec[name])}; this run's: {shown}); "
+                "resume with the settings that run started with, or choose another --out"
+            )
+    return "a trial of another run (its settings match no trial of this one)"
 
 
 def ordered(

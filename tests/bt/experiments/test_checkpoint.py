@@ -82,18 +82,20 @@ def test_resume_needs_out_and_a_readable_checkpoint(tmp_path, capsys):
     assert f"{out / FILE}:1: not a JSON row" in capsys.readouterr().err
 
 
-def test_rows_of_other_settings_are_not_taken_for_this_run(tmp_path, capsys):
-    """A checkpoint row of another seed is left out: that trial of this run still runs."""
+def test_rows_of_other_settings_are_refused_and_kept(tmp_path, capsys):
+    """A checkpoint row of another seed is not this run's: the resume is refused (finishing
+    would remove the checkpoint, and that run's row with it) and the file stays as it was."""
     out = tmp_path / "run"
     spec = EXPERIMENTS["merging"].specs(1, 50, "apartment")[0]  # seed 50, not this run's 0
     checkpoint = Checkpoint(out)
     checkpoint.append(spec, run_trial(spec))
     checkpoint.close()
-    assert main([*ARGS, "--out", str(out), "--resume", "--json"]) == 0
-    captured = capsys.readouterr()
-    assert "1 rows of other trials left out" in captured.err
-    assert "resumed_trials" not in json.loads(captured.out)
-    assert {r["seed"] for r in _rows(out)} == {"0", "1"}
+    before = (out / FILE).read_bytes()
+    assert main([*ARGS, "--out", str(out), "--resume", "--json"]) == 2
+    err = capsys.readouterr().err
+    assert f"{out / FILE}:1: a trial of another run (seed 50; this run's: 0, 1)" in err
+    assert (out / FILE).read_bytes() == before
+    assert not (out / "trials.csv").exists()
 
 
 def test_report_done_writes_the_complete_experiments_of_a_stopped_run(tmp_path, capsys):
