@@ -12,7 +12,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, Protocol
 
 import numpy as np
 import py_trees
@@ -186,6 +186,12 @@ def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.G
     raise AspPomdpError(f"--sim: unknown simulator {sim!r} (bullet, grid)")
 
 
+class TickWatcher(Protocol):
+    """What sees the tree after every tick: its root and the mission's time units."""
+
+    def after_tick(self, root: py_trees.behaviour.Behaviour, time_units: float) -> None: ...
+
+
 @dataclass
 class MissionRun:
     """A mission ready to tick: the tree, the mission and what it was built from."""
@@ -241,11 +247,14 @@ def run_mission(
     trace: TextSink | None = None,
     progress: Callable[[Mission, int], None] | None = None,
     frames_dir: Path | None = None,
+    watchers: Sequence[TickWatcher] = (),
 ) -> dict[str, Any]:
     """Tick the tree until the mission is decided; the outcome document (DESIGN 9 keys).
 
     With a ``trace``, each tick line also carries what the run's viewer needs
-    (:mod:`bt.record.recorder`), and camera frames are saved in ``frames_dir`` when one is given."""
+    (:mod:`bt.record.recorder`), and camera frames are saved in ``frames_dir`` when one is given.
+    Each of ``watchers`` sees the tree and the mission's time units after every tick (the
+    ``.btlog`` writer, the Groot2 mirror)."""
     t0 = run.started_s = time.perf_counter()
     writer = None
     recorder = None
@@ -270,6 +279,8 @@ def run_mission(
             ticks += 1
             if writer is not None and recorder is not None:
                 writer.after_tick(run.tree, snapshot.visited, recorder.after_tick())
+            for watcher in watchers:
+                watcher.after_tick(run.tree.root, run.mission.time_units)
             if progress is not None:
                 progress(run.mission, ticks)
             if ticks >= run.options.max_ticks:
@@ -401,12 +412,20 @@ def run_to_folder(
     *,
     trace_copy: Path | None = None,
     progress: Callable[[Mission, int], None] | None = None,
+    btlog: Path | None = None,
+    groot_port: int | None = None,
 ) -> dict[str, Any]:
     """Run ``run`` as ``asppomdp run`` does: with ``out_dir``, write the run's folder
     (``outcome.json``, ``trace.jsonl``, ``frames/``, ``mission.png``, ``viewer.html``:
-    DESIGN 9); with ``trace_copy``, write the trace there too. The outcome document, with
-    ``artifacts`` naming what was written."""
+    DESIGN 9); with ``trace_copy``, write the trace there too; with ``btlog``, Groot2's replay
+    log (:mod:`bt.record.btlog`); with ``groot_port``, mirror the tree live to Groot2 on that
+    port (:mod:`bt.record.groot`). The outcome document, with ``artifacts`` naming what was
+    written."""
+    from bt.record.btlog import BtlogWriter
+    from bt.record.groot import GrootMirror
     from bt.record.viewer import write_viewer
+
+    mirror = GrootMirror(run.tree.root, groot_port) if groot_port is not None else None
 
     trace_paths = [out_dir / "trace.jsonl"] if out_dir is not None else []
     if trace_copy is not None:
@@ -414,13 +433,23 @@ def run_to_folder(
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
     streams = [open(p, "w", encoding="utf-8") for p in trace_paths]
+    log_file = open(btlog, "wb") if btlog is not None else None
     try:
         frames = out_dir / "frames" if out_dir is not None else None
         tee = _Tee(streams) if streams else None
-        doc = run_mission(run, trace=tee, progress=progress, frames_dir=frames)
+        watchers: list[TickWatcher] = []
+        if log_file is not None:
+            watchers.append(BtlogWriter(log_file, run.tree.root))
+        if mirror is not None:
+            watchers.append(mirror)
+        doc = run_mission(run, trace=tee, progress=progress, frames_dir=frames, watchers=watchers)
     finally:
         for s in streams:
             s.close()
+        if log_file is not None:
+            log_file.close()
+        if mirror is not None:
+            mirror.close()
     artifacts = {}
     if out_dir is not None:
         artifacts = write_artifacts(run, doc, out_dir)
@@ -428,6 +457,8 @@ def run_to_folder(
         artifacts["viewer"] = str(write_viewer(out_dir / "trace.jsonl", outcome=doc).path)
     if trace_copy is not None:
         artifacts["trace_copy"] = str(trace_copy)
+    if btlog is not None:
+        artifacts["btlog"] = str(btlog)
     doc["artifacts"] = artifacts
     return doc
 

@@ -27,6 +27,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--time-limit", type=float, metavar="UNITS", help="override the time limit")
     p.add_argument("--trace", metavar="FILE", help="also write the trace here")
+    p.add_argument(
+        "--btlog", metavar="FILE", help="also write Groot2's replay log (FileLogger2's .btlog)"
+    )
+    p.add_argument(
+        "--groot",
+        nargs="?",
+        type=int,
+        const=1667,
+        metavar="PORT",
+        help="serve the tree live to Groot2 on PORT and PORT+1 (default 1667; the groot extra)",
+    )
     p.add_argument("--kb", metavar="FILE", help="SQLite KB journal to start from and append to")
     p.add_argument("--out", metavar="DIR", help="artifact folder (default runs/<timestamp>/)")
     p.add_argument("--no-artifacts", action="store_true", help="write no artifact folder")
@@ -42,6 +53,12 @@ def run(args: argparse.Namespace) -> int:
 
     if args.knowledge is not None and not 0.0 <= args.knowledge <= 1.0:
         raise AspPomdpError(f"--knowledge: {args.knowledge} is not in [0, 1]")
+    if args.groot is not None:
+        from bt.record.groot import require_behaviortreepy
+
+        if not 1 <= args.groot <= 65534:
+            raise AspPomdpError(f"--groot: port {args.groot} is not in 1..65534")
+        require_behaviortreepy()
     scenario = load_scenario(args.scenario)
     opts = RunOptions(
         sim=args.sim,
@@ -72,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
             out_dir,
             trace_copy=Path(args.trace) if args.trace else None,
             progress=progress,
+            btlog=Path(args.btlog) if args.btlog else None,
+            groot_port=args.groot,
         )
     finally:
         if progress is not None:

@@ -10,7 +10,12 @@ from bt.cli._common import add_json_flag, print_json
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("tree", help="render the mission's behaviour tree")
-    p.add_argument("--format", choices=("ascii", "unicode", "dot", "svg"), default="unicode")
+    p.add_argument(
+        "--format",
+        choices=("ascii", "unicode", "dot", "svg", "btcpp"),
+        default="unicode",
+        help="btcpp: BehaviorTree.CPP v4 XML, for BT.CPP and Groot2",
+    )
     p.add_argument("--out", help="write to this file instead of stdout")
     p.add_argument(
         "--blackboard",
@@ -26,7 +31,12 @@ def run(args: argparse.Namespace) -> int:
     from bt.tree import blackboard_keys, build_tree, render
 
     root = build_tree()
-    text = render(root, args.format, blackboard=args.blackboard)
+    if args.format == "btcpp":
+        from bt.record.btcpp import tree_xml
+
+        text: str | bytes = tree_xml(root)  # ports carry the blackboard keys already
+    else:
+        text = render(root, args.format, blackboard=args.blackboard)
     if args.json:
         doc = {"format": args.format, "nodes": tree_nodes(root)}
         if args.blackboard:
