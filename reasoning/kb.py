@@ -386,6 +386,38 @@ class KnowledgeBase:
             return list(self._model)
         return [s for s in self._model if _step_of(s, default=step) <= step]
 
+    @property
+    def rule_files(self) -> tuple[Path, ...]:
+        """The user rule files loaded with the encoding."""
+        return self._rule_files
+
+    def told_external(self, atom: clingo.Symbol) -> clingo.Symbol:
+        """The ``told_*`` external a told ``[-]holds(F, I)`` atom enters the program as."""
+        return self._external(atom)
+
+    def model(self) -> list[clingo.Symbol]:
+        """The whole answer set, internal atoms included (the told externals, inertia's
+        ``observed`` atoms); with rule files, the atoms true in every answer set. What
+        :mod:`reasoning.explain` evaluates rule bodies against."""
+        program = self._ground_whole_history()
+        model = program.consequences(self._assumptions(), self._cautious)
+        if model is None:  # _resolve keeps the told facts satisfiable
+            raise KBError("the KB has no answer set")
+        return sorted(model)
+
+    def fluents_without(
+        self, removed: Iterable[clingo.Symbol], step: int, kinds: Iterable[Kind] = KINDS
+    ) -> set[StepAtom] | None:
+        """What of ``kinds`` holds at ``step`` with the told atoms ``removed`` assumed false
+        (clingo assumptions on the program: nothing is retracted or journaled, and the KB reads
+        as before afterwards); None if that leaves no answer set."""
+        if step > self.current_step:
+            self.advance(step)
+        program = self._ground_whole_history()
+        gone = set(removed)
+        keep = [sym for sym in self._told_in_program() if sym not in gone]
+        return program.true_step_atoms(step, self._assumptions(keep), self._cautious, kinds)
+
     def answer_set(self, step: int | None = None) -> frozenset[str]:
         """:meth:`symbols` as strings in clingo's syntax."""
         return frozenset(str(s) for s in self.symbols(step))

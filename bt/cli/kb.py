@@ -1,4 +1,5 @@
-"""``asppomdp kb SCENARIO [--tell ATOM ...] [--step N] [--kb FILE]``: the KB's answer set.
+"""``asppomdp kb SCENARIO [--tell ATOM ...] [--step N] [--kb FILE] [--explain ATOM]``: the KB's
+answer set, or why one atom is in it or not (:mod:`reasoning.explain`).
 
 Prints every atom of the answer set up to step N in clingo's syntax (statics, fluents, and the
 atoms of the scenario's rule files) and the conflicts telling the atoms caused (DESIGN 9). Told
@@ -27,6 +28,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--step", type=int, help="show the answer set up to this step")
     p.add_argument("--kb", metavar="FILE", help="SQLite KB journal to read and extend")
     p.add_argument("--seed", type=int, help="RNG seed of the world (default: the scenario's)")
+    p.add_argument(
+        "--explain",
+        metavar="ATOM",
+        help="why ATOM is in the answer set or not, e.g. '-clmbstair(peoplebot)'",
+    )
+    p.add_argument(
+        "--depth", type=int, default=3, help="levels of reasons under --explain (default 3)"
+    )
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -34,11 +43,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from bt.knowledge import build_kb
     from bt.streams import RandomStreams
+    from reasoning.explain import explain_atom, parse_explained_atom
     from reasoning.facts import parse_atom
     from robot.scenario.load import load_scenario
     from robot.scenario.worlds import build_world
 
     told = [parse_atom(text) for text in args.tell]
+    explained = parse_explained_atom(args.explain) if args.explain is not None else None
+    if args.depth < 0:
+        raise KBError(f"--depth {args.depth}: not a number of levels >= 0")
     if args.step is not None and args.step < 1:
         raise KBError(f"--step {args.step}: steps count from 1")
     scenario = load_scenario(args.scenario)
@@ -49,8 +62,17 @@ def run(args: argparse.Namespace) -> int:
         conflicts = kb.tell(*told, source="user") if told else []
         step = args.step or max([kb.current_step, 1, *(a.arguments[1].number for a in told)])
         atoms = sorted(kb.answer_set(step))
+        explanation = None
+        if explained is not None:
+            explanation = explain_atom(kb.model(), kb.rule_files, explained, kb.facts, args.depth)
     finally:
         kb.close()
+    if explanation is not None:
+        if args.json:
+            print_json({"explain": explanation.to_json(), "step": step})
+        else:
+            print("\n".join(explanation.lines()))
+        return 0
     doc = {"atoms": atoms, "conflicts": [c.to_json() for c in conflicts], "step": step}
     if args.json:
         print_json(doc)
