@@ -67,6 +67,10 @@ class RunOptions:
     fixed_kb: bool = DEFAULTS.fixed_kb
     # the re-ask rule's total-variation bound (None: the paper's rule, ask whenever H is high)
     reask_tv: float | None = DEFAULTS.reask_tv
+    # a start of the caller's (a trial's, to rerun it): the world is drawn as random_start
+    # draws it, the start then replaced (robot.scenario.worlds.build_world)
+    start: Cell | None = None
+    start_heading_deg: float = 0.0
 
 
 def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
@@ -182,7 +186,8 @@ def make_backend(sim: str, world: World, sensing: SensingModel, rng: np.random.G
 
         rec = sensing.recogniser
         conf = None if rec is None else (lambda d: float(rec.rates(d)[2]))
-        return BulletBackend(world, gui=gui, confidence=conf)
+        yaw = math.radians(world.robot_start_heading_deg)
+        return BulletBackend(world, gui=gui, start_yaw_rad=yaw, confidence=conf)
     raise AspPomdpError(f"--sim: unknown simulator {sim!r} (bullet, grid)")
 
 
@@ -230,6 +235,8 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
         targets=targets,
         knowledge_fraction=opts.knowledge_fraction,
         random_start=opts.random_start,
+        start=opts.start,
+        start_heading_deg=opts.start_heading_deg,
     )
     sensing = load_sensing_model(scenario.sensing_model)
     backend = make_backend(opts.sim, world, sensing, streams.sensing, opts.gui)
@@ -318,6 +325,7 @@ def outcome_document(
     return {
         **run.identity(),
         "target_present": target.present,
+        "start": start_of(run.world),
         "outcome": e.outcome,
         "claimed_cell": claimed,
         "true_cell": true_cell,
@@ -343,6 +351,12 @@ def outcome_document(
         "entropy_threshold_range": [_finite(x) for x in e.threshold_range],
         "wall_s": round(wall_s, 3),
     }
+
+
+def start_of(world: World) -> dict[str, Any]:
+    """Where the robot started: ``cell`` ``[row, col]`` and ``heading_deg`` (counter-clockwise
+    from east)."""
+    return {"cell": list(world.robot_start), "heading_deg": world.robot_start_heading_deg}
 
 
 def _finite(x: float) -> float | None:

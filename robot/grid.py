@@ -349,7 +349,7 @@ class GridBackend:
         self.sensing = sensing
         self.rng = rng
         self._cell = world.robot_start
-        self._yaw = 0.0
+        self._yaw = math.radians(world.robot_start_heading_deg)
         self._doors = {d.cell: d for d in world.floorplan.doors}
         self._open = {d.cell: d.is_open for d in world.floorplan.doors}
         t = world.target

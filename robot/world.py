@@ -61,6 +61,7 @@ class World:
     known: frozenset[str]  # names of objects whose room the KB knows at start
     robot_start: Cell
     seed: int
+    robot_start_heading_deg: float = 0.0  # counter-clockwise from east (the map's +x)
 
     def object(self, name: str) -> PlacedObject:
         for o in self.objects:

@@ -7,10 +7,13 @@ import contextlib
 import sys
 import time
 from pathlib import Path
-from typing import get_args
+from typing import TYPE_CHECKING, get_args
 
 from asppomdp.names import ExistenceName, MergeName, PolicyName
 from bt.cli._common import add_json_flag, print_json
+
+if TYPE_CHECKING:
+    from robot.scenario.load import Scenario
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -19,6 +22,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--sim", choices=("bullet", "grid"), default="bullet")
     p.add_argument("--seed", type=int, help="RNG seed (default: the scenario's)")
     p.add_argument("--target", help="target object, or absent:<class> (default: the scenario's)")
+    p.add_argument("--start", metavar="ROW,COL[,HEADING]", help="start the robot at this cell, "
+                   "heading in degrees counter-clockwise from east (0); the world is the one an "
+                   "experiment's trial of the seed searches (a row's start_row, start_col, "
+                   "start_heading rerun it)")  # fmt: skip
     p.add_argument("--policy", choices=get_args(PolicyName))
     p.add_argument("--merge", choices=get_args(MergeName))
     p.add_argument("--existence", choices=get_args(ExistenceName))
@@ -60,6 +67,7 @@ def run(args: argparse.Namespace) -> int:
             raise AspPomdpError(f"--groot: port {args.groot} is not in 1..65534")
         require_behaviortreepy()
     scenario = load_scenario(args.scenario)
+    start, heading = _start(args.start, scenario) if args.start else (None, 0.0)
     opts = RunOptions(
         sim=args.sim,
         seed=args.seed,
@@ -71,6 +79,8 @@ def run(args: argparse.Namespace) -> int:
         kb_path=args.kb,
         gui=args.gui,
         time_limit_units=args.time_limit,
+        start=start,
+        start_heading_deg=heading,
     )
     mission_run = build_run(scenario, opts)
     out_dir = None
@@ -100,6 +110,34 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print_summary(doc)
     return 0
+
+
+def _start(text: str, scenario: Scenario) -> tuple[tuple[int, int], float]:
+    """``--start ROW,COL[,HEADING]``: the cell and heading (degrees), or an error saying why."""
+    import math
+
+    from asppomdp.errors import AspPomdpError
+    from robot.scenario.worlds import start_error
+
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) not in (2, 3):
+        raise AspPomdpError(f"--start: {text!r} is not ROW,COL or ROW,COL,HEADING")
+    try:
+        row, col = int(parts[0]), int(parts[1])
+    except ValueError:
+        raise AspPomdpError(f"--start: {text!r}: ROW and COL must be whole numbers") from None
+    heading = 0.0
+    if len(parts) == 3:
+        try:
+            heading = float(parts[2])
+        except ValueError:
+            raise AspPomdpError(f"--start: {text!r}: HEADING must be a number of degrees") from None
+        if not math.isfinite(heading):
+            raise AspPomdpError(f"--start: {text!r}: HEADING must be a finite number of degrees")
+    why = start_error(scenario, (row, col))
+    if why is not None:
+        raise AspPomdpError(f"--start: {why} in {scenario.source}")
+    return (row, col), heading
 
 
 def _progress_printer():

@@ -84,6 +84,13 @@ def digest_line(row: dict[str, Any]) -> str:
     return json.dumps(kept, sort_keys=True, default=str)
 
 
+def start_columns(start: dict[str, Any]) -> dict[str, Any]:
+    """A trial row's columns of where the robot started (the outcome's ``start``): what
+    ``asppomdp run --start ROW,COL,HEADING`` takes to rerun it."""
+    row, col = start["cell"]
+    return {"start_row": row, "start_col": col, "start_heading": start["heading_deg"]}
+
+
 def run_trial(spec: TrialSpec) -> dict[str, Any]:
     """Run one trial; the row holds the spec's fields and the outcome's."""
     return _trial(spec)[0]
@@ -107,6 +114,7 @@ def _trial(
 
     def filled(doc: dict[str, Any]) -> dict[str, Any]:
         out = {**row, **{k: doc.get(k) for k in ROW_KEYS if k in doc}}
+        out.update(start_columns(doc["start"]))
         out.update(true_room=true_room, asp_rank=None, same_as=None)
         return out
 
@@ -213,7 +221,7 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
     import numpy as np
 
     from bt.knowledge import world_prior
-    from bt.runner import RandomStreams
+    from bt.runner import RandomStreams, start_of
     from robot.scenario.load import load_scenario_shared
     from robot.scenario.worlds import build_world
 
@@ -238,6 +246,7 @@ def _asp_only(spec: TrialSpec) -> dict[str, Any]:
         "asp_rank": rank,
         "success": rank == 1,
         "outcome": None,
+        **start_columns(start_of(world)),
     }
 
 

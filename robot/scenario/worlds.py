@@ -67,6 +67,8 @@ def build_world(
     targets: Sequence[str] | None = None,
     knowledge_fraction: float | None = None,
     random_start: bool = False,
+    start: Cell | None = None,
+    start_heading_deg: float = 0.0,
 ) -> World:
     """Draw the world of ``scenario``.
 
@@ -77,7 +79,10 @@ def build_world(
     ``random_start`` draws the robot's start uniformly among the free cells (no wall, door or
     object) it can reach from ``[robot].start`` through the open doors, as the paper's trials
     do; it is drawn before the known objects, so every knowledge level of one seed shares the
-    world, the target and the start.
+    world, the target and the start. ``start`` (checked by :func:`start_error`) puts the robot
+    there instead: the start is drawn as ``random_start`` draws it, then replaced, so the
+    world is the one a trial of this seed searches, from that start. ``start_heading_deg`` is
+    the robot's heading there, counter-clockwise from east (the map's +x).
     """
     plan = scenario.floorplan
     rooms = plan.rooms
@@ -144,9 +149,10 @@ def build_world(
                 raise ScenarioError(scenario.source, "target", f"unknown object {w!r}")
             chosen.append(Target(w, by_name[w].cls, present=True))
 
-    start = scenario.robot_start
-    if random_start:
-        start = _random_start(plan, start, load, rng)
+    drawn = scenario.robot_start
+    if random_start or start is not None:
+        drawn = _random_start(plan, drawn, load, rng)
+    start = drawn if start is None else start
 
     target_names = {t.name for t in chosen}
     others = [p.name for p in placed if p.name not in target_names]
@@ -166,7 +172,25 @@ def build_world(
         known=known,
         robot_start=start,
         seed=scenario.seed,
+        robot_start_heading_deg=start_heading_deg,
     )
+
+
+def start_error(scenario: Scenario, cell: Cell) -> str | None:
+    """Why ``cell`` cannot be a start in ``scenario`` (outside the map, a wall, a closed door,
+    cut off from the rooms), or None."""
+    plan = scenario.floorplan
+    rows, cols = plan.shape
+    if not (0 <= cell[0] < rows and 0 <= cell[1] < cols):
+        return f"{list(cell)} is outside the map ({rows} rows, {cols} columns)"
+    if plan.door_mask[cell] and not plan.passable[cell]:
+        return f"{list(cell)} is a closed door"
+    if not plan.passable[cell]:
+        return f"{list(cell)} is a wall"
+    all_open = plan.passable | plan.door_mask
+    if shared_distance_field(all_open, scenario.robot_start)[cell] == float("inf"):
+        return f"{list(cell)} cannot be reached from [robot].start {list(scenario.robot_start)}"
+    return None
 
 
 def _random_start(
