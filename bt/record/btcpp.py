@@ -27,9 +27,9 @@ XML) and the ``<BehaviorTree>`` its ``_fullpath`` (empty for the main tree).
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass
+from xml.sax.saxutils import quoteattr
 
 import py_trees
 
@@ -115,38 +115,61 @@ def bt_node(b: py_trees.behaviour.Behaviour) -> BtNode:
 
 def models(root: py_trees.behaviour.Behaviour) -> dict[str, BtNode]:
     """The node types ``TreeNodesModel`` declares, by ID (first use in tree order)."""
+    return _models([bt_node(b) for b in preorder(root)])
+
+
+def _models(nodes: list[BtNode]) -> dict[str, BtNode]:
     out: dict[str, BtNode] = {}
-    for b in preorder(root):
-        node = bt_node(b)
+    for node in nodes:
         if node.category is not None:
             out.setdefault(node.element, node)
     return out
 
 
+def _attrs(pairs: tuple[tuple[str, str], ...]) -> str:
+    return "".join(f" {k}={quoteattr(v)}" for k, v in pairs)
+
+
 def tree_xml(root: py_trees.behaviour.Behaviour, uids: bool = False) -> str:
     """BehaviorTree.CPP v4 XML for the tree under ``root`` (module docstring)."""
-    doc = ET.Element("root", {"BTCPP_format": "4", "main_tree_to_execute": MAIN_TREE})
-    tree = ET.SubElement(doc, "BehaviorTree", {"ID": MAIN_TREE})
-    if uids:
-        tree.set("_fullpath", "")
-    counter = iter(range(1, 1 << 16))
+    nodes = [bt_node(b) for b in preorder(root)]
+    lines = [f"<root{_attrs((('BTCPP_format', '4'), ('main_tree_to_execute', MAIN_TREE)))}>"]
+    tree_attrs = (("ID", MAIN_TREE), ("_fullpath", "")) if uids else (("ID", MAIN_TREE),)
+    lines.append(f"    <BehaviorTree{_attrs(tree_attrs)}>")
+    position = iter(nodes)
 
-    def add(parent: ET.Element, b: py_trees.behaviour.Behaviour) -> None:
-        node = bt_node(b)
-        el = ET.SubElement(parent, node.element, {"name": b.name, **dict(node.attributes)})
+    def add(b: py_trees.behaviour.Behaviour, uid: int, depth: int) -> int:
+        """Write ``b`` (numbered ``uid``) and its children; the next free uid."""
+        node = next(position)
+        pairs = (("name", b.name), *node.attributes)
         if uids:
-            el.set("_uid", str(next(counter)))
+            pairs += (("_uid", str(uid)),)
+        pad = "    " * depth
+        if not b.children:
+            lines.append(f"{pad}<{node.element}{_attrs(pairs)}/>")
+            return uid + 1
+        lines.append(f"{pad}<{node.element}{_attrs(pairs)}>")
+        nxt = uid + 1
         for child in b.children:
-            add(el, child)
+            nxt = add(child, nxt, depth + 1)
+        lines.append(f"{pad}</{node.element}>")
+        return nxt
 
-    add(tree, root)
-    model = ET.SubElement(doc, "TreeNodesModel")
-    for node_id, node in models(root).items():
-        assert node.category is not None
-        el = ET.SubElement(model, node.category, {"ID": node_id})
-        for key in sorted(set(node.reads) | set(node.writes)):
+    add(root, 1, 2)
+    lines += ["    </BehaviorTree>", "    <TreeNodesModel>"]
+    for node_id, node in _models(nodes).items():
+        keys = sorted(set(node.reads) | set(node.writes))
+        head = f"        <{node.category}{_attrs((('ID', node_id),))}"
+        if not keys:
+            lines.append(head + "/>")
+            continue
+        lines.append(head + ">")
+        for key in keys:
             both = key in node.reads and key in node.writes
             tag = "inout_port" if both else ("input_port" if key in node.reads else "output_port")
-            ET.SubElement(el, tag, {"name": key, "default": "{" + key + "}"})
-    ET.indent(doc, space="    ")
-    return ET.tostring(doc, encoding="unicode") + "\n"
+            lines.append(
+                f"            <{tag}{_attrs((('name', key), ('default', '{' + key + '}')))}/>"
+            )
+        lines.append(f"        </{node.category}>")
+    lines += ["    </TreeNodesModel>", "</root>"]
+    return "\n".join(lines) + "\n"

@@ -49,7 +49,7 @@ class BtlogWriter:
     def __init__(self, stream: BinaryIO, root: py_trees.behaviour.Behaviour) -> None:
         self._stream = stream
         self._nodes = list(preorder(root))
-        self._last = [0] * len(self._nodes)  # every node starts IDLE
+        self._last = [Status.INVALID] * len(self._nodes)  # every node starts IDLE
         self._t_us = -1
         xml = tree_xml(root, uids=True).encode("utf-8")
         stream.write(MAGIC + bytes([PROTOCOL]) + struct.pack("<i", len(xml)) + xml)
@@ -60,11 +60,12 @@ class BtlogWriter:
         self._t_us = t_us
         stamp = t_us.to_bytes(6, "little")
         out = bytearray()
+        last = self._last
         for i, b in enumerate(self._nodes):
-            code = _FROM_PY_TREES[b.status]
-            if code != self._last[i] or i == 0:
-                self._last[i] = code
-                out += stamp + struct.pack("<HB", i + 1, code)
+            status = b.status
+            if status is not last[i] or i == 0:
+                last[i] = status
+                out += stamp + struct.pack("<HB", i + 1, _FROM_PY_TREES[status])
         self._stream.write(out)
 
     def close(self) -> None:

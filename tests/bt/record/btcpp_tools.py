@@ -17,14 +17,14 @@ from typing import Any
 import pytest
 
 SKIP_REASON = (
-    "behaviortreepy (BehaviorTree.CPP v4's bindings) is not installed: it ships a CPython 3.11 "
+    "behaviortreepy (BehaviorTree.CPP v4's bindings) does not import here: it ships a CPython 3.11 "
     "manylinux x86_64 wheel only, so the BT.CPP and Groot2 tests cannot run here"
 )
 
 
 def behaviortreepy() -> Any:
     """The bindings, or skip the test with the reason."""
-    return pytest.importorskip("behaviortreepy", reason=SKIP_REASON)
+    return pytest.importorskip("behaviortreepy", reason=SKIP_REASON, exc_type=ImportError)
 
 
 def factory_for(bt: Any, xml: str, status: Callable[[Any], Any]) -> Any:
