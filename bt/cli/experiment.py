@@ -39,6 +39,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    "robot-baselines (default 30)")  # fmt: skip
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
     p.add_argument("--executor", choices=("local", "ray"), default="local")
+    p.add_argument("--ray-timeout", type=float, default=30.0, metavar="SECONDS", help="with "
+                   "--executor ray: how long the cluster of RAY_ADDRESS may take to answer "
+                   "(30)")  # fmt: skip
     p.add_argument("--seed", type=int, default=0, help="seed of the first trial")
     p.add_argument("--scenario", help="scenario file or bundled name (default: office)")
     p.add_argument("--targets", help="comma-separated target objects (robot-baselines)")
@@ -77,6 +80,10 @@ def run(args: argparse.Namespace) -> int:
     names = sorted(EXPERIMENTS) if args.name == "all" else [args.name]
     if args.jobs < 1:
         raise AspPomdpError(f"--jobs: {args.jobs} is not a positive number of workers")
+    if not args.ray_timeout > 0:  # NaN too
+        raise AspPomdpError(
+            f"--ray-timeout: {args.ray_timeout} is not a positive number of seconds"
+        )
     if args.robot_trials is not None and args.name != "all":
         raise AspPomdpError("--robot-trials: only with 'experiment all' (use --trials)")
     targets = tuple(t.strip() for t in args.targets.split(",")) if args.targets else None
@@ -143,7 +150,11 @@ def run(args: argparse.Namespace) -> int:
                 log_line(row)
 
         try:
-            new = execute(remaining, args.jobs, args.executor, advance) if remaining else []
+            new = (
+                execute(remaining, args.jobs, args.executor, advance, args.ray_timeout)
+                if remaining
+                else []
+            )
         finally:
             checkpoint.close()
     rows = ordered(all_specs, done, remaining, new)

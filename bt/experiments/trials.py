@@ -254,10 +254,15 @@ OnRow = Callable[[TrialSpec, dict[str, Any]], None]
 
 
 def execute(
-    specs: Sequence[TrialSpec], jobs: int, executor: str, on_row: OnRow
+    specs: Sequence[TrialSpec],
+    jobs: int,
+    executor: str,
+    on_row: OnRow,
+    ray_timeout_s: float | None = None,
 ) -> list[dict[str, Any]]:
     """Run ``specs`` and return their rows in spec order; ``on_row(spec, row)`` sees each
-    trial as it ends (in any order).
+    trial as it ends (in any order). ``ray_timeout_s``: how long the Ray cluster of
+    ``RAY_ADDRESS`` may take to answer (:mod:`bt.experiments.raycluster`).
 
     Every scenario and named target is checked first, in this process, so bad input is
     refused before any trial runs."""
@@ -265,7 +270,7 @@ def execute(
     if executor == "local":
         rows = _local(specs, jobs, on_row)
     elif executor == "ray":
-        rows = _ray(specs, jobs, on_row)
+        rows = _ray(specs, jobs, on_row, ray_timeout_s)
     else:
         raise AspPomdpError(f"--executor: unknown executor {executor!r} (local, ray)")
     return rows
@@ -348,16 +353,27 @@ def _local(specs: Sequence[TrialSpec], jobs: int, on_row: OnRow) -> list[dict[st
     return [r for r in out if r is not None]
 
 
-def _ray(specs: Sequence[TrialSpec], jobs: int, on_row: OnRow) -> list[dict[str, Any]]:
+def _ray(
+    specs: Sequence[TrialSpec], jobs: int, on_row: OnRow, timeout_s: float | None
+) -> list[dict[str, Any]]:
     try:
         import ray
     except ImportError:
         raise AspPomdpError(
             "--executor ray needs Ray: pip install 'asppomdp[ray]' (or use --executor local)"
         ) from None
+    from bt.experiments.raycluster import TIMEOUT_S, cause, check_cluster
+
     if not ray.is_initialized():
-        address = os.environ.get("RAY_ADDRESS")
-        ray.init(address=address, num_cpus=None if address else jobs, log_to_driver=False)
+        address = os.environ.get("RAY_ADDRESS") or None
+        if address is not None and address != "local":
+            check_cluster(address, timeout_s or TIMEOUT_S)
+        try:
+            ray.init(address=address, num_cpus=None if address else jobs, log_to_driver=False)
+        except (ConnectionError, RuntimeError) as exc:
+            where = f"RAY_ADDRESS {address}" if address else "a local Ray"
+            why = cause(type(exc).__name__, str(exc))
+            raise AspPomdpError(f"--executor ray: {where}: {why}") from None
     remote = ray.remote(run_group)
     pending = [remote.remote(group) for group in _groups(specs)]
     out: list[dict[str, Any] | None] = [None] * len(specs)
