@@ -12,3 +12,4 @@ from typing import Literal
 PolicyName = Literal["info-gain", "lookahead", "heuristic", "greedy", "random"]
 MergeName = Literal["bayesian", "none", "trust", "dirichlet"]
 ExistenceName = Literal["paper", "exact", "off"]
+PlannerName = Literal["none", "asp"]

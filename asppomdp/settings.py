@@ -19,7 +19,7 @@ from typing import Annotated
 
 from pydantic import Field
 
-from asppomdp.names import ExistenceName, MergeName, PolicyName
+from asppomdp.names import ExistenceName, MergeName, PlannerName, PolicyName
 
 Probability = Annotated[float, Field(ge=0, le=1)]
 
@@ -73,6 +73,9 @@ class MissionSettings(SearchSettings):
     # the KB learns no object locations during the mission (seen objects, knowledge added,
     # the found target; a door found closed is still told, it shapes the search space)
     fixed_kb: bool = False
+    # the search over rooms: "none", the flat VS-POMDP (the paper's); "asp", an ASP plan of the
+    # rooms, the VS policy searching the plan's current room (bt.room_search)
+    planner: PlannerName = "none"
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,9 @@ writes its own keys, from what its mission method returned or the mission expose
 data flows through it: "Select VS action" WRITEs ``action`` (viewpoint, look-at cell, action
 index); "Navigate", "Process scene" and "Update beliefs" READ it and hand it to the mission.
 "Look for a human" WRITEs ``human_near`` and the condition "No need to ask?" READs it, so no
-condition draws a random number.
+condition draws a random number. With ``--planner asp``, "Plan rooms" WRITEs ``plan`` (the rooms
+in order, the current one, the doors to ask open, the expected cost) and "Select VS action"
+READs it.
 """
 
 from __future__ import annotations
@@ -148,13 +150,44 @@ class AskHuman(MissionBehaviour):
         return Status.SUCCESS
 
 
+class PlanRooms(MissionBehaviour):
+    """With ``--planner asp``: replan the order of the rooms when the KB revised or the current
+    room's search ended (:class:`bt.room_search.RoomSearch`); always SUCCESS."""
+
+    writes = ("plan",)
+
+    def update(self) -> Status:
+        record = self.m.plan_rooms()
+        rooms = self.m.rooms
+        plan = rooms.plan if rooms is not None else None
+        self.bb.plan = (
+            None
+            if plan is None
+            else {
+                "rooms": list(plan.rooms),
+                "current": plan.order[0] if plan.order else None,
+                "asks": sorted(plan.asks),
+                "expected_cost": round(plan.expected_cost, 4),
+            }
+        )
+        if record is not None:
+            self.feedback_message = f"replanned ({record.reason}): {' > '.join(record.rooms)}"
+        else:
+            self.feedback_message = "plan stands" if plan is not None else "no plan"
+        return Status.SUCCESS
+
+
 class SelectVSAction(MissionBehaviour):
     """Pick the next VS action with the mission's policy."""
 
     writes = ("action",)
 
+    def room(self) -> str | None:
+        """The room to search in, or None for the whole belief."""
+        return None
+
     def update(self) -> Status:
-        action = self.m.select_action()
+        action = self.m.select_action(self.room())
         self.bb.action = (
             None
             if action is None
@@ -169,6 +202,16 @@ class SelectVSAction(MissionBehaviour):
             return Status.FAILURE
         self.feedback_message = f"look at {action.target_cell} from {action.viewpoint_cell}"
         return Status.SUCCESS
+
+
+class SelectPlannedVSAction(SelectVSAction):
+    """"Select VS action" under a room plan: among the views into the plan's current room."""
+
+    reads = ("plan",)
+
+    def room(self) -> str | None:
+        plan = self.bb.plan
+        return None if plan is None else plan["current"]
 
 
 class Navigate(MissionBehaviour):

@@ -28,6 +28,7 @@ from asppomdp.grid import Cell
 from asppomdp.settings import MissionSettings
 from bt.human import Asking
 from bt.knowledge import KBFacts, MissionKB
+from bt.room_search import PlanRecord, RoomSearch
 from bt.scene import SceneRun, placed_objects
 from bt.streams import RandomStreams
 from pomdp.existence import termination
@@ -158,6 +159,7 @@ class Mission:
         self.scene: SceneRun | None = None
         self.sp: SceneProcessor | None = None
         self._info_value = self.sp_config.info_value
+        self.rooms = RoomSearch(self.plan) if config.planner == "asp" else None
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
@@ -235,12 +237,30 @@ class Mission:
         return self.backend.is_room_open(q.room)
 
     # ------------------------------------------------------------------ acting
-    def select_action(self) -> VSAction | None:
+    def plan_rooms(self) -> PlanRecord | None:
+        """Replan the rooms if the KB revised or the current room's search ended (with
+        ``planner = "asp"``); the new plan's record (also in :attr:`events`), or None."""
+        if self.rooms is None:
+            return None
         t0 = time.perf_counter()
+        record = self.rooms.update(self, self.kb.step)
+        self.planning_s += time.perf_counter() - t0
+        if record is not None:
+            self.events.append(record.as_json())
+        return record
+
+    def select_action(self, room: str | None = None) -> VSAction | None:
+        """The policy's next action; with ``room``, among the views into it (the belief the
+        policy weighs is the room's part of the belief)."""
+        t0 = time.perf_counter()
+        belief = self.search.belief
+        if room is not None:
+            inside = self.search.grid.state_room == self.search.grid.room_names.index(room)
+            total = float(belief[inside].sum())
+            if total > 0.0:
+                belief = np.where(inside, belief, 0.0) / total
         try:
-            action = self.policy.choose(
-                self.search.belief, self.backend.robot_cell(), self.search.vs
-            )
+            action = self.policy.choose(belief, self.backend.robot_cell(), self.search.vs)
         except NoActionError:
             action = None
         self.planning_s += time.perf_counter() - t0

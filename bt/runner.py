@@ -71,6 +71,8 @@ class RunOptions:
     # draws it, the start then replaced (robot.scenario.worlds.build_world)
     start: Cell | None = None
     start_heading_deg: float = 0.0
+    # the search over rooms ("none": the flat VS-POMDP; "asp": bt.room_search)
+    planner: str = DEFAULTS.planner
 
 
 def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
@@ -90,6 +92,8 @@ def mission_config(scenario: Scenario, opts: RunOptions) -> MissionConfig:
         value = getattr(opts, key)
         if value is not None:
             overrides[key] = value
+    if opts.planner != DEFAULTS.planner:
+        overrides["planner"] = opts.planner
     return replace(cfg, **overrides)
 
 
@@ -244,7 +248,7 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
     cfg = mission_config(scenario, opts)
     mission = Mission(world, backend, kb, sensing, cfg, streams, mission_hooks(cfg))
     py_trees.blackboard.Blackboard.clear()
-    tree = MissionTree(build_tree())
+    tree = MissionTree(build_tree(cfg.planner))
     tree.setup(mission=mission)
     return MissionRun(scenario, world, mission, tree, opts, seed)
 

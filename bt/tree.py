@@ -8,7 +8,7 @@
         Search step (sequence)
           Refresh prior if KB revised (selector): KB unchanged? | re-query, regenerate, re-merge
           Ask human if needed (selector): No need to ask? | Ask human
-          Select VS action → Navigate → Process scene (SP-POMDP)
+          [Plan rooms, with --planner asp] → Select VS action → Navigate → Process scene (SP-POMDP)
           → Update beliefs, existence and KB → Check termination
 """
 
@@ -51,8 +51,10 @@ class MissionTree(py_trees.trees.BehaviourTree):
         self.count += 1
 
 
-def build_tree() -> py_trees.behaviour.Behaviour:
-    """The mission tree; renders offline (no mission needed until ``setup``)."""
+def build_tree(planner: str = "none") -> py_trees.behaviour.Behaviour:
+    """The mission tree; renders offline (no mission needed until ``setup``). With
+    ``planner="asp"``, "Plan rooms" comes before "Select VS action", which searches the plan's
+    current room."""
     refresh = py_trees.composites.Selector(
         "Refresh prior if KB revised",
         memory=False,
@@ -81,7 +83,12 @@ def build_tree() -> py_trees.behaviour.Behaviour:
             refresh,
             b.LookForHuman("Look for a human"),
             ask,
-            b.SelectVSAction("Select VS action"),
+            *([b.PlanRooms("Plan rooms")] if planner == "asp" else []),
+            (
+                b.SelectPlannedVSAction("Select VS action")
+                if planner == "asp"
+                else b.SelectVSAction("Select VS action")
+            ),
             b.Navigate("Navigate"),
             b.ProcessScene("Process scene (SP-POMDP)"),
             b.UpdateBeliefs("Update beliefs, existence and KB"),

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, get_args
 
-from asppomdp.names import ExistenceName, MergeName, PolicyName
+from asppomdp.names import ExistenceName, MergeName, PlannerName, PolicyName
 from bt.cli._common import add_json_flag, print_json
 
 if TYPE_CHECKING:
@@ -29,6 +29,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--policy", choices=get_args(PolicyName))
     p.add_argument("--merge", choices=get_args(MergeName))
     p.add_argument("--existence", choices=get_args(ExistenceName))
+    p.add_argument(
+        "--planner",
+        choices=get_args(PlannerName),
+        default="none",
+        help="none: the flat VS-POMDP (default); asp: an ASP plan of the rooms, searched in turn",
+    )
     p.add_argument(
         "--knowledge", type=float, metavar="FRACTION", help="override knowledge.fraction"
     )
@@ -81,6 +87,7 @@ def run(args: argparse.Namespace) -> int:
         time_limit_units=args.time_limit,
         start=start,
         start_heading_deg=heading,
+        planner=args.planner,
     )
     mission_run = build_run(scenario, opts)
     out_dir = None

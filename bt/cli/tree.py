@@ -18,6 +18,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--out", help="write to this file instead of stdout")
     p.add_argument(
+        "--planner",
+        choices=("none", "asp"),
+        default="none",
+        help="the tree of `run --planner` (asp: with \"Plan rooms\")",
+    )
+    p.add_argument(
         "--blackboard",
         action="store_true",
         help="also show the blackboard keys with the behaviours that write and read them",
@@ -30,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
     from bt.record.trace import tree_nodes
     from bt.tree import blackboard_keys, build_tree, render
 
-    root = build_tree()
+    root = build_tree(args.planner)
     if args.format == "btcpp":
         from bt.record.btcpp import tree_xml
 

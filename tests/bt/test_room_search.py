@@ -1,0 +1,115 @@
+"""Coarse to fine (bt/room_search.py): grid missions that follow an ASP plan of the rooms."""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+import pytest
+import tomllib
+
+from bt.runner import RunOptions, build_run, run_mission
+from bt.tree import blackboard_keys, build_tree
+from robot.scenario.generate import GenerateRequest, generate_scenario
+from robot.scenario.load import Scenario, load_scenario, parse_scenario
+from tests.conftest import REPO
+
+CLOSED_LAB = REPO / "tests" / "scenarios" / "closed_lab.toml"
+
+
+def _plans(doc: dict) -> list[dict]:
+    return [e for e in doc["events"] if e["event"] == "plan"]
+
+
+def test_office_with_the_asp_planner_finds_its_target():
+    """The office's grid mission with ``planner="asp"`` finds its target, planning at the start
+    over every room."""
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", planner="asp"))
+    doc = run_mission(run)
+    assert doc["outcome"] == "found", doc
+    assert doc["error_cells"] <= 1
+    plans = _plans(doc)
+    assert plans[0]["reason"] == "start"
+    assert sorted(plans[0]["rooms"]) == sorted(run.world.floorplan.rooms)
+    assert all(p["expected_cost"] > 0 for p in plans)
+
+
+def test_flat_mission_makes_no_plan():
+    """The default (``planner="none"``) mission records no plan."""
+    doc = run_mission(build_run(load_scenario("office"), RunOptions(sim="grid")))
+    assert _plans(doc) == []
+
+
+def test_replan_after_a_door_found_closed():
+    """The KB points at the lab, whose door is closed: the plan starts there, the robot finds
+    the door closed, and the replan leaves the lab out."""
+    run = build_run(load_scenario(str(CLOSED_LAB)), RunOptions(sim="grid", planner="asp"))
+    doc = run_mission(run)
+    plans = _plans(doc)
+    assert plans[0]["current"] == "lab", plans[0]
+    closed = [p for p in plans if p["reason"] == "door found closed"]
+    assert closed, [p["reason"] for p in plans]
+    assert "lab" not in closed[0]["rooms"]
+    assert doc["outcome"] in ("found", "absent", "timeout")
+
+
+def _generated(rooms: int, seed: int) -> Scenario:
+    req = GenerateRequest(rooms, (30, 30), 20, seed=seed)
+    return parse_scenario(tomllib.loads(generate_scenario(req)), f"generated {rooms} rooms")
+
+
+def test_views_go_into_the_current_room():
+    """Every VS action chosen under a plan looks into the plan's current room (on a floor of
+    ten rooms with no knowledge, where the flat policy's views go elsewhere)."""
+    opts = RunOptions(sim="grid", planner="asp", knowledge_fraction=0.0, max_ticks=3000)
+    run = build_run(_generated(10, 3), opts)
+    bb = py_trees.blackboard.Client(name="test")
+    for key in ("plan", "action"):
+        bb.register_key(key, access=py_trees.common.Access.READ)
+    m, checked = run.mission, 0
+    grid = m.search.grid
+    for _ in range(3000):
+        run.tree.tick()
+        if m.outcome is not None:
+            break
+        action = bb.get("action") if bb.exists("action") else None
+        plan = bb.get("plan") if bb.exists("plan") else None
+        if action is None or plan is None or plan["current"] is None:
+            continue
+        rooms = grid.state_room[m.search.vs.actions.view_states(action["index"])]
+        assert grid.room_names.index(plan["current"]) in set(np.asarray(rooms).tolist())
+        checked += 1
+    assert checked > 0
+
+
+def test_select_action_in_a_room_looks_into_it():
+    """Asked for each office room in turn, the policy picks a view into that room, not into
+    the likeliest one."""
+    run = build_run(load_scenario("office"), RunOptions(sim="grid", planner="asp"))
+    m = run.mission
+    m.query_kb()
+    m.generate_prior()
+    m.merge_prior()
+    grid = m.search.grid
+    for room in grid.room_names:
+        action = m.select_action(room)
+        assert action is not None
+        rooms = grid.state_room[m.search.vs.actions.view_states(action.index)]
+        assert grid.room_names.index(room) in set(np.asarray(rooms).tolist()), room
+
+
+@pytest.mark.parametrize("planner", ["none", "asp"])
+def test_tree_shows_plan_rooms_only_with_the_planner(planner):
+    """``build_tree("asp")`` adds "Plan rooms", which writes ``plan`` for "Select VS action";
+    the default tree is today's."""
+    root = build_tree(planner)
+    names = [n.name for n in root.iterate()]
+    keys = {e["key"]: e for e in blackboard_keys(root)}
+    if planner == "none":
+        assert "Plan rooms" not in names and "plan" not in keys
+    else:
+        assert names.index("Plan rooms") + 1 == names.index("Select VS action")
+        assert keys["plan"] == {
+            "key": "plan",
+            "writers": ["Plan rooms"],
+            "readers": ["Select VS action"],
+        }
