@@ -112,6 +112,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("bt.record",),  # run recording and viewing
     ("bt.runner",),  # one mission, built from a scenario and run
     ("bt.experiments", "bt.check", "bt.calibration"),  # what runs missions by the many
+    ("bt.explain",),  # a mission run again, to explain it
     ("bt.cli",),  # the command line
     ("asppomdp.api", "asppomdp.pytest_plugin", "asppomdp.__main__"),  # the entry points
 )

@@ -6,5 +6,5 @@ Each module defines ``add_parser(subparsers)``, which adds its parser and sets
 
 COMMANDS = (
     "run", "prior", "kb", "scenario", "tree", "replay", "experiment", "calibrate", "check",
-    "view",
+    "view", "explain",
 )  # fmt: skip
