@@ -10,7 +10,10 @@ from __future__ import annotations
 
 import argparse
 import re
+from pathlib import Path
+from typing import Any
 
+from asppomdp.jsonio import plain
 from bt.cli._common import add_json_flag, print_json
 
 _CELL = re.compile(r"^\s*(\d+)\s*,\s*(\d+)\s*$")
@@ -28,6 +31,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--why-not", metavar="ROOM_OR_CELL", help="why ROOM not first, or why not CELL (ROW,COL)"
     )
     p.add_argument("--scenario", help="the run's scenario file, if not a bundled one")
+    p.add_argument(
+        "--viewer",
+        action="store_true",
+        help="also write explain.json in the run folder and its viewer.html with the sentences",
+    )
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -64,9 +72,26 @@ def run(args: argparse.Namespace) -> int:
         doc["why_not_cell"] = why_not_cell(r, cell)
     if room is not None:
         doc["why_not_room"] = why_not_room(r, doc, room)
+    if args.viewer:
+        _write_viewer(rf.folder, doc)
     doc = select(doc, args.tick, args.why)
     if args.json:
         print_json(doc)
     else:
         print("\n".join(text_lines(doc)))
     return 0
+
+
+def _write_viewer(folder: Path, doc: dict[str, Any]) -> None:
+    """explain.json (the whole explanation) and the folder's viewer page, which shows it."""
+    import json
+
+    from asppomdp.errors import AspPomdpError
+    from bt.record.viewer import EXPLAIN_NAME, TRACE_NAME, write_viewer
+
+    path = folder / EXPLAIN_NAME
+    try:
+        path.write_text(json.dumps(doc, indent=2, default=plain) + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise AspPomdpError(f"{path}: cannot write the explanation: {exc.strerror}") from None
+    write_viewer(folder / TRACE_NAME)

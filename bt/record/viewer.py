@@ -28,6 +28,7 @@ from bt.record.trace import _STATUS_MARK, board_line, load_trace, replay
 ASSETS = Path(__file__).with_name("viewer_assets")
 TRACE_NAME = "trace.jsonl"
 OUTCOME_NAME = "outcome.json"
+EXPLAIN_NAME = "explain.json"  # `asppomdp explain RUN_DIR --viewer` writes it (bt.explain)
 VIEWER_NAME = "viewer.html"
 _FRAME_TYPES = {".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".png": "image/png"}
 
@@ -129,7 +130,37 @@ def viewer_data(
         "outcome": _outcome_summary(outcome),
         "warnings": warnings,
     }
+    explanation = read_explanation(trace_path)
+    if explanation is not None:
+        data["explain"] = explanation
     return data, warnings
+
+
+def read_explanation(trace: Path) -> dict[str, Any] | None:
+    """What the page shows of the ``explain.json`` beside ``trace``, if there is one: each
+    tick's sentence and the prior's reasons of each room (errors name the file)."""
+    p = trace.with_name(EXPLAIN_NAME)
+    if not p.is_file():
+        return None
+    try:
+        doc = json.loads(p.read_text(encoding="utf-8"))
+        prior = doc.get("prior") or {}
+        rooms = [
+            {
+                "room": str(r["room"]),
+                "weight": float(r["weight"]),
+                "alpha": float(r["alpha"]),
+                "beta": float(r["beta"]),
+                "reasons": [str(x["text"]) for x in r["reasons"]],
+            }
+            for r in prior.get("rooms", [])
+        ]
+        sentences = {str(int(k)): str(v) for k, v in (doc.get("sentences") or {}).items()}
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise AspPomdpError(f"{p}: cannot read the explanation: {exc}") from None
+    except (AttributeError, KeyError, TypeError, ValueError) as exc:
+        raise AspPomdpError(f"{p}: not an explanation document ({exc!r})") from None
+    return {"sentences": sentences, "rooms": rooms, "prior_tick": prior.get("tick")}
 
 
 def _number(v: Any) -> float | None:

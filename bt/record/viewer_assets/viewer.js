@@ -565,6 +565,40 @@
       : "kb_step " + val("kb_step") + ", kb_revisions " + val("kb_revisions") + " (this trace records no KB entries).";
   }
 
+  // ------------------------------------------------------------------ explanations
+  // From explain.json beside the trace (`asppomdp explain RUN_DIR --viewer` writes it): the
+  // sentence of each tick's action or question, and the prior's reasons of each room.
+  const X = D.explain || null;
+  const explainTicks = X ? Object.keys(X.sentences).map(Number).sort((a, b) => a - b) : [];
+  if (X && X.rooms.length) {
+    const sel = $("kb-room");
+    for (const r of X.rooms) {
+      const opt = document.createElement("option");
+      opt.value = r.room;
+      opt.textContent = r.room;
+      sel.appendChild(opt);
+    }
+    const best = X.rooms.reduce((a, b) => (b.weight > a.weight ? b : a));
+    sel.value = best.room;
+    $("prior-reasons").hidden = false;
+    const showRoom = () => {
+      const r = X.rooms.find((x) => x.room === sel.value);
+      $("room-weight").textContent = "p(E|B) " + fmt(r.weight, 3) + ", alpha " + fmt(r.alpha, 3) + ", beta " + fmt(r.beta, 3) +
+        " (prior of tick " + X.prior_tick + "): " + (r.reasons.length ? r.reasons.length + " necessary reason(s)" : "no told fact changes it");
+      $("room-reasons").innerHTML = r.reasons.map((t) => "<li>" + esc(t) + "</li>").join("");
+    };
+    sel.addEventListener("change", showRoom);
+    showRoom();
+  }
+  function renderExplain(i) {
+    if (!X) return;
+    let at = null;
+    for (const t of explainTicks) if (t <= T[i]) at = t;
+    const line = $("explain-line");
+    line.hidden = at === null;
+    if (at !== null) line.textContent = (at === T[i] ? "" : "(since tick " + at + ") ") + X.sentences[String(at)];
+  }
+
   // ------------------------------------------------------------------ ticks, hash, playback
   let current = -1;
   let timer = null;
@@ -587,6 +621,7 @@
     renderCamera(i);
     renderCurves(i);
     renderKB(i);
+    renderExplain(i);
     if (/digest=1/.test(location.hash)) digestCanvases();
     if (!fromHash) scheduleHash();
   }
