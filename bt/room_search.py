@@ -7,13 +7,14 @@ prior) and when the current room's search ends. The search of a room ends when n
 teaches anything, or when its share of the belief falls below the move-on threshold
 (docs/ARCHITECTURE.md, "Planning over rooms"):
 
-    q_R / s_R < q_N / leg(R → N)
+    q_R / s_R < max_N q_N / leg(R → N)
 
-``q`` the room's share of the belief, ``s_R`` the search time of the current room ``R``,
-``leg(R → N)`` the time of driving to the plan's next room ``N`` and searching it. It is the ratio
-rule the plan's order rests on (a room before another when its mass per unit of time is the
-greater), applied to the room being searched as its share falls: a look into ``R`` is worth
-less than the next room once ``R``'s mass per unit of search time is the smaller.
+``q`` a room's share of the belief, ``s_R`` the search time of the current room ``R``,
+``leg(R → N)`` the time of driving from ``R`` to another room ``N`` (searched or not) and
+searching it. It is the ratio rule the plan's order rests on (a room before another when its
+mass per unit of time is the greater), applied to the room being searched as its share falls: a
+look into ``R`` is worth less than a move once ``R``'s mass per unit of search time is the
+smaller. When every room has been searched, the policy weighs the whole belief again.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from typing import Any, Protocol
 from bt.rooms import FloorRooms, rooms_problem
 from pomdp.search_state import SearchState
 from pomdp.vs_pomdp import TimeModel
-from reasoning.rooms import START, RoomPlan, RoomsProblem, leg_units, plan_rooms
+from reasoning.rooms import START, RoomPlan, RoomsProblem, plan_rooms
 from robot.backend import Backend
 from robot.floorplan import FloorPlan
 from robot.world import Target
@@ -85,9 +86,12 @@ class PlanRecord:
 class RoomSearch:
     """The room plan of one mission (see the module docstring)."""
 
-    def __init__(self, plan: FloorPlan, time_limit_s: float = 0.06) -> None:
+    def __init__(
+        self, plan: FloorPlan, time_limit_s: float = 0.06, cells_per_look: float = 12.0
+    ) -> None:
         self.floor = FloorRooms(plan)
         self.time_limit_s = time_limit_s
+        self.cells_per_look = cells_per_look
         self.searched: set[str] = set()
         self.plan: RoomPlan | None = None
         self.problem: RoomsProblem | None = None
@@ -133,13 +137,17 @@ class RoomSearch:
         gain = gain[~m.search.vs.taken] if m.search.vs.taken.any() else gain
         if gain.size == 0 or float(gain.max()) < MIN_GAIN_NATS:
             return True
-        if len(plan.order) < 2:
-            return False
-        nxt = plan.order[1]
         shares = self._shares(m)
-        leg = leg_units(problem, room, nxt, plan.asks)
-        s = problem.search_units[room]
-        return math.isfinite(leg) and shares[room] * leg < shares[nxt] * s
+        others = [n for n in shares if n != room and n not in m.inaccessible]
+        best = max((shares[n] / self._leg(m, room, n) for n in others), default=0.0)
+        return shares[room] < best * problem.search_units[room]
+
+    def _leg(self, m: Mission, room: str, other: str) -> float:
+        """The time of driving from the centre of ``room`` to ``other``'s and searching it."""
+        f = self.floor
+        cells = f.cells(f.centres[room], f.centres[other])
+        search = f.search_units(other, m.time_model, self.cells_per_look)
+        return cells * m.time_model.travel_cost + search if math.isfinite(cells) else math.inf
 
     def update(self, m: Mission, step: int) -> PlanRecord | None:
         """Replan if the KB revised or the current room's search ended (at KB step ``step``);
@@ -164,6 +172,7 @@ class RoomSearch:
             {m.target.name: {r: exists * shares.get(r, 0.0) for r in left}},
             closed_rooms=m.inaccessible,
             time_model=m.time_model,
+            cells_per_look=self.cells_per_look,
         )
         if not any(k[0] == START for k in self.problem.travel_units):
             self.plan = None

@@ -49,6 +49,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    "(default: each experiment's own: PyBullet for robot-baselines, the grid for "
                    "the others), e.g. robot-baselines on the grid in seconds, or a few trials of "
                    "a grid experiment in PyBullet to check the grid against it")  # fmt: skip
+    p.add_argument("--planner", choices=("none", "asp"), help="search the rooms of an ASP plan "
+                   "in turn (asp) or not (none, the paper's and the default) in every trial; "
+                   "'planning' runs both")  # fmt: skip
     p.add_argument("--out", metavar="DIR", help="result folder")
     p.add_argument("--resume", action="store_true", help="go on with the stopped run in --out "
                    "(its checkpoint.jsonl): run only the trials it lacks")  # fmt: skip
@@ -98,6 +101,8 @@ def run(args: argparse.Namespace) -> int:
         specs = exp.specs(trials, args.seed, args.scenario, targets)
         if args.sim is not None:
             specs = [replace(s, sim=args.sim) for s in specs]
+        if args.planner is not None and exp.name != "planning":
+            specs = [replace(s, planner=args.planner) for s in specs]
         plan.append((exp, trials, specs))
     stamp = time.strftime("%Y%m%d-%H%M%S")
     label = "all" if args.name == "all" else names[0]

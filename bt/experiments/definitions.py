@@ -7,6 +7,8 @@
 - ``h2-human``: accuracy and time against the entropy threshold for asking (Fig. 5b).
 - ``h3-absent``: target present or absent 50/50, with and without existence tracking (Fig. 6).
 - ``robot-baselines``: PyBullet, time of POMDP-only and heuristic relative to ours (§4.1).
+- ``planning``: the flat VS-POMDP against ASP room planning (``--planner asp``) on the office
+  and generated floors of 10, 20 and 30 rooms (not the paper's: its future work).
 
 Humans are away in H1, merging and H3 (the paper evaluates them in H2 only); existence
 tracking is off except in H3, as the paper says for H1 and H2.
@@ -14,8 +16,10 @@ tracking is off except in H3, as the paper says for H1 and H2.
 
 from __future__ import annotations
 
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any, get_args
 
 from asppomdp.names import MergeName
@@ -141,6 +145,49 @@ def _robot_baselines(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
     ]
 
 
+# the planning experiment's floors: rooms -> (rows, cols, objects); 30 rooms as the issue's
+PLANNING_FLOORS = {10: (30, 30, 20), 20: (45, 45, 30), 30: (60, 60, 40)}
+PLANNING_CASES = ("knowledge", "no-knowledge", "absent")
+PLANNERS = ("none", "asp")
+
+
+def planning_scenario(rooms: int) -> str:
+    """The path of the generated floor of ``rooms`` rooms (seed 0), written once to the
+    temporary folder: the same arguments give the same file (robot.scenario.generate)."""
+    from robot.scenario.generate import GenerateRequest, generate_scenario
+
+    rows, cols, objects = PLANNING_FLOORS[rooms]
+    text = generate_scenario(GenerateRequest(rooms, (rows, cols), objects, seed=0))
+    folder = Path(tempfile.gettempdir()) / "asppomdp-planning"
+    folder.mkdir(exist_ok=True)
+    path = folder / f"generated-{rows}x{cols}-{rooms}rooms-{objects}objects-0.toml"
+    if not path.exists() or path.read_text(encoding="utf-8") != text:
+        path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def planning_point(world: str, case: str, planner: str) -> str:
+    return f"{world}/{case}/{planner}"
+
+
+def _planning(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    # humans away, so the planners differ in nothing else; existence tracked (the paper's
+    # equations), so an absent target can be declared absent
+    common = replace(base, human_presence_prob=0.0, existence="paper")
+    worlds = [("office", base.scenario)]
+    worlds += [(f"{n}-rooms", planning_scenario(n)) for n in PLANNING_FLOORS]
+    out = []
+    for world, scenario in worlds:
+        for case in PLANNING_CASES:
+            spec = replace(common, scenario=scenario)
+            if case == "no-knowledge":
+                spec = replace(spec, knowledge_fraction=0.0)
+            if case == "absent":
+                spec = replace(spec, target="absent:*")
+            out += [(planning_point(world, case, p), replace(spec, planner=p)) for p in PLANNERS]
+    return out
+
+
 EXPERIMENTS: dict[str, Experiment] = {
     e.name: e
     for e in (
@@ -169,6 +216,11 @@ EXPERIMENTS: dict[str, Experiment] = {
             f"~{ROBOT_PAPER_RATIOS['pomdp-only']}x and ~{ROBOT_PAPER_RATIOS['heuristic']}x",
             "strategy", _robot_baselines, default_trials=30, sim="bullet",
             targets=("printer3", "laptop2", "router4", "camera1", "monitor5"),
+        ),
+        Experiment(
+            "planning", "flat VS-POMDP against ASP room planning (--planner asp)",
+            "not in the paper (its future work)", "world / case", _planning,
+            default_trials=100,
         ),
     )
 }  # fmt: skip

@@ -107,6 +107,8 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
         within = {label: _share([_error(r) <= 5 for r in rs]) for label, rs in by_point.items()}
         doc["share_error_le_5"] = {label: w["share"] for label, w in within.items()}
         doc["share_error_le_5_ci95"] = {label: w["ci95"] for label, w in within.items()}
+    if exp.name == "planning":
+        doc["paired"] = planning_pairs(rows)
     if exp.name == "h3-absent":
         doc["share_done_within_75"] = {
             label: round(float(np.mean([r["time_units"] <= 75 for r in rs])), 6)
@@ -191,6 +193,49 @@ def read_trials(path: Path) -> list[dict[str, Any]]:
         r["success"] = r.get("success") == "True"
         r["time_units"] = float(r["time_units"]) if r.get("time_units") else None
     return rows
+
+
+def planning_pairs(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The planning experiment's trials paired on (seed, target), ASP planning against flat,
+    per world and case: each planner's successes, and over the trials both solved the ratio of
+    mean time (asp over flat), path length and decisions, with the 95% interval of the mean
+    paired time difference (asp - flat)."""
+    by: dict[str, dict[str, dict[tuple[str, str], dict[str, Any]]]] = {}
+    for r in rows:
+        group, _, planner = str(r["point"]).rpartition("/")
+        by.setdefault(group, {}).setdefault(planner, {})[trial_key(r)] = r
+    out: dict[str, Any] = {}
+    for group, planners in by.items():
+        flat, asp = planners.get("none", {}), planners.get("asp", {})
+        keys = sorted(set(flat) & set(asp))
+        both = [k for k in keys if flat[k]["success"] and asp[k]["success"]]
+        out[group] = {
+            "trials": len(keys),
+            "success": [
+                sum(bool(flat[k]["success"]) for k in keys),
+                sum(bool(asp[k]["success"]) for k in keys),
+            ],
+            "solved_by_both": len(both),
+            "time_ratio": _sum_ratio(flat, asp, both, "time_units"),
+            "time_diff_ci95": mean_ci95(
+                [float(asp[k]["time_units"]) - float(flat[k]["time_units"]) for k in both]
+            ),
+            "time_ratio_all": _sum_ratio(flat, asp, keys, "time_units"),
+            "path_ratio": _sum_ratio(flat, asp, both, "path_length_m"),
+            "decisions_ratio": _sum_ratio(flat, asp, both, "decisions"),
+        }
+    return out
+
+
+def _sum_ratio(
+    flat: dict[tuple[str, str], dict[str, Any]],
+    asp: dict[tuple[str, str], dict[str, Any]],
+    keys: Sequence[tuple[str, str]],
+    column: str,
+) -> float | None:
+    """``column``'s sum over ``keys`` of asp's rows over flat's (None without trials)."""
+    den = sum(float(flat[k][column]) for k in keys)
+    return round(sum(float(asp[k][column]) for k in keys) / den, 4) if keys and den else None
 
 
 def paired_runs(a: Sequence[dict[str, Any]], b: Sequence[dict[str, Any]]) -> dict[str, Any]:
@@ -300,6 +345,16 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
         ax.axvline(75, color="grey", lw=0.8, ls=":")
         ax.set_ylabel("share of trials done")
         ax.set_ylim(0, 1.02)
+    elif exp.name == "planning":
+        pairs = summary["paired"]
+        groups = list(pairs)
+        at = np.arange(len(groups), dtype=np.float64)
+        ax.bar(at - 0.2, [pairs[g]["time_ratio"] or 0 for g in groups], 0.4, label="time")
+        ax.bar(at + 0.2, [pairs[g]["path_ratio"] or 0 for g in groups], 0.4, label="path")
+        ax.set_xticks(at, groups, rotation=60, ha="right", fontsize=6)
+        ax.axhline(1.0, color="grey", lw=0.8)
+        ax.axhline(0.7, color="tab:red", lw=0.8, ls=":")
+        ax.set_ylabel("ASP planning over flat (trials both solved)")
     else:  # robot-baselines
         ratios = summary.get("time_ratio_vs_ours", {})
         names = [n for n in summary["points"] if n in ratios]  # the experiment's order
@@ -362,6 +417,18 @@ def markdown_table(summary: dict[str, Any]) -> str:
                 f"{pres['success']:.3f} ({pres['outcomes'].get('absent', 0)})",
                 f"{absn['success']:.3f}, {absn['time_units_mean']:.1f} "
                 f"({absn['outcomes'].get('found', 0)})",
+            ])  # fmt: skip
+    elif name == "planning":
+        head = ["world / case", "trials", "success flat, asp", "time asp / flat",
+                "time asp − flat (95%)", "path asp / flat", "decisions asp / flat"]  # fmt: skip
+        for group, q in summary["paired"].items():
+            ci = q["time_diff_ci95"]
+            rows.append([
+                group, str(q["trials"]), f"{q['success'][0]}, {q['success'][1]}",
+                "–" if q["time_ratio"] is None else f"{q['time_ratio']:.2f}",
+                "–" if ci is None else f"[{ci[0]:.1f}, {ci[1]:.1f}]",
+                "–" if q["path_ratio"] is None else f"{q['path_ratio']:.2f}",
+                "–" if q["decisions_ratio"] is None else f"{q['decisions_ratio']:.2f}",
             ])  # fmt: skip
     else:
         head = {"h1-combined": ["knowledge"], "h2-human": ["threshold"]}.get(name, ["strategy"])

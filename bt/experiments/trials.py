@@ -65,6 +65,7 @@ class TrialSpec:
     fixed_kb: bool = DEFAULTS.fixed_kb
     reask_tv: float | None = DEFAULTS.reask_tv  # None: the paper's rule (H2 studies its threshold)
     mode: str = "mission"  # "mission", or "asp" for the ASP-only prior (no robot)
+    planner: str = DEFAULTS.planner  # the search over rooms (bt.room_search); "none": flat
 
 
 ROW_KEYS = (
@@ -106,6 +107,8 @@ def _trial(
     from bt.runner import outcome_document
 
     row: dict[str, Any] = {k: v for k, v in asdict(spec).items()}
+    if spec.planner == DEFAULTS.planner:  # the paper's experiments' rows as they were
+        del row["planner"]
     if spec.mode == "asp":
         row.update(_asp_only(spec))
         return row, None, {}

@@ -113,3 +113,14 @@ def test_tree_shows_plan_rooms_only_with_the_planner(planner):
             "writers": ["Plan rooms"],
             "readers": ["Select VS action"],
         }
+
+
+@pytest.mark.slow
+def test_office_on_pybullet_with_the_asp_planner_finds_its_target():
+    """PyBullet: the office's mission with ``planner="asp"`` finds its target, following
+    plans over its rooms."""
+    run = build_run(load_scenario("office"), RunOptions(sim="bullet", planner="asp"))
+    doc = run_mission(run)
+    assert doc["outcome"] == "found", doc
+    assert doc["error_cells"] <= 1
+    assert _plans(doc)[0]["reason"] == "start"
