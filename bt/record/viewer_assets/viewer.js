@@ -56,7 +56,7 @@
   const log = [];
   const snaps = new Array(N);
   {
-    let belief = null, action = null, actionI = -1, claim = null, scene = null;
+    let belief = null, action = null, actionI = -1, claim = null, scene = null, roomPlan = null;
     for (let i = 0; i < N; i++) {
       const r = V[i] || {};
       if (r.pose) poses.push({ i: i, x: r.pose[0], y: r.pose[1], yaw: r.pose[2] });
@@ -74,13 +74,38 @@
       if (r.told) for (const f of r.told) log.push({ i: i, kind: "told", text: factText(f) });
       if (r.retracted) for (const f of r.retracted) log.push({ i: i, kind: "retracted", text: factText(f) });
       if (r.conflicts) for (const c of r.conflicts) log.push({ i: i, kind: "conflict", text: c.reason });
-      if (r.events) for (const ev of r.events) log.push(eventEntry(i, ev));
+      if (r.events) for (const ev of r.events) {
+        log.push(eventEntry(i, ev));
+        if (ev.event === "plan") roomPlan = ev;
+      }
       if (r.claim) claim = r.claim;
       snaps[i] = {
         poses: poses.length, belief: belief, action: action, actionI: actionI, scene: scene,
         ops: scene ? scene.ops.length : 0, sp: scene ? scene.sp.length : 0, claim: claim, log: log.length,
+        plan: roomPlan,
       };
     }
+  }
+
+  // the room plan (--planner asp): each planned room numbered in order, the current one outlined
+  function drawRoomPlan(g, cs, plan, caption) {
+    const letterOf = {};
+    for (const letter of Object.keys(W.plan.legend)) letterOf[W.plan.legend[letter]] = letter;
+    g.font = "bold " + Math.max(10, Math.round(cs * 0.7)) + "px system-ui, sans-serif";
+    g.textAlign = "center";
+    g.textBaseline = "middle";
+    plan.rooms.forEach((room, k) => {
+      const b = map.rooms[letterOf[room]];
+      if (!b) return;
+      const x = (b.c0 + b.c1 + 1) / 2 * cs, y = (b.r0 + b.r1 + 1) / 2 * cs;
+      if (room === plan.current) {
+        g.lineWidth = 3; g.strokeStyle = "rgba(240,140,20,0.95)";
+        g.strokeRect(b.c0 * cs + 1.5, b.r0 * cs + 1.5, (b.c1 - b.c0 + 1) * cs - 3, (b.r1 - b.r0 + 1) * cs - 3);
+      }
+      g.lineWidth = 3; g.strokeStyle = "rgba(0,0,0,0.6)"; g.strokeText(String(k + 1), x, y);
+      g.fillStyle = room === plan.current ? "#f8a531" : "#fff"; g.fillText(String(k + 1), x, y);
+    });
+    caption.push("room plan: " + plan.rooms.join(" > ") + " (searching " + plan.current + ")");
   }
 
   function factText(f) {
@@ -103,6 +128,7 @@
       "door-closed": () => "found the door of " + ev.room + " closed",
       "rooms": () => "rooms believed inaccessible: " + (ev.inaccessible.length ? ev.inaccessible.join(", ") : "none"),
       "no-action": () => "no reachable viewpoint left",
+      "plan": () => "planned the rooms (" + ev.reason + "): " + ev.rooms.join(" > ") + ", expected time to decide " + fmt(ev.expected_cost, 1) + " units",
       "knowledge-added": () => "learned the rooms of " + ev.count + " objects from elsewhere",
       "stuck": () => "stuck at " + cellText(ev.at),
       "unreachable": () => "viewpoint unreachable from " + cellText(ev.at),
@@ -266,6 +292,7 @@
       g.lineWidth = 3; g.strokeStyle = "rgba(0,0,0,0.6)"; g.strokeText(W.plan.legend[letter], x, y);
       g.fillStyle = "#fff"; g.fillText(W.plan.legend[letter], x, y);
     }
+    if (sn.plan && sn.plan.rooms.length) drawRoomPlan(g, cs, sn.plan, caption);
     const a = sn.action;
     const sc = sn.scene;
     const sceneNow = sc && sc.i >= sn.actionI && sc.rec.cells;
