@@ -103,10 +103,14 @@ def _sp_text(step: Any) -> str:
             return f"declare the target in region {a['region']}"
         return "declare the target not here"
 
+    def cost(a: dict[str, Any]) -> str:
+        return f", cost {a['cost_units']:.2f}" if a["kind"] == "apply" else ""
+
     text = f"Tick {step.tick}: the scene processor chose to {name(step.chosen)} (value "
-    text += f"{step.chosen['value']:.3f})"
+    text += f"{step.chosen['value']:.3f}{cost(step.chosen)})"
     if step.next_best is not None:
-        text += f" over {name(step.next_best)} ({step.next_best['value']:.3f})"
+        nb = step.next_best
+        text += f" over {name(nb)} ({nb['value']:.3f}{cost(nb)})"
     return text + "."
 
 

@@ -275,11 +275,15 @@ def _instrument(mission: Mission, rec: Recording) -> None:
 
 def _sp_action(sp: Any, index: int, values: Any) -> dict[str, Any]:
     a = sp.describe(int(index))
+    cost = 0.0
+    if a.kind == "apply":
+        cost = float(sp.cfg.operators[int(index) // sp.cfg.n_regions].cost_units)
     return {
         "kind": a.kind,
         "operator": a.operator,
         "region": a.region,
-        "value": float(values[index]),
+        "value": float(values[index]),  # expected reward and information value, less cost
+        "cost_units": cost,
     }
 
 

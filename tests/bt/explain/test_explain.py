@@ -21,7 +21,8 @@ MISSIONS = [("apartment", range(0, 17)), ("wing", range(0, 17)), ("office", rang
 @pytest.mark.parametrize(("name", "seeds"), MISSIONS, ids=[m[0] for m in MISSIONS])
 def test_every_chosen_action_is_ranked_first_by_its_scores(name: str, seeds: range) -> None:
     """Each VS decision's chosen look has rank 1 among the candidates by the score the policy
-    maximised, and no candidate scores higher beyond the policy's tie tolerance."""
+    maximised, no candidate scores higher beyond the policy's tie tolerance, and each scene
+    processor choice is worth at least its next best."""
     scenario = load_scenario(name)
     decisions = 0
     for seed in seeds:
@@ -34,6 +35,9 @@ def test_every_chosen_action_is_ranked_first_by_its_scores(name: str, seeds: ran
             best = max(c["score"] for c in d.candidates)
             assert chosen["score"] >= best - 1e-12 * max(1.0, abs(best))
             decisions += 1
+        for step in rec.sp_steps:  # the scene processor's choice is its highest value too
+            if step.next_best is not None:
+                assert step.chosen["value"] >= step.next_best["value"], (name, seed, step.tick)
     assert decisions >= len(seeds)
 
 
