@@ -76,10 +76,13 @@ class Checkpoint:
             key = _key(entry["spec"])
             if key not in wanted:
                 raise AspPomdpError(f"{self.path}:{number}: {_not_this_run(entry['spec'], specs)}")
-            done[key] = {**entry["spec"], **entry["row"]}
+            row = {**entry["spec"], **entry["row"]}
+            for name in entry["absent"]:
+                row.pop(name, None)
+            done[key] = row
         return done
 
-    def _parse(self, raw: bytes, number: int, last: bool) -> dict[str, dict[str, Any]] | None:
+    def _parse(self, raw: bytes, number: int, last: bool) -> dict[str, Any] | None:
         torn = last and not raw.endswith(b"\n")
         try:
             line = raw.decode("utf-8")
@@ -108,7 +111,10 @@ class Checkpoint:
         missing = [n for n in _SPEC_FIELDS if n not in spec]
         if missing:
             raise AspPomdpError(f"{self.path}:{number}: spec has no {', '.join(missing[:3])}")
-        return {"spec": spec, "row": row["row"]}
+        absent = row.get("absent", [])
+        if not isinstance(absent, list) or not all(isinstance(n, str) for n in absent):
+            raise AspPomdpError(f"{self.path}:{number}: 'absent' is not a list of field names")
+        return {"spec": spec, "row": row["row"], "absent": absent}
 
     def _dropped(self, number: int) -> None:
         print(f"{self.path}:{number}: partial last row dropped (the run stopped while writing "
@@ -125,9 +131,13 @@ class Checkpoint:
             if self._fh.tell() > 0 and not _ends_a_line(self.path):
                 self._fh.write("\n")  # a whole last row that lost only its newline
         fields_ = asdict(spec)
-        # the row repeats the spec's fields: keep only what the trial added or changed
+        # the row repeats the spec's fields: keep only what the trial added or changed, and
+        # name the fields it leaves out (a setting at its default, as the paper's rows have it)
         own = {k: v for k, v in row.items() if k not in fields_ or fields_[k] != v}
-        line = {"spec": fields_, "row": own}
+        line: dict[str, Any] = {"spec": fields_, "row": own}
+        absent = [k for k in fields_ if k not in row]
+        if absent:
+            line["absent"] = absent
         self._fh.write(json.dumps(line, default=plain) + "\n")
         self._fh.flush()
 
