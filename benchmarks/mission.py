@@ -5,7 +5,8 @@ PyBullet mission, on the bundled office. Prints JSON; progress goes to stderr.
 
 With ``--btlog``, each grid seed also runs with a ``.btlog`` written as it ticks (the XML
 export and the log, :mod:`bt.record.btlog`), the two runs of a seed in alternating order;
-``btlog.overhead`` is the logged runs' total wall time over the others', minus 1, and
+``btlog.overhead`` is the logged runs' total wall time over the others', minus 1
+(``overhead_median``: the median over seeds of the same ratio, steadier on a busy machine), and
 ``btlog.writer_share`` the share of the logged runs' wall time spent in the writer.
 """
 
@@ -25,17 +26,24 @@ from robot.scenario.load import load_scenario
 
 
 class _TimedWriter:
-    """A .btlog writer (the XML export included) that adds the time spent in it to ``spent``."""
+    """A .btlog writer that adds the time spent in it to ``spent``: opening and closing the
+    file, the XML export and every tick's records."""
 
-    def __init__(self, fh, root, spent: list[float]) -> None:
+    def __init__(self, path: Path, root, spent: list[float]) -> None:
         t0 = time.perf_counter()
-        self.writer = BtlogWriter(fh, root)
+        self.fh = open(path, "wb")
+        self.writer = BtlogWriter(self.fh, root)
         self.spent = spent
         spent[0] += time.perf_counter() - t0
 
     def after_tick(self, root, time_units: float) -> None:
         t0 = time.perf_counter()
         self.writer.after_tick(root, time_units)
+        self.spent[0] += time.perf_counter() - t0
+
+    def close(self) -> None:
+        t0 = time.perf_counter()
+        self.fh.close()
         self.spent[0] += time.perf_counter() - t0
 
 
@@ -47,8 +55,9 @@ def _mission(
     if btlog is None:
         doc = run_mission(run)
     else:
-        with open(btlog, "wb") as fh:
-            doc = run_mission(run, watchers=[_TimedWriter(fh, run.tree.root, spent or [0.0])])
+        writer = _TimedWriter(btlog, run.tree.root, spent if spent is not None else [0.0])
+        doc = run_mission(run, watchers=[writer])
+        writer.close()
     return doc, time.perf_counter() - t0
 
 
@@ -58,8 +67,9 @@ def _btlog_rounds(office, seeds: int) -> dict:
     logged: list[tuple[dict, float]] = []
     spent = [0.0]
     with tempfile.TemporaryDirectory() as tmp:
-        log = Path(tmp) / "run.btlog"
         for seed in range(seeds):
+            # a new file a run, as `asppomdp run --btlog` writes (truncating one costs the disk)
+            log = Path(tmp) / f"{seed}.btlog"
             opts = {"sim": "grid", "seed": seed, "target": "*", "human_presence_prob": 0.0}
             for with_log in (seed % 2 == 0, seed % 2 == 1):
                 doc, wall = _mission(office, log if with_log else None, spent, **opts)
@@ -78,6 +88,9 @@ def _btlog_rounds(office, seeds: int) -> dict:
         "s_without": round(without, 4),
         "s_with": round(logged_s, 4),
         "overhead": round(logged_s / without - 1, 4),
+        "overhead_median": round(
+            statistics.median(b / a - 1 for (_, a), (_, b) in zip(plain, logged)), 4
+        ),
         "writer_s": round(spent[0], 4),
         "writer_share": round(spent[0] / logged_s, 4),
         "same_outcomes": same,

@@ -27,6 +27,8 @@ XML) and the ``<BehaviorTree>`` its ``_fullpath`` (empty for the main tree).
 
 from __future__ import annotations
 
+import functools
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from xml.sax.saxutils import quoteattr
@@ -50,7 +52,7 @@ DECORATORS: dict[type, str] = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class BtNode:
     """One behaviour as BT.CPP sees it: its element, the model's category (``Action``,
     ``Condition``, ``Control``, ``Decorator``; None for a built-in), attributes, ports."""
@@ -79,11 +81,25 @@ def _keys(b: py_trees.behaviour.Behaviour) -> tuple[tuple[str, ...], tuple[str, 
     return tuple(sorted(reads)), tuple(sorted(writes))
 
 
+@functools.cache
+def _custom_category(kind: type) -> str | None:
+    """``Decorator`` or ``Control`` for a class without a BT.CPP equivalent, None for a leaf
+    (one check a class: ``isinstance`` on py_trees' classes is slow and a tree repeats them)."""
+    if issubclass(kind, py_trees.decorators.Decorator):
+        return "Decorator"
+    if issubclass(kind, py_trees.composites.Composite):
+        return "Control"
+    return None
+
+
 def bt_node(b: py_trees.behaviour.Behaviour) -> BtNode:
     """How ``b`` is written in BT.CPP's XML (module docstring)."""
     reads, writes = _keys(b)
     kind = type(b)
     attrs: tuple[tuple[str, str], ...] = ()
+    if kind in CONTROLS:
+        with_memory, without = CONTROLS[kind]
+        return BtNode(b, with_memory if b.memory else without, None, (), reads, writes)  # type: ignore[attr-defined]
     if isinstance(b, py_trees.composites.Parallel):
         policy = b.policy
         if isinstance(policy, py_trees.common.ParallelPolicy.SuccessOnAll):
@@ -94,9 +110,6 @@ def bt_node(b: py_trees.behaviour.Behaviour) -> BtNode:
             success = 1
         attrs = (("success_count", str(success)), ("failure_count", "1"))
         return BtNode(b, "Parallel", None, attrs, reads, writes)
-    if kind in CONTROLS:
-        with_memory, without = CONTROLS[kind]
-        return BtNode(b, with_memory if b.memory else without, None, (), reads, writes)  # type: ignore[attr-defined]
     if kind in DECORATORS:
         if isinstance(b, py_trees.decorators.Repeat):
             attrs = (("num_cycles", str(b.num_success)),)
@@ -105,12 +118,10 @@ def bt_node(b: py_trees.behaviour.Behaviour) -> BtNode:
         elif isinstance(b, py_trees.decorators.Timeout):
             attrs = (("msec", str(round(b.duration * 1000))),)
         return BtNode(b, DECORATORS[kind], None, attrs, reads, writes)
-    name = kind.__name__
-    if isinstance(b, py_trees.decorators.Decorator):
-        return BtNode(b, name, "Decorator", (), reads, writes)
-    if isinstance(b, py_trees.composites.Composite):
-        return BtNode(b, name, "Control", (), reads, writes)
-    return BtNode(b, name, "Action" if writes else "Condition", (), reads, writes)
+    category = _custom_category(kind)
+    if category is None:
+        category = "Action" if writes else "Condition"
+    return BtNode(b, kind.__name__, category, (), reads, writes)
 
 
 def models(root: py_trees.behaviour.Behaviour) -> dict[str, BtNode]:
@@ -126,8 +137,15 @@ def _models(nodes: list[BtNode]) -> dict[str, BtNode]:
     return out
 
 
+_SPECIAL = re.compile(r"[&<>\"\n\r\t]")
+
+
+def _quote(value: str) -> str:
+    return quoteattr(value) if _SPECIAL.search(value) else f'"{value}"'
+
+
 def _attrs(pairs: tuple[tuple[str, str], ...]) -> str:
-    return "".join(f" {k}={quoteattr(v)}" for k, v in pairs)
+    return "".join(f" {k}={_quote(v)}" for k, v in pairs)
 
 
 def tree_xml(root: py_trees.behaviour.Behaviour, uids: bool = False) -> str:
