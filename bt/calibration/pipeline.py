@@ -315,10 +315,18 @@ def read_records(path: Path) -> tuple[list[dict[str, Any]], dict[str, Any]]:
                 lines = fh.read().splitlines()
         else:
             lines = path.read_text(encoding="utf-8").splitlines()
+    except gzip.BadGzipFile:
+        raise AspPomdpError(f"--records: {path}: not gzip-compressed (named .gz)") from None
+    except EOFError:
+        raise AspPomdpError(f"--records: {path}: the gzip stream is cut off") from None
+    except UnicodeDecodeError as exc:
+        raise AspPomdpError(
+            f"--records: {path}: not UTF-8 text (byte {exc.start + 1}): not a records file"
+        ) from None
+    except IsADirectoryError:
+        raise AspPomdpError(f"--records: {path} is a folder; name a .records.jsonl") from None
     except OSError as exc:
-        raise AspPomdpError(f"--records: cannot read {path}: {exc.strerror}") from exc
-    except (EOFError, gzip.BadGzipFile, UnicodeDecodeError) as exc:
-        raise AspPomdpError(f"--records: cannot read {path}: {exc}") from exc
+        raise AspPomdpError(f"--records: cannot read {path}: {exc.strerror or exc}") from None
     meta: dict[str, Any] = {}
     records = []
     for i, line in enumerate(lines, 1):
@@ -331,14 +339,40 @@ def read_records(path: Path) -> tuple[list[dict[str, Any]], dict[str, Any]]:
         if not isinstance(doc, dict):
             raise AspPomdpError(f"--records: {path}: line {i}: not a JSON object")
         if "meta" in doc and len(doc) == 1:
+            if not isinstance(doc["meta"], dict):
+                raise AspPomdpError(f"--records: {path}: line {i}: 'meta' is not an object")
             meta = dict(doc["meta"])
         elif "regions" in doc and "world" in doc:
+            why = _record_fault(doc)
+            if why is not None:
+                raise AspPomdpError(f"--records: {path}: line {i}: {why}")
             records.append(doc)
         else:
             raise AspPomdpError(f"--records: {path}: line {i}: not a calibration record")
     if not records:
         raise AspPomdpError(f"--records: {path}: no calibration records")
     return records, meta
+
+
+def _record_fault(doc: dict[str, Any]) -> str | None:
+    """What makes a view record unfit for the fit (a key of the wrong type), or None."""
+    world = doc["world"]
+    if isinstance(world, bool) or not isinstance(world, int):
+        return "'world' is not a whole number"
+    regions = doc["regions"]
+    if not isinstance(regions, list) or not all(isinstance(r, dict) for r in regions):
+        return "'regions' is not a list of objects"
+    for k, reg in enumerate(regions):
+        if not isinstance(reg.get("state"), str):
+            return f"regions[{k}].state is not a name"
+        ops = reg.get("ops")
+        if not isinstance(ops, dict) or not all(isinstance(v, bool) for v in ops.values()):
+            return f"regions[{k}].ops is not an object of operators to true/false"
+        for key in ("distance_m", "cells_distance_m"):
+            v = reg.get(key)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
+                return f"regions[{k}].{key} is not a number or null"
+    return None
 
 
 def timing_summary(records: list[dict[str, Any]]) -> dict[str, float]:

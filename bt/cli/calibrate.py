@@ -82,12 +82,18 @@ def views_per_world(samples: int | None, worlds: int, default: int) -> int:
 def check_args(args: argparse.Namespace) -> None:
     """Raise :class:`AspPomdpError` naming the option at fault."""
     from asppomdp.errors import AspPomdpError
+    from bt.cli._common import unwritable
 
+    why = unwritable(args.out)
+    if why is not None:
+        raise AspPomdpError(f"--out: {why}")
     if args.records is not None:
         for opt, value in (("--samples", args.samples), ("--worlds", args.worlds),
                            ("--seed", args.seed)):  # fmt: skip
             if value is not None:
                 raise AspPomdpError(f"{opt}: not with --records (the records fix it)")
+        if args.records.is_dir():
+            raise AspPomdpError(f"--records: {args.records} is a folder; name a .records.jsonl")
         if not args.records.is_file():
             raise AspPomdpError(f"--records: no such file: {args.records}")
         return

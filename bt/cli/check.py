@@ -13,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from bt.cli._common import add_json_flag, print_json
+from bt.cli._common import add_json_flag, print_json, unwritable
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -66,12 +66,16 @@ def run(args: argparse.Namespace) -> int:
             if getattr(args, flag) is not None:
                 raise AspPomdpError(f"--{flag}: only with --record")
     junit = Path(args.junit) if args.junit else None
-    if junit is not None and junit.is_dir():
-        raise AspPomdpError(f"--junit: {junit} is a folder")
+    if junit is not None and (why := unwritable(junit)) is not None:
+        raise AspPomdpError(f"--junit: {why}")
     out_dir = None
     if not args.no_artifacts:
         stamp = time.strftime("%Y%m%d-%H%M%S")
         out_dir = Path(args.out) if args.out else Path("runs") / f"check-{stamp}"
+        if (why := unwritable(out_dir, "folder")) is not None:
+            raise AspPomdpError(f"--out: {why}")
+    if args.jobs < 1:
+        raise AspPomdpError(f"--jobs: {args.jobs} is not a positive number of workers")
     progress = _progress_printer() if not args.json and sys.stderr.isatty() else None
     try:
         if args.record:
@@ -88,8 +92,6 @@ def run(args: argparse.Namespace) -> int:
             record.write(recorded)
             results = [r for rec in recorded for r in rec.results]
         else:
-            if args.jobs < 1:
-                raise AspPomdpError(f"--jobs: {args.jobs} is not a positive number of workers")
             results = execute(plan(args.paths, args.sim, out_dir), args.jobs, progress)
     finally:
         if progress is not None:

@@ -25,7 +25,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from bt.cli._common import add_json_flag, print_json
+from bt.cli._common import add_json_flag, print_json, unwritable
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -109,8 +109,8 @@ def run(args: argparse.Namespace) -> int:
     if args.resume and not args.out:
         raise AspPomdpError("--resume: name the stopped run's folder with --out")
     out = Path(args.out) if args.out else Path("runs") / "experiments" / f"{label}-{stamp}"
-    if out.exists() and not out.is_dir():
-        raise AspPomdpError(f"--out: {out} is a file, not a folder")
+    if (why := unwritable(out, "folder")) is not None:
+        raise AspPomdpError(f"--out: {why}")
     all_specs = [spec for _, _, specs in plan for spec in specs]
     checkpoint = Checkpoint(out)
     if checkpoint.exists() and not args.resume:

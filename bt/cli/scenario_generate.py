@@ -10,7 +10,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from bt.cli._common import add_json_flag, print_json
+from bt.cli._common import add_json_flag, print_json, unwritable
+
+#: the longest side ``--size`` takes, in cells
+MAX_SIDE = 500
 
 
 def add_generate_parser(verbs: argparse._SubParsersAction) -> None:
@@ -43,9 +46,17 @@ def run_generate(args: argparse.Namespace) -> int:
         time_limit_units,
     )
 
+    size = parse_size(args.size)
+    if max(size) > MAX_SIDE:
+        raise AspPomdpError(
+            f"--size: {args.size}: at most {MAX_SIDE} rows and {MAX_SIDE} columns (a floor's "
+            "time to draw grows with its area; a 400x400 one takes seconds)"
+        )
+    if args.out and (why := unwritable(Path(args.out))) is not None:
+        raise AspPomdpError(f"--out: {why}")  # before the drawing, which takes a while
     req = GenerateRequest(
         rooms=args.rooms,
-        size=parse_size(args.size),
+        size=size,
         objects=args.objects,
         classes=args.classes,
         seed=args.seed,
@@ -53,8 +64,6 @@ def run_generate(args: argparse.Namespace) -> int:
     text = generate_scenario(req)
     if args.out:
         out = Path(args.out)
-        if out.is_dir():
-            raise AspPomdpError(f"--out: {out} is a folder; name a file")
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
             out.write_text(text, encoding="utf-8")

@@ -85,6 +85,7 @@ def viewer_data(
     trace = load_trace(trace_path)
     if not trace.ticks:
         raise AspPomdpError(f"{trace_path}: the trace holds no tick")
+    check_trace(trace_path, trace.nodes, trace.ticks, trace.world)
     nodes = [{"name": n["name"], "depth": n["depth"]} for n in trace.nodes]
     ids = [n["id"] for n in trace.nodes]
     status_names: list[str] = []
@@ -163,6 +164,50 @@ def read_explanation(trace: Path) -> dict[str, Any] | None:
     return {"sentences": sentences, "rooms": rooms, "prior_tick": prior.get("tick")}
 
 
+def check_trace(
+    path: Path, nodes: Any, ticks: list[dict[str, Any]], world: dict[str, Any] | None
+) -> None:
+    """Raise an error naming the record and key of a trace the page cannot be built from: the
+    tree's ``nodes``, each tick's ``tick``, ``statuses`` and ``changed`` (DESIGN 11), the
+    ``world``'s plan."""
+
+    def bad(where: str, what: str) -> AspPomdpError:
+        return AspPomdpError(f"{path}: {where}: {what} (not a trace asppomdp wrote?)")
+
+    if not isinstance(nodes, list) or not nodes:
+        raise bad("the tree record", "'nodes' is not a list of nodes")
+    for i, n in enumerate(nodes):
+        typed = isinstance(n, dict) and isinstance(n.get("name"), str)
+        if not (typed and isinstance(n.get("id"), int) and isinstance(n.get("depth"), int)):
+            raise bad(f"the tree record's node {i}", "needs an int 'id', 'name' and 'depth'")
+    for k, t in enumerate(ticks, start=1):
+        where = f"tick record {k}"
+        if not isinstance(t.get("tick"), int) or isinstance(t.get("tick"), bool):
+            raise bad(where, "'tick' is not a whole number")
+        statuses, changed = t.get("statuses"), t.get("changed")
+        if not isinstance(statuses, dict) or not all(
+            isinstance(v, str) and str(key).lstrip("-").isdigit() for key, v in statuses.items()
+        ):
+            raise bad(where, "'statuses' is not an object of node ids to status names")
+        if not isinstance(changed, dict):
+            raise bad(where, "'changed' is not an object of blackboard keys")
+        if t.get("viewer") is not None and not isinstance(t["viewer"], dict):
+            raise bad(where, "'viewer' is not an object")
+    if world is None:
+        return
+    plan = world.get("plan") if isinstance(world, dict) else None
+    if not isinstance(world, dict) or not isinstance(plan, dict):
+        raise bad("the tree record's world", "'plan' is not an object")
+    rows = plan.get("rows")
+    if not (isinstance(rows, list) and rows and all(isinstance(r, str) for r in rows)):
+        raise bad("the world's plan", "'rows' is not a list of text rows")
+    if not isinstance(plan.get("legend"), dict):
+        raise bad("the world's plan", "'legend' is not an object of letters to rooms")
+    size = plan.get("cell_size_m")
+    if isinstance(size, bool) or not isinstance(size, (int, float)) or not size > 0:
+        raise bad("the world's plan", "'cell_size_m' is not a positive number")
+
+
 def _number(v: Any) -> float | None:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         return None
@@ -239,6 +284,10 @@ def write_viewer(
     defaults to the ``outcome.json`` beside the trace. Nothing is written on an error."""
     trace = Path(trace_path)
     out = default_page_path(trace) if out_path is None else Path(out_path)
+    if out.is_dir():
+        raise AspPomdpError(f"{out}: a folder; name the page's file")
+    if out.parent.exists() and not out.parent.is_dir():
+        raise AspPomdpError(f"{out}: {out.parent} is a file, not a folder")
     if not out.parent.is_dir():
         raise AspPomdpError(f"{out}: folder {out.parent} does not exist")
     if outcome is None:

@@ -38,7 +38,8 @@ def test_a_trial_reruns_from_its_rows_columns(tmp_path, capsys, scenario):
     target, strategies, time limit and start gives the row's outcome back."""
     out = tmp_path / "exp"
     argv = ["experiment", "robot-baselines", "--sim", "grid", "--trials", "3", "--jobs", "1",
-            "--scenario", str(scenario), "--targets", "printer3", "--out", str(out), "--json"]  # fmt: skip
+            "--scenario", str(scenario), "--targets", "printer3", "--out", str(out),
+            "--json"]  # fmt: skip
     assert main(argv) == 0
     capsys.readouterr()
     with (out / "trials.csv").open() as fh:
