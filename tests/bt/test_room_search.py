@@ -116,10 +116,13 @@ def test_tree_shows_plan_rooms_only_with_the_planner(planner):
 
 
 @pytest.mark.slow
-def test_office_on_pybullet_with_the_asp_planner_finds_its_target():
-    """PyBullet: the office's mission with ``planner="asp"`` finds its target, following
-    plans over its rooms."""
-    run = build_run(load_scenario("office"), RunOptions(sim="bullet", planner="asp"))
+@pytest.mark.parametrize("world", ["office", "generated"])
+def test_pybullet_with_the_asp_planner_finds_its_target(world):
+    """PyBullet: the office's mission and one on a generated floor of ten rooms (seed 1) with
+    ``planner="asp"`` find their targets, following plans over the rooms."""
+    scenario = load_scenario("office") if world == "office" else _generated(10, 0)
+    opts = RunOptions(sim="bullet", planner="asp", seed=None if world == "office" else 1)
+    run = build_run(scenario, opts)
     doc = run_mission(run)
     assert doc["outcome"] == "found", doc
     assert doc["error_cells"] <= 1
