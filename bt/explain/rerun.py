@@ -297,12 +297,14 @@ def _options(doc: dict[str, Any]) -> list[RunOptions]:
         "merge": doc["merge"],
         "existence": doc.get("existence"),
     }
-    out = [RunOptions(**base), RunOptions(**base, target=doc["target"])]
+    # an absent target is named after its class by the world (absent:<class> made it)
+    named = doc["target"] if doc.get("target_present", True) else f"absent:{doc['target_class']}"
+    out = [RunOptions(**base), RunOptions(**base, target=named)]
     start = doc.get("start") or {}
     if isinstance(start.get("cell"), list) and len(start["cell"]) == 2:
         cell = (int(start["cell"][0]), int(start["cell"][1]))
         heading = float(start.get("heading_deg", 0.0))
-        for target in (None, doc["target"]):
+        for target in (None, named):
             out.append(RunOptions(**base, target=target, start=cell, start_heading_deg=heading))
     return out
 
@@ -359,7 +361,11 @@ def rerun(folder: str | Path | RunFolder, scenario: str | Path | None = None) ->
     path, doc = rf.folder, rf.outcome
     tried = []
     for opts in _options(doc):
-        again, run, rec = record_mission(rf.scenario, opts)
+        try:
+            again, run, rec = record_mission(rf.scenario, opts)
+        except AspPomdpError as exc:  # options this scenario refuses: not the run's
+            tried.append(f"target {opts.target!r}: {exc}")
+            continue
         differs = [k for k in _SAME if again.get(k) != doc.get(k)]
         if not differs and _close(again.get("time_units"), doc.get("time_units")):
             return Rerun(path, doc, rf.trace_ticks, run, rec)

@@ -128,3 +128,18 @@ def test_explain_a_pybullet_run(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert doc["run"]["sim"] == "bullet" and len(doc["actions"]) == outcome["decisions"]
     assert all(a["chosen"] is None or a["chosen"]["rank"] == 1 for a in doc["actions"])
     assert doc["ending"]["outcome"] == outcome["outcome"]
+
+
+def test_explain_an_absent_target(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An absent target (made with absent:<class>): the ending gives the path of p(absent) and
+    the looks that moved it most, largest first."""
+    out = tmp_path / "run"
+    argv = ["run", "apartment", "--sim", "grid", "--seed", "2", "--target", "absent:tablet"]
+    assert main([*argv, "--out", str(out)]) == 0
+    doc = explain_json([str(out), "--why", "ending"], capsys)
+    ending = doc["ending"]
+    assert ending["outcome"] == "absent"
+    assert len(ending["p_absent_path"]) == doc["run"]["ticks"]
+    moves = [abs(m["p_absent_after"] - m["p_absent_before"]) for m in ending["moved_most"]]
+    assert moves == sorted(moves, reverse=True) and len(moves) <= 3
+    assert ending["text"].startswith("Judged absent: p(absent) reached")
