@@ -80,7 +80,8 @@ def run(args: argparse.Namespace) -> int:
     from bt.experiments.trials import TrialSpec, execute, progress_lines
     from robot.scenario.load import load_scenario
 
-    names = sorted(EXPERIMENTS) if args.name == "all" else [args.name]
+    paper = sorted(n for n, e in EXPERIMENTS.items() if e.in_all)
+    names = paper if args.name == "all" else [args.name]
     if args.jobs < 1:
         raise AspPomdpError(f"--jobs: {args.jobs} is not a positive number of workers")
     if not args.ray_timeout > 0:  # NaN too

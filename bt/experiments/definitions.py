@@ -41,6 +41,8 @@ class Experiment:
     scenario: str = "office"
     sim: str = "grid"
     targets: tuple[str, ...] = field(default_factory=tuple)
+    # one of the paper's six, which `experiment all` runs
+    in_all: bool = True
 
     def specs(
         self,
@@ -220,7 +222,7 @@ EXPERIMENTS: dict[str, Experiment] = {
         Experiment(
             "planning", "flat VS-POMDP against ASP room planning (--planner asp)",
             "not in the paper (its future work)", "world / case", _planning,
-            default_trials=100,
+            default_trials=100, in_all=False,
         ),
     )
 }  # fmt: skip

@@ -338,7 +338,7 @@ def test_experiment_all_runs_the_six_with_an_index(tmp_path, capsys):
     assert code == 0
     index = json.loads(capsys.readouterr().out)
     names = [e["experiment"] for e in index["experiments"]]
-    assert names == sorted(EXPERIMENTS)
+    assert names == sorted(n for n, e in EXPERIMENTS.items() if e.in_all)
     assert index["wall_s"] > 0
     assert json.loads((out / "index.json").read_text())["wall_s"] == index["wall_s"]
     md = (out / "index.md").read_text()
