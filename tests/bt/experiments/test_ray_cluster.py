@@ -101,8 +101,10 @@ def _start_node(args: list[str], env: dict[str, str], log: Path) -> subprocess.P
     found and stopped by id, not by name: other Ray instances on the machine are left alone)."""
     ports = ["--dashboard-agent-listen-port", "--dashboard-agent-grpc-port",
              "--metrics-export-port", "--runtime-env-agent-port"]  # fmt: skip
-    argv = [shutil.which("ray") or "ray", "start", "--block", "--num-cpus", "1",
-            "--node-ip-address", "127.0.0.1", "--disable-usage-stats", *args]  # fmt: skip
+    beside = Path(sys.executable).with_name("ray")  # this interpreter's, venv activated or not
+    ray_cli = str(beside) if beside.is_file() else shutil.which("ray") or "ray"
+    argv = [ray_cli, "start", "--block", "--num-cpus", "1", "--node-ip-address", "127.0.0.1",
+            "--disable-usage-stats", *args]  # fmt: skip
     for flag in ports:
         argv += [flag, str(_free_port())]
     with log.open("ab") as fh:
