@@ -10,7 +10,7 @@ import tomllib
 
 from asppomdp.errors import ScenarioError
 from asppomdp.settings import DEFAULTS, RUN_OVERRIDES, RUN_SETTINGS, SearchSettings
-from bt.experiments.trials import TrialSpec
+from bt.experiments.trials import TrialSpec, run_trial
 from bt.mission import MissionConfig
 from bt.runner import RunOptions, mission_config
 from robot.scenario.load import load_scenario, parse_scenario, resolve_scenario_path
@@ -51,8 +51,12 @@ def test_runs_and_trials_name_the_settings_they_set_with_the_declared_defaults(h
 
 
 def test_the_trial_csv_columns_are_unchanged():
-    """TrialSpec's fields, in order, are the CSV's first columns."""
-    assert [f.name for f in fields(TrialSpec)] == TRIAL_COLUMNS
+    """TrialSpec's fields, in order, are the CSV's first columns; ``planner`` comes last, and
+    only in a planned trial's row (bt/experiments/trials.py), so a flat trial's columns are the
+    paper's experiments' as they were."""
+    assert [f.name for f in fields(TrialSpec)] == [*TRIAL_COLUMNS, "planner"]
+    row = run_trial(TrialSpec("t", "p", "apartment", seed=4, human_presence_prob=0.0))
+    assert list(row)[: len(TRIAL_COLUMNS)] == TRIAL_COLUMNS and "planner" not in row
 
 
 def test_an_empty_search_section_is_the_declared_defaults():
