@@ -205,7 +205,7 @@ class SelectVSAction(MissionBehaviour):
 
 
 class SelectPlannedVSAction(SelectVSAction):
-    """"Select VS action" under a room plan: among the views into the plan's current room."""
+    """ "Select VS action" under a room plan: among the views into the plan's current room."""
 
     reads = ("plan",)
 

@@ -21,7 +21,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--planner",
         choices=("none", "asp"),
         default="none",
-        help="the tree of `run --planner` (asp: with \"Plan rooms\")",
+        help='the tree of `run --planner` (asp: with "Plan rooms")',
     )
     p.add_argument(
         "--blackboard",
