@@ -205,7 +205,7 @@ class SelectVSAction(MissionBehaviour):
 
 
 class SelectPlannedVSAction(SelectVSAction):
-    """ "Select VS action" under a room plan: among the views into the plan's current room."""
+    """Under a room plan, "Select VS action" chooses among the views into the current room."""
 
     reads = ("plan",)
 
