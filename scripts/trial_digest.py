@@ -11,10 +11,11 @@ without ``wall_s``, ``planning_s_per_decision`` and ``same_as``; ``--out`` keeps
 ``diff`` against another tree's. The trials run as an experiment runs them (H2's thresholds a
 group, a mission's row taken for every threshold it stands for; H3's existence strategies of a
 seed one mission, watched to each strategy's ending: bt/experiments/trials.py);
-``--alone`` runs every trial by itself, so the two digests agree when that reuse is exact.
-Run it on the tree before the change and on the tree after: the same
-digest says every trial ended the same way, trial for trial. Issue 9's speed changes were
-checked with ``--seeds 12`` (516 trials, ~35 s on one core).
+``--without KEYS`` leaves those row keys out too, so a change that only adds columns can show
+that every trial's other columns are as they were. ``--alone`` runs every trial by itself, so
+the two digests agree when that reuse is exact. Run it on the tree before the change and on the
+tree after: the same digest says every trial ended the same way, trial for trial. The default,
+``--seeds 12``, runs 516 trials.
 """
 
 from __future__ import annotations
@@ -31,14 +32,21 @@ from bt.experiments.trials import digest_line, execute, run_pool, run_trial
 GRID = ("h1-combined", "h2-human", "h3-absent", "merging", "h1-asp")
 
 
-def digest_lines(names: list[str], seeds: int, jobs: int = 1, alone: bool = False) -> list[str]:
-    """One JSON line a trial, every point of each experiment for seeds ``0..seeds-1``."""
+def digest_lines(
+    names: list[str],
+    seeds: int,
+    jobs: int = 1,
+    alone: bool = False,
+    without: tuple[str, ...] = (),
+) -> list[str]:
+    """One JSON line a trial, every point of each experiment for seeds ``0..seeds-1``; the
+    keys ``without`` left out of each row too."""
     specs = [s for name in names for s in EXPERIMENTS[name].specs(seeds, 0)]
     if alone:
         rows = run_pool(run_trial, specs, jobs, lambda _row: None)
     else:
         rows = execute(specs, jobs, "local", lambda _spec, _row: None)
-    return [digest_line(r) for r in rows]
+    return [digest_line({k: v for k, v in r.items() if k not in without}) for r in rows]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -48,6 +56,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, help="write the rows here, one JSON line each")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--alone", action="store_true", help="run every trial by itself")
+    ap.add_argument(
+        "--without",
+        default="",
+        metavar="KEYS",
+        help="comma-separated row keys to leave out (a change that only adds columns)",
+    )
     args = ap.parse_args(argv)
     names = [n for n in args.experiments.split(",") if n]
     unknown = [n for n in names if n not in EXPERIMENTS]
@@ -55,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
         what = f"unknown experiment {unknown[0]!r}" if unknown else "--seeds must be at least 1"
         print(f"trial_digest: {what}", file=sys.stderr)
         return 2
-    lines = digest_lines(names, args.seeds, args.jobs, args.alone)
+    without = tuple(k for k in args.without.split(",") if k)
+    lines = digest_lines(names, args.seeds, args.jobs, args.alone, without)
     text = "".join(line + "\n" for line in lines)
     if args.out is not None:
         args.out.write_text(text, encoding="utf-8")

@@ -32,3 +32,20 @@ def test_a_threshold_sweep_gives_the_digest_of_its_trials_run_alone(capsys):
 def test_an_unknown_experiment_is_refused_with_status_2(capsys):
     assert load_script("trial_digest").main(["--experiments", "merging,nope"]) == 2
     assert "unknown experiment 'nope'" in capsys.readouterr().err
+
+
+def test_without_leaves_the_named_columns_out(tmp_path, capsys):
+    """``--without`` drops keys from every row: the digest of rows without the start's columns
+    differs from the full one, and the rows it keeps lack them."""
+    m = load_script("trial_digest")
+    args = ["--seeds", "1", "--experiments", "merging"]
+    assert m.main(args) == 0
+    full = json.loads(capsys.readouterr().out)
+    out = tmp_path / "rows.jsonl"
+    keys = "start_row,start_col,start_heading"
+    assert m.main([*args, "--without", keys, "--out", str(out)]) == 0
+    less = json.loads(capsys.readouterr().out)
+    assert less["trials"] == full["trials"] and less["sha256"] != full["sha256"]
+    rows = [json.loads(line) for line in out.read_text().splitlines()]
+    assert not any(k in r for r in rows for k in keys.split(","))
+    assert all("outcome" in r for r in rows)
