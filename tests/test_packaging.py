@@ -47,6 +47,20 @@ def test_the_urdfs_are_read_as_package_data():
     assert urdf_dir() == packaged_urdf_dir()
 
 
+def test_a_source_checkout_on_the_path_reads_its_own_urdf_folder(monkeypatch):
+    """With the checkout's own ``asppomdp/`` first on the path (``python -m pytest`` in the
+    repository beside a non-editable install), ``asppomdp.urdf`` does not import: the
+    checkout's ``urdf/`` is read instead."""
+    import importlib.resources
+
+    def missing(name):
+        raise ModuleNotFoundError(f"No module named {name!r}")
+
+    monkeypatch.setattr(importlib.resources, "files", missing)
+    assert packaged_urdf_dir() == (REPO / "urdf").resolve()
+    assert (packaged_urdf_dir() / "robot.urdf").is_file()
+
+
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("wheel")

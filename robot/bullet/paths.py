@@ -10,6 +10,17 @@ from pathlib import Path
 
 
 def packaged_urdf_dir() -> Path:
-    """The installed ``asppomdp.urdf`` package's folder (in a source checkout or an editable
-    install, the repository's ``urdf/``)."""
-    return Path(str(importlib.resources.files("asppomdp.urdf")))
+    """The installed ``asppomdp.urdf`` package's folder (in an editable install, the
+    repository's ``urdf/``).
+
+    Where ``asppomdp`` is imported from a source checkout's own folder rather than from the
+    installed distribution (``python -m pytest`` or ``python -m asppomdp`` run in the
+    repository, which puts it first on the path), there is no ``asppomdp/urdf``: only the
+    installed package maps that folder in. The checkout's top-level ``urdf/`` is then the
+    same folder."""
+    try:
+        return Path(str(importlib.resources.files("asppomdp.urdf")))
+    except ModuleNotFoundError:
+        import asppomdp
+
+        return Path(asppomdp.__file__).resolve().parents[1] / "urdf"
