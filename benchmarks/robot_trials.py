@@ -6,7 +6,9 @@ without their timings, so two trees can be checked to run the same trials.
     python benchmarks/robot_trials.py --tree base=/path/to/old/checkout --tree main=. \\
         [--rounds 3] [--seeds 1]
 
-``--trials N`` runs only the first N of them. ``--jobs N`` runs them in N worker processes, as
+``--trials N`` runs only the first N of them. ``--without KEYS`` leaves those row keys out of
+the digest, so a change that only adds columns can show the rest of every row unchanged.
+``--jobs N`` runs them in N worker processes, as
 ``asppomdp experiment --jobs N`` does (``s_total`` is then the pool's wall time, the workers'
 start included, and ``s_per_trial_median`` the median of the rows' mission times): PyBullet
 trials side by side on every core are what the experiments' time is made of.
@@ -83,10 +85,16 @@ def _timed_parts() -> Iterator[dict[str, list[float]]]:
 
 
 def measure(
-    seeds: int, seed0: int, limit: int | None = None, jobs: int = 1, parts: bool = False
+    seeds: int,
+    seed0: int,
+    limit: int | None = None,
+    jobs: int = 1,
+    parts: bool = False,
+    without: tuple[str, ...] = (),
 ) -> dict[str, Any]:
     """Run the trials of seeds ``seed0 .. seed0 + seeds - 1`` (the first ``limit``), here or
-    in ``jobs`` worker processes; with ``parts`` (here only) where their time went."""
+    in ``jobs`` worker processes; with ``parts`` (here only) where their time went. The rows'
+    digest leaves out the keys ``without`` too."""
     from bt.experiments import EXPERIMENTS
     from bt.experiments.trials import run_pool, run_trial
 
@@ -115,7 +123,11 @@ def measure(
                 seen(rows[-1])
         total = sum(walls)
     lines = [
-        json.dumps({k: v for k, v in row.items() if k not in TIMINGS}, sort_keys=True, default=str)
+        json.dumps(
+            {k: v for k, v in row.items() if k not in TIMINGS and k not in without},
+            sort_keys=True,
+            default=str,
+        )
         for row in rows
     ]
     doc = {
@@ -142,6 +154,7 @@ def compare(
     seed0: int,
     limit: int | None = None,
     jobs: int = 1,
+    without: tuple[str, ...] = (),
 ) -> dict[str, Any]:
     runs: dict[str, list[dict[str, Any]]] = {name: [] for name in trees}
     order = list(trees.items())
@@ -153,6 +166,8 @@ def compare(
             argv += ["--jobs", str(jobs)]
             if limit is not None:
                 argv += ["--trials", str(limit)]
+            if without:
+                argv += ["--without", ",".join(without)]
             out = subprocess.run(
                 argv, cwd=path, env=env, capture_output=True, text=True, check=True
             ).stdout
@@ -190,7 +205,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (1: this one)")
     ap.add_argument("--parts", action="store_true", help="where the time goes (one job)")
+    ap.add_argument(
+        "--without",
+        default="",
+        metavar="KEYS",
+        help="row keys the digest leaves out (a change that only adds columns)",
+    )
     args = ap.parse_args(argv)
+    without = tuple(k for k in args.without.split(",") if k)
     counts = (args.seeds, args.rounds, args.jobs, 1 if args.trials is None else args.trials)
     if min(counts) < 1:
         print("robot_trials: --seeds, --rounds, --jobs and --trials must be at least 1",
@@ -201,7 +223,7 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)  # fmt: skip
         return 2
     if not args.tree:
-        doc = measure(args.seeds, args.seed0, args.trials, args.jobs, args.parts)
+        doc = measure(args.seeds, args.seed0, args.trials, args.jobs, args.parts, without)
         print(json.dumps(doc, indent=None if args.json else 1))
         return 0
     trees: dict[str, Path] = {}
@@ -213,7 +235,7 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)  # fmt: skip
             return 2
         trees[name] = root
-    doc = compare(trees, args.rounds, args.seeds, args.seed0, args.trials, args.jobs)
+    doc = compare(trees, args.rounds, args.seeds, args.seed0, args.trials, args.jobs, without)
     print(json.dumps(doc, indent=1))
     return 0
 

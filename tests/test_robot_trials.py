@@ -42,6 +42,14 @@ def run_here():
 
 
 @pytest.mark.slow
+def test_without_leaves_keys_out_of_the_rows_digest(run_here):
+    """--without: the same two trials' digest without the start's columns differs from the
+    whole rows' digest (the keys are there to leave out)."""
+    less = _bench().measure(1, 0, limit=2, without=("start_row", "start_col", "start_heading"))
+    assert less["trials"] == 2 and less["rows_sha256"] != run_here["rows_sha256"]
+
+
+@pytest.mark.slow
 def test_trials_in_worker_processes_are_the_trials_run_here(run_here):
     """In two worker processes PyBullet's trials give the rows they give in this process, as
     ``experiment --jobs 2`` runs them: the truth does not depend on how it is run."""
