@@ -353,8 +353,21 @@ def outcome_document(
         "existence": e.ending.existence,
         "events": list(e.events),
         "entropy_threshold_range": [_finite(x) for x in e.threshold_range],
+        "options": run_options_document(run.options),
         "wall_s": round(wall_s, 3),
     }
+
+
+def run_options_document(opts: RunOptions) -> dict[str, Any]:
+    """What the run was asked for (its :class:`RunOptions`, ``gui`` aside): enough to run it
+    again (``RunOptions(**doc)``), as ``asppomdp explain`` does."""
+    out: dict[str, Any] = {}
+    for f in fields(RunOptions):
+        if f.name == "gui":
+            continue
+        value = getattr(opts, f.name)
+        out[f.name] = list(value) if isinstance(value, tuple) else value
+    return out
 
 
 def start_of(world: World) -> dict[str, Any]:

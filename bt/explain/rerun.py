@@ -14,7 +14,7 @@ mission that is not explained.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -287,9 +287,35 @@ def _sp_action(sp: Any, index: int, values: Any) -> dict[str, Any]:
     }
 
 
-def _options(doc: dict[str, Any]) -> list[RunOptions]:
-    """The options the run could have been made with, most likely first: the outcome names the
-    seed, target and strategies, not whether the target or start was given."""
+def _options(doc: dict[str, Any], path: Path) -> list[RunOptions]:
+    """The options the run was made with, as its outcome records them (``options``); for an
+    outcome from before that record, the options it could have been made with, most likely
+    first (it names the seed, target and strategies, not whether the target or start was
+    given)."""
+    recorded = doc.get("options")
+    if isinstance(recorded, dict):
+        if recorded.get("kb_path"):
+            raise ExplainError(
+                f"{path / 'outcome.json'}: the run started from the KB journal "
+                f"{recorded['kb_path']!r} (--kb), which it then wrote to: it cannot be re-run"
+            )
+        names = {f.name for f in fields(RunOptions)}
+        unknown = sorted(set(recorded) - names)
+        if unknown:
+            raise ExplainError(f"{path / 'outcome.json'}: options: unknown key {unknown[0]!r}")
+        opts = dict(recorded)
+        for key, value in opts.items():
+            if not _plain_option(key, value):
+                raise ExplainError(
+                    f"{path / 'outcome.json'}: options: {key} = {value!r} is not a value of "
+                    "that option"
+                )
+        if isinstance(opts.get("start"), list):
+            opts["start"] = tuple(opts["start"])
+        try:
+            return [RunOptions(**opts)]
+        except TypeError as exc:
+            raise ExplainError(f"{path / 'outcome.json'}: options: {exc}") from None
     base = {
         "sim": doc["sim"],
         "seed": int(doc["seed"]),
@@ -307,6 +333,27 @@ def _options(doc: dict[str, Any]) -> list[RunOptions]:
         for target in (None, named):
             out.append(RunOptions(**base, target=target, start=cell, start_heading_deg=heading))
     return out
+
+
+def _plain_option(key: str, value: Any) -> bool:
+    """Whether ``value`` is of the kind :class:`RunOptions`' field ``key`` holds (read from the
+    field's annotation: ``int``, ``float``, ``str``, ``bool`` or a cell, maybe ``None``)."""
+    kind = str(next(f.type for f in fields(RunOptions) if f.name == key))
+    if value is None:
+        return "None" in kind
+    if isinstance(value, bool):
+        return kind.startswith("bool")
+    if kind.startswith("Cell"):
+        return (
+            isinstance(value, list)
+            and len(value) == 2
+            and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+        )
+    if kind.startswith("int"):
+        return isinstance(value, int)
+    if kind.startswith("float"):
+        return isinstance(value, (int, float))
+    return kind.startswith("str") and isinstance(value, str)
 
 
 _SAME = ("target", "outcome", "ticks", "decisions", "claimed_cell", "human_queries")
@@ -360,7 +407,7 @@ def rerun(folder: str | Path | RunFolder, scenario: str | Path | None = None) ->
     rf = folder if isinstance(folder, RunFolder) else open_run(folder, scenario)
     path, doc = rf.folder, rf.outcome
     tried = []
-    for opts in _options(doc):
+    for opts in _options(doc, path):
         try:
             again, run, rec = record_mission(rf.scenario, opts)
         except AspPomdpError as exc:  # options this scenario refuses: not the run's
