@@ -353,7 +353,16 @@ def outcome_document(
         "existence": e.ending.existence,
         "events": list(e.events),
         "entropy_threshold_range": [_finite(x) for x in e.threshold_range],
-        "options": run_options_document(run.options),
+        # a watched ending's document is its own mission's: its strategy's options
+        "options": run_options_document(
+            replace(
+                run.options,
+                existence=e.ending.existence,
+                absent_at_time_limit=e.ending.absent_at_time_limit,
+            )
+            if end is not None
+            else run.options
+        ),
         "wall_s": round(wall_s, 3),
     }
 
