@@ -13,6 +13,17 @@ REPO = Path(__file__).resolve().parent.parent
 SCENARIOS = REPO / "scenarios"
 
 
+def files_of(folder: Path) -> dict[str, tuple[bytes, int]]:
+    """Every file and folder under ``folder``: a file's bytes and modification time (what a
+    refused command must leave as it was; a new folder shows too)."""
+    return {
+        p.relative_to(folder).as_posix(): (p.read_bytes(), p.stat().st_mtime_ns)
+        if p.is_file()
+        else (b"", 0)
+        for p in sorted(folder.rglob("*"))
+    }
+
+
 def load_script(name: str, folder: str = "scripts") -> ModuleType:
     """``scripts/NAME.py`` (or ``FOLDER/NAME.py``) as a module: the scripts and benchmarks
     are not packages."""

@@ -10,19 +10,11 @@ from pathlib import Path
 import pytest
 
 from bt.cli.main import main
+from tests.conftest import files_of
 
 SHIPPED = (
     Path(__file__).parents[3] / "benchmarks/results/calibration/sensing_default.records.jsonl.gz"
 )
-
-
-def files_of(folder: Path) -> dict[str, tuple[bytes, int]]:
-    """Every file under ``folder``: its bytes and modification time."""
-    return {
-        p.relative_to(folder).as_posix(): (p.read_bytes(), p.stat().st_mtime_ns)
-        for p in sorted(folder.rglob("*"))
-        if p.is_file()
-    }
 
 
 @pytest.fixture(scope="module")

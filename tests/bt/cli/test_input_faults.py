@@ -8,19 +8,10 @@ from pathlib import Path
 import pytest
 
 from bt.cli.main import main
+from tests.conftest import files_of
 
 APARTMENT = str(Path(__file__).parents[3] / "scenarios" / "apartment.toml")
 GENERATE = ["scenario", "generate", "--rooms", "3", "--size", "20x20", "--objects", "10"]
-
-
-def files_of(folder: Path) -> dict[str, tuple[bytes, int]]:
-    """Every file and folder under ``folder``: a file's bytes and modification time."""
-    return {
-        p.relative_to(folder).as_posix(): (p.read_bytes(), p.stat().st_mtime_ns)
-        if p.is_file()
-        else (b"", 0)
-        for p in sorted(folder.rglob("*"))
-    }
 
 
 @pytest.fixture

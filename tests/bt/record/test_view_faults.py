@@ -10,15 +10,7 @@ from pathlib import Path
 import pytest
 
 from bt.cli.main import main
-
-
-def files_of(folder: Path) -> dict[str, tuple[bytes, int]]:
-    """Every file under ``folder``: its bytes and modification time."""
-    return {
-        p.relative_to(folder).as_posix(): (p.read_bytes(), p.stat().st_mtime_ns)
-        for p in sorted(folder.rglob("*"))
-        if p.is_file()
-    }
+from tests.conftest import files_of
 
 
 @pytest.fixture(scope="module")
