@@ -28,9 +28,10 @@ REFERENCE = re.compile(
 )
 SECTION = re.compile(r"^##[ \t]+(\d+)\.[ \t]", re.M)
 SUBSECTION = re.compile(r"^###[ \t]+(\d+\.\d+)[ \t.]", re.M)
-# pointers outside the repository: the shared folder, the design page kept there, the
-# machine's own paths
-OUTSIDE = re.compile(r"\.\./shared|shared/DESIGN|(?<![\w.~-])/work/|original brief", re.I)
+# a relative path that climbs (``../x``), to be resolved against its file's folder
+CLIMBING = re.compile(r"(?<![\w.~/-])(?:\.\./)+[\w.-]+")
+# folders a checkout may sit in beside unrelated files: an absolute path into them says nothing
+SYSTEM_FOLDERS = {"/", "/tmp", "/var/tmp"}
 
 
 def repository_files(root: Path) -> list[Path]:
@@ -102,6 +103,24 @@ def dangling_references(root: Path) -> list[str]:
     return bad
 
 
+def pointers_out(root: Path, rel: Path, text: str) -> list[tuple[int, str]]:
+    """``(line, text)`` of each pointer in ``text`` (the file ``rel`` of the repository at
+    ``root``) to a place outside the repository: a relative path that climbs out of it from
+    the file's folder, or an absolute path into the folder that holds the checkout (where that
+    folder is not a system one, such as the temporary folder)."""
+    found = []
+    top = root.resolve()
+    for m in CLIMBING.finditer(text):
+        target = Path(os.path.normpath(top / rel.parent / m.group(0)))
+        if target != top and top not in target.parents:
+            found.append((m.start(), m.group(0)))
+    holder = str(top.parent)
+    if holder not in SYSTEM_FOLDERS:
+        for m in re.finditer(re.escape(holder + os.sep) + r"[\w./-]*", text):
+            found.append((m.start(), m.group(0)))
+    return [(text.count("\n", 0, at) + 1, what) for at, what in sorted(found)]
+
+
 def outside_pointers(root: Path) -> list[str]:
     """``file:line: text`` of the first pointer outside the repository in each text file
     (with how many more it holds)."""
@@ -109,12 +128,10 @@ def outside_pointers(root: Path) -> list[str]:
     for rel in repository_files(root):
         if _is_this_file(root / rel):
             continue
-        text = text_of(root / rel) or ""
-        found = list(OUTSIDE.finditer(text))
+        found = pointers_out(root, rel, text_of(root / rel) or "")
         if found:
-            line = text.count("\n", 0, found[0].start()) + 1
             more = f" (and {len(found) - 1} more)" if len(found) > 1 else ""
-            bad.append(f"{rel}:{line}: {found[0].group(0)}{more}")
+            bad.append(f"{rel}:{found[0][0]}: {found[0][1]}{more}")
     return bad
 
 
@@ -125,7 +142,8 @@ def test_every_design_reference_names_a_section():
 
 
 def test_no_file_points_outside_the_repository():
-    """No file refers to a path outside the repository (a shared folder, a machine's paths)."""
+    """No file refers to a path outside the repository: no relative path climbs out of it, and
+    no absolute path leads into the folder that holds it."""
     bad = outside_pointers(REPO)
     assert not bad, "pointers outside the repository:\n" + "\n".join(bad)
 
@@ -157,6 +175,10 @@ def test_a_missing_section_and_an_outside_pointer_are_caught(tmp_path: Path):
     (tmp_path / "docs").mkdir()
     (tmp_path / DESIGN).write_text("## 1. What\n\n### 1.1 Part\n\n## 2. Layout\n")
     (tmp_path / "a.py").write_text('"""DESIGN 1, DESIGN 1.1 and DESIGN 2."""\n# DESIGN 3\n')
-    (tmp_path / "b.md").write_text("See DESIGN 2.4.\n\nAs in ../shared/notes and /work/x.\n")
+    up = "../" * 2
+    beside = f"{tmp_path.parent}/notes.md"  # a file beside the checkout, by absolute path
+    (tmp_path / "b.md").write_text(f"See DESIGN 2.4.\n\nAs in {up}notes and {beside}.\n")
+    # climbing within the repository is no pointer out
+    (tmp_path / "docs" / "c.md").write_text("[the a](../a.py)\n")
     assert dangling_references(tmp_path) == ["a.py:2: DESIGN 3", "b.md:1: DESIGN 2.4"]
-    assert outside_pointers(tmp_path) == ["b.md:3: ../shared (and 1 more)"]
+    assert outside_pointers(tmp_path) == [f"b.md:3: {up}notes (and 1 more)"]
