@@ -34,6 +34,7 @@ import numpy.typing as npt
 from scipy import sparse
 
 from asppomdp.errors import AspPomdpError
+from asppomdp.jsonio import json_lines
 from asppomdp.sensing_schema import CameraDoc
 from bt.calibration.fit.model import OBLIQUE_KEY, RESEMBLING_CASE, VISIBLE_KEY, studio_pairs
 from bt.calibration.rigs.views import ViewSpec, record_views, without_timing
@@ -329,13 +330,7 @@ def read_records(path: Path) -> tuple[list[dict[str, Any]], dict[str, Any]]:
         raise AspPomdpError(f"--records: cannot read {path}: {exc.strerror or exc}") from None
     meta: dict[str, Any] = {}
     records = []
-    for i, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            doc = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise AspPomdpError(f"--records: {path}: line {i}: not JSON: {exc.msg}") from exc
+    for i, doc in json_lines(lines, f"--records: {path}"):
         if not isinstance(doc, dict):
             raise AspPomdpError(f"--records: {path}: line {i}: not a JSON object")
         if "meta" in doc and len(doc) == 1:

@@ -27,6 +27,7 @@ import numpy as np
 import py_trees
 
 from asppomdp.errors import AspPomdpError
+from asppomdp.jsonio import json_lines
 
 _STATUS_MARK = {"SUCCESS": "✓", "FAILURE": "✕", "RUNNING": "*", "INVALID": "-"}
 
@@ -208,13 +209,7 @@ def load_trace(path: str | Path) -> Trace:
     nodes: list[dict[str, Any]] | None = None
     world: dict[str, Any] | None = None
     ticks: list[dict[str, Any]] = []
-    for i, line in enumerate(text.splitlines(), start=1):
-        if not line.strip():
-            continue
-        try:
-            doc = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise AspPomdpError(f"{p}: line {i}: not JSON: {exc.msg}") from None
+    for i, doc in json_lines(text.splitlines(), str(p)):
         if not isinstance(doc, dict) or "kind" not in doc:
             raise AspPomdpError(f"{p}: line {i}: not a trace record")
         if doc["kind"] == "tree":
