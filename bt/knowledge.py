@@ -186,6 +186,15 @@ class MissionKB:
         """The KB's answer set up to ``step`` (default its last step), as strings."""
         return self._kb.answer_set(step)
 
+    def journal_record(self) -> dict[str, object] | None:
+        """The journal this mission started from and where it stood then (the outcome's
+        ``kb_journal``, DESIGN 11: ``file``, its absolute path, and :class:`JournalStart`'s
+        fields), or None without one."""
+        start, journal = self._kb.journal_start, self._kb.journal
+        if start is None or journal is None:
+            return None
+        return {"file": str(journal.path.resolve()), **start.document()}
+
     def close(self) -> None:
         self.flush()
         self._kb.close()

@@ -363,6 +363,7 @@ def outcome_document(
             if end is not None
             else run.options
         ),
+        "kb_journal": m.kb.journal_record(),  # where a --kb journal stood at the start
         "wall_s": round(wall_s, 3),
     }
 

@@ -8,17 +8,23 @@ moves on; the database runs in WAL mode with ``synchronous=FULL``, so a process 
 moment (SIGKILL included) leaves every committed fact in the file and a file that passes
 ``PRAGMA integrity_check``. :meth:`active` gives the facts a reopened KB tells again.
 
+A KB that opens a journal notes where it stood (:class:`JournalStart`: its last rows, the
+journal's clock, a digest of the rows), so :func:`copy_at_start` can cut a copy back to that
+state later, and refuse when the file no longer holds it.
+
 :class:`KBJournal` is a knowledge base's side of it: which row holds each told report, the
 replay on opening, and the writes of one KB change in one transaction.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+import shutil
 import sqlite3
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -192,6 +198,92 @@ def integrity_check(path: str | Path) -> str:
 
 
 @dataclass(frozen=True)
+class JournalStart:
+    """Where a journal stood when a KB opened it: its last fact and conflict rows, the time it
+    was opened (a retraction from then on is that KB's), and the sha256 of every row up to
+    there as it was. Rows are only added and retracted afterwards, so this is enough to cut
+    a copy of the file back to that state (:func:`copy_at_start`)."""
+
+    facts: int  # the last fact row's id (0: none)
+    conflicts: int  # the last conflict row's id (0: none)
+    opened_at: str  # utc_now() when opened, before the KB wrote anything
+    sha256: str
+
+    @staticmethod
+    def of(facts: Sequence[JournalRow], conflicts: Sequence[ConflictRow], at: str) -> JournalStart:
+        return JournalStart(
+            facts[-1].id if facts else 0,
+            conflicts[-1].id if conflicts else 0,
+            at,
+            _rows_digest(facts, conflicts),
+        )
+
+    def document(self) -> dict[str, object]:
+        """The outcome document's record of it (``kb_journal``, DESIGN 11), ``file`` aside."""
+        return {
+            "facts": self.facts,
+            "conflicts": self.conflicts,
+            "opened_at": self.opened_at,
+            "sha256": self.sha256,
+        }
+
+
+def _rows_digest(facts: Sequence[JournalRow], conflicts: Sequence[ConflictRow]) -> str:
+    h = hashlib.sha256()
+    for row in [*facts, None, *conflicts]:  # None: where the facts end
+        h.update(json.dumps(None if row is None else astuple(row)).encode() + b"\n")
+    return h.hexdigest()
+
+
+def copy_at_start(path: str | Path, start: JournalStart, copy: str | Path) -> None:
+    """Write to ``copy`` the journal at ``path`` as it stood at ``start``: the rows added since
+    taken out, the retractions made since undone. The file at ``path`` is only read (its bytes,
+    and its write-ahead log if there is one, are copied). KBError naming ``path`` when it
+    cannot be cut back: missing, not a journal, rows before the start removed or changed."""
+    src, dst = Path(path), Path(copy)
+    if not src.is_file():
+        raise KBError(f"KB journal {src}: no such file (the run started from it)")
+    try:
+        shutil.copyfile(src, dst)
+        wal = src.with_name(src.name + "-wal")
+        if wal.is_file():  # committed transactions not yet in the main file
+            shutil.copyfile(wal, dst.with_name(dst.name + "-wal"))
+    except OSError as exc:
+        raise KBError(f"KB journal {src}: cannot be copied ({exc.strerror})") from None
+    try:
+        journal = Journal(dst)
+    except KBError as exc:
+        raise KBError(str(exc).replace(str(dst), str(src))) from None
+    try:
+        conn = journal._conn
+        with journal.transaction():
+            conn.execute("DELETE FROM conflicts WHERE id > ?", (start.conflicts,))
+            conn.execute("DELETE FROM facts WHERE id > ?", (start.facts,))
+            conn.execute(
+                "UPDATE facts SET retracted_at = NULL, retract_reason = NULL "
+                "WHERE retracted_at >= ?",
+                (start.opened_at,),
+            )
+        facts, conflicts = journal.rows(), journal.conflicts()
+    except sqlite3.DatabaseError as exc:
+        raise KBError(f"KB journal {src}: not a usable SQLite database ({exc})") from None
+    finally:
+        journal.close()
+    last = facts[-1].id if facts else 0
+    if last < start.facts or len(facts) < start.facts:
+        raise KBError(
+            f"KB journal {src}: holds {len(facts)} of the {start.facts} facts it held when the "
+            "run started (rows were removed): it cannot be cut back to the run's start"
+        )
+    if _rows_digest(facts, conflicts) != start.sha256:
+        raise KBError(
+            f"KB journal {src}: its rows up to fact {start.facts} are not those the run "
+            "started from (the file was replaced or edited): it cannot be cut back to the "
+            "run's start"
+        )
+
+
+@dataclass(frozen=True)
 class Replayed:
     """A fact in force in a journal, read back to be told again."""
 
@@ -209,11 +301,15 @@ class KBJournal:
     def __init__(self, path: str | Path) -> None:
         self.journal = Journal(path)
         self._rows: dict[int, int] = {}  # ToldFact.seq -> journal row id
+        opened_at = utc_now()
+        self._at_open = self.journal.rows()
+        self.start = JournalStart.of(self._at_open, self.journal.conflicts(), opened_at)
 
     def replay(self) -> list[Replayed]:
-        """The facts in force, oldest first, their atoms parsed (a bad row names its id)."""
+        """The facts in force when it was opened, oldest first, their atoms parsed (a bad row
+        names its id)."""
         out = []
-        for row in self.journal.active():
+        for row in (r for r in self._at_open if r.retracted_at is None):
             try:
                 atom = parse_atom(row.atom)
             except KBError as exc:

@@ -60,7 +60,7 @@ from asppomdp.errors import KBError
 from reasoning.conflicts import Conflict, NoAnswerSetError, ToldFact, resolve
 from reasoning.facts import Fluent, check_atom, constant, holds_in, parse_atom
 from reasoning.hierarchy import ClassHierarchy
-from reasoning.journal import Journal, KBJournal, utc_now
+from reasoning.journal import Journal, JournalStart, KBJournal, utc_now
 from reasoning.kbatoms import Carried, Names, Statics, StepAtom
 from reasoning.kbprogram import PerStepProgram
 from reasoning.kbrolling import RollingProgram, rolling_fits
@@ -354,6 +354,11 @@ class KnowledgeBase:
     @property
     def journal(self) -> Journal | None:
         return self._log.journal if self._log is not None else None
+
+    @property
+    def journal_start(self) -> JournalStart | None:
+        """Where the journal stood when this KB opened it (None without a journal)."""
+        return self._log.start if self._log is not None else None
 
     def advance(self, step: int) -> None:
         """Ground steps up to ``step`` (inertia carries every fluent forward)."""

@@ -2,8 +2,10 @@
 
 Why the mission of a run folder acted as it did: the prior's reasons, each VS decision's
 candidates, each question, the ending (:mod:`bt.explain`). The mission is re-run from
-``outcome.json`` on demand; a run is never slowed to explain it. A folder that is not a run's,
-a tick out of range, a target not the run's, an unknown room or cell: exit status 2.
+``outcome.json`` on demand; a run is never slowed to explain it. A run from a KB journal is
+re-run from a copy of it cut back to the run's start; the journal is only read. A folder that
+is not a run's, a tick out of range, a target not the run's, an unknown room or cell, a journal
+that cannot be cut back: exit status 2.
 """
 
 from __future__ import annotations
@@ -31,6 +33,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--why-not", metavar="ROOM_OR_CELL", help="why ROOM not first, or why not CELL (ROW,COL)"
     )
     p.add_argument("--scenario", help="the run's scenario file, if not a bundled one")
+    p.add_argument(
+        "--kb",
+        metavar="FILE",
+        help="the KB journal a --kb run started from, if not where its outcome says (only read)",
+    )
     p.add_argument(
         "--viewer",
         action="store_true",
@@ -66,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
             raise ExplainError(
                 f"--why-not {args.why_not!r}: not a room ({', '.join(plan.rooms)}) or ROW,COL"
             )
-    r = rerun(rf)
+    r = rerun(rf, journal=args.kb)
     doc = build_document(r, args.tick)
     if cell is not None:
         doc["why_not_cell"] = why_not_cell(r, cell)

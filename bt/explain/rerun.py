@@ -7,25 +7,29 @@ action's expected information gain and time, the score the policy maximises), ea
 processor's ``next_action`` (the value of every operator and region), the entropy trigger
 (``need_human``), each prior (its KB step), each look's observation and p(absent) after every
 tick. The recorders only read: they draw nothing and change no state, so the re-run is the run
-(:func:`rerun` checks it against ``outcome.json`` and ``trace.jsonl``). Nothing is added to a
-mission that is not explained.
+(:func:`rerun` checks it against ``outcome.json`` and ``trace.jsonl``). A run from a KB journal
+(``--kb``) is re-run from a copy of the journal cut back to where it stood at the run's start
+(the outcome's ``kb_journal``); the journal itself is only read. Nothing is added to a mission
+that is not explained.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field, fields
+import tempfile
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import py_trees
 
-from asppomdp.errors import AspPomdpError
+from asppomdp.errors import AspPomdpError, KBError
 from bt.mission import Mission
 from bt.record.trace import load_trace
 from bt.runner import MissionRun, RunOptions, build_run, run_mission
 from pomdp.human import normalized_entropy
+from reasoning.journal import JournalStart, copy_at_start
 from robot.scenario.load import Scenario, load_scenario
 
 #: Candidates kept per VS decision (the best by the policy's score), the chosen one always.
@@ -294,11 +298,6 @@ def _options(doc: dict[str, Any], path: Path) -> list[RunOptions]:
     given)."""
     recorded = doc.get("options")
     if isinstance(recorded, dict):
-        if recorded.get("kb_path"):
-            raise ExplainError(
-                f"{path / 'outcome.json'}: the run started from the KB journal "
-                f"{recorded['kb_path']!r} (--kb), which it then wrote to: it cannot be re-run"
-            )
         names = {f.name for f in fields(RunOptions)}
         unknown = sorted(set(recorded) - names)
         if unknown:
@@ -401,13 +400,51 @@ def open_run(folder: str | Path, scenario: str | Path | None = None) -> RunFolde
     return RunFolder(path, doc, trace.ticks, sc)
 
 
-def rerun(folder: str | Path | RunFolder, scenario: str | Path | None = None) -> Rerun:
+def _journal_at_start(doc: dict[str, Any], path: Path, journal: str | Path | None, tmp: str) -> str:
+    """A copy, in ``tmp``, of the KB journal the run started from (``--kb``), cut back to where
+    it stood then (the outcome's ``kb_journal``): what the mission knew. The user's file, named
+    by ``journal`` or the record, is only read. ExplainError when it cannot be cut back."""
+    where = path / "outcome.json"
+    rec = doc.get("kb_journal")
+    keys = {"file": str, "facts": int, "conflicts": int, "opened_at": str, "sha256": str}
+    if not isinstance(rec, dict) or any(
+        not isinstance(rec.get(k), t) or isinstance(rec.get(k), bool) for k, t in keys.items()
+    ):
+        raise ExplainError(
+            f"{where}: the run started from a KB journal (--kb) but kb_journal does not record "
+            "where it stood then (file, facts, conflicts, opened_at, sha256): it cannot be re-run"
+        )
+    start = JournalStart(rec["facts"], rec["conflicts"], rec["opened_at"], rec["sha256"])
+    copy = Path(tmp) / "kb.sqlite"
+    try:
+        copy_at_start(rec["file"] if journal is None else journal, start, copy)
+    except KBError as exc:
+        raise ExplainError(f"{exc} (the journal of run {path})") from None
+    return str(copy)
+
+
+def rerun(
+    folder: str | Path | RunFolder,
+    scenario: str | Path | None = None,
+    journal: str | Path | None = None,
+) -> Rerun:
     """Re-run the mission of a run folder (:func:`open_run`), recording its decisions;
-    ExplainError if the re-run does not reproduce it."""
+    ExplainError if the re-run does not reproduce it. A run from a KB journal is re-run from a
+    copy of ``journal`` (default the file its outcome names) cut back to the run's start."""
     rf = folder if isinstance(folder, RunFolder) else open_run(folder, scenario)
     path, doc = rf.folder, rf.outcome
+    options = _options(doc, path)
+    with tempfile.TemporaryDirectory(prefix="asppomdp-explain-") as tmp:
+        if any(o.kb_path for o in options):
+            copy = _journal_at_start(doc, path, journal, tmp)
+            options = [replace(o, kb_path=copy) if o.kb_path else o for o in options]
+        return _rerun(rf, options)
+
+
+def _rerun(rf: RunFolder, options: list[RunOptions]) -> Rerun:
+    path, doc = rf.folder, rf.outcome
     tried = []
-    for opts in _options(doc, path):
+    for opts in options:
         try:
             again, run, rec = record_mission(rf.scenario, opts)
         except AspPomdpError as exc:  # options this scenario refuses: not the run's

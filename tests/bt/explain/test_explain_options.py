@@ -1,5 +1,6 @@
 """``explain`` re-runs a mission with the options its outcome records: runs made with
-``--knowledge`` or ``--time-limit`` are explained too; a run from a KB journal is refused."""
+``--knowledge`` or ``--time-limit`` are explained too (runs from a KB journal:
+test_explain_journal.py)."""
 
 from __future__ import annotations
 
@@ -73,14 +74,3 @@ def test_bad_options_exit_2(timed_out, tmp_path, capsys, key, value, message):
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert (copy / "outcome.json").read_bytes() == before
-
-
-def test_a_run_from_a_kb_journal_is_refused(tmp_path, capsys):
-    """The journal was written to by the run: re-running it would neither start from what the
-    mission knew nor leave the journal as it was."""
-    journal = tmp_path / "kb.sqlite"
-    _run(tmp_path / "run", "--kb", str(journal))
-    before = journal.read_bytes()
-    assert main(["explain", str(tmp_path / "run")]) == 2
-    assert "(--kb), which it then wrote to: it cannot be re-run" in capsys.readouterr().err
-    assert journal.read_bytes() == before
