@@ -24,7 +24,7 @@ import shutil
 import sqlite3
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import astuple, dataclass
+from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -229,10 +229,9 @@ class JournalStart:
 
 
 def _rows_digest(facts: Sequence[JournalRow], conflicts: Sequence[ConflictRow]) -> str:
-    h = hashlib.sha256()
-    for row in [*facts, None, *conflicts]:  # None: where the facts end
-        h.update(json.dumps(None if row is None else astuple(row)).encode() + b"\n")
-    return h.hexdigest()
+    """The sha256 of the rows' fields, as one JSON document (fact rows, then conflict rows)."""
+    doc = [[list(vars(r).values()) for r in facts], [list(vars(r).values()) for r in conflicts]]
+    return hashlib.sha256(json.dumps(doc).encode()).hexdigest()
 
 
 def copy_at_start(path: str | Path, start: JournalStart, copy: str | Path) -> None:
