@@ -435,6 +435,8 @@ def rerun(
     path, doc = rf.folder, rf.outcome
     options = _options(doc, path)
     with tempfile.TemporaryDirectory(prefix="asppomdp-explain-") as tmp:
+        if journal is not None and not any(o.kb_path for o in options):
+            raise ExplainError(f"--kb {journal}: the run did not start from a KB journal")
         if any(o.kb_path for o in options):
             copy = _journal_at_start(doc, path, journal, tmp)
             options = [replace(o, kb_path=copy) if o.kb_path else o for o in options]

@@ -71,8 +71,10 @@ def test_a_run_from_a_journal_is_explained_as_it_ran(journaled, run, capsys):
             action["from"],
             action["look_at"],
         ]
-    prior = doc["prior"]
-    assert prior["kb_step"] == changed[prior["tick"]]["kb_step"]
+    prior, traced_prior = doc["prior"], changed[doc["prior"]["tick"]]
+    assert prior["kb_step"] == traced_prior["kb_step"]
+    weights = dict(zip(traced_prior["prior"]["rooms"], traced_prior["prior"]["p_exists_room"]))
+    assert {r["room"]: round(r["weight"], 6) for r in prior["rooms"]} == weights
 
 
 def test_the_users_journal_is_only_read(journaled, capsys):
@@ -128,6 +130,13 @@ def test_a_journal_that_cannot_be_cut_back_exits_2(journaled, tmp_path, capsys, 
     err = capsys.readouterr().err
     assert f"KB journal {journal}" in err and reason in err and "Traceback" not in err
     assert _files(tmp_path) == before
+
+
+def test_kb_for_a_run_without_a_journal_exits_2(journaled, tmp_path, capsys):
+    assert main(["run", "office", "--sim", "grid", "--seed", "4", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    assert main(["explain", str(tmp_path), "--kb", str(journaled / "kb.sqlite")]) == 2
+    assert "the run did not start from a KB journal" in capsys.readouterr().err
 
 
 def test_a_journal_run_without_its_start_recorded_exits_2(journaled, tmp_path, capsys):
