@@ -25,11 +25,12 @@ from pomdp.human import Answer, Question, SimulatedHuman, choose_question, norma
 class Asking:
     """The mission's questions to ``human``, a simulated human."""
 
-    def __init__(self, human: SimulatedHuman) -> None:
+    def __init__(self, human: SimulatedHuman, answered_access: set[str] | None = None) -> None:
         self.human = human
         self.near = False
         self.reason = ""  # why the last trigger asked or did not
-        self.answered_access: set[str] = set()
+        # rooms a human has answered "accessible?" for: a mission's targets share one set
+        self.answered_access: set[str] = set() if answered_access is None else answered_access
         # the room belief once the last "where" answer was taken in (None: none heard yet), and
         # whether the next merge is that answer's
         self._heard_rooms: FloatArray | None = None
@@ -47,6 +48,11 @@ class Asking:
         self._draw, self._presence_prob = float(rng.random()), presence_prob
         self.near = self._draw < presence_prob
         return self.near
+
+    def heard_look(self, other: Asking) -> None:
+        """Take ``other``'s draw for this step as this one's (a mission asks for one of its
+        targets; the human is near or away for all of them)."""
+        self._draw, self._presence_prob, self.near = other._draw, other._presence_prob, other.near
 
     def belief_moved(self, rooms_now: FloatArray) -> float | None:
         """Total variation between the room belief ``rooms_now`` and the one once the last
@@ -130,16 +136,19 @@ class Asking:
         rooms_now: FloatArray,
         confidence: float,
         fixed_kb: bool,
+        target: str | None = None,
     ) -> tuple[bool, dict[str, Any]]:
-        """Tell ``kb`` the answer ``a`` (a fixed KB learns no location); whether a fact was
-        told (a revision is due) and the question's event for the mission's log."""
+        """Tell ``kb`` the answer ``a`` about ``target`` (by default the KB's) (a fixed KB
+        learns no location); whether a fact was told (a revision is due) and the question's
+        event for the mission's log."""
         q = a.question
         told = False
+        about = kb.target if target is None else target
         if not a.unknown:
             if q.kind == "where" and a.room is not None and not fixed_kb:
                 # an answer the KB already holds is the same source heard again: no new fact,
                 # and no revision (a re-merge would pull the belief back toward the prior)
-                told = kb.tell_location(kb.target, a.room, "human", confidence)
+                told = kb.tell_location(about, a.room, "human", confidence)
             elif q.kind == "accessible" and q.room is not None and a.accessible is not None:
                 kb.tell_accessible(q.room, a.accessible, "human", confidence)
                 self.answered_access.add(q.room)
@@ -156,6 +165,8 @@ class Asking:
             "unknown": a.unknown, "answer_room": a.room, "accessible": a.accessible,
             "correct": a.correct, "repeat": repeat,
         }  # fmt: skip
+        if target is not None:
+            event["target"] = target
         return told, event
 
     def merged(self, rooms_now: FloatArray) -> None:

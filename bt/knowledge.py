@@ -136,18 +136,29 @@ class MissionKB:
         self._pending.append(_Pending("accessible", (room,), not accessible, source, confidence))
 
     def prior(
-        self, facts: KBFacts, target_class: str, hierarchy: ClassHierarchy, rooms: tuple[str, ...]
+        self,
+        facts: KBFacts,
+        target_class: str,
+        hierarchy: ClassHierarchy,
+        rooms: tuple[str, ...],
+        target: str | None = None,
     ) -> Prior:
-        """Postulates 1-3 over what ``facts`` say, for this mission's target."""
+        """Postulates 1-3 over what ``facts`` say, for ``target`` (by default this mission's
+        first): one snapshot serves every target of a mission."""
+        if target is None or target == self.target:
+            target, human_rooms = self.target, facts.target_rooms
+        else:
+            room = facts.locations.get(target)
+            human_rooms = (room,) if room else ()
         return compute_prior(
-            self.target,
+            target,
             target_class,
             hierarchy,
             rooms,
             facts.locations,
             self.classes,
             absent=facts.absent,
-            human_rooms=facts.target_rooms,
+            human_rooms=human_rooms,
         )
 
     @property

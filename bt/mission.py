@@ -29,12 +29,12 @@ from asppomdp.settings import MissionSettings
 from bt.human import Asking
 from bt.knowledge import KBFacts, MissionKB
 from bt.room_search import PlanRecord, RoomSearch
-from bt.scene import SceneRun, placed_objects
+from bt.scene import JointScene, SceneRun, placed_objects
 from bt.streams import RandomStreams
 from pomdp.existence import termination
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.human import Answer, HumanRates, Question, SimulatedHuman
-from pomdp.policies import NoActionError, Policy, make_policy
+from pomdp.policies import SINGLE_TARGET_POLICIES, NoActionError, Policy, make_policy
 from pomdp.scene_context import expected_objects_per_state
 from pomdp.search_state import SearchState
 from pomdp.sensing import SensingModel
@@ -43,11 +43,11 @@ from pomdp.sp_pomdp import (
     SPConfig,
 )
 from pomdp.visibility import VSAction
-from pomdp.vs_pomdp import TimeModel, VSObservation
+from pomdp.vs_pomdp import TimeModel, VSObservation, entropy
 from reasoning.priors import Prior
 from robot.backend import Backend, Navigation, NavStatus
 from robot.floorplan import FloorPlan
-from robot.world import World
+from robot.world import Target, World
 
 
 @dataclass(frozen=True)
@@ -66,6 +66,35 @@ class Ending:
 
     existence: str
     absent_at_time_limit: bool
+
+
+@dataclass
+class TargetSearch:
+    """One target of a mission: its search state (VS belief, evidence, p(¬E)), its prior, its
+    questions' state, and how and when it was decided."""
+
+    target: Target
+    search: SearchState
+    asking: Asking
+    prior: Prior | None = None
+    outcome: str | None = None
+    claimed_cell: Cell | None = None
+    decided_units: float | None = None  # the mission's time when it was decided
+
+    @property
+    def decided(self) -> bool:
+        return self.outcome is not None
+
+
+@dataclass(frozen=True)
+class TargetEnd:
+    """How one target of a mission ended (the outcome document's ``targets`` entry)."""
+
+    target: str
+    outcome: str | None
+    claimed_cell: Cell | None
+    time_units: float
+    p_absent: float
 
 
 @dataclass(frozen=True)
@@ -89,6 +118,7 @@ class EndState:
     events: tuple[dict[str, Any], ...]
     threshold_range: tuple[float, float]
     at_s: float
+    targets: tuple[TargetEnd, ...] = ()
 
 
 class MissionHook(Protocol):
@@ -101,8 +131,15 @@ class MissionHook(Protocol):
 
 
 class Mission:
-    """One search for ``world.target`` by ``backend``, with the KB in ``kb``; ``hooks`` are
-    an experiment's additions."""
+    """One search for ``world.targets`` by ``backend``, with the KB in ``kb``; ``hooks`` are
+    an experiment's additions.
+
+    With several targets (docs/ARCHITECTURE.md, "Several targets") each has its own
+    :class:`TargetSearch`; one KB snapshot gives every prior, one look serves every target not
+    yet decided, and the mission ends when each is decided or time runs out. :attr:`search`,
+    :attr:`target`, :attr:`prior` are the first undecided target's (the one views of a single
+    belief show), :attr:`asking` that of the last target a question was weighed for.
+    """
 
     def __init__(
         self,
@@ -121,18 +158,26 @@ class Mission:
         self.config = config
         self.streams = streams
         self.hooks = tuple(hooks)
-        self.target = world.target
         self.plan = world.floorplan
         self.time_model = TimeModel(travel_cost=config.travel_cost)
         self.policy: Policy = make_policy(config.policy, streams.policy)
+        if len(world.targets) > 1 and config.policy in SINGLE_TARGET_POLICIES:
+            raise ValueError(f"policy {config.policy!r} searches for one target at a time")
         self.sp_config = SPConfig.from_sensing(sensing.sp)
-        self.asking = Asking(SimulatedHuman(config.human_rates, streams.human, self.plan.rooms))
+        human = SimulatedHuman(config.human_rates, streams.human, self.plan.rooms)
+        answered: set[str] = set()
         self.inaccessible: frozenset[str] = frozenset()
-        self.search = SearchState(
-            self._grid(), sensing, self.time_model, config.merge, config.existence
-        )
+        grid = self._grid()
+        self.targets = [
+            TargetSearch(
+                t,
+                SearchState(grid, sensing, self.time_model, config.merge, config.existence),
+                Asking(human, answered),
+            )
+            for t in world.targets
+        ]
+        self._asked = self.targets[0]
         self.facts: KBFacts | None = None
-        self.prior: Prior | None = None
         self.kb_dirty = False
         # bookkeeping for the outcome
         self.time_units = 0.0
@@ -155,11 +200,43 @@ class Mission:
         self.action: VSAction | None = None
         self.nav: Navigation | None = None
         self._nav_start_m = 0.0
-        # the scene being processed, and the SP of the last one (the viewer shows its decision)
+        # the scene being processed (every undecided target's run), the first target's run of
+        # it, and the SP of the last one (the viewer shows its decision)
+        self.joint: JointScene | None = None
         self.scene: SceneRun | None = None
         self.sp: SceneProcessor | None = None
         self._info_value = self.sp_config.info_value
         self.rooms = RoomSearch(self.plan) if config.planner == "asp" else None
+
+    # ------------------------------------------------------------------ the targets
+    @property
+    def focus(self) -> TargetSearch:
+        """The first target not yet decided (the first target once all are)."""
+        return next((ts for ts in self.targets if not ts.decided), self.targets[0])
+
+    @property
+    def search(self) -> SearchState:
+        return self.focus.search
+
+    @property
+    def target(self) -> Target:
+        return self.focus.target
+
+    @property
+    def prior(self) -> Prior | None:
+        return self.focus.prior
+
+    @property
+    def asking(self) -> Asking:
+        return self._asked.asking
+
+    def undecided(self) -> list[TargetSearch]:
+        return [ts for ts in self.targets if not ts.decided]
+
+    def _active(self) -> list[TargetSearch]:
+        """The targets the next prior, look or update is for: those not yet decided (all of
+        them once every one is, as a tree ticked past its end still works on them)."""
+        return self.undecided() or self.targets
 
     # ------------------------------------------------------------------ grid and accessibility
     def _grid(self) -> SearchGrid:
@@ -171,7 +248,9 @@ class Mission:
         if rooms == self.inaccessible:
             return
         self.inaccessible = rooms
-        self.search.rebase(self._grid())
+        grid = self._grid()
+        for ts in self.targets:
+            ts.search.rebase(grid)
         self.events.append({"step": self.kb.step, "event": "rooms", "inaccessible": sorted(rooms)})
 
     # ------------------------------------------------------------------ KB, prior, merge
@@ -181,17 +260,23 @@ class Mission:
         return self.facts
 
     def generate_prior(self) -> Prior:
+        """Every undecided target's prior from the one snapshot; the first one's."""
         assert self.facts is not None
-        self.prior = self.kb.prior(
-            self.facts, self.target.cls, self.world.hierarchy, self.plan.rooms
-        )
+        h, rooms = self.world.hierarchy, self.plan.rooms
+        several = len(self.targets) > 1
+        for ts in self._active():
+            name = ts.target.name if several else None
+            ts.prior = self.kb.prior(self.facts, ts.target.cls, h, rooms, target=name)
         self.kb_dirty = False
+        assert self.prior is not None
         return self.prior
 
     def merge_prior(self) -> None:
-        assert self.prior is not None
-        self.search.merge(self.prior.dirichlet, self.prior.alpha0, self.prior.p_absent)
-        self.asking.merged(self.search.room_belief())
+        for ts in self._active():
+            p = ts.prior
+            assert p is not None
+            ts.search.merge(p.dirichlet, p.alpha0, p.p_absent)
+            ts.asking.merged(ts.search.room_belief())
 
     # ------------------------------------------------------------------ human feedback
     def look_for_human(self) -> bool:
@@ -200,39 +285,51 @@ class Mission:
         nothing. The presence probability, entropy threshold and re-ask bound are read here and
         in :meth:`need_human` only: experiments take one mission's row for trials alike but
         for them (:meth:`bt.human.Asking.decides_as`, bt/experiments/trials.py)."""
-        return self.asking.look(self.streams.human, self.config.human_presence_prob)
+        first = self.targets[0].asking
+        near = first.look(self.streams.human, self.config.human_presence_prob)
+        for ts in self.targets[1:]:
+            ts.asking.heard_look(first)
+        return near
 
     def need_human(self, present: bool) -> bool:
         """The entropy trigger (DESIGN 6) with the re-ask rule (:class:`bt.human.Asking`);
-        ``present`` is what :meth:`look_for_human` drew."""
-        c, s = self.config, self.search
+        ``present`` is what :meth:`look_for_human` drew. With several targets a question is
+        weighed for the undecided one whose belief's entropy is the highest, with its own
+        re-ask rule."""
+        c = self.config
+        if len(self.targets) > 1:
+            self._asked = max(self.undecided() or self.targets, key=_entropy_of)
+        s = self._asked.search
         closed = self.kb.closed_rooms_seen
         return self.asking.need(
             present, s.belief, s.room_belief(), closed, c.entropy_threshold, c.reask_tv
         )
 
     def ask_human(self) -> tuple[Question, Answer]:
-        """Ask, charge the question's time and tell the KB the answer (at a new KB step)."""
-        s = self.search
-        room_prior = self.prior.dirichlet if self.prior is not None else None
+        """Ask about the target :meth:`need_human` weighed, charge the question's time (once)
+        and tell the KB the answer (at a new KB step)."""
+        ts = self._asked
+        s = ts.search
+        room_prior = ts.prior.dirichlet if ts.prior is not None else None
         q = self.asking.question(s.belief, s.grid, self.kb.closed_rooms_seen, room_prior)
-        a = self.asking.human.answer(q, self._truth(q))
+        a = self.asking.human.answer(q, self._truth(q, ts.target))
         self.time_units += self.time_model.question_units
         self.human_queries += 1
         self.kb.advance()
         c = self.config
+        about = ts.target.name if len(self.targets) > 1 else None
         told, event = self.asking.take_in(
-            self.kb, a, s.room_belief(), c.human_confidence, c.fixed_kb
+            self.kb, a, s.room_belief(), c.human_confidence, c.fixed_kb, target=about
         )
         self.kb_dirty = self.kb_dirty or told
         self.events.append(event)
         return q, a
 
-    def _truth(self, q: Question) -> str | bool | None:
+    def _truth(self, q: Question, target: Target) -> str | bool | None:
         """What the simulated human knows, from the simulator (declared :class:`Backend`
-        queries): the target's room (None if absent), or whether the room's doors are open."""
+        queries): ``target``'s room (None if absent), or whether the room's doors are open."""
         if q.kind == "where":
-            return self.backend.object_room(self.target.name)
+            return self.backend.object_room(target.name)
         assert q.room is not None
         return self.backend.is_room_open(q.room)
 
@@ -253,11 +350,11 @@ class Mission:
         """The policy's next action; with ``room``, among the views into it (the belief the
         policy weighs is the room's part of the belief)."""
         t0 = time.perf_counter()
-        belief = self.search.belief
+        belief = self.beliefs()
         if room is not None:
             inside = self.search.grid.state_room == self.search.grid.room_names.index(room)
-            total = float(belief[inside].sum())
-            if total > 0.0:
+            total = belief[..., inside].sum(axis=-1, keepdims=True)
+            if np.all(total > 0.0):
                 belief = np.where(inside, belief, 0.0) / total
         try:
             action = self.policy.choose(belief, self.backend.robot_cell(), self.search.vs)
@@ -267,15 +364,37 @@ class Mission:
         self.decisions += 1
         self.action = action
         if action is not None:
-            self._info_value = self.search.nat_value(action.index, self.backend.robot_cell())
+            self._info_value = self._nat_value(action.index)
         if action is None:
             self.events.append({"step": self.kb.step, "event": "no-action"})
             self._decide_without_action()
         return action
 
+    def beliefs(self) -> FloatArray:
+        """The belief the policy weighs: the one target's, or a stack of the undecided
+        targets' (one row each)."""
+        if len(self.targets) == 1:
+            return self.search.belief
+        return np.stack([ts.search.belief for ts in self._active()])
+
+    def _nat_value(self, k: int) -> float:
+        """Time units a nat is worth for look ``k`` (:meth:`SearchState.nat_value`); with
+        several targets, the look's time over the information it brings them all."""
+        cell = self.backend.robot_cell()
+        if len(self.targets) == 1:
+            return self.search.nat_value(k, cell)
+        gain = sum(ts.search.vs.info_gain_of(ts.search.belief, k) for ts in self._active())
+        t = self.search.vs.action_time_of(cell, k)
+        if not np.isfinite(t) or gain <= 1e-9:
+            return 50.0
+        return float(min(max(t / gain, 1.0), 50.0))
+
     def _decide_without_action(self) -> None:
-        """No reachable viewpoint is left: judge the target absent (what is left can't be seen)."""
-        self.outcome = "absent"
+        """No reachable viewpoint is left: judge the undecided targets absent (what is left
+        can't be seen)."""
+        for ts in self.undecided():
+            self._settle(ts, "absent", None)
+        self.outcome = self._overall() if len(self.targets) > 1 else "absent"
 
     def start_navigation(self, goal: Cell) -> None:
         """Start driving to ``goal`` (the chosen action's viewpoint, read from the blackboard)."""
@@ -308,47 +427,69 @@ class Mission:
         self.nav = None
 
     def start_scene(self, viewpoint: Cell, look_at: Cell) -> None:
-        """Face ``look_at`` from ``viewpoint`` (the action on the blackboard) and start the SP."""
-        self.search.mark_taken(viewpoint, look_at)
-        self.scene = SceneRun.start(
-            self.backend,
-            look_at,
-            self.plan,
-            self.search,
-            self.sp_config,
-            self._info_value,
-            self._expected_objects(),
-        )
+        """Face ``look_at`` from ``viewpoint`` (the action on the blackboard) and start the SP,
+        one run of it for every undecided target on the one view."""
+        for ts in self.targets:
+            ts.search.mark_taken(viewpoint, look_at)
+        scene = self.backend.observe(look_at)
+        runs = [
+            (
+                ts.target.name,
+                ts.target.cls,
+                SceneRun.on(
+                    scene,
+                    self.backend,
+                    self.plan,
+                    ts.search,
+                    self.sp_config,
+                    self._info_value,
+                    self._expected_objects(ts),
+                ),
+            )
+            for ts in self._active()
+        ]
+        self.joint = JointScene(runs)
+        self.scene = runs[0][2]
         self.sp = self.scene.sp
 
-    def _expected_objects(self) -> tuple[FloatArray, FloatArray]:
+    def _expected_objects(self, ts: TargetSearch) -> tuple[FloatArray, FloatArray]:
         """Expected siblings and other objects per state, from where the KB places them."""
         locations = self.facts.locations if self.facts is not None else {}
-        t, grid = self.target, self.search.grid
+        t, grid = ts.target, ts.search.grid
         counts = placed_objects(self.kb.classes, locations, t.name, t.cls, grid)
-        prior = self.prior.dirichlet if self.prior is not None else None
+        prior = ts.prior.dirichlet if ts.prior is not None else None
         return expected_objects_per_state(grid, *counts, class_prior=prior)
 
     def step_scene(self) -> bool:
         """One SP step: apply the next operator, or reach the terminal decision (True)."""
-        assert self.scene is not None
-        return self.scene.step(self.target.cls, self.target.name)
+        assert self.joint is not None
+        return self.joint.step()
 
     def abandon_scene(self) -> None:
         """Drop a scene whose processing was interrupted: no decision, no evidence from it."""
+        self.joint = None
         self.scene = None
         self.sp = None
 
     def scene_feedback(self) -> str:
-        return "" if self.scene is None else self.scene.feedback()
+        return "" if self.joint is None else self.joint.feedback()
 
     def update_beliefs(self, k: int) -> VSObservation:
-        """Update with the scene's decision for VS action ``k`` (the blackboard's action)."""
-        assert self.scene is not None
-        obs = self.scene.observation(self.config.sharpen)
-        self.search.sibling_log_odds += self.scene.sibling_evidence()
-        self.search.observe(k, obs)
-        cost = self.scene.sp.cost_units
+        """Update every target the scene was processed for with its decision for VS action
+        ``k`` (the blackboard's action); the operators' time is charged once. Returns the
+        first target's observation."""
+        assert self.joint is not None and self.scene is not None
+        first: VSObservation | None = None
+        for name, _, run in self.joint.runs:
+            search = next(ts.search for ts in self.targets if ts.target.name == name)
+            obs = run.observation(self.config.sharpen)
+            search.sibling_log_odds += run.sibling_evidence()
+            search.observe(k, obs)
+            if first is None:
+                first = obs
+        assert first is not None
+        obs = first
+        cost = self.joint.cost_units
         self.time_units += self.time_model.action_units + cost
         self.operator_units += cost
         self.steps += 1
@@ -360,6 +501,7 @@ class Mission:
         for hook in self.hooks:
             hook.after_look(self)
         self.scene = None
+        self.joint = None
         return obs
 
     def note_failed_step(self) -> None:
@@ -378,6 +520,8 @@ class Mission:
         if self.outcome is not None:  # decided before the check (no viewpoint left)
             self._end_watched(self.outcome)
             return self.outcome
+        if len(self.targets) > 1:
+            return self._check_targets()
         mine = self._decision(self.ending)
         theirs = [(e, self._decision(e)) for e in self._watching]
         for e, d in theirs:  # before the KB hears of a find
@@ -385,8 +529,9 @@ class Mission:
                 self._end(e, *d[:2])
         if mine is not None:
             self.outcome, self.claimed_cell, probability = mine
+            self._settle(self.targets[0], self.outcome, self.claimed_cell)
             if self.outcome == "found" and self.claimed_cell is not None:
-                self._tell_found(self.claimed_cell, probability)
+                self._tell_found(self.target, self.claimed_cell, probability)
         for e, d in theirs:
             if d is not None and d[0] == "found":
                 if self.outcome == "found" or self.config.fixed_kb:
@@ -395,18 +540,66 @@ class Mission:
                     self._watching.remove(e)
         return self.outcome
 
-    def _decision(self, ending: Ending) -> tuple[str, Cell | None, float] | None:
-        """The outcome, the claimed cell and its belief a mission with ``ending`` decides now,
-        or None to go on."""
-        c, s = self.config, self.search
+    def _check_targets(self) -> str | None:
+        """:meth:`check_termination` with several targets: each undecided one is decided by
+        its own belief and p(¬E); a find is told to the KB (a revision for the others). The
+        mission ends once each is decided, or at the time limit with the rest undecided."""
+        for ts in self.undecided():
+            d = self._decision(self.ending, ts.search, at_limit=False)
+            if d is not None:
+                self._settle(ts, d[0], d[1])
+                if d[0] == "found" and d[1] is not None:
+                    self._tell_found(ts.target, d[1], d[2])
+        left = self.undecided()
+        if left and not self._at_limit():
+            return None
+        for ts in left:
+            d = self._decision(self.ending, ts.search, at_limit=True)
+            assert d is not None
+            self._settle(ts, d[0], d[1])
+        self.outcome = self._overall()
+        self.claimed_cell = self.targets[0].claimed_cell
+        return self.outcome
+
+    def _settle(self, ts: TargetSearch, outcome: str, cell: Cell | None) -> None:
+        """``ts`` is decided now: ``outcome``, claiming ``cell``."""
+        ts.outcome, ts.claimed_cell, ts.decided_units = outcome, cell, self.time_units
+        if len(self.targets) > 1:
+            self.events.append(
+                {
+                    "step": self.kb.step,
+                    "event": "decided",
+                    "target": ts.target.name,
+                    "outcome": outcome,
+                    "cell": None if cell is None else list(cell),
+                }
+            )
+
+    def _overall(self) -> str:
+        outcomes = [ts.outcome for ts in self.targets]
+        assert None not in outcomes
+        return overall_outcome([str(o) for o in outcomes])
+
+    def _at_limit(self) -> bool:
+        c = self.config
+        limit = c.time_limit_units is not None and self.time_units >= c.time_limit_units
+        return limit or self.steps + self.failed_steps >= c.max_steps
+
+    def _decision(
+        self, ending: Ending, search: SearchState | None = None, at_limit: bool | None = None
+    ) -> tuple[str, Cell | None, float] | None:
+        """The outcome, the claimed cell and its belief a mission with ``ending`` decides now
+        for the target of ``search`` (the first), or None to go on; ``at_limit`` says whether
+        the time limit is reached (by default, read)."""
+        c = self.config
+        s = self.search if search is None else search
         t = termination(
             s.belief, s.p_absent_of(ending.existence), c.found_threshold, c.absent_threshold,
             s.grid,
         )  # fmt: skip
         if t is not None:
             return t.outcome, t.cell, t.probability
-        limit = c.time_limit_units is not None and self.time_units >= c.time_limit_units
-        if not limit and self.steps + self.failed_steps < c.max_steps:
+        if not (self._at_limit() if at_limit is None else at_limit):
             return None
         if ending.absent_at_time_limit:
             return "absent", None, 0.0
@@ -419,6 +612,8 @@ class Mission:
         rest is the same mission: the existence strategy only tracks p(¬E) and is read only
         here), and keep the state it would end in (:attr:`ended`) until this one ends. Call it
         before the first tick."""
+        if len(self.targets) > 1 and any(e != self.ending for e in endings):
+            raise ValueError("a mission of several targets watches no other ending")
         for e in endings:
             if e != self.ending and e not in self._watching and e not in self.ended:
                 self.search.track(e.existence)
@@ -427,6 +622,9 @@ class Mission:
     def give_up(self, outcome: str) -> None:
         """End the mission with ``outcome`` unless it has one (the run's tick bound), and every
         watched ending still open with ``outcome`` too."""
+        if self.outcome is None:
+            for ts in self.undecided():
+                self._settle(ts, outcome, None)
         self.outcome = self.outcome or outcome
         self._end_watched(outcome)
 
@@ -445,9 +643,20 @@ class Mission:
     ) -> EndState:
         """The mission as it stands, ended with ``outcome`` claiming ``cell`` under ``ending``
         (by default its own ending, outcome and claim)."""
+        own = ending is None
         if ending is None:
             ending, outcome, cell = self.ending, self.outcome, self.claimed_cell
         b = self.search.belief
+        targets = tuple(
+            TargetEnd(
+                ts.target.name,
+                ts.outcome if own or len(self.targets) > 1 else outcome,
+                ts.claimed_cell if own or len(self.targets) > 1 else cell,
+                self.time_units if ts.decided_units is None else ts.decided_units,
+                ts.search.p_absent_of(ending.existence),
+            )
+            for ts in self.targets
+        )
         return EndState(
             ending=ending,
             outcome=outcome,
@@ -465,13 +674,17 @@ class Mission:
             events=tuple(dict(e) for e in self.events),
             threshold_range=self.asking.threshold_range(),
             at_s=time.perf_counter(),
+            targets=targets,
         )
 
-    def _tell_found(self, cell: Cell, probability: float) -> None:
-        """The KB learns where the target was found (a later mission starts from it)."""
+    def _tell_found(self, target: Target, cell: Cell, probability: float) -> None:
+        """The KB learns where ``target`` was found (the other targets' priors, and a later
+        mission, start from it)."""
         room = self.plan.room_of(cell)
         if room is not None and not self.config.fixed_kb:
-            self.kb.tell_location(self.target.name, room, "sensor", float(min(1.0, probability)))
+            p = float(min(1.0, probability))
+            if self.kb.tell_location(target.name, room, "sensor", p) and len(self.targets) > 1:
+                self.kb_dirty = True
 
     # ------------------------------------------------------------------ views for the tree
     def belief_map(self) -> FloatArray:
@@ -491,3 +704,16 @@ def search_grid(
         plan.rooms,
         inaccessible=sorted(inaccessible),
     )
+
+
+def overall_outcome(outcomes: Sequence[str]) -> str:
+    """A mission's outcome over its targets' (DESIGN 11): theirs when they share one, else
+    ``decided`` (each found or absent) or ``timeout`` (one was not decided in time)."""
+    kinds = set(outcomes)
+    if len(kinds) == 1:
+        return kinds.pop()
+    return "timeout" if "timeout" in kinds else "decided"
+
+
+def _entropy_of(ts: TargetSearch) -> float:
+    return entropy(ts.search.belief)

@@ -33,8 +33,8 @@ from pomdp.vs_pomdp import VSPomdp
 from robot.grid import GridBackend, GridSensing
 from robot.occlusion import Camera, TargetView, object_boxes, target_view
 from robot.scenario.load import Scenario
-from robot.scenario.worlds import build_world
-from robot.world import World
+from robot.scenario.worlds import build_world, target_list
+from robot.world import Target, World
 
 SIMS = ("bullet", "grid")
 
@@ -158,20 +158,22 @@ def grid_sensing(world: World, sensing: SensingModel) -> GridSensing:
 def _visibility(
     world: World, sensing: SensingModel
 ) -> tuple[
-    Callable[[Cell, Cell], TargetView | None] | None,
+    Callable[[Cell, Cell, str], TargetView | None] | None,
     Callable[[str, float, TargetView], float] | None,
 ]:
-    """What the grid's view shows of the target (camera on the viewpoint cell's centre, facing
+    """What the grid's view shows of a target (camera on the viewpoint cell's centre, facing
     the look-at cell's: the share seen and the label's obliqueness) and the rate it moves,
     from ``sensing``'s visibility model."""
     vis = sensing.visibility
-    if vis is None or not world.target.present:
+    present = frozenset(t.name for t in world.targets if t.present)
+    if vis is None or not present:
         return None, None
     plan = world.floorplan
     boxes = object_boxes(world.objects, plan, vis.box)
-    name = world.target.name
 
-    def target_visible(viewpoint: Cell, look_at: Cell) -> TargetView | None:
+    def target_visible(viewpoint: Cell, look_at: Cell, name: str) -> TargetView | None:
+        if name not in present:
+            return None
         camera = Camera.facing_cell(plan, viewpoint, look_at, sensing.camera)
         return target_view(camera, boxes, name)
 
@@ -226,14 +228,10 @@ class MissionRun:
         }
 
 
-def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
-    """One mission, ready to tick: its world, backend, KB and tree. A process runs one mission
-    at a time: building one starts py_trees' blackboard afresh (its storage and clients live on
-    the class), so no key of an earlier mission is read, traced or kept."""
-    seed = scenario.seed if opts.seed is None else opts.seed
-    streams = RandomStreams.from_seed(seed)
-    targets = [opts.target] if opts.target else None
-    world = build_world(
+def run_world(scenario: Scenario, opts: RunOptions, streams: RandomStreams) -> World:
+    """The world a run of ``opts`` searches, drawn with ``streams.world``."""
+    targets = target_list(opts.target) if opts.target is not None else None
+    return build_world(
         scenario,
         streams.world,
         targets=targets,
@@ -242,6 +240,23 @@ def build_run(scenario: Scenario, opts: RunOptions) -> MissionRun:
         start=opts.start,
         start_heading_deg=opts.start_heading_deg,
     )
+
+
+def build_run(
+    scenario: Scenario,
+    opts: RunOptions,
+    *,
+    world: World | None = None,
+    streams: RandomStreams | None = None,
+) -> MissionRun:
+    """One mission, ready to tick: its world, backend, KB and tree. A process runs one mission
+    at a time: building one starts py_trees' blackboard afresh (its storage and clients live on
+    the class), so no key of an earlier mission is read, traced or kept. ``world`` and
+    ``streams`` continue where an earlier mission left them (a sequential search's next
+    target, :func:`bt.experiments.trials.run_sequential`); by default they come from the seed."""
+    seed = scenario.seed if opts.seed is None else opts.seed
+    streams = RandomStreams.from_seed(seed) if streams is None else streams
+    world = run_world(scenario, opts, streams) if world is None else world
     sensing = load_sensing_model(scenario.sensing_model)
     backend = make_backend(opts.sim, world, sensing, streams.sensing, opts.gui)
     kb = open_mission_kb(scenario, world, opts.kb_path)
@@ -311,18 +326,19 @@ def outcome_document(
     m = run.mission
     e = m.end_state() if end is None else end
     target = run.world.target
-    true_cell = list(run.world.object(target.name).cell) if target.present else None
-    claimed = list(e.claimed_cell) if e.claimed_cell is not None else None
-    error = None
-    if true_cell is not None and claimed is not None:
-        error = max(abs(true_cell[0] - claimed[0]), abs(true_cell[1] - claimed[1]))
-    if target.present:
-        success = e.outcome == "found" and error is not None and error <= 1
-    else:
-        success = e.outcome == "absent"
+    entries = [
+        target_entry(run.world, t, te.outcome, te.claimed_cell, te.time_units)
+        for t, te in zip(run.world.targets, e.targets, strict=True)
+    ]
+    several = len(entries) > 1
+    first = target_entry(run.world, target, e.outcome, e.claimed_cell, e.time_units)
+    if several:  # the first target's claim; the mission's outcome and time
+        first = {**entries[0], "outcome": e.outcome}
+    true_cell, claimed, error = first["true_cell"], first["claimed_cell"], first["error_cells"]
+    success = all(x["success"] for x in entries) if several else first["success"]
     shortest = _shortest_view_path_m(run, true_cell)
     spl: float | None = None  # no path is shortest to an absent target (DESIGN 10)
-    if target.present:
+    if target.present and not several:
         spl = 0.0
         if success:
             spl = 1.0 if shortest == 0 else shortest / max(e.path_length_m, shortest)
@@ -335,6 +351,7 @@ def outcome_document(
         "true_cell": true_cell,
         "error_cells": error,
         "success": bool(success),
+        "targets": entries,
         "spl": None if spl is None else round(spl, 6),
         "time_units": round(e.time_units, 6),
         "operator_units": round(e.operator_units, 6),
@@ -365,6 +382,31 @@ def outcome_document(
         ),
         "kb_journal": m.kb.journal_record(),  # where a --kb journal stood at the start
         "wall_s": round(wall_s, 3),
+    }
+
+
+def target_entry(
+    world: World, target: Target, outcome: str | None, claimed_cell: Cell | None, time_units: float
+) -> dict[str, Any]:
+    """One target's entry of the outcome document (DESIGN 9): its outcome, claim, true cell,
+    error, success and the time it was decided at."""
+    true_cell = list(world.object(target.name).cell) if target.present else None
+    claimed = list(claimed_cell) if claimed_cell is not None else None
+    error = None
+    if true_cell is not None and claimed is not None:
+        error = max(abs(true_cell[0] - claimed[0]), abs(true_cell[1] - claimed[1]))
+    if target.present:
+        success = outcome == "found" and error is not None and error <= 1
+    else:
+        success = outcome == "absent"
+    return {
+        "target": target.name,
+        "outcome": outcome,
+        "claimed_cell": claimed,
+        "true_cell": true_cell,
+        "error_cells": error,
+        "success": bool(success),
+        "time_units": round(time_units, 6),
     }
 
 

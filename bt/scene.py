@@ -12,7 +12,7 @@ what the scene says about siblings of the target.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -98,6 +98,21 @@ class SceneRun:
         """Face ``look_at`` and start the SP on the view; ``expected``: the expected siblings
         and other objects per state (:func:`pomdp.scene_context.expected_objects_per_state`)."""
         scene = backend.observe(look_at)
+        return cls.on(scene, backend, plan, search, sp_config, info_value, expected)
+
+    @classmethod
+    def on(
+        cls,
+        scene: Scene,
+        backend: Backend,
+        plan: FloorPlan,
+        search: SearchState,
+        sp_config: SPConfig,
+        info_value: float,
+        expected: tuple[FloatArray, FloatArray],
+    ) -> SceneRun:
+        """Start the SP on ``scene``, a view already taken, for the target ``search`` looks
+        for (:meth:`start`'s arguments)."""
         grid = search.grid
         region = scene.region_of_cells(grid.state_cells)
         pose = backend.robot_pose()
@@ -145,3 +160,84 @@ class SceneRun:
     def sibling_evidence(self) -> FloatArray:
         """Log-odds increments per state that its cell holds a sibling of the target."""
         return sibling_evidence(self.region, self.sibling_p, self.sp.distractor_ratio())
+
+
+class JointScene:
+    """One camera view processed for several targets at once (docs/ARCHITECTURE.md, "Several
+    targets"): one :class:`SceneRun` a target, all on the same scene.
+
+    Each target's SP keeps its own exact belief over its regions' states (the target, a
+    same-class object that is not it, another object, nothing), so a region holding another
+    target is a distractor or another object to it. An operator is chosen for all of them: the
+    unapplied pair whose summed gain over stopping, ``Σ_t (Q_t(a) + c_a - max_d Q_t(d)) - c_a``,
+    is the largest and positive; its answer for every target comes from the one run on the
+    region, is charged once, and updates every target's SP. When no pair gains, or the step cap
+    is hit, every target's SP takes its best terminal action. With one target this is that
+    target's own controller, action for action (:meth:`SceneRun.step`).
+    """
+
+    def __init__(self, runs: Sequence[tuple[str, str, SceneRun]]) -> None:
+        if not runs:
+            raise ValueError("a joint scene needs at least one target")
+        self.runs = list(runs)  # (target name, target class, its scene run)
+        self.scene = self.runs[0][2].scene
+        self._cost_units = 0.0
+        self._steps = 0
+        self.last: tuple[SPAction, dict[str, bool]] | None = None
+
+    @property
+    def cost_units(self) -> float:
+        """The operators' time, each (operator, region) charged once whatever the targets."""
+        if len(self.runs) == 1:
+            return self.runs[0][2].sp.cost_units
+        return self._cost_units
+
+    @property
+    def done(self) -> bool:
+        return all(run.sp.done for _, _, run in self.runs)
+
+    def step(self) -> bool:
+        """One joint step: run the chosen operator for every target, or (no operator gains)
+        let every target's SP decide (True)."""
+        if len(self.runs) == 1:
+            name, cls, run = self.runs[0]
+            return run.step(cls, name)
+        if self.done:
+            return True
+        sps = [run.sp for _, _, run in self.runs]
+        cfg = sps[0].cfg
+        n_a = cfg.n_apply
+        if self._steps < cfg.max_operator_steps:
+            cost = np.repeat([o.cost_units for o in cfg.operators], cfg.n_regions).astype(float)
+            gain = -cost
+            for sp in sps:
+                q = sp.action_values()
+                gain = gain + (q[:n_a] + cost - float(q[n_a:].max()))
+            k = int(np.argmax(gain))
+            if np.isfinite(gain[k]) and gain[k] > 0.0:
+                act = sps[0].describe(k)
+                assert act.operator is not None and act.region is not None
+                answers = {}
+                for name, cls, run in self.runs:
+                    res = self.scene.apply(act.operator, act.region, cls, name)
+                    run.sp.update(act, res.detected)
+                    run.last = (act, res.detected)
+                    answers[name] = res.detected
+                self._cost_units += float(cost[k])
+                self._steps += 1
+                self.last = (act, answers)
+                return False
+        for sp in sps:
+            sp.stop()
+        return True
+
+    def feedback(self) -> str:
+        if len(self.runs) == 1:
+            return self.runs[0][2].feedback()
+        if self.done:
+            return "; ".join(f"{name}: {run.feedback()}" for name, _, run in self.runs)
+        if self.last is not None:
+            act, answers = self.last
+            signs = ", ".join(f"{n} {'+' if d else '-'}" for n, d in answers.items())
+            return f"{act.operator} on region {act.region}: {signs}"
+        return "started"

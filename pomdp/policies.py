@@ -21,6 +21,12 @@ of an inaccessible room; actions with unreachable viewpoints are never chosen.
 - ``random``: a uniformly drawn target cell, looked at from its nearest viewpoint.
 
 Ties are broken with the one generator handed to :func:`make_policy`.
+
+With several targets the belief is a stack, one row a target not yet decided (each conditioned
+on its target existing). ``info-gain`` and ``greedy`` sum the targets' gains (or detection
+probabilities) of each look, and ``heuristic`` ranks cells by the highest of the targets'
+beliefs; ``lookahead`` expands one target's outcomes and refuses a stack
+(:data:`SINGLE_TARGET_POLICIES`).
 """
 
 from __future__ import annotations
@@ -36,6 +42,10 @@ from pomdp.visibility import VSAction
 from pomdp.vs_pomdp import VSPomdp
 
 POLICY_NAMES: tuple[str, ...] = get_args(PolicyName)  # declared once, in asppomdp.settings
+
+
+# policies that search for one target at a time (a stack of beliefs is refused)
+SINGLE_TARGET_POLICIES: tuple[str, ...] = ("lookahead",)
 
 
 class NoActionError(RuntimeError):
@@ -98,6 +108,8 @@ class LookaheadPolicy:
         self.branch = branch
 
     def choose(self, belief: FloatArray, robot_cell: Cell, ctx: VSPomdp) -> VSAction:
+        if belief.ndim != 1:
+            raise ValueError("the lookahead policy searches for one target at a time")
         k, _, _ = self._plan(belief, robot_cell, ctx, self.depth)
         return ctx.action(k)
 
@@ -147,7 +159,8 @@ class HeuristicPolicy:
         near = ctx.actions.nearest_actions(times)
         if near.size == 0:
             raise NoActionError("no reachable VS action")
-        b_target = belief[ctx.actions.target_states[near]]
+        top = belief if belief.ndim == 1 else belief.max(axis=0)
+        b_target = top[ctx.actions.target_states[near]]
         high = near[b_target >= (1.0 - self.tolerance) * b_target.max()]
         return ctx.action(_pick_best(-times, self.rng, high))
 

@@ -360,6 +360,15 @@ class SceneProcessor:
             self._decide(action)
         return action
 
+    def stop(self) -> SPAction:
+        """Decide now: the best terminal action at the current belief (a joint scene's
+        controller ends the scene for every target at once, :class:`bt.scene.JointScene`)."""
+        values = self.action_values()
+        values[: self.cfg.n_apply] = -np.inf
+        action = self.describe(int(np.argmax(values)))
+        self._decide(action)
+        return action
+
     def update(self, action: SPAction, detected: bool) -> None:
         """Exact update with an operator's output on its region; a repeat tells nothing."""
         if action.terminal:

@@ -137,16 +137,30 @@ class VSPomdp:
         return bayes_update(belief, self.likelihood(k, obs))
 
     def p_detection(self, belief: FloatArray) -> FloatArray:
-        """p(D | B, a) for every action (the belief sums to one)."""
+        """p(D | B, a) for every action (the belief sums to one); for a stack of beliefs (one
+        row a target), the sum over the targets."""
+        if belief.ndim == 2:
+            return np.asarray(sum(self.p_detection(b) for b in belief))
         return np.asarray(self.epsilon * belief.sum() + self.actions.delta_p @ belief)
 
     def info_gain(self, belief: FloatArray) -> FloatArray:
-        """Expected entropy reduction I(a) of every action (module docstring), nats."""
+        """Expected entropy reduction I(a) of every action (module docstring), nats. For a
+        stack of beliefs (one row a target, each searched for on its own) it is the sum of the
+        targets' gains: one image answers for every target (docs/ARCHITECTURE.md, "Several
+        targets")."""
+        if belief.ndim == 2:
+            p = self.actions.delta_p @ belief.T  # (actions, targets)
+            h = self.actions.delta_h @ belief.T
+            total = belief.sum(axis=1)
+            gain = binary_entropy(self.epsilon * total + p) - (self._h_eps * total + h)
+            return np.asarray(np.maximum(gain, 0.0).sum(axis=1))
         return self._gain(belief, self.actions.delta_p, self.actions.delta_h)
 
     def info_gain_of(self, belief: FloatArray, k: int) -> float:
         """``info_gain(belief)[k]`` alone: one row of each matrix (the same sums, in the same
         order), not every action's."""
+        if belief.ndim == 2:
+            return float(sum(self.info_gain_of(b, k) for b in belief))
         a = self.actions
         p_row = np.array([_row_dot(a.delta_p, k, belief)])
         return float(self._gain_of(belief, p_row, _row_dot(a.delta_h, k, belief))[0])

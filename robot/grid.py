@@ -72,10 +72,10 @@ class GridSensing:
     ``recogniser(distance_m)`` gives ``(correct, confused, precision)`` or is ``None``;
     ``resemblance(target, other, p_target)`` is an ``instance_operators`` operator's rate on
     sibling ``other`` where it fires on ``target`` at ``p_target``, or is ``None``;
-    ``target_visible(viewpoint, look_at)`` is what a camera there shows of the world's target
-    (:class:`~robot.occlusion.TargetView`: the share seen and the label's obliqueness; None
-    when absent), and ``visibility(operator, p, seen)`` the operator's rate ``p`` on the
-    target moved by it; both ``None`` without a visibility model.
+    ``target_visible(viewpoint, look_at, name)`` is what a camera there shows of the world's
+    target ``name`` (:class:`~robot.occlusion.TargetView`: the share seen and the label's
+    obliqueness; None when absent), and ``visibility(operator, p, seen)`` the operator's rate
+    ``p`` on the target moved by it; both ``None`` without a visibility model.
     """
 
     view: ViewFn
@@ -84,7 +84,7 @@ class GridSensing:
     recogniser: Callable[[float], tuple[float, float, float]] | None = None
     resemblance: Callable[[str, str, float], float] | None = None
     instance_operators: frozenset[str] = frozenset()
-    target_visible: Callable[[Cell, Cell], TargetView | None] | None = None
+    target_visible: Callable[[Cell, Cell, str], TargetView | None] | None = None
     visibility: Callable[[str, float, TargetView], float] | None = None
 
     def rate(
@@ -231,8 +231,9 @@ class GridScene:
         self._answers: dict[tuple[str, int, str, str | None], OperatorResult] = memo.setdefault(
             "ops", {}
         )
-        self._states: dict[str, list[RegionState]] = {}
-        self._siblings: dict[str, list[list[RegionObject]]] = {}
+        # per (target class, target name)
+        self._states: dict[tuple[str, str], list[RegionState]] = {}
+        self._siblings: dict[tuple[str, str], list[list[RegionObject]]] = {}
         if "seen" not in memo:
             memo["seen"] = self._recognise()
         self._seen: list[SeenObject] = memo["seen"]
@@ -256,21 +257,24 @@ class GridScene:
         )
         return dist, np.where(dist > 0, np.abs(bearing), 0.0)
 
-    @property
-    def target_visible(self) -> TargetView | None:
-        """What this view shows of the target (the share seen, the label's obliqueness), from
-        where the objects truly stand (None without a visibility model, or with the target
-        absent)."""
-        if "visible" not in self._memo:
+    def target_visible(self, name: str) -> TargetView | None:
+        """What this view shows of the target ``name`` (the share seen, the label's
+        obliqueness), from where the objects truly stand (None without a visibility model, or
+        with the target absent)."""
+        key = "visible" if name == self._b.world.target.name else f"visible:{name}"
+        if key not in self._memo:
             fn = self._b.sensing.target_visible
-            self._memo["visible"] = None if fn is None else fn(self._vp, self._look_at)
-        return self._memo["visible"]
+            self._memo[key] = None if fn is None else fn(self._vp, self._look_at, name)
+        return self._memo[key]
 
-    def region_states(self, target_class: str) -> list[RegionState]:
-        """Per region, its state for a target of ``target_class`` and the distance and bearing
-        of what decides it (module docstring)."""
-        if target_class in self._states:
-            return self._states[target_class]
+    def region_states(self, target_class: str, target_name: str | None = None) -> list[RegionState]:
+        """Per region, its state for the target ``target_name`` (the world's first by default)
+        of ``target_class`` and the distance and bearing of what decides it (module
+        docstring)."""
+        name = self._b.world.target.name if target_name is None else target_name
+        key = (target_class, name)
+        if key in self._states:
+            return self._states[key]
         n = self.regions_shape[0] * self.regions_shape[1]
         seen = [o for o in self._b.world.objects if self._in_view[o.cell]]
         dist, bearing = self._place([o.cell for o in seen])
@@ -284,12 +288,12 @@ class GridScene:
             self._regions[cells[:, 0], cells[:, 1]],
             cell_dist,
             cell_bearing,
-            self._b.world.target.name,
+            name,
             target_class,
             n,
         )
-        self._states[target_class] = out
-        self._siblings[target_class] = siblings
+        self._states[key] = out
+        self._siblings[key] = siblings
         return out
 
     def apply(
@@ -298,11 +302,12 @@ class GridScene:
         key = (operator, region, target_class, target_name)
         if key in self._answers:
             return self._answers[key]
-        state, d, th = self.region_states(target_class)[region]
-        sibs = self._siblings[target_class][region]
+        name = self._b.world.target.name if target_name is None else target_name
+        state, d, th = self.region_states(target_class, name)[region]
+        sibs = self._siblings[(target_class, name)][region]
         # what the view shows of the target moves the rate on the target's region only (an
         # occlusion test of the whole world: not made for views where the target is not seen)
-        visible = self.target_visible if state == "target" else None
+        visible = self.target_visible(name) if state == "target" else None
         p = self._b.sensing.rate(operator, state, d, th, sibs, target_name, visible)
         detected = bool(self._b.rng.random() < p)
         score = min(max(p if detected else 1.0 - p, 0.0), 1.0)
@@ -313,7 +318,9 @@ class GridScene:
         world = self._b.world
         rec = self._b.sensing.recogniser
         out = []
-        seen = [o for o in world.objects if o.name != world.target.name and self._in_view[o.cell]]
+        # targets are found by the SP, not named by the recogniser
+        targets = {t.name for t in world.targets}
+        seen = [o for o in world.objects if o.name not in targets and self._in_view[o.cell]]
         dist, _ = self._place([o.cell for o in seen])
         for o, d in zip(seen, dist):
             if rec is None:
@@ -329,7 +336,7 @@ class GridScene:
                 siblings = sorted(
                     x.name
                     for x in world.objects
-                    if x.cls == o.cls and x.name not in (o.name, world.target.name)
+                    if x.cls == o.cls and x.name != o.name and x.name not in targets
                 )
                 if siblings:
                     name = siblings[int(self._b.rng.integers(len(siblings)))]

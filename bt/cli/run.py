@@ -21,7 +21,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("scenario", nargs="?", default="office", help="scenario file or bundled name")
     p.add_argument("--sim", choices=("bullet", "grid"), default="bullet")
     p.add_argument("--seed", type=int, help="RNG seed (default: the scenario's)")
-    p.add_argument("--target", help="target object, or absent:<class> (default: the scenario's)")
+    p.add_argument(
+        "--target",
+        help="target object, or absent:<class>; A,B,... searches for several in one mission "
+        "(default: the scenario's)",
+    )
     p.add_argument("--start", metavar="ROW,COL[,HEADING]", help="start the robot at this cell, "
                    "heading in degrees counter-clockwise from east (0); the world is the one an "
                    "experiment's trial of the seed searches (a row's start_row, start_col, "

@@ -73,6 +73,7 @@ class _RobotSection(_Model):
 
 class _TargetSpec(_Model):
     object: str | None = None
+    objects: list[str] | None = None  # several targets of one mission, in one table
     absent: bool = False
     class_: str | None = Field(default=None, alias="class")
 
@@ -474,13 +475,26 @@ def _check_knowledge(
 def _check_targets(
     f: _ScenarioFile, source: str, hierarchy: ClassHierarchy, names: list[str]
 ) -> tuple[TargetSpec, ...]:
-    """``[[targets]]``: an object of the world, or an absent target of a primary class; a world
-    with no object needs an absent target."""
+    """``[[targets]]``: an object of the world, several (``objects``), or an absent target of a
+    primary class; every table's targets are the mission's, each named once. A world with no
+    object needs an absent target."""
     primary = set(hierarchy.primary)
     name_set = set(names)
-    targets = []
+    targets: list[TargetSpec] = []
     for i, t in enumerate(f.targets):
         key = f"targets[{i}]"
+        if t.objects is not None:
+            if t.object is not None or t.absent or t.class_ is not None:
+                raise _err(source, f"{key}.objects", "objects stands alone in its table")
+            if not t.objects:
+                raise _err(source, f"{key}.objects", "name at least one object")
+            for j, name in enumerate(t.objects):
+                if name not in name_set:
+                    raise _err(source, f"{key}.objects[{j}]", f"unknown object {name!r}")
+                if TargetSpec(name, None) in targets:
+                    raise _err(source, f"{key}.objects[{j}]", f"{name!r} is a target already")
+                targets.append(TargetSpec(name, None))
+            continue
         if t.absent:
             if t.object is not None:
                 raise _err(source, f"{key}.object", "an absent target names a class, not an object")
@@ -488,6 +502,8 @@ def _check_targets(
                 raise _err(source, f"{key}.class", "an absent target needs a class")
             if t.class_ not in primary:
                 raise _err(source, f"{key}.class", f"{t.class_!r} is not a primary class")
+            if TargetSpec(None, t.class_) in targets:
+                raise _err(source, f"{key}.class", f"an absent {t.class_} is a target already")
             targets.append(TargetSpec(None, t.class_))
         else:
             if t.object is None:
@@ -496,6 +512,8 @@ def _check_targets(
                 raise _err(source, f"{key}.object", f"unknown object {t.object!r}")
             if t.class_ is not None:
                 raise _err(source, f"{key}.class", "class is only for absent targets")
+            if TargetSpec(t.object, None) in targets:
+                raise _err(source, f"{key}.object", f"{t.object!r} is a target already")
             targets.append(TargetSpec(t.object, None))
     if not name_set and not any(t.absent_class for t in targets):
         raise _err(source, "objects", "the world has no objects and no absent target")

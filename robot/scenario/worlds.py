@@ -20,7 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from asppomdp.errors import ScenarioError
+from asppomdp.errors import AspPomdpError, ScenarioError
 from asppomdp.grid import Cell, shared_distance_field
 from robot.floorplan import FloorPlan
 from robot.scenario.load import MAX_OBJECTS_PER_CELL, Scenario, generated_name
@@ -60,6 +60,38 @@ def home_rooms(scenario: Scenario, rng: np.random.Generator) -> dict[str, str]:
     return homes
 
 
+def drawn_count(target: str) -> int:
+    """How many present objects the target text ``*`` (1) or ``*N`` draws; 0 for any other."""
+    if target == "*":
+        return 1
+    if target.startswith("*") and target[1:].isdigit():
+        return int(target[1:])
+    return 0
+
+
+def chosen_objects(
+    chosen: Sequence[Target], by_name: dict[str, PlacedObject]
+) -> list[PlacedObject]:
+    return [by_name[t.name] for t in chosen if t.name in by_name]
+
+
+def target_list(text: str) -> list[str]:
+    """The targets of ``--target A,B,...``: objects or ``absent:<class>``, each once; ``*``,
+    ``*N`` (N objects) and ``absent:*``, drawn from the seed, stand alone. Raises
+    :class:`AspPomdpError` naming the entry."""
+    entries = [e.strip() for e in text.split(",")]
+    for i, e in enumerate(entries):
+        if not e:
+            raise AspPomdpError(f"--target: entry {i + 1} of {text!r} is empty")
+        if e.startswith("*") and not drawn_count(e) and e != "*":
+            raise AspPomdpError(f"--target: {e!r} is not '*' or '*N' with N at least 1")
+        if (drawn_count(e) or e == "absent:*") and len(entries) > 1:
+            raise AspPomdpError(f"--target: {e!r} draws its targets and stands alone")
+        if e in entries[:i]:
+            raise AspPomdpError(f"--target: {e!r} is named twice")
+    return entries
+
+
 def build_world(
     scenario: Scenario,
     rng: np.random.Generator,
@@ -73,6 +105,7 @@ def build_world(
     """Draw the world of ``scenario``.
 
     ``targets`` (object names, ``"absent:<class>"``, ``"*"`` for an object drawn uniformly,
+    ``"*N"`` for ``N`` distinct objects drawn one after another,
     ``"absent:*"`` for an absent target of a class drawn uniformly; ``[]`` draws one object)
     overrides the scenario's targets;
     ``knowledge_fraction`` overrides ``[knowledge].fraction`` (ignored when names are listed).
@@ -130,10 +163,17 @@ def build_world(
             raise ScenarioError(scenario.source, "targets", "no object to draw a target from")
         wanted = [placed[int(rng.integers(len(placed)))].name]
     for w in wanted:
-        if w == "*":  # one present object drawn uniformly
-            if not placed:
-                raise ScenarioError(scenario.source, "targets", "no object to draw a target from")
-            w = placed[int(rng.integers(len(placed)))].name
+        n_drawn = drawn_count(w)
+        if n_drawn:  # present objects drawn uniformly, one after another, each once
+            pool = [p for p in placed if p not in chosen_objects(chosen, by_name)]
+            if len(pool) < n_drawn:
+                raise ScenarioError(
+                    scenario.source, "targets", f"{w!r}: {len(pool)} objects to draw from"
+                )
+            for _ in range(n_drawn):
+                p = pool.pop(int(rng.integers(len(pool))))
+                chosen.append(Target(p.name, p.cls, present=True))
+            continue
         if w.startswith("absent:"):
             cls = w.split(":", 1)[1]
             if cls == "*":  # an absent target of a primary class drawn uniformly

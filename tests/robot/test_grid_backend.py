@@ -225,8 +225,8 @@ def test_a_hidden_target_is_missed_view_after_view_and_a_whole_one_matched_more(
     asked = []
 
     def seen(share):
-        def target_visible(v, look_at):
-            asked.append((v, look_at))
+        def target_visible(v, look_at, target):
+            asked.append((v, look_at, target))
             return TargetView(share, 0.0)
 
         return dataclasses.replace(
@@ -250,7 +250,7 @@ def test_a_hidden_target_is_missed_view_after_view_and_a_whole_one_matched_more(
     assert rate(plain) == pytest.approx(p, abs=0.03)
     assert rate(seen(0.2)) == pytest.approx(p / 10, abs=0.02)
     assert rate(seen(1.0)) == pytest.approx(min(1.0, p * 1.2), abs=0.03)
-    assert len(asked) == 3000 and set(asked) == {(vp, here)}  # once a view, not an operator
+    assert len(asked) == 3000 and set(asked) == {(vp, here, name)}  # once a view, not an operator
 
 
 def test_the_shipped_visibility_model_sees_the_world_it_was_given(office_backend):
@@ -261,7 +261,7 @@ def test_the_shipped_visibility_model_sees_the_world_it_was_given(office_backend
     gs = grid_sensing(backend.world, sensing)
     assert gs.target_visible is not None and gs.visibility is not None
     vp, here, _ = _target_view(backend)
-    seen = gs.target_visible(vp, here)
+    seen = gs.target_visible(vp, here, backend.world.target.name)
     assert seen is not None and 0.0 <= seen.share <= 1.0 and 0.0 <= seen.oblique_deg <= 45.0
     world = build_world(load_scenario("office"), np.random.default_rng(7), targets=["absent:*"])
     assert grid_sensing(world, sensing).target_visible is None

@@ -30,9 +30,9 @@ def test_on_the_grid_each_record_is_labelled_and_rated_as_the_backend_sampled_it
             ops = [o.name for o in m.sp_config.operators]
             for (k, r), z in sorted(m.scene.sp.applied.items()):
                 state, d, th = states[r]
-                sibs = scene._siblings[m.target.cls][r]
+                sibs = scene._siblings[(m.target.cls, m.target.name)][r]
                 p = m.backend.sensing.rate(
-                    ops[k], state, d, th, sibs, m.target.name, scene.target_visible
+                    ops[k], state, d, th, sibs, m.target.name, scene.target_visible(m.target.name)
                 )
                 truth.append((ops[k], r, state, round(d, 4), z, round(p, 6)))
 
