@@ -9,6 +9,8 @@
 - ``robot-baselines``: PyBullet, time of POMDP-only and heuristic relative to ours (§4.1).
 - ``planning``: the flat VS-POMDP against ASP room planning (``--planner asp``) on the office
   and generated floors of 10, 20 and 30 rooms (not the paper's: its future work).
+- ``multi-target``: one joint mission for 1, 2, 3 or 5 targets against one mission a target in
+  turn (``sequential``), on the same worlds, starts and targets (not the paper's).
 
 Humans are away in H1, merging and H3 (the paper evaluates them in H2 only); existence
 tracking is off except in H3, as the paper says for H1 and H2.
@@ -190,6 +192,27 @@ def _planning(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
     return out
 
 
+# the multi-target experiment's target counts and searches
+TARGET_COUNTS = (1, 2, 3, 5)
+SEARCHES = ("joint", "sequential")
+
+
+def multi_target_point(n: int, search: str) -> str:
+    return f"{n}/{search}"
+
+
+def _multi_target(base: TrialSpec) -> list[tuple[str, TrialSpec]]:
+    # humans away, so the searches differ in nothing else; no time limit, as a sequential
+    # search's missions would each have their own (max_steps still bounds a mission)
+    common = replace(base, human_presence_prob=0.0, time_limit_units=1e9)
+    out = []
+    for n in TARGET_COUNTS:
+        spec = replace(common, target="*" if n == 1 else f"*{n}")
+        out.append((multi_target_point(n, "joint"), spec))
+        out.append((multi_target_point(n, "sequential"), replace(spec, mode="sequential")))
+    return out
+
+
 EXPERIMENTS: dict[str, Experiment] = {
     e.name: e
     for e in (
@@ -223,6 +246,11 @@ EXPERIMENTS: dict[str, Experiment] = {
             "planning", "flat VS-POMDP against ASP room planning (--planner asp)",
             "not in the paper (its future work)", "world / case", _planning,
             default_trials=100, in_all=False,
+        ),
+        Experiment(
+            "multi-target", "several targets: one joint mission against one mission a target",
+            "not in the paper (pomdp_py's multi-object search)", "targets / search",
+            _multi_target, default_trials=200, in_all=False,
         ),
     )
 }  # fmt: skip

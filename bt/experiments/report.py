@@ -109,6 +109,8 @@ def summarise(exp: Experiment, rows: Sequence[dict[str, Any]]) -> dict[str, Any]
         doc["share_error_le_5_ci95"] = {label: w["ci95"] for label, w in within.items()}
     if exp.name == "planning":
         doc["paired"] = planning_pairs(rows)
+    if exp.name == "multi-target":
+        doc["paired"] = multi_target_pairs(rows)
     if exp.name == "h3-absent":
         doc["share_done_within_75"] = {
             label: round(float(np.mean([r["time_units"] <= 75 for r in rs])), 6)
@@ -225,6 +227,50 @@ def planning_pairs(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
             "decisions_ratio": _sum_ratio(flat, asp, both, "decisions"),
         }
     return out
+
+
+def multi_target_pairs(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The multi-target experiment's trials paired on (seed, target), joint against
+    sequential, per target count: the share of targets each search got right, the mean paired
+    difference of that share (joint - sequential) with its 95% interval, each search's mean
+    time, and the time ratio joint/sequential (ratio of the means, with its 95% interval by
+    the delta method on the paired trials)."""
+    by: dict[str, dict[str, dict[tuple[str, str], dict[str, Any]]]] = {}
+    for r in rows:
+        n, _, search = str(r["point"]).partition("/")
+        by.setdefault(n, {}).setdefault(search, {})[trial_key(r)] = r
+    out: dict[str, Any] = {}
+    for n, searches in by.items():
+        joint, seq = searches.get("joint", {}), searches.get("sequential", {})
+        keys = sorted(set(joint) & set(seq))
+        sj = [_target_share(joint[k]) for k in keys]
+        ss = [_target_share(seq[k]) for k in keys]
+        tj = np.array([float(joint[k]["time_units"]) for k in keys])
+        ts = np.array([float(seq[k]["time_units"]) for k in keys])
+        out[n] = {
+            "trials": len(keys),
+            "target_success": [_mean(ss), _mean(sj)],
+            "success_diff_ci95": mean_ci95([a - b for a, b in zip(sj, ss, strict=True)]),
+            "time_units_mean": [_mean(list(ts)), _mean(list(tj))],
+            "time_ratio": round(float(tj.mean() / ts.mean()), 4) if keys else None,
+            "time_ratio_ci95": _ratio_ci95(tj, ts),
+        }
+    return out
+
+
+def _target_share(row: dict[str, Any]) -> float:
+    """The share of a row's targets it got right (its ``targets_success``, ``1,0,1``)."""
+    flags = [int(x) for x in str(row["targets_success"]).split(",")]
+    return sum(flags) / len(flags)
+
+
+def _ratio_ci95(num: np.ndarray, den: np.ndarray) -> list[float] | None:
+    """95% interval of ``mean(num) / mean(den)`` over paired values (the delta method)."""
+    if num.size < 2 or not den.mean() > 0:
+        return None
+    r = float(num.mean() / den.mean())
+    half = 1.96 * float(np.std(num - r * den, ddof=1)) / (math.sqrt(num.size) * float(den.mean()))
+    return [round(r - half, 4), round(r + half, 4)]
 
 
 def _sum_ratio(
@@ -345,6 +391,25 @@ def plot(exp: Experiment, rows: Sequence[dict[str, Any]], summary: dict[str, Any
         ax.axvline(75, color="grey", lw=0.8, ls=":")
         ax.set_ylabel("share of trials done")
         ax.set_ylim(0, 1.02)
+    elif exp.name == "multi-target":
+        pairs = summary["paired"]
+        ns = list(pairs)
+        at = np.arange(len(ns), dtype=np.float64)
+        ratio = [pairs[n]["time_ratio"] or 0 for n in ns]
+        ci = [pairs[n]["time_ratio_ci95"] or [r, r] for n, r in zip(ns, ratio, strict=True)]
+        err = np.array(
+            [[r - c[0] for r, c in zip(ratio, ci)], [c[1] - r for r, c in zip(ratio, ci)]]
+        )
+        ax.bar(
+            at, ratio, 0.5, yerr=err, capsize=4, color="tab:blue", label="time joint / sequential"
+        )
+        for xi, n in zip(at.tolist(), ns, strict=True):
+            seq, joint = pairs[n]["target_success"]
+            ax.annotate(f"right {joint:.2f} vs {seq:.2f}", (xi, 0.05), ha="center", fontsize=6)
+        ax.set_xticks(at, [f"{n} target{'s' if n != '1' else ''}" for n in ns])
+        ax.axhline(1.0, color="grey", lw=0.8)
+        ax.axhline(0.7, color="tab:red", lw=0.8, ls=":", label="the issue's 0.7")
+        ax.set_ylabel("time, joint over sequential (95%)")
     elif exp.name == "planning":
         pairs = summary["paired"]
         groups = list(pairs)
@@ -417,6 +482,19 @@ def markdown_table(summary: dict[str, Any]) -> str:
                 f"{pres['success']:.3f} ({pres['outcomes'].get('absent', 0)})",
                 f"{absn['success']:.3f}, {absn['time_units_mean']:.1f} "
                 f"({absn['outcomes'].get('found', 0)})",
+            ])  # fmt: skip
+    elif name == "multi-target":
+        head = ["targets", "trials", "right sequential, joint", "joint − sequential (95%)",
+                "mean time sequential, joint", "time joint / sequential (95%)"]  # fmt: skip
+        for n, q in summary["paired"].items():
+            ci, rci = q["success_diff_ci95"], q["time_ratio_ci95"]
+            rows.append([
+                n, str(q["trials"]),
+                f"{q['target_success'][0]:.3f}, {q['target_success'][1]:.3f}",
+                "–" if ci is None else f"[{ci[0]:+.3f}, {ci[1]:+.3f}]",
+                f"{q['time_units_mean'][0]:.1f}, {q['time_units_mean'][1]:.1f}",
+                "–" if q["time_ratio"] is None else f"{q['time_ratio']:.2f}"
+                + ("" if rci is None else f" [{rci[0]:.2f}, {rci[1]:.2f}]"),
             ])  # fmt: skip
     elif name == "planning":
         head = ["world / case", "trials", "success flat, asp", "time asp / flat",

@@ -64,7 +64,9 @@ class TrialSpec:
     absent_at_time_limit: bool = DEFAULTS.absent_at_time_limit
     fixed_kb: bool = DEFAULTS.fixed_kb
     reask_tv: float | None = DEFAULTS.reask_tv  # None: the paper's rule (H2 studies its threshold)
-    mode: str = "mission"  # "mission", or "asp" for the ASP-only prior (no robot)
+    # "mission"; "asp" for the ASP-only prior (no robot); "sequential" for one mission a target,
+    # one after another (run_sequential)
+    mode: str = "mission"
     planner: str = DEFAULTS.planner  # the search over rooms (bt.room_search); "none": flat
 
 
@@ -76,6 +78,8 @@ ROW_KEYS = (
 #: what may differ between two runs of the same trial: how long it took, and whether its row
 #: was another trial's mission
 TIMINGS = ("wall_s", "planning_s_per_decision", "same_as")
+#: experiments whose rows also hold each target's name, success and time (several a trial)
+PER_TARGET_EXPERIMENTS = ("multi-target",)
 
 
 def digest_line(row: dict[str, Any]) -> str:
@@ -112,13 +116,18 @@ def _trial(
     if spec.mode == "asp":
         row.update(_asp_only(spec))
         return row, None, {}
-    run, doc = run_spec(spec, watch)
+    run, doc = run_sequential(spec) if spec.mode == "sequential" else run_spec(spec, watch)
     true_room = run.world.object(doc["target"]).room if doc["target_present"] else None
 
     def filled(doc: dict[str, Any]) -> dict[str, Any]:
         out = {**row, **{k: doc.get(k) for k in ROW_KEYS if k in doc}}
         out.update(start_columns(doc["start"]))
         out.update(true_room=true_room, asp_rank=None, same_as=None)
+        if spec.experiment in PER_TARGET_EXPERIMENTS:
+            ts = doc["targets"]
+            out["targets"] = ",".join(t["target"] for t in ts)
+            out["targets_success"] = ",".join(str(int(t["success"])) for t in ts)
+            out["targets_time"] = ",".join(f"{t['time_units']:g}" for t in ts)
         return out
 
     assert run.started_s is not None
@@ -211,6 +220,83 @@ def run_spec(spec: TrialSpec, watch: Sequence[Ending] = ()) -> tuple[MissionRun,
     return run, run_mission(run)
 
 
+def run_sequential(spec: TrialSpec) -> tuple[MissionRun, dict[str, Any]]:
+    """The sequential search of ``spec``'s targets: one single-target mission a target of the
+    world a joint mission of the spec searches, in order. Each starts where the last one
+    ended, on the same random streams, with the KB carried over in an SQLite journal, as the
+    paper's robot does between errands. The first run, and one document of the whole: sums
+    of time, path, decisions, questions and revisions; each target's entry timed from the
+    first start; the overall outcome as a joint mission has it
+    (:func:`bt.mission.overall_outcome`)."""
+    import tempfile
+    from pathlib import Path
+
+    from bt.mission import overall_outcome
+    from bt.runner import RandomStreams, build_run, run_mission, run_world, start_of
+    from robot.scenario.load import load_scenario_shared
+
+    scenario = load_scenario_shared(spec.scenario)
+    opts = run_options(spec)
+    streams = RandomStreams.from_seed(spec.seed)
+    world = run_world(scenario, opts, streams)
+    runs, docs, entries = [], [], []
+    elapsed = 0.0
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="asppomdp-sequential-") as tmp:
+        # one target needs no journal: its mission is the joint one's, draw for draw
+        journal = str(Path(tmp) / "kb.sqlite") if len(world.targets) > 1 else None
+        here, heading = world.robot_start, world.robot_start_heading_deg
+        for t in world.targets:
+            w = replace(world, targets=(t,), robot_start=here, robot_start_heading_deg=heading)
+            run = build_run(scenario, replace(opts, kb_path=journal), world=w, streams=streams)
+            pose = _LastPose(run, here, heading)
+            doc = run_mission(run, watchers=[pose])
+            here, heading = pose.cell, pose.heading_deg
+            entry = dict(doc["targets"][0])
+            entry["time_units"] = round(elapsed + float(doc["time_units"]), 6)
+            elapsed += float(doc["time_units"])
+            runs.append(run)
+            docs.append(doc)
+            entries.append(entry)
+    if len(docs) == 1:
+        return runs[0], docs[0]
+    decisions = sum(int(d["decisions"]) for d in docs)
+    planning = sum(float(d["planning_s_per_decision"]) * int(d["decisions"]) for d in docs)
+    first = docs[0]
+    combined = {
+        **first,
+        "start": start_of(world),
+        "outcome": overall_outcome([str(e["outcome"]) for e in entries]),
+        "success": all(e["success"] for e in entries),
+        "spl": None,
+        "targets": entries,
+        "time_units": round(elapsed, 6),
+        "path_length_m": round(sum(float(d["path_length_m"]) for d in docs), 6),
+        "human_queries": sum(int(d["human_queries"]) for d in docs),
+        "kb_revisions": sum(int(d["kb_revisions"]) for d in docs),
+        "decisions": decisions,
+        "planning_s_per_decision": round(planning / max(1, decisions), 9),
+        "wall_s": round(time.perf_counter() - t0, 3),
+    }
+    return runs[0], combined
+
+
+class _LastPose:
+    """Where the robot stands after each tick: where a sequential search's next mission
+    starts (the backend is closed once a mission ends)."""
+
+    def __init__(self, run: MissionRun, cell: tuple[int, int], heading_deg: float) -> None:
+        self.mission = run.mission
+        self.cell, self.heading_deg = cell, heading_deg
+
+    def after_tick(self, root: object, time_units: float) -> None:
+        import math
+
+        backend = self.mission.backend
+        self.cell = backend.robot_cell()
+        self.heading_deg = math.degrees(backend.robot_pose().yaw)
+
+
 def run_options(spec: TrialSpec) -> RunOptions:
     """The run options of a trial: its settings are the options of the same names."""
     from bt.runner import RunOptions
@@ -284,7 +370,7 @@ def preflight(specs: Sequence[TrialSpec]) -> None:
     import numpy as np
 
     from robot.scenario.load import load_scenario
-    from robot.scenario.worlds import build_world
+    from robot.scenario.worlds import build_world, target_list
 
     checked: set[tuple[str, str]] = set()
     for spec in specs:
@@ -293,7 +379,7 @@ def preflight(specs: Sequence[TrialSpec]) -> None:
             continue
         checked.add(key)
         scenario = load_scenario(spec.scenario)
-        build_world(scenario, np.random.default_rng(spec.seed), targets=[spec.target])
+        build_world(scenario, np.random.default_rng(spec.seed), targets=target_list(spec.target))
 
 
 def run_pool(

@@ -1,0 +1,49 @@
+"""The multi-target issue's claims, tested small: seeded trials of the multi-target
+experiment's points (docs/EXPERIMENTS.md has the full run). A claim the measurements do not
+support is marked xfail with the numbers, never loosened."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from bt.experiments import EXPERIMENTS
+from bt.experiments.report import multi_target_pairs
+from bt.experiments.trials import TIMINGS, run_trial
+
+SEED0 = 2000
+
+
+def _rows(n: int, trials: int) -> list[dict]:
+    specs = EXPERIMENTS["multi-target"].specs(trials, SEED0)
+    return [run_trial(s) for s in specs if s.point.partition("/")[0] == str(n)]
+
+
+def test_at_one_target_both_searches_are_the_single_target_mission():
+    """One target: the joint mission and the sequential search give the same rows, and
+    those are a plain single-target trial's."""
+    rows = _rows(1, 3)
+    joint = [r for r in rows if r["point"] == "1/joint"]
+    seq = [r for r in rows if r["point"] == "1/sequential"]
+    plain_specs = EXPERIMENTS["multi-target"].specs(3, SEED0)[:3]
+    assert [s.point for s in plain_specs] == ["1/joint"] * 3
+
+    def kept(r: dict) -> dict:
+        return {k: v for k, v in r.items() if k not in (*TIMINGS, "point", "mode")}
+
+    assert [kept(r) for r in joint] == [kept(r) for r in seq]
+    for spec, r in zip(plain_specs, joint, strict=True):
+        plain = run_trial(replace(spec, experiment="plain"))  # no per-target columns
+        ours = {k: v for k, v in kept(r).items() if not k.startswith("targets")}
+        assert {**ours, "experiment": "plain"} == kept(plain)
+
+
+@pytest.mark.slow
+def test_three_targets_jointly_take_at_most_0_7_of_the_sequential_time():
+    """At 3 targets the joint mission takes at most 0.7 of the sequential search's time, and
+    gets each target right as often, within 0.02 (paired)."""
+    p = multi_target_pairs(_rows(3, 6))["3"]
+    assert p["time_ratio"] is not None and p["time_ratio"] <= 0.7, p
+    seq, joint = p["target_success"]
+    assert joint >= seq - 0.02, p
