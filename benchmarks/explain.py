@@ -11,6 +11,12 @@ explained whole (re-run with the recorders, the prior's reasons, every decision,
 alternating order; ``recorder_overhead`` the second over the first, minus 1. A mission that is
 not explained runs no recorder: ``run_loads_explain`` is whether running one imports
 :mod:`bt.explain` at all (it must not).
+
+``journal``: a mission (seed 2) run from a KB journal one earlier mission (seed 1) wrote to,
+explained from a copy of the journal cut back to its start (``explain_s``, against the
+mission's own ``mission_s``, its KB opened from the journal included); ``start_s`` is what
+noting the journal's start costs the mission when its KB opens it (the rows' digest, median of
+20) and ``start_share`` that over the mission's ``build_run`` (which opens the KB).
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ from pathlib import Path
 from bt.explain.document import build_document
 from bt.explain.rerun import record_mission, rerun
 from bt.runner import RunOptions, build_run, run_mission, run_to_folder
+from reasoning.journal import Journal, JournalStart, utc_now
 from robot.scenario.load import load_scenario
 
 TARGET_S = 2.0
@@ -48,6 +55,40 @@ def _recorded(scenario, opts: RunOptions) -> float:
     t0 = time.perf_counter()
     record_mission(scenario, opts)
     return time.perf_counter() - t0
+
+
+def _journal(scenario, tmp: Path) -> dict[str, float | int]:
+    """A journal run explained, and what noting its start costs (see the module docstring)."""
+    path = tmp / "kb.sqlite"
+    run_mission(build_run(scenario, RunOptions(sim="grid", seed=1, kb_path=str(path))))
+    with Journal(path) as j:
+        rows, conflicts = j.rows(), j.conflicts()
+    start = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        JournalStart.of(rows, conflicts, utc_now())
+        start.append(time.perf_counter() - t0)
+    opts = RunOptions(sim="grid", seed=2, kb_path=str(path))
+    t0 = time.perf_counter()
+    run = build_run(scenario, opts)
+    build_s = time.perf_counter() - t0
+    folder = tmp / "journal-run"
+    t0 = time.perf_counter()
+    run_to_folder(run, folder)
+    mission_s = build_s + time.perf_counter() - t0
+    t0 = time.perf_counter()
+    build_document(rerun(folder))
+    explain_s = time.perf_counter() - t0
+    print(f"journal: explain {explain_s:.3f} s", file=sys.stderr)
+    return {
+        "rows": len(rows) + len(conflicts),
+        "explain_s": explain_s,
+        "mission_s": mission_s,
+        "explain_over_mission": explain_s / mission_s,
+        "start_s": statistics.median(start),
+        "build_run_s": build_s,
+        "start_share": statistics.median(start) / build_s,
+    }
 
 
 def main() -> int:
@@ -73,6 +114,7 @@ def main() -> int:
             for fn, out in pair if seed % 2 else pair[::-1]:
                 out.append(fn(office, opts))
             print(f"seed {seed}: explain {explain_s[-1]:.3f} s", file=sys.stderr)
+        journal = _journal(office, Path(tmp))
     probe = subprocess.run(
         [sys.executable, "-c", _PROBE], capture_output=True, text=True, check=True
     )
@@ -87,6 +129,7 @@ def main() -> int:
         "recorded_mission_s": statistics.median(recorded_s),
         "recorder_overhead": sum(recorded_s) / sum(plain_s) - 1.0,
         "run_loads_explain": probe.stdout.strip() == "True",
+        "journal": journal,
     }
     json.dump(doc, sys.stdout, indent=2)
     sys.stdout.write("\n")
