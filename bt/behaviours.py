@@ -7,10 +7,11 @@ cleans up. The work itself is done by the mission's methods.
 
 Blackboard keys (declared per behaviour with their access): ``belief`` (HxW map), ``prior``,
 ``p_absent``, ``human_near``, ``question``, ``answer``, ``action``, ``nav``, ``scene``,
-``observation``, ``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``. Each behaviour
-writes its own keys, from what its mission method returned or the mission exposes. The step's
-data flows through it: "Select VS action" WRITEs ``action`` (viewpoint, look-at cell, action
-index); "Navigate", "Process scene" and "Update beliefs" READ it and hand it to the mission.
+``observation``, ``time_units``, ``kb_step``, ``kb_revisions``, ``outcome``, ``targets`` (each
+target's outcome so far, in the order given). Each behaviour writes its own keys, from what
+its mission method returned or the mission exposes. The step's data flows through it:
+"Select VS action" WRITEs ``action`` (viewpoint, look-at cell, action index); "Navigate",
+"Process scene" and "Update beliefs" READ it and hand it to the mission.
 "Look for a human" WRITEs ``human_near`` and the condition "No need to ask?" READs it, so no
 condition draws a random number. With ``--planner asp``, "Plan rooms" WRITEs ``plan`` (the rooms
 in order, the current one, the doors to ask open, the expected cost) and "Select VS action"
@@ -65,6 +66,7 @@ class MissionBehaviour(py_trees.behaviour.Behaviour):
 
     def write_outcome(self) -> None:
         self.bb.outcome = self.m.outcome
+        self.bb.targets = {ts.target.name: ts.outcome for ts in self.m.targets}
 
 
 class QueryKB(MissionBehaviour):
@@ -276,9 +278,10 @@ class UpdateBeliefs(MissionBehaviour):
 
 
 class CheckTermination(MissionBehaviour):
-    """Decide found / absent / timeout; SUCCESS either way (the loop reads ``outcome``)."""
+    """Decide found / absent / timeout, target by target; SUCCESS either way (the loop reads
+    ``outcome``)."""
 
-    writes = ("outcome",)
+    writes = ("outcome", "targets")
 
     def update(self) -> Status:
         outcome = self.m.check_termination()
@@ -292,7 +295,7 @@ class RecordFailedStep(MissionBehaviour):
     action's time; the step ended before its own "Check termination", so decide here. SUCCESS:
     the failure is handled, and the next step starts on the next tick."""
 
-    writes = ("time_units", "outcome")
+    writes = ("time_units", "outcome", "targets")
 
     def update(self) -> Status:
         self.m.note_failed_step()

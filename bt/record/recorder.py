@@ -10,7 +10,8 @@ Fields of a ``"viewer"`` record (each present only on ticks where it changed):
 
 - ``pose``: ``[x_m, y_m, yaw_rad]`` in the ``map`` frame (REP 103);
 - ``belief``: the belief map quantized to uint8 (``q``: base64 of the row-major bytes,
-  ``round(255 b / max)``) and its ``max``;
+  ``round(255 b / max)``) and its ``max``: the first undecided target's;
+- ``beliefs``: with several targets, each target's belief map, quantized, by name;
 - ``action``: the VS action (``viewpoint``, ``look_at``, ``heading_rad``, ``visible``: the
   cells of Λ(a)), or ``null``;
 - ``scene``: a new scene: ``n`` (1, 2, ...), ``frame`` (the camera image's file, relative to
@@ -78,8 +79,19 @@ def world_header(run: WatchedRun) -> dict[str, Any]:
     world, plan = run.world, run.world.floorplan
     target = world.target
     truth = list(world.object(target.name).cell) if target.present else None
+    several = {}
+    if len(world.targets) > 1:  # the viewer's selector of whose belief it draws
+        several["targets"] = [
+            {
+                "name": t.name,
+                "cls": t.cls,
+                "true_cell": list(world.object(t.name).cell) if t.present else None,
+            }
+            for t in world.targets
+        ]
     return {
         **run.identity(),
+        **several,
         "true_cell": truth,
         "plan": {
             "rows": list(plan.rows),
@@ -252,6 +264,12 @@ class ViewRecorder:
         pose = m.backend.robot_pose()
         self._changed(out, "pose", [round(pose.x, 3), round(pose.y, 3), round(pose.yaw, 3)])
         self._changed(out, "belief", quantize_belief(m.belief_map()))
+        if len(m.targets) > 1:
+            maps = {
+                ts.target.name: quantize_belief(ts.search.grid.to_map(ts.search.belief))
+                for ts in m.targets
+            }
+            self._changed(out, "beliefs", maps)
         if m.action is not self._action:
             self._action = m.action
             out["action"] = None if m.action is None else self._action_record()

@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from asppomdp.errors import AspPomdpError
 from bt.cli.main import main
 from bt.mission import Mission
+from bt.record.browser import load_page
 from bt.runner import RunOptions, build_run, run_mission
 from robot.scenario.load import load_scenario
 from robot.scenario.worlds import target_list
+from tests.bt.record.pages import body_attrs, element, needs_chromium, text
 
 PAIR = "printer3,monitor1"
 
@@ -197,3 +201,38 @@ def test_a_two_target_pybullet_mission_finds_both():
         ("monitor1", "found"),
     ], doc["targets"]
     assert doc["success"] and all(t["error_cells"] == 0 for t in doc["targets"])
+
+
+@pytest.fixture(scope="module")
+def two_target_run(tmp_path_factory: pytest.TempPathFactory):
+    out = tmp_path_factory.mktemp("two") / "run"
+    argv = ["run", "office", "--sim", "grid", "--seed", "3", "--target", PAIR, "--json"]
+    assert main([*argv, "--out", str(out)]) == 0
+    return out
+
+
+def test_the_trace_and_replay_show_every_target(two_target_run, capsys):
+    lines = [json.loads(x) for x in (two_target_run / "trace.jsonl").read_text().splitlines()]
+    header = lines[0]["world"]
+    assert [t["name"] for t in header["targets"]] == ["printer3", "monitor1"]
+    beliefs = [x["viewer"]["beliefs"] for x in lines[1:] if "beliefs" in x.get("viewer", {})]
+    assert beliefs and set(beliefs[-1]) == {"printer3", "monitor1"}
+    assert beliefs[-1]["printer3"] != beliefs[-1]["monitor1"]
+    capsys.readouterr()
+    assert main(["replay", str(two_target_run / "trace.jsonl")]) == 0
+    out = capsys.readouterr().out
+    assert "printer3" in out and "monitor1" in out and "targets" in out
+
+
+@needs_chromium
+def test_the_viewer_draws_the_chosen_target_s_belief(two_target_run):
+    page = two_target_run / "viewer.html"
+    a = load_page(page, "tick=60&digest=1&target=printer3").dom
+    b = load_page(page, "tick=60&digest=1&target=monitor1").dom
+    assert body_attrs(a)["data-errors"] == "0" and body_attrs(b)["data-errors"] == "0"
+    assert "belief of printer3" in text(a, "map-caption")
+    assert "belief of monitor1" in text(b, "map-caption")
+    assert element(a, "map")[1]["data-digest"] != element(b, "map")[1]["data-digest"]
+    # the KB panel says whom each question was about, and when each target was decided
+    log = text(a, "kb-log")
+    assert "asked where monitor1 is" in log and "printer3 decided: found" in log

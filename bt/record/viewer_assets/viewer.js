@@ -56,11 +56,12 @@
   const log = [];
   const snaps = new Array(N);
   {
-    let belief = null, action = null, actionI = -1, claim = null, scene = null, roomPlan = null;
+    let belief = null, beliefs = null, action = null, actionI = -1, claim = null, scene = null, roomPlan = null;
     for (let i = 0; i < N; i++) {
       const r = V[i] || {};
       if (r.pose) poses.push({ i: i, x: r.pose[0], y: r.pose[1], yaw: r.pose[2] });
       if (r.belief) belief = r.belief;
+      if (r.beliefs) beliefs = r.beliefs;
       if ("action" in r) { action = r.action; actionI = i; }
       if (r.scene) {
         scene = { n: r.scene.n, i: i, rec: r.scene, ops: [], sp: [] };
@@ -80,7 +81,7 @@
       }
       if (r.claim) claim = r.claim;
       snaps[i] = {
-        poses: poses.length, belief: belief, action: action, actionI: actionI, scene: scene,
+        poses: poses.length, belief: belief, beliefs: beliefs, action: action, actionI: actionI, scene: scene,
         ops: scene ? scene.ops.length : 0, sp: scene ? scene.sp.length : 0, claim: claim, log: log.length,
         plan: roomPlan,
       };
@@ -112,7 +113,7 @@
     return f.atom + " (" + f.source + ", confidence " + fmt(f.confidence, 2) + ")";
   }
   function eventEntry(i, ev) {
-    const target = W ? W.target : "the target";
+    const target = ev.target || (W ? W.target : "the target");
     if (ev.event === "question") {
       let text;
       if (ev.kind === "where") {
@@ -122,7 +123,10 @@
       }
       if (ev.correct === true) text += " (right)";
       if (ev.correct === false) text += " (wrong)";
-      return { i: i, kind: "question", text: text };
+      return { i: i, kind: "question", text: text, target: ev.target };
+    }
+    if (ev.event === "decided") {
+      return { i: i, kind: "event", text: ev.target + " decided: " + ev.outcome + (ev.cell ? " at " + cellText(ev.cell) : "") };
     }
     const texts = {
       "door-closed": () => "found the door of " + ev.room + " closed",
@@ -258,6 +262,28 @@
     return [(cell[1] + 0.5) * map.cs, (cell[0] + 0.5) * map.cs];
   }
 
+  // several targets: a selector of whose belief the map draws ("#target=NAME" picks one)
+  const targets = (W && W.targets) || [];
+  if (targets.length > 1) {
+    const sel = $("target-select");
+    for (const t of targets) {
+      const o = document.createElement("option");
+      o.value = t.name; o.textContent = t.name + " (" + t.cls + ")";
+      sel.appendChild(o);
+    }
+    const m = /target=([^&]+)/.exec(location.hash);
+    const wanted = m ? decodeURIComponent(m[1]) : null;
+    if (wanted !== null) {
+      if (targets.some((t) => t.name === wanted)) sel.value = wanted;
+      else notify("target " + wanted + " is not one of this mission's; showing " + sel.value + ".");
+    }
+    $("target-pick").hidden = false;
+    sel.addEventListener("change", () => renderMap(current));
+  }
+  function shownTarget() {
+    return targets.length > 1 ? $("target-select").value : null;
+  }
+
   function renderMap(i) {
     if (!map.ok) return;
     const sn = snaps[i];
@@ -266,8 +292,11 @@
     const cs = map.cs;
     g.drawImage(map.base, 0, 0);
     const caption = [];
-    if (sn.belief) {
-      const q = beliefBytes(sn.belief);
+    const who = shownTarget();
+    const shown = who !== null && sn.beliefs ? sn.beliefs[who] : sn.belief;
+    if (who !== null) caption.push("belief of " + who);
+    if (shown) {
+      const q = beliefBytes(shown);
       let best = -1, bestK = -1;
       g.globalAlpha = 0.85;
       for (let k = 0; k < q.length; k++) {
@@ -279,7 +308,7 @@
         g.fillRect(c * cs, r * cs, cs, cs);
       }
       g.globalAlpha = 1;
-      caption.push("belief max " + fmt(sn.belief.max, 3) + " at cell (" + Math.floor(bestK / map.cols) + ", " + (bestK % map.cols) + ")");
+      caption.push("belief max " + fmt(shown.max, 3) + " at cell (" + Math.floor(bestK / map.cols) + ", " + (bestK % map.cols) + ")");
     } else {
       caption.push("no belief recorded yet");
     }
@@ -358,9 +387,13 @@
       }
       caption.push("claim: " + sn.claim.outcome + (sn.claim.cell ? " at " + cellText(sn.claim.cell) : ""));
     }
-    if (W.true_cell && $("show-truth").checked) {
-      const [x, y] = cellCentre(W.true_cell);
-      star(g, x, y, cs * 0.42);
+    if ($("show-truth").checked) {
+      const truths = targets.length > 1 ? targets.filter((t) => t.name === who).map((t) => t.true_cell) : [W.true_cell];
+      for (const cell of truths) {
+        if (!cell) continue;
+        const [x, y] = cellCentre(cell);
+        star(g, x, y, cs * 0.42);
+      }
     }
     $("map-caption").textContent = caption.join("; ") + ".";
   }
