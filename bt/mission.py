@@ -336,7 +336,8 @@ class Mission:
     # ------------------------------------------------------------------ acting
     def plan_rooms(self) -> PlanRecord | None:
         """Replan the rooms if the KB revised or the current room's search ended (with
-        ``planner = "asp"``); the new plan's record (also in :attr:`events`), or None."""
+        ``planner = "asp"``), and ask the human near to open a door when the plan says so; the
+        new plan's record (also in :attr:`events`), or None."""
         if self.rooms is None:
             return None
         t0 = time.perf_counter()
@@ -344,6 +345,14 @@ class Mission:
         self.planning_s += time.perf_counter() - t0
         if record is not None:
             self.events.append(record.as_json())
+        room = self.rooms.room_to_ask(self)
+        if room is not None:  # the plan asks the human near to open the current room's door
+            self.time_units += self.time_model.question_units
+            self.human_queries += 1
+            self.kb.advance()
+            told, event = self.rooms.ask_open(self, room)
+            self.kb_dirty = self.kb_dirty or told
+            self.events.append(event)
         return record
 
     def select_action(self, room: str | None = None) -> VSAction | None:

@@ -5,7 +5,8 @@ See docs/ARCHITECTURE.md, "Planning over rooms".
 :func:`rooms_problem` turns what a mission holds into a :class:`reasoning.rooms.RoomsProblem`:
 
 - doors are named by their cell (``"door r,c"``), their state from the rooms the KB knows
-  closed (``closed``) or seen open (``open``), else ``unknown``;
+  closed (``closed``) or seen open (``open``), else ``unknown``; a closed door is askable unless
+  its room is among ``asked_rooms`` (a human was asked to open it already);
 - travel (time units): driving distance in cells, times the time model's ``travel_cost``, from
   the start cell (or a room's centre cell) to the door and on to the centre of the door's room,
   on the plan with every door open (a door's state is the encoding's, not the distances');
@@ -74,6 +75,7 @@ def rooms_problem(
     closed_rooms: frozenset[str] = frozenset(),
     open_rooms: frozenset[str] = frozenset(),
     human_near: bool = False,
+    asked_rooms: frozenset[str] = frozenset(),
     time_model: TimeModel | None = None,
     cells_per_look: float = 12.0,
     absence_units: float = 0.0,
@@ -88,7 +90,7 @@ def rooms_problem(
         state: DoorState = (
             "closed" if d.room in closed_rooms else "open" if d.room in open_rooms else "unknown"
         )
-        doors.append(RoomDoor(door_name(d.cell), d.room, state))
+        doors.append(RoomDoor(door_name(d.cell), d.room, state, d.room not in asked_rooms))
     cell_of = {door_name(d.cell): d for d in floor.plan.doors}
     travel: dict[tuple[str, str], float] = {}
     places = [(START, start)] + [(r, floor.centres[r]) for r in todo]

@@ -40,11 +40,13 @@ DoorState = Literal["open", "closed", "unknown"]
 
 @dataclass(frozen=True)
 class RoomDoor:
-    """A door ``name`` opening ``room`` onto the hallway, as the KB knows it."""
+    """A door ``name`` opening ``room`` onto the hallway, as the KB knows it; a closed door is
+    ``askable`` unless a human was already asked to open it (and did not)."""
 
     name: str
     room: str
     state: DoorState = "unknown"
+    askable: bool = True
 
 
 @dataclass(frozen=True)
@@ -57,7 +59,8 @@ class RoomsProblem:
       to the room it opens; a missing pair cannot be driven;
     - ``mass[target][room]``: the probability that undecided ``target`` is in ``room``; the rest
       of 1 is its probability of being in no room to search;
-    - ``human_near``: a human can be asked to open a closed door, at ``question_units``;
+    - ``human_near``: a human can be asked to open a closed, askable door, at
+      ``question_units``;
     - ``absence_units``: the time of declaring a target absent after the last room.
     """
 
@@ -121,6 +124,11 @@ class RoomPlan:
         return self.order + self.deferred
 
 
+def askable_doors(problem: RoomsProblem) -> tuple[str, ...]:
+    """The closed doors a human near may be asked to open."""
+    return tuple(d.name for d in problem.doors if d.state == "closed" and d.askable)
+
+
 def _t(x: float) -> int:
     return round(x * TIME_SCALE)
 
@@ -133,7 +141,7 @@ def greedy_order(problem: RoomsProblem) -> tuple[str, ...]:
     """The rooms in the order of the greatest mass per unit of time next (Smith's rule, which is
     optimal when travel costs nothing), closed rooms asked open when a human is near and
     left out otherwise: the plan the solver tries first."""
-    asks = {d.name for d in problem.doors if d.state == "closed"} if problem.human_near else set()
+    asks = set(askable_doors(problem)) if problem.human_near else set()
     mass = {r: sum(by.get(r, 0.0) for by in problem.mass.values()) for r in problem.rooms}
     left = [r for r in problem.rooms if math.isfinite(leg_units(problem, START, r, asks))]
     left += [
@@ -189,6 +197,7 @@ def _parts(problem: RoomsProblem, neighbours: int = 5) -> list[tuple[str, Sequen
     parts += [("room", [S(r), N(_t(problem.search_units[r]))]) for r in problem.rooms]
     parts += [("door", [S(d.name), S(d.room)]) for d in problem.doors]
     parts += [("closed", [S(d.name)]) for d in problem.doors if d.state == "closed"]
+    parts += [("askable", [S(d)]) for d in askable_doors(problem)]
     parts += [
         ("travel", [place(a), S(d), N(_t(t))])
         for (a, d), t in _kept_travel(problem, hints, neighbours)

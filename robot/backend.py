@@ -119,4 +119,10 @@ class Backend(Protocol):
         never reads it."""
         ...
 
+    def set_door(self, room: str, is_open: bool) -> None:
+        """The simulator's act, for a simulated human who is asked to open ``room``'s door (and
+        for tests): open or shut every door of ``room`` in the world. The robot learns of it
+        only from the human's answer and from driving."""
+        ...
+
     def close(self) -> None: ...

@@ -7,9 +7,9 @@
 %           door found closed revises the KB and the caller replans).
 % Actions:  move through a door into a room and search it (next/2 and enter/2: the room R
 %           follows place A, entered through door D, at travel(A,D,T) then search(R,S) time
-%           units); ask a human to open a closed door (ask/1, only while the external
-%           human_near holds, at question(Q) units). A room no usable door leads into is
-%           deferred/1: left to the end, its mass counted as not found before absence.
+%           units); ask a human to open a closed askable/1 door (ask/1, only while the
+%           external human_near holds, at question(Q) units). A room no usable door leads
+%           into is deferred/1: left to the end, its mass counted as not found before absence.
 % External: human_near, while a human is near enough to be asked.
 % Masses:   mass(G,R,P), the probability that undecided target G is in room R; out(G,P), that it
 %           is in no room to search (absent, or in a room already searched).
@@ -24,6 +24,8 @@
 % Parts, each grounded with typed symbols as parameters (never with program text):
 %   room(r, s)            a room to search and its search time;
 %   door(d, r), closed(d) a door of room r, and that it is known closed;
+%   askable(d)            a closed door a human may be asked to open (not one a human was
+%                         already asked to open and did not);
 %   travel(a, d, t)       from place a (start or a room) through door d into its room: only
 %                         the pairs given can be driven (the caller may keep the nearest);
 %   hint(a, r)            r follows a in the first plan tried (a domain heuristic);
@@ -39,6 +41,9 @@ door(d, r).
 
 #program closed(d).
 closed(d).
+
+#program askable(d).
+askable(d).
 
 #program travel(a, d, t).
 travel(a, d, t).
@@ -62,7 +67,7 @@ absence(c).
 place(start).
 place(R) :- room(R).
 
-{ ask(D) } :- door(D, _), closed(D), human_near.
+{ ask(D) } :- door(D, _), closed(D), askable(D), human_near.
 usable(D) :- door(D, _), not closed(D).
 usable(D) :- ask(D).
 visit(R) :- door(D, R), usable(D).

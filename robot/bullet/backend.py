@@ -137,6 +137,11 @@ class BulletBackend:
         """Where ``name`` stands in the simulated world (None when it is not there)."""
         return self.world.room_of_object(name)
 
+    def set_door(self, room: str, is_open: bool) -> None:
+        """Open or shut every door of ``room`` in the simulated world."""
+        for d in self.floorplan.doors_of(room):
+            self.sim.set_door(d.cell, is_open)
+
     def close(self) -> None:
         self.sim.close()
 

@@ -41,15 +41,46 @@ def test_flat_mission_makes_no_plan():
 
 def test_replan_after_a_door_found_closed():
     """The KB points at the lab, whose door is closed: the plan starts there, the robot finds
-    the door closed, and the replan leaves the lab out."""
+    the door closed, and the replan, with no human near, leaves the lab to the end."""
     run = build_run(load_scenario(str(CLOSED_LAB)), RunOptions(sim="grid", planner="asp"))
     doc = run_mission(run)
     plans = _plans(doc)
     assert plans[0]["current"] == "lab", plans[0]
     closed = [p for p in plans if p["reason"] == "door found closed"]
     assert closed, [p["reason"] for p in plans]
-    assert "lab" not in closed[0]["rooms"]
+    assert closed[0]["current"] != "lab" and closed[0]["rooms"][-1] == "lab", closed[0]
+    assert closed[0]["deferred"] == ["lab"] and closed[0]["asks"] == []
+    assert not [e for e in doc["events"] if e["event"] == "question"]
     assert doc["outcome"] in ("found", "absent", "timeout")
+
+
+def test_a_human_near_is_asked_to_open_the_closed_door():
+    """The target is in the lab, whose one door is closed, and a human is always near (the
+    entropy trigger off, so only the plan asks): after the robot finds the door closed, the
+    plan asks the human to open it and searches the lab first; the question is asked (its
+    time charged, its answer told to the KB), the human opens the door, and the robot finds
+    the target in the lab."""
+    opts = RunOptions(
+        sim="grid", planner="asp", target="printer1", seed=4,
+        human_presence_prob=1.0, entropy_threshold=1.0,
+    )  # fmt: skip
+    run = build_run(load_scenario(str(CLOSED_LAB)), opts)
+    doc = run_mission(run)
+    plans = _plans(doc)
+    closed = [p for p in plans if p["reason"] == "door found closed"]
+    assert closed, [p["reason"] for p in plans]
+    lab_door = run.world.floorplan.doors_of("lab")[0].cell
+    assert closed[0]["human_near"] and closed[0]["current"] == "lab", closed[0]
+    assert closed[0]["asks"] == [f"door {lab_door[0]},{lab_door[1]}"]
+    asked = [e for e in doc["events"] if e["event"] == "question"]
+    assert [(e["request"], e["room"], e["accessible"]) for e in asked] == [("open", "lab", True)]
+    assert doc["human_queries"] == 1
+    assert run.mission.backend.is_room_open("lab")
+    assert "lab" not in run.mission.kb.snapshot().inaccessible
+    after = plans[plans.index(closed[0]) + 1]
+    assert after["reason"] == "human's answer" and after["current"] == "lab", after
+    assert doc["outcome"] == "found", doc
+    assert run.world.floorplan.room_of(tuple(doc["claimed_cell"])) == "lab"
 
 
 def _generated(rooms: int, seed: int) -> Scenario:

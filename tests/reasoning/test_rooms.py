@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 import random
+from dataclasses import replace
 
 import clingo
 import pytest
@@ -62,7 +63,7 @@ def random_problem(
 def brute_force(problem: RoomsProblem) -> float:
     """The least expected cost over every order of the reachable rooms and, with a human near,
     every set of closed doors asked open."""
-    closed = [d.name for d in problem.doors if d.state == "closed"]
+    closed = [d.name for d in problem.doors if d.state == "closed" and d.askable]
     ask_sets = (
         [set(c) for k in range(len(closed) + 1) for c in itertools.combinations(closed, k)]
         if problem.human_near
@@ -151,6 +152,16 @@ def test_closed_door_left_to_the_end_without_a_human():
     assert set(plan.order) == {"office", "kitchen"}
     assert plan.deferred == ("lab",)
     assert plan.rooms[-1] == "lab"
+
+
+def test_a_door_a_human_was_asked_to_open_is_not_asked_again():
+    """A closed door that is not askable (a human was asked to open it and did not) leaves its
+    room to the end, a human near or not."""
+    problem = _only_route_closed(human_near=True)
+    doors = tuple(replace(d, askable=False) if d.state == "closed" else d for d in problem.doors)
+    plan = plan_rooms(replace(problem, doors=doors), time_limit_s=5.0)
+    assert plan.asks == frozenset()
+    assert plan.deferred == ("lab",)
 
 
 @pytest.mark.parametrize("name", ["a). #show x", 'a") :- b. %', "#program base.", "x. y :- not z"])
