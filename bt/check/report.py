@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from bt.check.runs import ExpectResult
+from bt.check.runs import ExpectResult, RunRecord
 
 HEADERS = ("scenario", "expectation", "runs", "result", "measured against the bound", "run folder")
 
@@ -111,10 +111,19 @@ def result_json(r: ExpectResult) -> dict[str, Any]:
             "met": x.met,
             "misses": list(x.misses),
             "run_dir": x.run_dir,
+            **_targets_of(x),
         }
         for x in r.runs
     ]
     return doc
+
+
+def _targets_of(x: RunRecord) -> dict[str, Any]:
+    """A run of several targets: each one's outcome, error and time (``targets``)."""
+    if not x.targets:
+        return {}
+    keys = ("target", "outcome", "error_cells", "time_units")
+    return {"targets": [dict(zip(keys, t, strict=True)) for t in x.targets]}
 
 
 def document(results: Sequence[ExpectResult]) -> dict[str, Any]:

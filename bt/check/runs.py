@@ -78,10 +78,17 @@ class RunRecord:
     run_dir: str | None
     wall_s: float
     misses: tuple[str, ...] = ()
+    # with several targets, each one's (target, outcome, error_cells, time_units): the bounds
+    # apply to each
+    targets: tuple[tuple[str, str, int | None, float], ...] = ()
 
     @property
     def met(self) -> bool:
         return not self.misses
+
+    def each(self) -> tuple[tuple[str, str, int | None, float], ...]:
+        """The run's targets as the bounds judge them: each of several, or the one."""
+        return self.targets or ((self.target, self.outcome, self.error_cells, self.time_units),)
 
 
 @dataclass(frozen=True)
@@ -224,9 +231,9 @@ def draw_world(scenario: Scenario, e: Expectation) -> None:
     """Draw the world of ``e``'s first seed (raises the ScenarioError a run would)."""
     import numpy as np
 
-    from robot.scenario.worlds import build_world
+    from robot.scenario.worlds import build_world, target_list
 
-    targets = [e.target] if e.target else None
+    targets = target_list(e.target) if e.target else None
     build_world(scenario, np.random.default_rng(e.seeds[0]), targets=targets)
 
 
@@ -285,6 +292,12 @@ def run_task(task: RunTask, scenario: Scenario | None = None) -> RunRecord:
         outcome=doc["outcome"],
         error_cells=doc["error_cells"],
         time_units=float(doc["time_units"]),
+        targets=tuple(
+            (t["target"], t["outcome"], t["error_cells"], float(t["time_units"]))
+            for t in doc["targets"]
+        )
+        if len(doc["targets"]) > 1
+        else (),
         kb=held,
         run_dir=task.run_dir,
         wall_s=time.perf_counter() - t0,  # building, running and writing the run
@@ -298,15 +311,17 @@ def _num(x: float) -> str:
 def judge_run(e: Expectation, r: RunRecord) -> RunRecord:
     """``r`` with the per-run bounds of ``e`` it misses, each as measured against the bound."""
     misses = []
-    if e.outcome is not None and r.outcome != e.outcome:
-        misses.append(f"outcome {r.outcome}, not {e.outcome}")
-    if e.max_error_cells is not None:
-        if r.error_cells is None:
-            misses.append(f"no error_cells (outcome {r.outcome}), bound {e.max_error_cells}")
-        elif r.error_cells > e.max_error_cells:
-            misses.append(f"error_cells {r.error_cells} > {e.max_error_cells}")
-    if e.max_time_units is not None and r.time_units > e.max_time_units:
-        misses.append(f"time_units {_num(r.time_units)} > {e.max_time_units:g}")
+    for name, outcome, error, units in r.each():
+        who = f"{name}: " if r.targets else ""
+        if e.outcome is not None and outcome != e.outcome:
+            misses.append(f"{who}outcome {outcome}, not {e.outcome}")
+        if e.max_error_cells is not None:
+            if error is None:
+                misses.append(f"{who}no error_cells (outcome {outcome}), bound {e.max_error_cells}")
+            elif error > e.max_error_cells:
+                misses.append(f"{who}error_cells {error} > {e.max_error_cells}")
+        if e.max_time_units is not None and units > e.max_time_units:
+            misses.append(f"{who}time_units {_num(units)} > {e.max_time_units:g}")
     for atom in e.kb_holds:
         if not r.kb.get(atom.text, False):
             misses.append(f"the KB does not hold {atom.text}")
@@ -317,20 +332,24 @@ def judge(sf: ScenarioFile, e: Expectation, runs: Sequence[RunRecord]) -> Expect
     """The verdict on ``e`` over its runs, with each bound's measurement."""
     n = len(runs)
     criteria: list[Criterion] = []
+    # a run meets a bound when each of its targets does (the measures count every target)
     if e.outcome is not None:
-        counts = Counter(r.outcome for r in runs)
+        counts = Counter(t[1] for r in runs for t in r.each())
         measured = ", ".join(f"{k} {v}" for k, v in counts.most_common())
-        criteria.append(Criterion("outcome", e.outcome, counts[e.outcome], n, measured))
+        met = sum(1 for r in runs if all(t[1] == e.outcome for t in r.each()))
+        criteria.append(Criterion("outcome", e.outcome, met, n, measured))
     if e.max_error_cells is not None:
-        errors = [r.error_cells for r in runs if r.error_cells is not None]
-        met = sum(1 for x in errors if x <= e.max_error_cells)
+        bound = e.max_error_cells
+        errors = [t[2] for r in runs for t in r.each() if t[2] is not None]
+        met = sum(1 for r in runs if all(t[2] is not None and t[2] <= bound for t in r.each()))
         measured = f"max {max(errors)}" if errors else "no claim"
-        if errors and len(errors) < n:
-            measured += f", {n - len(errors)} without a claim"
+        claimless = sum(1 for r in runs for t in r.each()) - len(errors)
+        if errors and claimless:
+            measured += f", {claimless} without a claim"
         criteria.append(Criterion("max_error_cells", e.max_error_cells, met, n, measured))
     if e.max_time_units is not None:
-        worst = max(r.time_units for r in runs)
-        met = sum(1 for r in runs if r.time_units <= e.max_time_units)
+        worst = max(t[3] for r in runs for t in r.each())
+        met = sum(1 for r in runs if all(t[3] <= e.max_time_units for t in r.each()))
         criteria.append(Criterion("max_time_units", e.max_time_units, met, n, f"max {_num(worst)}"))
     if e.kb_holds:
         met = sum(1 for r in runs if all(r.kb.get(a.text, False) for a in e.kb_holds))

@@ -183,7 +183,17 @@ def parse_kb_atom(text: str, source: str, key: str, names: Mapping[str, Collecti
 
 def check_target(target: str, source: str, key: str, objects: Sequence[str],
                  primary: Sequence[str]) -> None:  # fmt: skip
-    """A target as ``run --target`` takes it: an object, ``*``, ``absent:<class>``, ``absent:*``."""
+    """A target as ``run --target`` takes it: an object, ``*``, ``absent:<class>``, ``absent:*``,
+    or several of the first and third, comma-separated (one mission, each target once)."""
+    if "," in target:
+        entries = [t.strip() for t in target.split(",")]
+        for i, t in enumerate(entries):
+            if not t or t in ("*", "absent:*"):
+                raise ScenarioError(source, key, f"entry {i + 1} of {target!r}: name a target")
+            if t in entries[:i]:
+                raise ScenarioError(source, key, f"{t!r} is named twice")
+            check_target(t, source, key, objects, primary)
+        return
     if target == "*" or target == "absent:*":
         if target == "*" and not objects:
             raise ScenarioError(source, key, "the world has no object to draw a target from")

@@ -236,3 +236,30 @@ def test_the_viewer_draws_the_chosen_target_s_belief(two_target_run):
     # the KB panel says whom each question was about, and when each target was decided
     log = text(a, "kb-log")
     assert "asked where monitor1 is" in log and "printer3 decided: found" in log
+
+
+def test_expect_bounds_apply_to_each_target(tmp_path, capsys):
+    """An `[[expect]]` table of two targets: its bounds hold for each, and a miss names the
+    target that missed."""
+    base = open(load_scenario("office").source).read()
+    table = (
+        '\n[[expect]]\nname = "both"\nsim = "grid"\nseeds = [3]\n'
+        f'target = "{PAIR}"\noutcome = "found"\nmax_error_cells = 1\n'
+        '\n[[expect]]\nname = "both quickly"\nsim = "grid"\nseeds = [3]\n'
+        f'target = "{PAIR}"\nmax_time_units = 10\n'
+    )
+    path = tmp_path / "two.toml"
+    path.write_text(base + table)
+    assert main(["check", str(path), "--no-artifacts", "--json"]) == 1
+    doc = json.loads(capsys.readouterr().out)
+    by = {x["expectation"]: x for x in doc["expectations"]}
+    assert by["both"]["status"] == "pass"
+    assert by["both quickly"]["status"] == "fail"
+    (run,) = by["both quickly"]["runs"]
+    assert any(m.startswith("monitor1: time_units") for m in run["misses"]), run
+    assert not any(m.startswith("printer3") for m in run["misses"]), run
+    assert [t["target"] for t in run["targets"]] == ["printer3", "monitor1"]
+    bad = base + table.replace(PAIR, "printer3,printer3", 1)
+    path.write_text(bad)
+    assert main(["check", str(path), "--no-artifacts"]) == 2
+    assert "'printer3' is named twice" in capsys.readouterr().err
