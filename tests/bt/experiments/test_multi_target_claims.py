@@ -39,11 +39,27 @@ def test_at_one_target_both_searches_are_the_single_target_mission():
         assert {**ours, "experiment": "plain"} == kept(plain)
 
 
+FULL_RUN = "multi-target --trials 200, seeds 0-199, docs/figures/runs/multi-target-200.json"
+
+
 @pytest.mark.slow
 def test_three_targets_jointly_take_at_most_0_7_of_the_sequential_time():
-    """At 3 targets the joint mission takes at most 0.7 of the sequential search's time, and
-    gets each target right as often, within 0.02 (paired)."""
+    """At 3 targets the joint mission takes at most 0.7 of the sequential search's time
+    (the full run: 0.69 [0.65, 0.73])."""
     p = multi_target_pairs(_rows(3, 6))["3"]
     assert p["time_ratio"] is not None and p["time_ratio"] <= 0.7, p
-    seq, joint = p["target_success"]
-    assert joint >= seq - 0.02, p
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    reason=f"not shown ({FULL_RUN}): at 3 targets the share of targets right is 0.900 jointly "
+    "against 0.907 in turn, -0.007 paired, but the 95% interval [-0.038, +0.025] is wider "
+    "than +-0.02; 200 trials cannot show that bound",
+    strict=False,
+)
+def test_three_targets_jointly_are_right_as_often_within_0_02():
+    """At 3 targets the paired interval of the share of targets right (joint - sequential)
+    lies within +-0.02."""
+    p = multi_target_pairs(_rows(3, 6))["3"]
+    ci = p["success_diff_ci95"]
+    assert ci is not None and -0.02 <= ci[0] and ci[1] <= 0.02, p
