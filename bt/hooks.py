@@ -25,10 +25,11 @@ class KnowledgeAdditions:
         if self.every <= 0 or mission.steps % self.every != 0:
             return
         kb = mission.kb
+        targets = {t.name for t in mission.world.targets}  # never told where a target is
         unknown = [
             o
             for o in mission.world.objects
-            if kb.believed_location(o.name) is None and o.name != mission.target.name
+            if kb.believed_location(o.name) is None and o.name not in targets
         ]
         if not unknown or self.count <= 0:
             return
