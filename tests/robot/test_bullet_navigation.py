@@ -106,3 +106,13 @@ def test_the_room_is_open_as_its_door_leaf_stands_now():
         assert backend.is_room_open("lab")
     with BulletBackend(small_world(door="=")) as backend:  # built shut
         assert not backend.is_room_open("lab")
+
+
+def test_a_door_opened_by_a_human_lets_the_robot_in():
+    """``set_door`` (a simulated human asked to open a room's door) swings a door built shut
+    open: the room is open and the robot drives through to its centre."""
+    with BulletBackend(small_world(door="=")) as backend:
+        backend.set_door("lab", True)
+        assert backend.is_room_open("lab")
+        _, status = drive(backend, ROOM_CENTRE)
+        assert status.state == "arrived"
