@@ -10,6 +10,10 @@ like a mission's (the shipped sensing model's operators and regions; a random in
 distances, bearings and clutter priors per scene; each operator's output drawn from its
 calibrated rate for a target in the belief's most likely region). Target: <= 0.3 ms.
 
+``targets``: the decision for 3 targets at once (a stack of their beliefs, the info summed)
+against the decision for the first alone, on the same beliefs of simulated searches, timed in
+alternated order at each decision. Target: the ratio at most 2.
+
     python benchmarks/vs_policy.py --json
 """
 
@@ -132,6 +136,42 @@ def bench(grid, name: str, trials: int, seed: int) -> dict[str, float]:
     }
 
 
+def bench_targets(grid, name: str, trials: int, seed: int, n_targets: int = 3) -> dict[str, float]:
+    """Decision time for ``n_targets`` targets over one target's, alternated at each decision."""
+    vs = VSPomdp(grid, load_sensing_model())
+    rng = np.random.default_rng(seed)
+    one, many = make_policy("info-gain", rng), make_policy("info-gain", rng)
+    hallway = np.argwhere(np.asarray(grid.passable) & (np.asarray(grid.room_index) < 0))
+    single: list[float] = []
+    joint: list[float] = []
+    for trial in range(trials):
+        truth = rng.integers(grid.n_states, size=n_targets)
+        beliefs = [grid.uniform_belief() for _ in range(n_targets)]
+        row, col = hallway[rng.integers(len(hallway))]
+        robot = (int(row), int(col))
+        for step in range(30):
+            stack = np.stack(beliefs)
+            timed = [(single, one, beliefs[0]), (joint, many, stack)]
+            for out, policy, b in timed if step % 2 else timed[::-1]:
+                s = time.perf_counter()
+                a = policy.choose(b, robot, vs)
+                out.append(time.perf_counter() - s)
+            robot = a.viewpoint_cell  # the joint decision's look
+            for t in range(n_targets):
+                seen = bool(rng.random() < vs.likelihood(a.index, True)[truth[t]])
+                beliefs[t], _ = vs.update(beliefs[t], a.index, seen)
+        print(f"[vs_policy] {name} targets: trial {trial + 1}/{trials}", file=sys.stderr)
+    d1, dn = np.array(single), np.array(joint)
+    return {
+        "targets": n_targets,
+        "decision_ms_one": round(float(np.median(d1) * 1e3), 4),
+        f"decision_ms_{n_targets}": round(float(np.median(dn) * 1e3), 4),
+        "ratio_median": round(float(np.median(dn) / np.median(d1)), 3),
+        "ratio_mean": round(float(dn.mean() / d1.mean()), 3),
+        "decisions": int(d1.size),
+    }
+
+
 def bench_sp(scenes: int, seed: int) -> dict[str, float]:
     """SP decision times over ``scenes`` scenes (see the module docstring)."""
     rng = np.random.default_rng(seed)
@@ -179,12 +219,14 @@ def main(argv: list[str] | None = None) -> int:
         "grid15": bench(office_grid(), "grid15", args.trials, args.seed),
         "grid50": bench(grid_50(), "grid50", args.trials, args.seed),
         "sp": bench_sp(args.sp_scenes, args.seed),
+        "targets15": bench_targets(office_grid(), "grid15", args.trials, args.seed),
+        "targets50": bench_targets(grid_50(), "grid50", args.trials, args.seed),
     }
     if args.json:
         print(json.dumps(out, indent=2))
     else:
         for k, v in out.items():
-            print(f"{k}: decision {v['decision_ms']} ms, update {v.get('update_us', '-')} us")
+            print(f"{k}: {v}")
     return 0
 
 

@@ -212,6 +212,8 @@ class Mission:
     @property
     def focus(self) -> TargetSearch:
         """The first target not yet decided (the first target once all are)."""
+        if len(self.targets) == 1:
+            return self.targets[0]
         return next((ts for ts in self.targets if not ts.decided), self.targets[0])
 
     @property

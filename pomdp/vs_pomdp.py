@@ -149,12 +149,35 @@ class VSPomdp:
         targets' gains: one image answers for every target (docs/ARCHITECTURE.md, "Several
         targets")."""
         if belief.ndim == 2:
-            p = self.actions.delta_p @ belief.T  # (actions, targets)
-            h = self.actions.delta_h @ belief.T
-            total = belief.sum(axis=1)
-            gain = binary_entropy(self.epsilon * total + p) - (self._h_eps * total + h)
-            return np.asarray(np.maximum(gain, 0.0).sum(axis=1))
+            return self._joint_gain(belief)
         return self._gain(belief, self.actions.delta_p, self.actions.delta_h)
+
+    def _joint_gain(self, beliefs: FloatArray) -> FloatArray:
+        """``Σ_t I_t(a)`` over the rows of ``beliefs``: one sparse product a target and matrix
+        (SciPy's product with several vectors is slower), and the entropy of detection from
+        float32 logarithms, ``p`` clipped inside (0, 1): the choice needs the gains' order,
+        not their last digits (the error is below 1e-6 nats a target). One target's decisions
+        keep :func:`binary_entropy` in float64, as their recorded trials were run with it."""
+        dp, dh = self.actions.delta_p, self.actions.delta_h
+        n = dp.shape[0]
+        gain = np.zeros(n)
+        both = np.empty(2 * n, dtype=np.float32)  # p_D, then 1 - p_D
+        for b in beliefs:
+            total = float(b.sum())
+            q = dp @ b
+            q += self.epsilon * total
+            np.clip(q, 1e-30, 1.0 - 1e-7, out=q)
+            both[:n] = q
+            np.subtract(1.0, both[:n], out=both[n:])
+            logs = np.log(both)
+            logs *= both  # p ln p, then (1 - p) ln(1 - p)
+            h = dh @ b  # the conditional entropy, less h(p_D): minus the gain
+            h += self._h_eps * total
+            h += logs[:n]
+            h += logs[n:]
+            np.minimum(h, 0.0, out=h)
+            gain -= h
+        return gain
 
     def info_gain_of(self, belief: FloatArray, k: int) -> float:
         """``info_gain(belief)[k]`` alone: one row of each matrix (the same sums, in the same

@@ -32,8 +32,11 @@ def test_the_joint_gain_of_a_stack_is_the_sum_of_each_target_s():
     vs = m.search.vs
     rows = m.beliefs()
     assert rows.shape[0] == 2
-    np.testing.assert_allclose(vs.info_gain(rows), vs.info_gain(rows[0]) + vs.info_gain(rows[1]))
-    assert vs.info_gain_of(rows, 7) == pytest.approx(float(vs.info_gain(rows)[7]))
+    # the stack's logarithms are float32: within 1e-6 nats a target
+    both = vs.info_gain(rows[0]) + vs.info_gain(rows[1])
+    np.testing.assert_allclose(vs.info_gain(rows), both, rtol=0, atol=2e-6)
+    assert int(np.argmax(vs.info_gain(rows))) == int(np.argmax(both))
+    assert vs.info_gain_of(rows, 7) == pytest.approx(float(vs.info_gain(rows)[7]), abs=2e-6)
     m.kb.close()
 
 
