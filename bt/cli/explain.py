@@ -53,6 +53,12 @@ def run(args: argparse.Namespace) -> int:
 
     rf = open_run(args.run_dir, args.scenario)
     target = rf.outcome["target"]
+    several = [t["target"] for t in rf.outcome.get("targets", ())]
+    if len(several) > 1:  # the explanations' priors, scores and endings are one target's
+        raise ExplainError(
+            f"{args.run_dir}: explain takes a mission of one target; this one searched "
+            f"{', '.join(several)}"
+        )
     if args.target is not None and args.target != target:
         raise ExplainError(f"--target {args.target!r}: the run's target is {target!r}")
     n = len(rf.trace_ticks)

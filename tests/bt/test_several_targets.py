@@ -266,3 +266,10 @@ def test_expect_bounds_apply_to_each_target(tmp_path, capsys):
     path.write_text(bad)
     assert main(["check", str(path), "--no-artifacts"]) == 2
     assert "'printer3' is named twice" in capsys.readouterr().err
+
+
+def test_explain_refuses_a_mission_of_several_targets(two_target_run, capsys):
+    capsys.readouterr()
+    assert main(["explain", str(two_target_run)]) == 2
+    err = capsys.readouterr().err
+    assert "one target" in err and "printer3, monitor1" in err
