@@ -273,3 +273,22 @@ def test_explain_refuses_a_mission_of_several_targets(two_target_run, capsys):
     assert main(["explain", str(two_target_run)]) == 2
     err = capsys.readouterr().err
     assert "one target" in err and "printer3, monitor1" in err
+
+
+def test_star_n_draws_distinct_objects_and_star_1_is_star():
+    from bt.streams import RandomStreams
+    from robot.scenario.worlds import build_world
+
+    office = load_scenario("office")
+
+    def draw(text: str, seed: int):
+        w = build_world(office, RandomStreams.from_seed(seed).world, targets=target_list(text))
+        return [t.name for t in w.targets], w.known, w.robot_start
+
+    for seed in range(5):
+        names, _, _ = draw("*5", seed)
+        assert len(set(names)) == 5
+        assert draw("*1", seed) == draw("*", seed)
+        assert draw("*3", seed)[0] == names[:3]  # one draw after another, from the seed
+    with pytest.raises(AspPomdpError, match="'\\*51': 50 objects to draw from"):
+        draw("*51", 0)
