@@ -1,7 +1,7 @@
 """One scene of the mission: the camera's view, the SP-POMDP over its regions, and the
 evidence the VS belief receives from it (DESIGN 6: SP state space, the scene's likelihood).
 
-:meth:`SceneRun.start` takes the backend's view of the chosen look, projects the search's
+:meth:`SceneRun.on` takes the backend's view of the chosen look, projects the search's
 states into image regions (with their distance and bearing from the camera) and starts a
 :class:`~pomdp.sp_pomdp.SceneProcessor` whose context comes from where the KB places the other
 objects (:func:`placed_objects`, :func:`pomdp.scene_context.expected_objects_per_state`).
@@ -17,7 +17,6 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import numpy.typing as npt
 
-from asppomdp.grid import Cell
 from pomdp.grid_model import FloatArray, SearchGrid
 from pomdp.scene_context import scene_context
 from pomdp.search_state import SearchState
@@ -85,22 +84,6 @@ class SceneRun:
         self.last: tuple[SPAction, bool] | None = None
 
     @classmethod
-    def start(
-        cls,
-        backend: Backend,
-        look_at: Cell,
-        plan: FloorPlan,
-        search: SearchState,
-        sp_config: SPConfig,
-        info_value: float,
-        expected: tuple[FloatArray, FloatArray],
-    ) -> SceneRun:
-        """Face ``look_at`` and start the SP on the view; ``expected``: the expected siblings
-        and other objects per state (:func:`pomdp.scene_context.expected_objects_per_state`)."""
-        scene = backend.observe(look_at)
-        return cls.on(scene, backend, plan, search, sp_config, info_value, expected)
-
-    @classmethod
     def on(
         cls,
         scene: Scene,
@@ -111,8 +94,9 @@ class SceneRun:
         info_value: float,
         expected: tuple[FloatArray, FloatArray],
     ) -> SceneRun:
-        """Start the SP on ``scene``, a view already taken, for the target ``search`` looks
-        for (:meth:`start`'s arguments)."""
+        """Start the SP on ``scene``, the view the backend took of the chosen look, for the
+        target ``search`` looks for; ``expected``: the expected siblings and other objects per
+        state (:func:`pomdp.scene_context.expected_objects_per_state`)."""
         grid = search.grid
         region = scene.region_of_cells(grid.state_cells)
         pose = backend.robot_pose()
