@@ -10,8 +10,9 @@ for the one target: ``uniform`` (no knowledge), ``peaked`` (a Dirichlet(0.3) dra
 scenario's knowledge), ``absent`` (one tenth of the mass in the rooms).
 
 Per replan: ``ms`` the time of :func:`reasoning.rooms.plan_rooms` (grounding and solving, its
-time bound ``--limit-ms``), and its expected cost over the greedy order's (the order the solver
-tries first, the baseline in the same process): ``cost_ratio`` <= 1. Reported: median and worst
+bound :func:`reasoning.rooms.conflict_budget` of ``--conflicts`` at 30 rooms), and its expected
+cost over the greedy order's (the order the solver tries first, the baseline in the same
+process): ``cost_ratio`` <= 1. Reported: median and worst
 ``ms`` over every replan, the mean and least ``cost_ratio``, and the share of replans proved
 optimal. Target (the ASP-planning issue): worst ``ms`` <= 100.
 Usage: ``python benchmarks/rooms_planner.py --json``.
@@ -29,7 +30,13 @@ import numpy as np
 import tomllib
 
 from bt.rooms import FloorRooms, rooms_problem
-from reasoning.rooms import expected_cost, greedy_order, plan_rooms
+from reasoning.rooms import (
+    CONFLICTS,
+    conflict_budget,
+    expected_cost,
+    greedy_order,
+    plan_rooms,
+)
 from robot.scenario.generate import GenerateRequest, generate_scenario
 from robot.scenario.load import parse_scenario
 
@@ -47,7 +54,7 @@ def _mass(kind: str, rooms: tuple[str, ...], rng: np.random.Generator) -> dict[s
     return dict(zip(rooms, (float(x) for x in p), strict=True))
 
 
-def run_floor(seed: int, rooms: int, limit_s: float, neighbours: int = 5) -> list[dict[str, float]]:
+def run_floor(seed: int, rooms: int, conflicts: int, neighbours: int = 5) -> list[dict[str, float]]:
     """Every replan of every belief on the seed's floor."""
     req = GenerateRequest(rooms, (60, 60), 40, seed=seed)
     scenario = parse_scenario(tomllib.loads(generate_scenario(req)), f"generated seed {seed}")
@@ -61,7 +68,7 @@ def run_floor(seed: int, rooms: int, limit_s: float, neighbours: int = 5) -> lis
         while left:
             problem = rooms_problem(floor, start, left, {"target": mass})
             t0, c0 = time.perf_counter(), time.process_time()
-            plan = plan_rooms(problem, limit_s, neighbours)
+            plan = plan_rooms(problem, conflict_budget(len(left), conflicts), neighbours)
             ms = (time.perf_counter() - t0) * 1e3
             cpu_ms = (time.process_time() - c0) * 1e3
             greedy = expected_cost(problem, greedy_order(problem))
@@ -85,21 +92,23 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON document")
     parser.add_argument("--seeds", type=int, default=5, help="floors (seeds 0..N-1)")
     parser.add_argument("--rooms", type=int, default=30, help="rooms a floor")
-    parser.add_argument("--limit-ms", type=float, default=60.0, help="the planner's time bound")
+    parser.add_argument(
+        "--conflicts", type=int, default=CONFLICTS, help="the planner's bound on solver conflicts"
+    )
     parser.add_argument("--neighbours", type=int, default=5, help="rooms driven to from each")
     args = parser.parse_args(argv)
-    run_floor(0, min(args.rooms, 5), args.limit_ms / 1e3)  # warm up imports and clingo
+    run_floor(0, min(args.rooms, 5), args.conflicts)  # warm up imports and clingo
     rows = [
         r
         for s in range(args.seeds)
-        for r in run_floor(s, args.rooms, args.limit_ms / 1e3, args.neighbours)
+        for r in run_floor(s, args.rooms, args.conflicts, args.neighbours)
     ]
     full = [r for r in rows if r["rooms"] == args.rooms]
     ms = [r["ms"] for r in rows]
     doc = {
         "floors": args.seeds,
         "rooms": args.rooms,
-        "limit_ms": args.limit_ms,
+        "conflicts": args.conflicts,
         "neighbours": args.neighbours,
         "replans": len(rows),
         "median_ms": round(statistics.median(ms), 2),

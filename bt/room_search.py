@@ -119,10 +119,10 @@ class RoomSearch:
     """The room plan of one mission (see the module docstring)."""
 
     def __init__(
-        self, plan: FloorPlan, time_limit_s: float = 0.06, cells_per_look: float = 12.0
+        self, plan: FloorPlan, conflicts: int | None = None, cells_per_look: float = 12.0
     ) -> None:
         self.floor = FloorRooms(plan)
-        self.time_limit_s = time_limit_s
+        self.conflicts = conflicts  # the solver's bound (None: reasoning.rooms.conflict_budget)
         self.cells_per_look = cells_per_look
         self.searched: set[str] = set()
         self.plan: RoomPlan | None = None
@@ -221,7 +221,7 @@ class RoomSearch:
             self.plan = None
             return None
         try:
-            self.plan = plan_rooms(self.problem, self.time_limit_s)
+            self.plan = plan_rooms(self.problem, self.conflicts)
         except ValueError:  # no room left that the robot can drive into
             self.plan = None
             return None

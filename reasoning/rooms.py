@@ -12,8 +12,9 @@ The plan minimises the expected time to decide (:func:`expected_cost`): for each
 target, the sum over rooms of the probability that it is there (and so in no earlier room)
 times the time at which that room's search ends, plus the probability that it is found in none
 of them times the time of declaring absence after the last room. The solve is anytime: it stops
-at ``time_limit_s`` and keeps the best plan found (:attr:`RoomPlan.optimal` says whether it was
-proved best).
+after a budget of solver conflicts (:func:`conflict_budget`) and keeps the best plan found
+(:attr:`RoomPlan.optimal` says whether it was proved best). The budget counts the solver's work,
+not the clock's, so a plan does not depend on how loaded the machine is (same seed, same run).
 
 Multi-shot does not pay here: every replan changes the belief, and with it every weight of the
 objective, so each solve grounds a fresh control (a few tens of ground rules per room pair).
@@ -22,7 +23,6 @@ objective, so each solve grounds a fresh control (a few tens of ground rules per
 from __future__ import annotations
 
 import math
-import threading
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -35,6 +35,11 @@ ENCODING = Path(__file__).parent / "asp" / "rooms.lp"
 START = "start"  # the place the robot plans from (a clingo constant; rooms are strings)
 TIME_SCALE = 10  # a time unit is 10 integer steps in the encoding's weights
 MASS_SCALE = 10_000  # a probability of 1 is 10 000
+# the solver's work bound per plan on a floor of BUDGET_ROOMS rooms to search, in conflicts
+# (benchmarks/rooms_planner.py measures its time); see conflict_budget
+CONFLICTS = 100
+BUDGET_ROOMS = 30
+MAX_CONFLICTS = 2000
 DoorState = Literal["open", "closed", "unknown"]
 
 
@@ -107,7 +112,8 @@ class RoomsProblem:
 class RoomPlan:
     """A plan: ``order`` the rooms to search, entered through ``entries[room]``; ``asks`` the
     closed doors a human is asked to open; ``deferred`` the rooms no usable door leads into,
-    left to the end. ``expected_cost`` is :func:`expected_cost` of the plan, in time units."""
+    left to the end. ``expected_cost`` is :func:`expected_cost` of the plan, in time units;
+``models`` and ``conflicts`` the solver's plans found and conflicts spent."""
 
     order: tuple[str, ...]
     entries: Mapping[str, str]
@@ -116,6 +122,7 @@ class RoomPlan:
     expected_cost: float
     optimal: bool
     models: int
+    conflicts: int
     solve_s: float = field(compare=False)
 
     @property
@@ -127,6 +134,14 @@ class RoomPlan:
 def askable_doors(problem: RoomsProblem) -> tuple[str, ...]:
     """The closed doors a human near may be asked to open."""
     return tuple(d.name for d in problem.doors if d.state == "closed" and d.askable)
+
+
+def conflict_budget(rooms: int, conflicts: int = CONFLICTS) -> int:
+    """The solver's bound for a plan of ``rooms`` rooms: ``conflicts`` at :data:`BUDGET_ROOMS`
+    rooms, scaled by ``(BUDGET_ROOMS / rooms)²`` (a conflict's work grows with the ground
+    program, about the square of the rooms), at most :data:`MAX_CONFLICTS`."""
+    scaled = conflicts * BUDGET_ROOMS**2 // max(rooms, 1) ** 2
+    return max(conflicts, min(scaled, MAX_CONFLICTS))
 
 
 def _t(x: float) -> int:
@@ -210,38 +225,43 @@ def _parts(problem: RoomsProblem, neighbours: int = 5) -> list[tuple[str, Sequen
     return parts
 
 
-def plan_rooms(problem: RoomsProblem, time_limit_s: float = 0.06, neighbours: int = 5) -> RoomPlan:
-    """The best plan found within ``time_limit_s`` of grounding and solving (the first plan is
-    always waited for). From each place the solver may drive to the ``neighbours`` nearest
-    rooms and along the greedy order it tries first (:func:`greedy_order`); with no more rooms
-    than ``neighbours + 1`` every order is open to it. Raises ``ValueError`` when no plan
-    exists."""
+def plan_rooms(
+    problem: RoomsProblem, conflicts: int | None = None, neighbours: int = 5
+) -> RoomPlan:
+    """The best plan found within ``conflicts`` of the solver's conflicts (default
+    :data:`CONFLICTS`; the first plan is always waited for). The bound is on the solver's work,
+    not on the clock, so the same problem gives the same plan however loaded the machine is.
+    From each place the solver may drive to the ``neighbours`` nearest rooms and along the
+    greedy order it tries first (:func:`greedy_order`); with no more rooms than
+    ``neighbours + 1`` every order is open to it. Raises ``ValueError`` when no plan exists."""
+    budget = conflict_budget(len(problem.rooms)) if conflicts is None else conflicts
+    if budget < 1:
+        raise ValueError(f"conflicts: {budget} is not a positive number of conflicts")
     t0 = time.perf_counter()
-    ctl = clingo.Control(["--opt-strategy=bb", "--heuristic=Domain", "--warn=none"])
+    ctl = clingo.Control(
+        ["--opt-strategy=bb", "--heuristic=Domain", "--warn=none", f"--solve-limit={budget}"]
+    )
     ctl.load(str(ENCODING))
     ctl.ground(_parts(problem, neighbours))
     ctl.assign_external(clingo.Function("human_near"), problem.human_near)
-    lock = threading.Lock()
     best: list[Sequence[clingo.Symbol]] = []
     count = [0]
 
     def on_model(model: clingo.Model) -> None:
-        with lock:
-            count[0] += 1
-            best[:] = [model.symbols(shown=True)]
+        count[0] += 1
+        best[:] = [model.symbols(shown=True)]
 
-    with ctl.solve(on_model=on_model, async_=True) as handle:
-        done = handle.wait(max(time_limit_s - (time.perf_counter() - t0), 0.0))
-        while not done and not best:
-            done = handle.wait(0.005)
-        if not done:
-            handle.cancel()
-        result = handle.get()
-    with lock:
-        if not best:
-            raise ValueError("rooms: no plan reaches every room to search")
-        symbols = best[0]
-    order, entries, asks, deferred = _read(symbols)
+    spent = 0
+    result = ctl.solve(on_model=on_model)
+    spent += int(ctl.statistics["solving"]["solvers"]["conflicts"])
+    while not best and not result.exhausted:  # no plan yet: solve on, twice the budget each time
+        budget *= 2
+        ctl.configuration.solve.solve_limit = str(budget)  # type: ignore[union-attr]
+        result = ctl.solve(on_model=on_model)
+        spent += int(ctl.statistics["solving"]["solvers"]["conflicts"])
+    if not best:
+        raise ValueError("rooms: no plan reaches every room to search")
+    order, entries, asks, deferred = _read(best[0])
     deferred_in_order = tuple(r for r in problem.rooms if r in deferred)
     return RoomPlan(
         order=order,
@@ -249,8 +269,9 @@ def plan_rooms(problem: RoomsProblem, time_limit_s: float = 0.06, neighbours: in
         asks=frozenset(asks),
         deferred=deferred_in_order,
         expected_cost=expected_cost(problem, order, asks, entries),
-        optimal=bool(done and result.exhausted),
+        optimal=bool(result.exhausted),
         models=count[0],
+        conflicts=spent,
         solve_s=time.perf_counter() - t0,
     )
 

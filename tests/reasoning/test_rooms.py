@@ -96,7 +96,7 @@ def brute_force(problem: RoomsProblem) -> float:
 def test_plan_is_the_best_order(seed, n, targets, closed, human_near):
     """On floors of up to 7 rooms the plan's expected cost is the least over all orders."""
     problem = random_problem(seed, n, targets, closed, human_near)
-    plan = plan_rooms(problem, time_limit_s=30.0)
+    plan = plan_rooms(problem, conflicts=10**7)  # proved optimal long before
     assert plan.optimal
     best = brute_force(problem)
     assert plan.expected_cost == pytest.approx(best, rel=1e-9, abs=1e-9)
@@ -139,7 +139,7 @@ def _only_route_closed(human_near: bool) -> RoomsProblem:
 def test_closed_door_asks_a_human_when_one_is_near():
     """The only door of the likeliest room is closed: with a human near, the plan asks for it
     and searches that room first."""
-    plan = plan_rooms(_only_route_closed(human_near=True), time_limit_s=5.0)
+    plan = plan_rooms(_only_route_closed(human_near=True))
     assert plan.asks == {"lab door"}
     assert plan.order[0] == "lab" and plan.entries["lab"] == "lab door"
     assert plan.deferred == ()
@@ -147,7 +147,7 @@ def test_closed_door_asks_a_human_when_one_is_near():
 
 def test_closed_door_left_to_the_end_without_a_human():
     """With no human near, the room behind the closed door is left to the end."""
-    plan = plan_rooms(_only_route_closed(human_near=False), time_limit_s=5.0)
+    plan = plan_rooms(_only_route_closed(human_near=False))
     assert plan.asks == frozenset()
     assert set(plan.order) == {"office", "kitchen"}
     assert plan.deferred == ("lab",)
@@ -159,7 +159,7 @@ def test_a_door_a_human_was_asked_to_open_is_not_asked_again():
     room to the end, a human near or not."""
     problem = _only_route_closed(human_near=True)
     doors = tuple(replace(d, askable=False) if d.state == "closed" else d for d in problem.doors)
-    plan = plan_rooms(replace(problem, doors=doors), time_limit_s=5.0)
+    plan = plan_rooms(replace(problem, doors=doors))
     assert plan.asks == frozenset()
     assert plan.deferred == ("lab",)
 
@@ -176,7 +176,7 @@ def test_inputs_are_typed(name):
         travel_units={(a, d.name): 1.0 for a in (START, *rooms) for d in doors if d.room != a},
         mass={name: {name: 0.5, "office": 0.2}},
     )
-    plan = plan_rooms(problem, time_limit_s=5.0)
+    plan = plan_rooms(problem)
     assert set(plan.order) == {name, "office"}
     assert plan.order[0] == name  # its mass per unit of time is the greater
     assert plan.entries[name] == name + " door"
