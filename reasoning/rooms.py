@@ -113,7 +113,7 @@ class RoomPlan:
     """A plan: ``order`` the rooms to search, entered through ``entries[room]``; ``asks`` the
     closed doors a human is asked to open; ``deferred`` the rooms no usable door leads into,
     left to the end. ``expected_cost`` is :func:`expected_cost` of the plan, in time units;
-``models`` and ``conflicts`` the solver's plans found and conflicts spent."""
+    ``models`` and ``conflicts`` the solver's plans found and conflicts spent."""
 
     order: tuple[str, ...]
     entries: Mapping[str, str]
