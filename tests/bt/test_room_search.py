@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import multiprocessing
+import os
+import threading
+import time
+
 import numpy as np
 import py_trees
 import pytest
@@ -144,6 +149,49 @@ def test_tree_shows_plan_rooms_only_with_the_planner(planner):
             "writers": ["Plan rooms"],
             "readers": ["Select VS action"],
         }
+
+
+def _burn(seconds: float) -> None:
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        pass
+
+
+def _same_run_part(doc: dict) -> dict:
+    """The outcome document less the wall-clock measures (``wall_s``, the planning time per
+    decision and each plan's ``solve_ms``)."""
+    out = {k: v for k, v in doc.items() if k not in ("wall_s", "planning_s_per_decision")}
+    out["events"] = [{k: v for k, v in e.items() if k != "solve_ms"} for e in doc["events"]]
+    return out
+
+
+def test_a_planned_mission_is_the_same_under_load():
+    """Same seed, same run: a planned mission on a generated floor of 30 rooms, its target
+    absent (37 plans, of 30 rooms down to one, most cut short by the solver's bound), gives the
+    same outcome document again while processes burn every core alongside it, for the plan's
+    bound is the solver's work, not the clock's."""
+    req = GenerateRequest(30, (60, 60), 40, seed=0)
+    scenario = parse_scenario(tomllib.loads(generate_scenario(req)), "generated 30 rooms")
+    opts = RunOptions(
+        sim="grid", planner="asp", seed=1, target="absent:*", existence="paper",
+        human_presence_prob=0.0,
+    )  # fmt: skip
+    quiet = run_mission(build_run(scenario, opts))
+    assert quiet["outcome"] == "absent"
+    assert len(_plans(quiet)) > 20 and not all(p["optimal"] for p in _plans(quiet))
+    ctx = multiprocessing.get_context("spawn")
+    burners = [ctx.Process(target=_burn, args=(120.0,)) for _ in range(2 * (os.cpu_count() or 1))]
+    for b in burners:
+        b.start()
+    try:
+        threading.Thread(target=_burn, args=(10.0,), daemon=True).start()
+        loaded = run_mission(build_run(scenario, opts))
+    finally:
+        for b in burners:
+            b.terminate()
+        for b in burners:
+            b.join()
+    assert _same_run_part(loaded) == _same_run_part(quiet)
 
 
 @pytest.mark.slow
