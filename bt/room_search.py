@@ -97,7 +97,7 @@ class PlanRecord:
     human_near: bool
     expected_cost: float
     optimal: bool
-    solve_ms: float
+    conflicts: int  # the solver's work (its bound is on this, not on the clock)
 
     def as_json(self) -> dict[str, Any]:
         return {
@@ -111,7 +111,7 @@ class PlanRecord:
             "human_near": self.human_near,
             "expected_cost": round(self.expected_cost, 4),
             "optimal": self.optimal,
-            "solve_ms": round(self.solve_ms, 2),
+            "conflicts": self.conflicts,
         }
 
 
@@ -234,7 +234,7 @@ class RoomSearch:
             human_near=near,
             expected_cost=self.plan.expected_cost,
             optimal=self.plan.optimal,
-            solve_ms=self.plan.solve_s * 1e3,
+            conflicts=self.plan.conflicts,
         )
         self.records.append(record)
         return record

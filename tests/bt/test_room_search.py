@@ -158,11 +158,8 @@ def _burn(seconds: float) -> None:
 
 
 def _same_run_part(doc: dict) -> dict:
-    """The outcome document less the wall-clock measures (``wall_s``, the planning time per
-    decision and each plan's ``solve_ms``)."""
-    out = {k: v for k, v in doc.items() if k not in ("wall_s", "planning_s_per_decision")}
-    out["events"] = [{k: v for k, v in e.items() if k != "solve_ms"} for e in doc["events"]]
-    return out
+    """The outcome document less its wall-clock measures (DESIGN 9)."""
+    return {k: v for k, v in doc.items() if k not in ("wall_s", "planning_s_per_decision")}
 
 
 def test_a_planned_mission_is_the_same_under_load():
