@@ -39,22 +39,22 @@ def test_at_one_target_both_searches_are_the_single_target_mission():
         assert {**ours, "experiment": "plain"} == kept(plain)
 
 
-FULL_RUN = "multi-target --trials 200, seeds 0-199, docs/figures/runs/multi-target-200.json"
+FULL_RUN = "multi-target --trials 1000, seeds 0-999, docs/figures/runs/multi-target-1000.json"
 
 
 @pytest.mark.slow
 def test_three_targets_jointly_take_at_most_0_7_of_the_sequential_time():
     """At 3 targets the joint mission takes at most 0.7 of the sequential search's time
-    (the full run: 0.69 [0.65, 0.73])."""
+    (the full run: 0.68 [0.66, 0.70])."""
     p = multi_target_pairs(_rows(3, 6))["3"]
     assert p["time_ratio"] is not None and p["time_ratio"] <= 0.7, p
 
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    reason=f"not shown ({FULL_RUN}): at 3 targets the share of targets right is 0.900 jointly "
-    "against 0.907 in turn, -0.007 paired, but the 95% interval [-0.038, +0.025] is wider "
-    "than +-0.02; 200 trials cannot show that bound",
+    reason=f"measured false ({FULL_RUN}): at 3 targets the share of targets right is 0.917 "
+    "jointly against 0.926 in turn, -0.009 paired, and the 95% interval [-0.021, +0.004] "
+    "reaches past -0.02 (200 trials: -0.007 [-0.038, +0.025])",
     strict=False,
 )
 def test_three_targets_jointly_are_right_as_often_within_0_02():
