@@ -139,6 +139,8 @@ def run(args: argparse.Namespace) -> int:
     # without a terminal (a log file, CI) the bar is off: a plain line every 5%
     log_line = progress_lines(label, len(remaining))
 
+    # what made the trials, read before they run (the checkout may change while they do)
+    meta = _meta(args, plan)
     with Progress(
         "[progress.description]{task.description}",
         BarColumn(),
@@ -168,7 +170,6 @@ def run(args: argparse.Namespace) -> int:
     by_name: dict[str, list[dict]] = {name: [] for name in names}
     for row in rows:
         by_name[row["experiment"]].append(row)
-    meta = _meta(args, plan)
     if done:
         meta["resumed_trials"] = len(done)  # the wall time is this invocation's
     if args.name != "all":
