@@ -104,6 +104,17 @@ def test_plan_is_the_best_order(seed, n, targets, closed, human_near):
     assert plan.expected_cost <= expected_cost(problem, greedy_order(problem)) + 1e-9
 
 
+@pytest.mark.parametrize(("seed", "n", "closed"), [(21, 3, 2), (42, 7, 0), (86, 3, 1)])
+def test_the_first_plan_is_waited_for_past_the_budget(seed, n, closed):
+    """A budget of one conflict finds no plan on these problems: the solve goes on (twice the
+    budget each time) until one is found, the same one each time."""
+    problem = random_problem(seed, n, 1, closed)
+    plan = plan_rooms(problem, conflicts=1)
+    assert plan.models >= 1 and plan.rooms
+    assert math.isfinite(plan.expected_cost)
+    assert plan_rooms(problem, conflicts=1) == plan
+
+
 def test_greedy_is_not_always_best():
     """Brute force beats the greedy order on at least one small floor (the test above checks
     something greedy alone would fail)."""
