@@ -175,20 +175,18 @@ def _print_summary(doc: dict) -> None:
     from rich.table import Table
 
     table = Table(title=f"{doc['scenario']} ({doc['sim']}, seed {doc['seed']})", show_header=False)
-    for key in (
-        "target",
-        "outcome",
-        "claimed_cell",
-        "true_cell",
-        "error_cells",
-        "success",
-        "time_units",
-        "path_length_m",
-        "human_queries",
-        "kb_revisions",
-        "ticks",
-        "wall_s",
-    ):
+    keys: tuple[str, ...] = (
+        "target", "outcome", "claimed_cell", "true_cell", "error_cells", "success",
+        "time_units", "path_length_m", "human_queries", "kb_revisions", "ticks", "wall_s",
+    )  # fmt: skip
+    if len(doc["targets"]) > 1:  # a row a target: its outcome, time, claim, truth and error
+        for t in doc["targets"]:
+            cells = f"claimed {t['claimed_cell']}, true {t['true_cell']}, error {t['error_cells']}"
+            table.add_row(t["target"], f"{t['outcome']} at {t['time_units']:.1f}; {cells}")
+        keys = tuple(
+            k for k in keys if k not in ("target", "claimed_cell", "true_cell", "error_cells")
+        )
+    for key in keys:
         table.add_row(key, str(doc[key]))
     console = Console()
     console.print(table)

@@ -292,3 +292,12 @@ def test_star_n_draws_distinct_objects_and_star_1_is_star():
         assert draw("*3", seed)[0] == names[:3]  # one draw after another, from the seed
     with pytest.raises(AspPomdpError, match="'\\*51': 50 objects to draw from"):
         draw("*51", 0)
+
+
+def test_run_prints_a_row_a_target(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "--sim", "grid", "--seed", "3", "--target", PAIR, "--no-artifacts"]) == 0
+    out = capsys.readouterr().out
+    for name in ("printer3", "monitor1"):
+        (row,) = [line for line in out.splitlines() if line.strip("│ ").startswith(name)]
+        assert "found at" in row and "error 0" in row
