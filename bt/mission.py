@@ -375,7 +375,8 @@ class Mission:
         self.decisions += 1
         self.action = action
         if action is not None:
-            self._info_value = self._nat_value(action.index)
+            cell = self.backend.robot_cell()
+            self._info_value = self.search.nat_value(action.index, cell, self.beliefs())
         if action is None:
             self.events.append({"step": self.kb.step, "event": "no-action"})
             self._decide_without_action()
@@ -387,18 +388,6 @@ class Mission:
         if len(self.targets) == 1:
             return self.search.belief
         return np.stack([ts.search.belief for ts in self._active()])
-
-    def _nat_value(self, k: int) -> float:
-        """Time units a nat is worth for look ``k`` (:meth:`SearchState.nat_value`); with
-        several targets, the look's time over the information it brings them all."""
-        cell = self.backend.robot_cell()
-        if len(self.targets) == 1:
-            return self.search.nat_value(k, cell)
-        gain = sum(ts.search.vs.info_gain_of(ts.search.belief, k) for ts in self._active())
-        t = self.search.vs.action_time_of(cell, k)
-        if not np.isfinite(t) or gain <= 1e-9:
-            return 50.0
-        return float(min(max(t / gain, 1.0), 50.0))
 
     def _decide_without_action(self) -> None:
         """No reachable viewpoint is left: judge the undecided targets absent (what is left

@@ -32,8 +32,9 @@ from pomdp.sensing import SensingModel, load_sensing_model
 from pomdp.vs_pomdp import VSPomdp
 from robot.grid import GridBackend, GridSensing
 from robot.occlusion import Camera, TargetView, object_boxes, target_view
+from robot.scenario.expect import target_list
 from robot.scenario.load import Scenario
-from robot.scenario.worlds import build_world, target_list
+from robot.scenario.worlds import build_world
 from robot.world import Target, World
 
 SIMS = ("bullet", "grid")
@@ -331,9 +332,7 @@ def outcome_document(
         for t, te in zip(run.world.targets, e.targets, strict=True)
     ]
     several = len(entries) > 1
-    first = target_entry(run.world, target, e.outcome, e.claimed_cell, e.time_units)
-    if several:  # the first target's claim; the mission's outcome and time
-        first = {**entries[0], "outcome": e.outcome}
+    first = {**entries[0], "outcome": e.outcome}  # the first target's claim, the mission's end
     true_cell, claimed, error = first["true_cell"], first["claimed_cell"], first["error_cells"]
     success = all(x["success"] for x in entries) if several else first["success"]
     shortest = _shortest_view_path_m(run, true_cell)

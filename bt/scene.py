@@ -165,6 +165,9 @@ class JointScene:
             raise ValueError("a joint scene needs at least one target")
         self.runs = list(runs)  # (target name, target class, its scene run)
         self.scene = self.runs[0][2].scene
+        cfg = self.runs[0][2].sp.cfg
+        # each apply action's cost, in the SP's action order (operator-major)
+        self._cost = np.repeat([o.cost_units for o in cfg.operators], cfg.n_regions).astype(float)
         self._cost_units = 0.0
         self._steps = 0
         self.last: tuple[SPAction, dict[str, bool]] | None = None
@@ -192,7 +195,7 @@ class JointScene:
         cfg = sps[0].cfg
         n_a = cfg.n_apply
         if self._steps < cfg.max_operator_steps:
-            cost = np.repeat([o.cost_units for o in cfg.operators], cfg.n_regions).astype(float)
+            cost = self._cost
             gain = -cost
             for sp in sps:
                 q = sp.action_values()

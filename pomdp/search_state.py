@@ -146,11 +146,12 @@ class SearchState:
         self.views_taken.append((viewpoint, look_at))
         self.vs.mark_taken(viewpoint, look_at)
 
-    def nat_value(self, k: int, robot_cell: Cell) -> float:
+    def nat_value(self, k: int, robot_cell: Cell, belief: FloatArray | None = None) -> float:
         """Time units a nat of information is worth now: look ``k``'s time from
         ``robot_cell`` over its expected information (clipped to [1, 50]); the SP runs an
-        operator when what it teaches beats that rate."""
-        gain = self.vs.info_gain_of(self.belief, k)
+        operator when what it teaches beats that rate. ``belief``: this state's by default, or
+        a stack of several targets' (the information the look brings them all)."""
+        gain = self.vs.info_gain_of(self.belief if belief is None else belief, k)
         t = self.vs.action_time_of(robot_cell, k)
         if not np.isfinite(t) or gain <= 1e-9:
             return 50.0

@@ -261,7 +261,7 @@ class GridScene:
         """What this view shows of the target ``name`` (the share seen, the label's
         obliqueness), from where the objects truly stand (None without a visibility model, or
         with the target absent)."""
-        key = "visible" if name == self._b.world.target.name else f"visible:{name}"
+        key = f"visible:{name}"
         if key not in self._memo:
             fn = self._b.sensing.target_visible
             self._memo[key] = None if fn is None else fn(self._vp, self._look_at, name)

@@ -231,7 +231,8 @@ def draw_world(scenario: Scenario, e: Expectation) -> None:
     """Draw the world of ``e``'s first seed (raises the ScenarioError a run would)."""
     import numpy as np
 
-    from robot.scenario.worlds import build_world, target_list
+    from robot.scenario.expect import target_list
+    from robot.scenario.worlds import build_world
 
     targets = target_list(e.target) if e.target else None
     build_world(scenario, np.random.default_rng(e.seeds[0]), targets=targets)

@@ -369,8 +369,9 @@ def preflight(specs: Sequence[TrialSpec]) -> None:
     """Load each scenario and draw one world per named target (raises a ScenarioError)."""
     import numpy as np
 
+    from robot.scenario.expect import target_list
     from robot.scenario.load import load_scenario
-    from robot.scenario.worlds import build_world, target_list
+    from robot.scenario.worlds import build_world
 
     checked: set[tuple[str, str]] = set()
     for spec in specs:

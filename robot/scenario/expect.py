@@ -24,7 +24,7 @@ from typing import Any, Literal
 import clingo
 from pydantic import BaseModel, ConfigDict, Field
 
-from asppomdp.errors import KBError, ScenarioError
+from asppomdp.errors import AspPomdpError, KBError, ScenarioError
 from asppomdp.names import MergeName, PolicyName
 from reasoning.facts import is_constant, parse_atom
 from reasoning.signature import FLUENT_ARITY, FLUENTS
@@ -181,17 +181,42 @@ def parse_kb_atom(text: str, source: str, key: str, names: Mapping[str, Collecti
     return KBAtom(text.strip(), sym, fluent=False)
 
 
+def drawn_count(target: str) -> int:
+    """How many present objects the target text ``*`` (1) or ``*N`` draws; 0 for any other."""
+    if target == "*":
+        return 1
+    if target.startswith("*") and target[1:].isdigit():
+        return int(target[1:])
+    return 0
+
+
+def target_list(text: str) -> list[str]:
+    """The targets of ``--target A,B,...``: objects or ``absent:<class>``, each once; ``*``,
+    ``*N`` (N objects) and ``absent:*``, drawn from the seed, stand alone. Raises
+    :class:`AspPomdpError` naming the entry."""
+    entries = [e.strip() for e in text.split(",")]
+    for i, e in enumerate(entries):
+        if not e:
+            raise AspPomdpError(f"--target: entry {i + 1} of {text!r} is empty")
+        if e.startswith("*") and not drawn_count(e) and e != "*":
+            raise AspPomdpError(f"--target: {e!r} is not '*' or '*N' with N at least 1")
+        if (drawn_count(e) or e == "absent:*") and len(entries) > 1:
+            raise AspPomdpError(f"--target: {e!r} draws its targets and stands alone")
+        if e in entries[:i]:
+            raise AspPomdpError(f"--target: {e!r} is named twice")
+    return entries
+
+
 def check_target(target: str, source: str, key: str, objects: Sequence[str],
                  primary: Sequence[str]) -> None:  # fmt: skip
     """A target as ``run --target`` takes it: an object, ``*``, ``absent:<class>``, ``absent:*``,
     or several of the first and third, comma-separated (one mission, each target once)."""
     if "," in target:
-        entries = [t.strip() for t in target.split(",")]
-        for i, t in enumerate(entries):
-            if not t or t in ("*", "absent:*"):
-                raise ScenarioError(source, key, f"entry {i + 1} of {target!r}: name a target")
-            if t in entries[:i]:
-                raise ScenarioError(source, key, f"{t!r} is named twice")
+        try:
+            entries = target_list(target)  # each entry once; what draws stands alone
+        except AspPomdpError as exc:
+            raise ScenarioError(source, key, str(exc).removeprefix("--target: ")) from None
+        for t in entries:
             check_target(t, source, key, objects, primary)
         return
     if target == "*" or target == "absent:*":

@@ -20,9 +20,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from asppomdp.errors import AspPomdpError, ScenarioError
+from asppomdp.errors import ScenarioError
 from asppomdp.grid import Cell, shared_distance_field
 from robot.floorplan import FloorPlan
+from robot.scenario.expect import drawn_count
 from robot.scenario.load import MAX_OBJECTS_PER_CELL, Scenario, generated_name
 from robot.world import PlacedObject, Target, World
 
@@ -60,36 +61,10 @@ def home_rooms(scenario: Scenario, rng: np.random.Generator) -> dict[str, str]:
     return homes
 
 
-def drawn_count(target: str) -> int:
-    """How many present objects the target text ``*`` (1) or ``*N`` draws; 0 for any other."""
-    if target == "*":
-        return 1
-    if target.startswith("*") and target[1:].isdigit():
-        return int(target[1:])
-    return 0
-
-
 def chosen_objects(
     chosen: Sequence[Target], by_name: dict[str, PlacedObject]
 ) -> list[PlacedObject]:
     return [by_name[t.name] for t in chosen if t.name in by_name]
-
-
-def target_list(text: str) -> list[str]:
-    """The targets of ``--target A,B,...``: objects or ``absent:<class>``, each once; ``*``,
-    ``*N`` (N objects) and ``absent:*``, drawn from the seed, stand alone. Raises
-    :class:`AspPomdpError` naming the entry."""
-    entries = [e.strip() for e in text.split(",")]
-    for i, e in enumerate(entries):
-        if not e:
-            raise AspPomdpError(f"--target: entry {i + 1} of {text!r} is empty")
-        if e.startswith("*") and not drawn_count(e) and e != "*":
-            raise AspPomdpError(f"--target: {e!r} is not '*' or '*N' with N at least 1")
-        if (drawn_count(e) or e == "absent:*") and len(entries) > 1:
-            raise AspPomdpError(f"--target: {e!r} draws its targets and stands alone")
-        if e in entries[:i]:
-            raise AspPomdpError(f"--target: {e!r} is named twice")
-    return entries
 
 
 def build_world(

@@ -12,8 +12,8 @@ from bt.cli.main import main
 from bt.mission import Mission
 from bt.record.browser import load_page
 from bt.runner import RunOptions, build_run, run_mission
+from robot.scenario.expect import target_list
 from robot.scenario.load import load_scenario
-from robot.scenario.worlds import target_list
 from tests.bt.record.pages import body_attrs, element, needs_chromium, text
 
 PAIR = "printer3,monitor1"
